@@ -1,0 +1,1 @@
+hitch_add_child_folders()
