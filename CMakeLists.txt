@@ -48,3 +48,8 @@ add_subdirectory(tools)
 if(HITCH_BUILD_BENCH AND NOT HITCH_SANITIZE)
   add_subdirectory(bench)
 endif()
+
+# The libFuzzer targets of this build, one "name=corpus" per line, for scripts/run-fuzzers.sh.
+get_property(hitch_fuzz_targets GLOBAL PROPERTY HITCH_FUZZ_TARGETS)
+list(JOIN hitch_fuzz_targets "\n" hitch_fuzz_lines)
+file(WRITE ${CMAKE_BINARY_DIR}/fuzz_targets.txt "${hitch_fuzz_lines}\n")
