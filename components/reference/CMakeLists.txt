@@ -1,0 +1,7 @@
+hitch_add_library(hitch_reference
+  SOURCES path.cpp paper_path.cpp tracking_reference.cpp
+  AGGREGATE)
+
+hitch_add_test(reference_test
+  SOURCES test/path_test.cpp test/tracking_reference_test.cpp
+  DEPS hitch_reference hitch_test_support)

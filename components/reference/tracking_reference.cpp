@@ -1,0 +1,72 @@
+#include "components/reference/tracking_reference.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace hitch::reference {
+
+PathPoint lookahead_target(const Path& path, const ClosestPoint& front_axle_closest, double lookahead_m) noexcept {
+  return path.at(front_axle_closest.point.s_m + lookahead_m);
+}
+
+void preview_points(const Path& path, double s0_m, double speed_mps, double node_dt_s,
+                    std::span<PathPoint> out) noexcept {
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k] = path.at(s0_m + speed_mps * node_dt_s * static_cast<double>(k));
+  }
+}
+
+TrackingReference::TrackingReference(const Path& path, const ReferenceConfig& config)
+    : path_(path), config_(config) {
+  if (config.horizon < 1 || !(config.node_dt_s > 0.0) || !std::isfinite(config.node_dt_s) ||
+      !(config.lookahead_m >= 0.0) || !std::isfinite(config.lookahead_m) ||
+      !(config.tractor_wheelbase_m > 0.0) || !std::isfinite(config.tractor_wheelbase_m) ||
+      !(config.hint_window_m > 0.0)) {
+    throw std::invalid_argument(
+        "reference: need horizon >= 1, node_dt_s > 0, lookahead_m >= 0, tractor_wheelbase_m > 0, "
+        "hint_window_m > 0, all finite");
+  }
+}
+
+ClosestPoint TrackingReference::find(const BodyPosition& position, double hint_s_m) const noexcept {
+  return have_hint_ ? path_.closest_near(position.x_m, position.y_m, hint_s_m, config_.hint_window_m)
+                    : path_.closest(position.x_m, position.y_m);
+}
+
+ReferenceStatus TrackingReference::update(const TrackedPoses& poses, double speed_mps,
+                                          std::span<PathPoint> tractor_out,
+                                          std::span<PathPoint> trailer_out) noexcept {
+  const auto nodes = static_cast<std::size_t>(config_.horizon) + 1;
+  if (tractor_out.size() != nodes || trailer_out.size() != nodes) {
+    return ReferenceStatus::kBadOutputSize;
+  }
+  const bool finite = std::isfinite(poses.tractor.x_m) && std::isfinite(poses.tractor.y_m) &&
+                      std::isfinite(poses.tractor_heading_rad) && std::isfinite(poses.trailer.x_m) &&
+                      std::isfinite(poses.trailer.y_m) && std::isfinite(speed_mps);
+  if (!finite) {
+    return ReferenceStatus::kNonFiniteInput;
+  }
+
+  if (config_.mode == ReferenceMode::kPreview) {
+    tractor_closest_ = find(poses.tractor, tractor_closest_.point.s_m);
+    trailer_closest_ = find(poses.trailer, trailer_closest_.point.s_m);
+    preview_points(path_, tractor_closest_.point.s_m, speed_mps, config_.node_dt_s, tractor_out);
+    preview_points(path_, trailer_closest_.point.s_m, speed_mps, config_.node_dt_s, trailer_out);
+  } else {
+    const BodyPosition front_axle{
+        poses.tractor.x_m + config_.tractor_wheelbase_m * std::cos(poses.tractor_heading_rad),
+        poses.tractor.y_m + config_.tractor_wheelbase_m * std::sin(poses.tractor_heading_rad)};
+    tractor_closest_ = find(front_axle, tractor_closest_.point.s_m);
+    trailer_closest_ = find(poses.trailer, trailer_closest_.point.s_m);
+    const PathPoint tractor_target = lookahead_target(path_, tractor_closest_, config_.lookahead_m);
+    const PathPoint trailer_target = lookahead_target(path_, trailer_closest_, config_.lookahead_m);
+    for (std::size_t k = 0; k < nodes; ++k) {
+      tractor_out[k] = tractor_target;
+      trailer_out[k] = trailer_target;
+    }
+  }
+  have_hint_ = true;
+  return ReferenceStatus::kOk;
+}
+
+}  // namespace hitch::reference
