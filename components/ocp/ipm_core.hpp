@@ -1,0 +1,113 @@
+#pragma once
+// The primal-dual interior point method shared by hitch's QP backends: Mehrotra's
+// predictor-corrector (as HPIPM) on the OCP QP of qp.hpp, with every inequality written as
+// c(z) - t = 0, t >= 0, lam >= 0, t .* lam -> 0 (an infeasible-start method, so equal lower
+// and upper bounds need no special case). Per stage the inequalities are, in this order:
+//
+//   u - lbu >= 0,  ubu - u >= 0,  x + sl - lbx >= 0,  ubx + su - x >= 0,  sl >= 0,  su >= 0
+//
+// Absent bounds (|b| >= kInfinity) are masked out (t = 1, lam = 0, never updated). The soft
+// slacks sl, su and all (t, lam) are eliminated per component, so the backend only sees the
+// stage QP of ipm_newton_solver.hpp. Everything is sized in the constructor; solve() and
+// resolve_with_initial_state() never allocate, never throw.
+//
+// Sign conventions of the returned multipliers (the Lagrangian the KKT tests check):
+//   L = f(z) + sum_k pi_k'(A_k x_k + B_k u_k + b_k - x_{k+1}) - sum_i lam_i c_i(z)
+#include <Eigen/Core>
+
+#include <span>
+#include <vector>
+
+#include "components/ocp/ipm_newton_solver.hpp"
+#include "components/ocp/qp.hpp"
+
+namespace hitch::ocp {
+
+template <int NX, int NU>
+class IpmCore {
+ public:
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  static constexpr int kStageInequalities = 2 * NU + 4 * NX;
+  using IneqArray = Eigen::Array<double, kStageInequalities, 1>;
+
+  explicit IpmCore(int horizon);
+
+  int horizon() const noexcept { return horizon_; }
+
+  // Cold start from zero. Keeps `qp` (by address), the final iterate and enough state for
+  // resolve_with_initial_state(); the caller keeps `qp` alive and unchanged until then.
+  SolveStatus solve(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& solution,
+                    const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton) noexcept;
+
+  // Factorizes the Newton system at the kept final iterate, so that the first iteration of
+  // the next resolve_with_initial_state() is only two triangular sweeps. Returns false if
+  // there is no kept iterate (or the factorization failed).
+  bool prepare_resolve(IpmNewtonSolver<NX, NU>& newton) noexcept;
+
+  // Re-solves the last QP with x_0 = initial_state, starting from the kept iterate (and the
+  // factorization of prepare_resolve(), if still current). The last QP must have had a fixed
+  // initial state; otherwise, or without a previous successful-enough solve (any status
+  // other than a pre-solve rejection), returns kNonFiniteInput and touches nothing.
+  SolveStatus resolve_with_initial_state(const VecX& initial_state, QpSolution<NX, NU>& solution,
+                                         const SolveBudget& budget,
+                                         IpmNewtonSolver<NX, NU>& newton) noexcept;
+
+ private:
+  struct Residuals {
+    double stationarity = 0.0;
+    double dynamics = 0.0;
+    double inequality = 0.0;
+    double complementarity = 0.0;  // mean of t .* lam over the present inequalities
+    double max() const noexcept;
+  };
+
+  SolveStatus check_input(const OcpQp<NX, NU>& qp, const QpSolution<NX, NU>& solution) const noexcept;
+  void set_masks(const OcpQp<NX, NU>& qp) noexcept;
+  void cold_start(const OcpQp<NX, NU>& qp) noexcept;
+  SolveStatus iterate(const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton,
+                      QpSolution<NX, NU>& solution) noexcept;
+  Residuals compute_residuals() noexcept;
+  void compute_hessian_diagonals() noexcept;
+  void compute_gradients(bool corrector, double sigma_mu) noexcept;
+  void recover_step() noexcept;
+  double max_step_to_boundary() const noexcept;
+  bool step_is_finite() const noexcept;
+  void take_step(double alpha) noexcept;
+  void write_solution(QpSolution<NX, NU>& solution, SolveStatus status, int iterations,
+                      const Residuals& residuals) const noexcept;
+  double objective() const noexcept;
+
+  IneqArray constraint_product(int k, const VecX& dx, const VecU& du, const VecX& dsl,
+                               const VecX& dsu) const noexcept;
+
+  int horizon_;
+  const OcpQp<NX, NU>* qp_ = nullptr;
+  bool have_iterate_ = false;
+  bool factorization_at_iterate_ = false;
+  int present_inequalities_ = 0;
+
+  // Iterate.
+  std::vector<VecX> x_, sl_, su_, pi_;
+  std::vector<VecU> u_;
+  std::vector<IneqArray> t_, lam_;
+  // Problem-derived per stage: masks (1 present, 0 absent) and offsets d in c(z) = G z - d.
+  std::vector<IneqArray> mask_, offset_;
+  // Residuals at the iterate.
+  std::vector<VecX> res_x_, res_sl_, res_su_, res_dyn_;
+  std::vector<VecU> res_u_;
+  std::vector<IneqArray> res_ineq_;
+  // Newton system and step.
+  std::vector<IneqArray> weight_, rho_;
+  std::vector<VecX> inv_diag_sl_, inv_diag_su_, grad_sl_, grad_su_;
+  std::vector<VecX> hess_x_diag_, grad_x_, dx_, dpi_, dsl_, dsu_;
+  std::vector<VecU> hess_u_diag_, grad_u_, du_;
+  std::vector<IneqArray> dt_, dlam_, dt_aff_, dlam_aff_;
+};
+
+extern template class IpmCore<6, 2>;
+extern template class IpmCore<6, 1>;
+extern template class IpmCore<3, 1>;
+extern template class IpmCore<9, 2>;
+
+}  // namespace hitch::ocp

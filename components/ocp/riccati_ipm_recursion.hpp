@@ -1,0 +1,46 @@
+#pragma once
+// The Riccati recursion that solves the IPM's Newton system (ipm_newton_solver.hpp).
+// factorize(): backward sweep of the cost-to-go Hessians P_k and feedback gains K_k;
+// solve(): backward sweep of the cost-to-go gradients p_k, then forward sweep of the step.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "components/ocp/ipm_newton_solver.hpp"
+
+namespace hitch::ocp {
+
+template <int NX, int NU>
+class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
+ public:
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatUU = Eigen::Matrix<double, NU, NU>;
+
+  explicit RiccatiRecursion(int horizon);
+
+  bool factorize(const OcpQp<NX, NU>& qp, std::span<const VecX> hess_x_diag,
+                 std::span<const VecU> hess_u_diag) noexcept override;
+  void solve(const OcpQp<NX, NU>& qp, std::span<const VecX> grad_x, std::span<const VecU> grad_u,
+             std::span<const VecX> dyn_residual, std::span<VecX> dx, std::span<VecU> du,
+             std::span<VecX> dpi) noexcept override;
+
+ private:
+  int horizon_;
+  std::vector<MatXX> cost_to_go_hessian_;   // P_k, k = 0..N
+  std::vector<MatUX> feedback_gain_;        // K_k = -Rbar_k^{-1} Sbar_k
+  std::vector<Eigen::LLT<MatUU>> input_hessian_llt_;  // Rbar_k = R_k + B_k' P_{k+1} B_k
+  std::vector<VecX> cost_to_go_gradient_;   // p_k
+  std::vector<VecU> feedforward_;           // -Rbar_k^{-1} rbar_k
+  Eigen::LLT<MatXX> initial_hessian_llt_;   // P_0, only for a free initial state
+};
+
+extern template class RiccatiRecursion<6, 2>;
+extern template class RiccatiRecursion<6, 1>;
+extern template class RiccatiRecursion<3, 1>;
+extern template class RiccatiRecursion<9, 2>;
+
+}  // namespace hitch::ocp
