@@ -1,0 +1,59 @@
+#pragma once
+// The kinematic tractor-trailer model with slip, paper eq. (1), and its analytic Jacobians.
+//   states x = (x_t, y_t, theta, x_i, y_i, psi), inputs u = (delta_t, delta_i),
+//   parameters p = (v, beta, mu, kappa, eta) (layout in vehicle_parameters.hpp).
+// Every model view (this one and those in subsystem_models.hpp) offers the same interface,
+// which the RK4 integrator (components/ocp/rk4.hpp) is generic over:
+//   kStates, kInputs, kParameters, the State/Input/Parameters/...Jacobian types,
+//   State flow(x, u, p) const, and linearize(x, u, p, f, f_x, f_u, f_p) const.
+#include <Eigen/Core>
+
+#include "components/model/subsystem_kinematics.hpp"
+
+namespace hitch::model {
+
+class TractorTrailerModel {
+ public:
+  static constexpr int kStates = 6;
+  static constexpr int kInputs = 2;
+  static constexpr int kParameters = kCommonParameters;
+  using State = Eigen::Matrix<double, kStates, 1>;
+  using Input = Eigen::Matrix<double, kInputs, 1>;
+  using Parameters = Eigen::Matrix<double, kParameters, 1>;
+  using StateJacobian = Eigen::Matrix<double, kStates, kStates>;
+  using InputJacobian = Eigen::Matrix<double, kStates, kInputs>;
+  using ParameterJacobian = Eigen::Matrix<double, kStates, kParameters>;
+
+  TractorTrailerModel() = default;
+  explicit TractorTrailerModel(const VehicleGeometry& geometry) : geometry_(geometry) {}
+  const VehicleGeometry& geometry() const noexcept { return geometry_; }
+
+  State flow(const State& x, const Input& u, const Parameters& p) const noexcept {
+    State f;
+    StateJacobian f_x;
+    InputJacobian f_u;
+    ParameterJacobian f_p;
+    linearize(x, u, p, f, f_x, f_u, f_p);
+    return f;
+  }
+
+  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
+                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
+    BodyRates tractor;
+    BodyRates trailer;
+    tractor_rates(geometry_, x.head<3>(), u(0), p, tractor);
+    trailer_rates(geometry_, x.tail<3>(), u(0), u(1), p, trailer);
+    f << tractor.f, trailer.f;
+    f_x.setZero();
+    f_x.topLeftCorner<3, 3>() = tractor.f_x;
+    f_x.bottomRightCorner<3, 3>() = trailer.f_x;
+    f_u << tractor.f_tractor_steer, tractor.f_trailer_steer, trailer.f_tractor_steer,
+        trailer.f_trailer_steer;
+    f_p << tractor.f_p, trailer.f_p;
+  }
+
+ private:
+  VehicleGeometry geometry_{};
+};
+
+}  // namespace hitch::model
