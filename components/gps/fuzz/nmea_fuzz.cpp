@@ -1,0 +1,66 @@
+// libFuzzer target: arbitrary bytes through the serial framer and the NMEA parser, as they
+// would arrive from a receiver. Besides crashes and sanitizer reports, it traps when a decoded
+// sentence breaks the parser's contract (coordinates out of range, half a position).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <variant>
+
+#include "components/gps/nmea_framer.hpp"
+#include "components/gps/nmea_parser.hpp"
+
+namespace {
+
+using namespace hitch::gps;
+
+void require(bool condition) {
+  if (!condition) __builtin_trap();
+}
+
+void check_position(const std::optional<double>& lat_deg, const std::optional<double>& lon_deg) {
+  require(lat_deg.has_value() == lon_deg.has_value());
+  if (lat_deg) {
+    require(std::isfinite(*lat_deg) && std::abs(*lat_deg) <= 90.0);
+    require(std::isfinite(*lon_deg) && std::abs(*lon_deg) <= 180.0);
+  }
+}
+
+void check(const Sentence& sentence) {
+  if (const auto* gga = std::get_if<GgaData>(&sentence.data)) {
+    check_position(gga->lat_deg, gga->lon_deg);
+    require(static_cast<int>(gga->fix_quality) <= 8);
+  } else if (const auto* rmc = std::get_if<RmcData>(&sentence.data)) {
+    check_position(rmc->lat_deg, rmc->lon_deg);
+    require(!rmc->track_deg || (*rmc->track_deg >= 0.0 && *rmc->track_deg <= 360.0));
+  } else if (const auto* gsa = std::get_if<GsaData>(&sentence.data)) {
+    require(gsa->satellite_count <= kGsaSatelliteSlots);
+  }
+}
+
+void parse_and_check(std::string_view line) {
+  Sentence sentence;
+  const NmeaParseResult result = parse_nmea_sentence(line, sentence);
+  require(static_cast<std::size_t>(result.status) < kNmeaStatusCount);
+  if (result.ok()) {
+    require(line.size() <= kMaxSentenceChars + 2);
+    check(sentence);
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  parse_and_check(std::string_view(reinterpret_cast<const char*>(data), size));
+  NmeaFramer framer;
+  // Two chunks, split where the first byte says, to exercise lines that straddle reads.
+  const std::size_t split = size == 0 ? 0 : data[0] % (size + 1);
+  const auto on_line = [](const FramedLine& line) {
+    require(line.text.size() <= kMaxSentenceChars + 1);
+    if (line.kind == FramedLineKind::kComplete) parse_and_check(line.text);
+  };
+  framer.feed(std::span(data, split), on_line);
+  framer.feed(std::span(data + split, size - split), on_line);
+  return 0;
+}

@@ -1,0 +1,175 @@
+// Field layouts from NMEA 0183 v4.11; minimum field counts are those of v2.1 receivers, the
+// maximum that of v4.11 (RMC, VTG and GSA grew trailing fields over the versions).
+#include "components/gps/nmea_decoders.hpp"
+
+#include "components/gps/nmea_fields.hpp"
+
+namespace hitch::gps::detail {
+namespace {
+
+constexpr double kMetresPerSecondPerKnot = 1852.0 / 3600.0;
+constexpr double kMetresPerSecondPerKmh = 1.0 / 3.6;
+
+NmeaParseResult malformed(std::size_t field) noexcept {
+  return {NmeaStatus::kMalformedField, static_cast<std::uint8_t>(field)};
+}
+
+NmeaParseResult check_field_count(const FieldList& f, std::size_t min_fields, std::size_t max_fields) noexcept {
+  if (f.data_fields() < min_fields) return {NmeaStatus::kTruncated, static_cast<std::uint8_t>(f.data_fields() + 1)};
+  if (f.data_fields() > max_fields) return malformed(max_fields + 1);
+  return {};
+}
+
+// A unit letter after a value: required when the value is present, optional when it is empty.
+bool unit_matches(std::string_view unit, char expected, bool value_present) noexcept {
+  if (unit.empty()) return !value_present;
+  return unit.size() == 1 && unit[0] == expected;
+}
+
+bool optional_angle_deg(std::string_view field, double max_deg, std::optional<double>& out) noexcept {
+  return fields::optional_unsigned_decimal(field, out) && (!out || *out <= max_deg);
+}
+
+bool optional_mode(std::string_view field, std::optional<ModeIndicator>& out) noexcept {
+  std::optional<char> letter;
+  if (!fields::optional_letter(field, "ADEFMNPRS", letter)) return false;
+  out.reset();
+  if (letter) out = static_cast<ModeIndicator>(*letter);
+  return true;
+}
+
+bool position(const FieldList& f, std::size_t lat_field, std::optional<double>& lat_deg,
+              std::optional<double>& lon_deg, std::size_t& bad_field) noexcept {
+  if (!fields::optional_coordinate(f[lat_field], f[lat_field + 1], true, lat_deg)) {
+    bad_field = lat_field;
+    return false;
+  }
+  if (!fields::optional_coordinate(f[lat_field + 2], f[lat_field + 3], false, lon_deg)) {
+    bad_field = lat_field + 2;
+    return false;
+  }
+  if (lat_deg.has_value() != lon_deg.has_value()) {
+    bad_field = lat_deg ? lat_field + 2 : lat_field;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+NmeaParseResult decode_gga(const FieldList& f, GgaData& out) noexcept {
+  if (const auto count = check_field_count(f, 14, 14); !count.ok()) return count;
+  if (!fields::optional_time(f[1], out.time)) return malformed(1);
+  std::size_t bad_field = 0;
+  if (!position(f, 2, out.lat_deg, out.lon_deg, bad_field)) return malformed(bad_field);
+  std::optional<std::uint32_t> quality;
+  if (!fields::optional_unsigned(f[6], 8, quality) || !quality) return malformed(6);
+  out.fix_quality = static_cast<FixQuality>(*quality);
+  std::optional<std::uint32_t> satellites;
+  if (!fields::optional_unsigned(f[7], 99, satellites)) return malformed(7);
+  if (satellites) out.satellites_used = static_cast<std::uint8_t>(*satellites);
+  if (!fields::optional_unsigned_decimal(f[8], out.hdop)) return malformed(8);
+  if (!fields::optional_decimal(f[9], out.alt_msl_m)) return malformed(9);
+  if (!unit_matches(f[10], 'M', out.alt_msl_m.has_value())) return malformed(10);
+  if (!fields::optional_decimal(f[11], out.geoid_separation_m)) return malformed(11);
+  if (!unit_matches(f[12], 'M', out.geoid_separation_m.has_value())) return malformed(12);
+  if (!fields::optional_unsigned_decimal(f[13], out.dgps_age_s)) return malformed(13);
+  // RTCM 3 reference station ids are 12 bits.
+  std::optional<std::uint32_t> station;
+  if (!fields::optional_unsigned(f[14], 4095, station)) return malformed(14);
+  if (station) out.dgps_station_id = static_cast<std::uint16_t>(*station);
+  return {};
+}
+
+NmeaParseResult decode_rmc(const FieldList& f, RmcData& out) noexcept {
+  if (const auto count = check_field_count(f, 11, 13); !count.ok()) return count;
+  if (!fields::optional_time(f[1], out.time)) return malformed(1);
+  std::optional<char> status;
+  if (!fields::optional_letter(f[2], "AV", status) || !status) return malformed(2);
+  out.valid = *status == 'A';
+  std::size_t bad_field = 0;
+  if (!position(f, 3, out.lat_deg, out.lon_deg, bad_field)) return malformed(bad_field);
+  std::optional<double> speed_knots;
+  if (!fields::optional_unsigned_decimal(f[7], speed_knots)) return malformed(7);
+  if (speed_knots) out.speed_mps = *speed_knots * kMetresPerSecondPerKnot;
+  if (!optional_angle_deg(f[8], 360.0, out.track_deg)) return malformed(8);
+  if (!fields::optional_date(f[9], out.date)) return malformed(9);
+  std::optional<double> variation_deg;
+  if (!optional_angle_deg(f[10], 180.0, variation_deg)) return malformed(10);
+  std::optional<char> variation_side;
+  if (!fields::optional_letter(f[11], "EW", variation_side) || variation_deg.has_value() != variation_side.has_value()) {
+    return malformed(11);
+  }
+  if (variation_deg) out.magnetic_variation_deg = *variation_side == 'W' ? -*variation_deg : *variation_deg;
+  if (!optional_mode(f[12], out.mode)) return malformed(12);
+  if (!fields::optional_letter(f[13], "SCUV", out.navigational_status)) return malformed(13);
+  return {};
+}
+
+NmeaParseResult decode_vtg(const FieldList& f, VtgData& out) noexcept {
+  if (const auto count = check_field_count(f, 8, 9); !count.ok()) return count;
+  if (!optional_angle_deg(f[1], 360.0, out.track_deg)) return malformed(1);
+  if (!unit_matches(f[2], 'T', out.track_deg.has_value())) return malformed(2);
+  if (!optional_angle_deg(f[3], 360.0, out.magnetic_track_deg)) return malformed(3);
+  if (!unit_matches(f[4], 'M', out.magnetic_track_deg.has_value())) return malformed(4);
+  std::optional<double> speed_knots;
+  if (!fields::optional_unsigned_decimal(f[5], speed_knots)) return malformed(5);
+  if (!unit_matches(f[6], 'N', speed_knots.has_value())) return malformed(6);
+  std::optional<double> speed_kmh;
+  if (!fields::optional_unsigned_decimal(f[7], speed_kmh)) return malformed(7);
+  if (!unit_matches(f[8], 'K', speed_kmh.has_value())) return malformed(8);
+  if (speed_knots) {
+    out.speed_mps = *speed_knots * kMetresPerSecondPerKnot;
+  } else if (speed_kmh) {
+    out.speed_mps = *speed_kmh * kMetresPerSecondPerKmh;
+  }
+  if (!optional_mode(f[9], out.mode)) return malformed(9);
+  return {};
+}
+
+NmeaParseResult decode_gst(const FieldList& f, GstData& out) noexcept {
+  if (const auto count = check_field_count(f, 8, 8); !count.ok()) return count;
+  if (!fields::optional_time(f[1], out.time)) return malformed(1);
+  if (!fields::optional_unsigned_decimal(f[2], out.rms_m)) return malformed(2);
+  if (!fields::optional_unsigned_decimal(f[3], out.semi_major_sigma_m)) return malformed(3);
+  if (!fields::optional_unsigned_decimal(f[4], out.semi_minor_sigma_m)) return malformed(4);
+  if (!optional_angle_deg(f[5], 360.0, out.semi_major_orientation_deg)) return malformed(5);
+  if (!fields::optional_unsigned_decimal(f[6], out.lat_sigma_m)) return malformed(6);
+  if (!fields::optional_unsigned_decimal(f[7], out.lon_sigma_m)) return malformed(7);
+  if (!fields::optional_unsigned_decimal(f[8], out.alt_sigma_m)) return malformed(8);
+  return {};
+}
+
+NmeaParseResult decode_gsa(const FieldList& f, GsaData& out) noexcept {
+  if (const auto count = check_field_count(f, 17, 18); !count.ok()) return count;
+  std::optional<char> selection;
+  if (!fields::optional_letter(f[1], "AM", selection) || !selection) return malformed(1);
+  out.selection_mode = *selection;
+  std::optional<char> fix_type;
+  if (!fields::optional_letter(f[2], "123", fix_type) || !fix_type) return malformed(2);
+  out.fix_type = static_cast<std::uint8_t>(*fix_type - '0');
+  out.satellite_count = 0;
+  for (std::size_t slot = 0; slot < kGsaSatelliteSlots; ++slot) {
+    std::optional<std::uint32_t> id;
+    if (!fields::optional_unsigned(f[3 + slot], 999, id)) return malformed(3 + slot);
+    if (id) out.satellite_ids[out.satellite_count++] = static_cast<std::uint16_t>(*id);
+  }
+  if (!fields::optional_unsigned_decimal(f[15], out.pdop)) return malformed(15);
+  if (!fields::optional_unsigned_decimal(f[16], out.hdop)) return malformed(16);
+  if (!fields::optional_unsigned_decimal(f[17], out.vdop)) return malformed(17);
+  std::optional<std::uint32_t> system;
+  if (!fields::optional_unsigned(f[18], 15, system)) return malformed(18);
+  if (system) out.system_id = static_cast<std::uint8_t>(*system);
+  return {};
+}
+
+NmeaParseResult decode_hdt(const FieldList& f, HdtData& out) noexcept {
+  if (const auto count = check_field_count(f, 2, 2); !count.ok()) return count;
+  if (!fields::optional_unsigned_decimal(f[1], out.heading_deg) || (out.heading_deg && *out.heading_deg >= 360.0)) {
+    return malformed(1);
+  }
+  if (!unit_matches(f[2], 'T', out.heading_deg.has_value())) return malformed(2);
+  return {};
+}
+
+}  // namespace hitch::gps::detail

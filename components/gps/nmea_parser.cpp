@@ -1,0 +1,144 @@
+#include "components/gps/nmea_parser.hpp"
+
+#include "components/gps/nmea_decoders.hpp"
+#include "components/gps/nmea_field_list.hpp"
+
+namespace hitch::gps {
+namespace {
+
+int hex_value(char c) noexcept {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+bool find_talker(std::string_view code, Talker& out) noexcept {
+  constexpr Talker kTalkers[] = {Talker::kGps,          Talker::kGlonass, Talker::kGalileo,   Talker::kBeidou,
+                                 Talker::kBeidouLegacy, Talker::kQzss,    Talker::kMultiGnss};
+  for (const Talker talker : kTalkers) {
+    if (talker_code(talker) == code) {
+      out = talker;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool find_type(std::string_view code, SentenceType& out) noexcept {
+  constexpr SentenceType kTypes[] = {SentenceType::kGga, SentenceType::kRmc, SentenceType::kVtg,
+                                     SentenceType::kGst, SentenceType::kGsa, SentenceType::kHdt};
+  for (const SentenceType type : kTypes) {
+    if (sentence_code(type) == code) {
+      out = type;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Splits the body (between '$' and '*') at commas; false if it has more than kMaxFields.
+bool split_fields(std::string_view body, detail::FieldList& list) noexcept {
+  list.count = 0;
+  std::size_t start = 0;
+  for (;;) {
+    if (list.count == detail::kMaxFields) return false;
+    const std::size_t comma = body.find(',', start);
+    list.fields[list.count++] = body.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    if (comma == std::string_view::npos) return true;
+    start = comma + 1;
+  }
+}
+
+}  // namespace
+
+std::uint8_t nmea_checksum(std::string_view body) noexcept {
+  std::uint8_t checksum = 0;
+  for (const char c : body) checksum = static_cast<std::uint8_t>(checksum ^ static_cast<std::uint8_t>(c));
+  return checksum;
+}
+
+NmeaParseResult parse_nmea_sentence(std::string_view line, Sentence& out) noexcept {
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
+  if (line.size() > kMaxSentenceChars) return {NmeaStatus::kTooLong};
+  for (const char c : line) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte > 0x7E) return {NmeaStatus::kNonAscii};
+  }
+  if (line.empty() || line.front() != '$') return {NmeaStatus::kNoStartDelimiter};
+
+  const std::size_t star = line.find('*');
+  if (star == std::string_view::npos) return {NmeaStatus::kMissingChecksum};
+  const std::string_view body = line.substr(1, star - 1);
+  const std::string_view checksum_text = line.substr(star + 1);
+  if (checksum_text.size() < 2) return {NmeaStatus::kTruncated};
+  const int high = hex_value(checksum_text[0]);
+  const int low = hex_value(checksum_text[1]);
+  if (checksum_text.size() != 2 || high < 0 || low < 0) return {NmeaStatus::kBadChecksum};
+  if (static_cast<std::uint8_t>(high * 16 + low) != nmea_checksum(body)) return {NmeaStatus::kBadChecksum};
+
+  detail::FieldList fields;
+  if (!split_fields(body, fields)) return {NmeaStatus::kMalformedField, static_cast<std::uint8_t>(detail::kMaxFields)};
+  const std::string_view address = fields[0];
+  if (address.size() != 5) return {NmeaStatus::kUnknownSentence};
+  if (!find_talker(address.substr(0, 2), out.talker)) return {NmeaStatus::kUnknownSentence};
+  if (!find_type(address.substr(2), out.type)) return {NmeaStatus::kUnknownSentence};
+
+  switch (out.type) {
+    case SentenceType::kGga:
+      return detail::decode_gga(fields, out.data.emplace<GgaData>());
+    case SentenceType::kRmc:
+      return detail::decode_rmc(fields, out.data.emplace<RmcData>());
+    case SentenceType::kVtg:
+      return detail::decode_vtg(fields, out.data.emplace<VtgData>());
+    case SentenceType::kGst:
+      return detail::decode_gst(fields, out.data.emplace<GstData>());
+    case SentenceType::kGsa:
+      return detail::decode_gsa(fields, out.data.emplace<GsaData>());
+    case SentenceType::kHdt:
+      return detail::decode_hdt(fields, out.data.emplace<HdtData>());
+  }
+  return {NmeaStatus::kUnknownSentence};
+}
+
+std::string_view describe(NmeaStatus status) noexcept {
+  switch (status) {
+    case NmeaStatus::kOk: return "ok";
+    case NmeaStatus::kBadChecksum: return "bad checksum";
+    case NmeaStatus::kMissingChecksum: return "missing checksum";
+    case NmeaStatus::kUnknownSentence: return "unknown sentence";
+    case NmeaStatus::kMalformedField: return "malformed field";
+    case NmeaStatus::kTooLong: return "too long";
+    case NmeaStatus::kNonAscii: return "non-ASCII";
+    case NmeaStatus::kTruncated: return "truncated";
+    case NmeaStatus::kNoStartDelimiter: return "no start delimiter";
+  }
+  return "unknown status";
+}
+
+std::string_view talker_code(Talker talker) noexcept {
+  switch (talker) {
+    case Talker::kGps: return "GP";
+    case Talker::kGlonass: return "GL";
+    case Talker::kGalileo: return "GA";
+    case Talker::kBeidou: return "GB";
+    case Talker::kBeidouLegacy: return "BD";
+    case Talker::kQzss: return "GQ";
+    case Talker::kMultiGnss: return "GN";
+  }
+  return "??";
+}
+
+std::string_view sentence_code(SentenceType type) noexcept {
+  switch (type) {
+    case SentenceType::kGga: return "GGA";
+    case SentenceType::kRmc: return "RMC";
+    case SentenceType::kVtg: return "VTG";
+    case SentenceType::kGst: return "GST";
+    case SentenceType::kGsa: return "GSA";
+    case SentenceType::kHdt: return "HDT";
+  }
+  return "???";
+}
+
+}  // namespace hitch::gps

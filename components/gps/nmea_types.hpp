@@ -1,0 +1,157 @@
+#pragma once
+// The decoded content of the NMEA 0183 sentences hitch reads from its RTK receivers. Every
+// field a sentence may leave empty is a std::optional; nothing here allocates.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <variant>
+
+namespace hitch::gps {
+
+// Why a line was refused; kOk means it was decoded. Order is stable: counters index by it.
+enum class NmeaStatus : std::uint8_t {
+  kOk,
+  kBadChecksum,       // '*' present but not two hex digits matching the XOR of the body
+  kMissingChecksum,   // no '*' at all
+  kUnknownSentence,   // a talker or sentence formatter hitch does not decode (GSV, TXT, $P...)
+  kMalformedField,    // a field that does not parse, is out of range, or too many fields
+  kTooLong,           // longer than kMaxSentenceChars
+  kNonAscii,          // a byte outside printable ASCII
+  kTruncated,         // cut short: fewer fields than the sentence defines, or ends inside '*hh'
+  kNoStartDelimiter,  // does not begin with '$'
+};
+inline constexpr std::size_t kNmeaStatusCount = 9;
+
+// NMEA 0183 caps a sentence at 82 characters, but receivers' high-precision modes (Trimble's
+// 8-decimal GGA, u-blox HPNMEA) exceed it; 128 bounds the framer's buffer and still refuses
+// runaway lines.
+inline constexpr std::size_t kMaxSentenceChars = 128;
+
+std::string_view describe(NmeaStatus status) noexcept;  // "bad checksum", ...
+
+enum class Talker : std::uint8_t {
+  kGps,           // GP
+  kGlonass,       // GL
+  kGalileo,       // GA
+  kBeidou,        // GB
+  kBeidouLegacy,  // BD
+  kQzss,          // GQ
+  kMultiGnss,     // GN
+};
+std::string_view talker_code(Talker talker) noexcept;  // "GP", ...
+
+enum class SentenceType : std::uint8_t { kGga, kRmc, kVtg, kGst, kGsa, kHdt };
+std::string_view sentence_code(SentenceType type) noexcept;  // "GGA", ...
+
+// GGA field 6.
+enum class FixQuality : std::uint8_t {
+  kInvalid = 0,
+  kGps = 1,
+  kDgps = 2,
+  kPps = 3,
+  kRtkFixed = 4,
+  kRtkFloat = 5,
+  kEstimated = 6,
+  kManual = 7,
+  kSimulation = 8,
+};
+
+// RMC field 12 / VTG field 9 (NMEA 2.3 and later), kept as the letter the receiver sent.
+enum class ModeIndicator : char {
+  kAutonomous = 'A',
+  kDifferential = 'D',
+  kEstimated = 'E',
+  kRtkFloat = 'F',
+  kManual = 'M',
+  kNotValid = 'N',
+  kPrecise = 'P',
+  kRtkFixed = 'R',
+  kSimulator = 'S',
+};
+
+struct UtcTime {
+  std::uint8_t hour = 0;
+  std::uint8_t minute = 0;
+  std::uint8_t second = 0;  // up to 60 for a leap second
+  std::uint32_t nanosecond = 0;
+  friend bool operator==(const UtcTime&, const UtcTime&) = default;
+};
+
+struct UtcDate {
+  std::uint16_t year = 0;  // two-digit years: 80..99 -> 19xx, 00..79 -> 20xx
+  std::uint8_t month = 0;
+  std::uint8_t day = 0;
+  friend bool operator==(const UtcDate&, const UtcDate&) = default;
+};
+
+struct GgaData {
+  std::optional<UtcTime> time;
+  std::optional<double> lat_deg;  // north positive; present together with lon_deg
+  std::optional<double> lon_deg;  // east positive
+  FixQuality fix_quality = FixQuality::kInvalid;
+  std::optional<std::uint8_t> satellites_used;
+  std::optional<double> hdop;
+  std::optional<double> alt_msl_m;           // antenna altitude above mean sea level
+  std::optional<double> geoid_separation_m;  // ellipsoid height = alt_msl_m + this
+  std::optional<double> dgps_age_s;
+  std::optional<std::uint16_t> dgps_station_id;
+};
+
+struct RmcData {
+  std::optional<UtcTime> time;
+  bool valid = false;  // status 'A' (true) or 'V'
+  std::optional<double> lat_deg;
+  std::optional<double> lon_deg;
+  std::optional<double> speed_mps;  // from knots
+  std::optional<double> track_deg;  // true course over ground
+  std::optional<UtcDate> date;
+  std::optional<double> magnetic_variation_deg;  // east positive
+  std::optional<ModeIndicator> mode;
+  std::optional<char> navigational_status;  // NMEA 4.1: S safe, C caution, U unsafe, V invalid
+};
+
+struct VtgData {
+  std::optional<double> track_deg;           // true
+  std::optional<double> magnetic_track_deg;  // magnetic
+  std::optional<double> speed_mps;           // from the knots field, else the km/h field
+  std::optional<ModeIndicator> mode;
+};
+
+struct GstData {
+  std::optional<UtcTime> time;
+  std::optional<double> rms_m;  // RMS of the pseudorange residuals
+  std::optional<double> semi_major_sigma_m;
+  std::optional<double> semi_minor_sigma_m;
+  std::optional<double> semi_major_orientation_deg;  // from true north
+  std::optional<double> lat_sigma_m;
+  std::optional<double> lon_sigma_m;
+  std::optional<double> alt_sigma_m;
+};
+
+inline constexpr std::size_t kGsaSatelliteSlots = 12;
+
+struct GsaData {
+  char selection_mode = 'A';  // 'A' automatic, 'M' manual 2D/3D
+  std::uint8_t fix_type = 1;  // 1 none, 2 2D, 3 3D
+  std::array<std::uint16_t, kGsaSatelliteSlots> satellite_ids{};  // the first satellite_count used
+  std::uint8_t satellite_count = 0;
+  std::optional<double> pdop;
+  std::optional<double> hdop;
+  std::optional<double> vdop;
+  std::optional<std::uint8_t> system_id;  // NMEA 4.11: 1 GPS, 2 GLONASS, 3 Galileo, 4 BeiDou, 5 QZSS
+};
+
+struct HdtData {
+  std::optional<double> heading_deg;  // true heading (dual-antenna receivers)
+};
+
+using SentenceData = std::variant<GgaData, RmcData, VtgData, GstData, GsaData, HdtData>;
+
+struct Sentence {
+  Talker talker = Talker::kGps;
+  SentenceType type = SentenceType::kGga;
+  SentenceData data;
+};
+
+}  // namespace hitch::gps
