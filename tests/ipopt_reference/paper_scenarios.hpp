@@ -2,7 +2,7 @@
 // The centralized paper problem (NOTES.md: Q diag(0.5, 0.5, 0) per body, R 5 on the steering
 // minus the last measured steering, S diag(5, 5, 0); -35..35 deg, -25..25 deg; N 15, dt 0.2 s)
 // on a straight eastbound path at 1 m/s with the nominal slips mu 0.9, kappa 0.85, eta 0.9, from
-// initial states offset from it. The trailer's reference is 2.4 m (l + L_i) behind the
+// initial states offset from it (yaw references 0, east). The trailer's reference is 2.4 m (l + L_i) behind the
 // tractor's; v and beta are held over the horizon.
 #include <numbers>
 #include <string>
@@ -46,9 +46,9 @@ inline CentralizedNlp paper_problem(const InitialOffset& offset, double speed_mp
     nlp.state_reference.push_back(reference);
   }
   nlp.input_reference.assign(static_cast<std::size_t>(nlp.horizon), Input::Zero());
-  nlp.state_weight << 0.5, 0.5, 0.0, 0.5, 0.5, 0.0;
+  nlp.state_weight << 0.5, 0.5, 1e-6, 0.5, 0.5, 1e-6;  // yaw 1e-6 as hitch's NmpcConfig (paper: 0)
   nlp.input_weight << 5.0, 5.0;
-  nlp.terminal_weight << 5.0, 5.0, 0.0, 5.0, 5.0, 0.0;
+  nlp.terminal_weight << 5.0, 5.0, 1e-6, 5.0, 5.0, 1e-6;
   nlp.input_lower << -35.0 * kDeg, -25.0 * kDeg;
   nlp.input_upper << 35.0 * kDeg, 25.0 * kDeg;
   return nlp;
