@@ -1,0 +1,21 @@
+# The vehicle's CAN database: DBC parser, DBC-driven codec, E2E checksum, receivers.
+hitch_add_library(hitch_can_bus
+  SOURCES can_database.cpp dbc_parser.cpp signal_codec.cpp e2e_checksum.cpp can_receiver.cpp
+  DEPS hitch_can_transport
+  AGGREGATE)
+
+hitch_add_test(can_bus_test
+  SOURCES test/dbc_parser_test.cpp test/signal_codec_test.cpp test/e2e_checksum_test.cpp
+          test/can_receiver_test.cpp test/hitch_dbc_test.cpp
+  DEPS hitch_can_bus hitch_test_support)
+
+hitch_add_fuzz_target(dbc_parser_fuzz
+  SOURCES fuzz/dbc_parser_fuzz.cpp
+  DEPS hitch_can_bus
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/dbc_corpus)
+
+hitch_add_fuzz_target(can_frame_decode_fuzz
+  SOURCES fuzz/can_frame_decode_fuzz.cpp
+  DEPS hitch_can_bus
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/frame_corpus)
+target_compile_definitions(can_frame_decode_fuzz PRIVATE HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc")
