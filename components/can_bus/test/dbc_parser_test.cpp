@@ -117,7 +117,7 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"UnclosedStatement", "BA_DEF_ BO_ \"X\" INT 0 1\n", 0, "not closed by ';'"},
         Refusal{"FloatSignal", "SIG_VALTYPE_ 1 S : 1;\n", 0, "float signals"},
         Refusal{"NegativeTimeout", "BO_ 1 A: 4 CTRL\nBA_ \"HitchTimeoutMs\" BO_ 1 -5;\n", 1, "whole milliseconds"}),
-    [](const ::testing::TestParamInfo<Refusal>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<Refusal>& param_info) { return std::string(param_info.param.name); });
 
 TEST(DbcParserTest, LoadReportsPathAndLine) {
   CanDatabase db;
