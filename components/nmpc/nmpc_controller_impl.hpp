@@ -1,0 +1,94 @@
+#pragma once
+// Definitions of NmpcController; included only by the per-problem instantiation files.
+#include <algorithm>
+
+#include "components/nmpc/nmpc_controller.hpp"
+#include "components/ocp/ocp_solver_impl.hpp"
+
+namespace hitch::nmpc {
+
+template <class Problem>
+SetupResult<NmpcController<Problem>> NmpcController<Problem>::create(const NmpcConfig& config) {
+  SetupResult<NmpcController> result;
+  result.error = validate(config);
+  if (!result.error.empty()) return result;
+  const auto settings = Problem::settings(config);
+  result.error = ocp::validate(settings);
+  if (!result.error.empty()) return result;
+  result.controller.reset(new NmpcController(config, settings));
+  return result;
+}
+
+template <class Problem>
+NmpcController<Problem>::NmpcController(const NmpcConfig& config, const typename Solver::Settings& settings)
+    : config_(config),
+      solver_(typename Problem::Model(config.geometry), settings),
+      references_(static_cast<std::size_t>(config.intervals) + 1),
+      signals_(static_cast<std::size_t>(config.intervals) + 1),
+      held_input_rad_(static_cast<std::size_t>(config.intervals) + 1, 0.0) {
+  load_nodes();
+}
+
+template <class Problem>
+void NmpcController<Problem>::set_node(int k, const NodeReference& reference, const NodeSignals& signals) noexcept {
+  if (k < 0 || k > horizon()) return;
+  references_[static_cast<std::size_t>(k)] = reference;
+  signals_[static_cast<std::size_t>(k)] = signals;
+}
+
+template <class Problem>
+void NmpcController<Problem>::set_measured_steering(const MeasuredSteering& steering) noexcept {
+  measured_ = steering;
+}
+
+template <class Problem>
+void NmpcController<Problem>::set_partner_plan(SteeringPlan plan, int shift) noexcept {
+  if (plan.empty()) return;
+  const auto last = static_cast<int>(plan.size()) - 1;
+  for (int k = 0; k <= horizon(); ++k) {
+    held_input_rad_[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(std::clamp(k + shift, 0, last))](0);
+  }
+}
+
+template <class Problem>
+void NmpcController<Problem>::hold_partner_input(double steering_rad) noexcept {
+  std::fill(held_input_rad_.begin(), held_input_rad_.end(), steering_rad);
+}
+
+template <class Problem>
+void NmpcController<Problem>::load_nodes() noexcept {
+  const auto n = static_cast<std::size_t>(horizon());
+  for (std::size_t k = 0; k <= n; ++k) {
+    solver_.set_parameters(static_cast<int>(k), Problem::parameters(signals_[k], held_input_rad_[k]));
+    if (k < n) solver_.set_stage_reference(static_cast<int>(k), Problem::stage_reference(references_[k], measured_));
+  }
+  solver_.set_terminal_reference(Problem::terminal_reference(references_[n]));
+}
+
+template <class Problem>
+ocp::SolveStatus NmpcController<Problem>::reset(const State& x0) noexcept {
+  load_nodes();
+  const auto measured = Problem::stage_reference(references_[0], measured_);
+  return solver_.initialize(x0, measured.template tail<NU>());
+}
+
+template <class Problem>
+ocp::SolveStatus NmpcController<Problem>::prepare(const ocp::SolveBudget& budget) noexcept {
+  load_nodes();
+  return solver_.prepare(budget);
+}
+
+template <class Problem>
+ocp::RtiFeedback<NmpcController<Problem>::NU> NmpcController<Problem>::feedback(
+    const State& x0, const ocp::SolveBudget& budget) noexcept {
+  return solver_.feedback(x0, budget);
+}
+
+template <class Problem>
+ocp::SqpResult<NmpcController<Problem>::NU> NmpcController<Problem>::solve_sqp(const State& x0,
+                                                                              const ocp::SqpSettings& sqp) noexcept {
+  load_nodes();
+  return solver_.solve_sqp(x0, sqp);
+}
+
+}  // namespace hitch::nmpc
