@@ -1,0 +1,62 @@
+#include "framework/runtime/component.hpp"
+
+namespace hitch::rt {
+
+Component::Component() = default;
+Component::~Component() = default;
+
+ReturnCode Component::on_configure(const YAML::Node&, std::uint64_t) { return ReturnCode::ok; }
+ReturnCode Component::on_activate() { return ReturnCode::ok; }
+ReturnCode Component::on_deactivate() { return ReturnCode::ok; }
+ReturnCode Component::on_recover() { return ReturnCode::ok; }
+
+ReturnCode Component::configure(const YAML::Node& parameters, std::uint64_t seed) {
+  if (state_ != LifecycleState::unconfigured && state_ != LifecycleState::inactive) return ReturnCode::error;
+  const ReturnCode result = on_configure(parameters, seed);
+  state_ = result == ReturnCode::ok ? LifecycleState::inactive : LifecycleState::unconfigured;
+  return result;
+}
+
+ReturnCode Component::activate() {
+  if (state_ != LifecycleState::inactive) return ReturnCode::error;
+  const ReturnCode result = on_activate();
+  state_ = result == ReturnCode::ok ? LifecycleState::active : LifecycleState::error;
+  return result;
+}
+
+ReturnCode Component::deactivate() {
+  if (state_ != LifecycleState::active) return ReturnCode::error;
+  const ReturnCode result = on_deactivate();
+  state_ = result == ReturnCode::ok ? LifecycleState::inactive : LifecycleState::error;
+  return result;
+}
+
+ReturnCode Component::recover() {
+  if (state_ != LifecycleState::error) return ReturnCode::error;
+  const ReturnCode result = on_recover();
+  if (result == ReturnCode::ok) state_ = LifecycleState::inactive;
+  return result;
+}
+
+ReturnCode Component::run_step(const StepContext& context) noexcept {
+  if (state_ != LifecycleState::active) return ReturnCode::error;
+  const ReturnCode result = step(context);
+  if (result == ReturnCode::error) state_ = LifecycleState::error;
+  return result;
+}
+
+OutputPortBase* Component::find_output(const std::string& port_name) const noexcept {
+  for (OutputPortBase* port : outputs_) {
+    if (port->name() == port_name) return port;
+  }
+  return nullptr;
+}
+
+InputPortBase* Component::find_input(const std::string& port_name) const noexcept {
+  for (InputPortBase* port : inputs_) {
+    if (port->name() == port_name) return port;
+  }
+  return nullptr;
+}
+
+}  // namespace hitch::rt

@@ -1,0 +1,76 @@
+#pragma once
+// The base of every component: a lifecycle as Orocos RTT's TaskCore (unconfigured ->
+// configure -> inactive -> activate -> active -> deactivate -> inactive; an error state left by
+// recover), ports declared as members, and step() run by the runtime at its rate group's rate.
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "framework/runtime/event.hpp"
+#include "framework/runtime/health.hpp"
+#include "framework/runtime/port.hpp"
+#include "framework/runtime/return_code.hpp"
+
+namespace hitch::rt {
+
+class Clock;
+
+struct StepContext {
+  std::uint64_t tick = 0;           // base tick of the release
+  std::int64_t now_ns = 0;          // clock time of the release; the step's outputs carry it
+  std::int64_t period_ns = 0;       // of the component's rate group
+  std::int64_t deadline_ns = 0;     // now_ns + budget: past it the result is not used
+  const Clock* clock = nullptr;     // for a cooperative timeout: compare clock->now_ns() to deadline_ns
+  std::span<const Event> events;    // events since the previous step (event subscribers only)
+  std::uint64_t events_lost = 0;    // events the subscriber missed because the ring overflowed
+};
+
+class Component {
+ public:
+  Component();
+  virtual ~Component();
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  // The lifecycle; the runtime calls these, tests and replay may too.
+  ReturnCode configure(const YAML::Node& parameters, std::uint64_t seed);
+  ReturnCode activate();
+  ReturnCode deactivate();
+  ReturnCode recover();
+  ReturnCode run_step(const StepContext& context) noexcept;  // step() if active; error -> error state
+
+  LifecycleState state() const noexcept { return state_; }
+  const std::string& name() const noexcept { return name_; }
+  void set_name(std::string name) { name_ = std::move(name); }
+
+  std::span<OutputPortBase* const> outputs() const noexcept { return outputs_; }
+  std::span<InputPortBase* const> inputs() const noexcept { return inputs_; }
+  OutputPortBase* find_output(const std::string& port_name) const noexcept;
+  InputPortBase* find_input(const std::string& port_name) const noexcept;
+  OutputPort<ComponentHealth>& health_port() noexcept { return health_; }
+
+  void register_output(OutputPortBase& port) { outputs_.push_back(&port); }
+  void register_input(InputPortBase& port) { inputs_.push_back(&port); }
+
+ protected:
+  // Allocate and size everything here: step must not allocate. parameters is the component's
+  // "parameters" node of the deployment file (may be undefined); seed is the deployment's.
+  virtual ReturnCode on_configure(const YAML::Node& parameters, std::uint64_t seed);
+  virtual ReturnCode on_activate();
+  virtual ReturnCode step(const StepContext& context) noexcept = 0;
+  virtual ReturnCode on_deactivate();
+  virtual ReturnCode on_recover();
+
+ private:
+  std::string name_;
+  std::atomic<LifecycleState> state_{LifecycleState::unconfigured};  // a worker thread may set error
+  std::vector<OutputPortBase*> outputs_;
+  std::vector<InputPortBase*> inputs_;
+  OutputPort<ComponentHealth> health_{*this, "health"};
+};
+
+}  // namespace hitch::rt

@@ -1,0 +1,102 @@
+#pragma once
+// The binary record of port traffic at component boundaries, for replay and for comparing
+// runs. Layout (host byte order, little-endian on the targets hitch runs on):
+//   "HITCHREC" u32 schema_version u32 port_count
+//   per port:   u16 component u16 port u8 is_output u32 sample_bytes u16 n name[n] u16 m type[m]
+//   per record: u8 kind u32 id u64 tick i64 stamp_ns u64 step u32 size bytes[size]
+// id is the port's index in the port table, or the component's index for step and discarded.
+// The cyclic thread pushes records into a lock-free queue; a writer thread appends them.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "framework/runtime/spsc_queue.hpp"
+
+namespace hitch::rt {
+
+inline constexpr std::uint32_t kRecordSchemaVersion = 1;
+inline constexpr std::size_t kMaxRecordBytes = 1024;  // the largest port sample that can be recorded
+
+enum class RecordKind : std::uint8_t {
+  step = 0,       // a release of component id: tick, stamp (release time), step number, StepTiming
+  input = 1,      // a latched input sample of that step; stamp is the sample's own stamp
+  output = 2,     // an output the step wrote, published at the deadline; stamp is the release time
+  fallback = 3,   // an output the runtime published from the fallback instead
+  discarded = 4,  // the step's result was not used (overrun, timed out or error)
+};
+
+// The payload of a step record: what replay needs to rebuild the StepContext.
+struct StepTiming {
+  std::int64_t period_ns;
+  std::int64_t deadline_ns;
+};
+
+struct RecordPortInfo {
+  std::uint16_t component = 0;
+  std::uint16_t port = 0;  // index within the component's inputs or outputs
+  bool is_output = false;
+  std::uint32_t sample_bytes = 0;
+  std::string name;  // "component.port"
+  std::string type;
+};
+
+struct RecordSlot {
+  RecordKind kind = RecordKind::step;
+  std::uint32_t id = 0;
+  std::uint64_t tick = 0;
+  std::int64_t stamp_ns = 0;
+  std::uint64_t step = 0;
+  std::uint32_t size = 0;
+  std::array<unsigned char, kMaxRecordBytes> bytes{};
+};
+
+class RecordWriter {
+ public:
+  // lossless: push waits for room (lockstep); otherwise a full queue drops and counts.
+  RecordWriter(const std::string& path, std::vector<RecordPortInfo> ports, std::size_t capacity, bool lossless);
+  ~RecordWriter();  // writes what is queued, then closes
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
+
+  bool ok() const noexcept { return ok_; }
+  void push(const RecordSlot& slot) noexcept;
+  std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
+  const std::vector<RecordPortInfo>& ports() const noexcept { return ports_; }
+
+ private:
+  void drain();
+  std::vector<RecordPortInfo> ports_;
+  std::ofstream out_;
+  bool ok_ = false;
+  bool lossless_;
+  SpscQueue<RecordSlot> queue_;
+  std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+struct Record {
+  RecordKind kind;
+  std::uint32_t id;
+  std::uint64_t tick;
+  std::int64_t stamp_ns;
+  std::uint64_t step;
+  std::vector<unsigned char> bytes;
+};
+
+struct RecordedLog {
+  std::uint32_t schema_version = 0;
+  std::vector<RecordPortInfo> ports;
+  std::vector<Record> records;
+};
+
+// Reads a whole log; on failure returns nullopt and says why in error (bad magic, a schema
+// version this build cannot read, a truncated record, an id outside the port table).
+std::optional<RecordedLog> read_record_log(const std::string& path, std::string& error);
+
+}  // namespace hitch::rt

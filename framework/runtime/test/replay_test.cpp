@@ -1,0 +1,121 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "framework/runtime/replay.hpp"
+#include "framework/runtime/test/test_components.hpp"
+
+namespace hitch::rt::testing {
+namespace {
+
+std::string graph(int seed) {
+  return "base_rate_hz: 100\nseed: " + std::to_string(seed) + R"(
+rate_groups: [{name: every_tick, divisor: 1}, {name: hz20, divisor: 5}, {name: hz5, divisor: 20}]
+components:
+  - {name: gps, type: tick_source, rate_group: every_tick, budget_ms: 1, parameters: {scale: 0.01}}
+  - {name: filter, type: noisy_filter, rate_group: hz20, budget_ms: 2}
+  - {name: planner, type: planner, rate_group: hz5, budget_ms: 100, worker: true}
+connections:
+  - {from: gps.out, to: filter.in}
+  - {from: filter.out, to: planner.in}
+)";
+}
+
+// Runs 300 lockstep ticks with one injected overrun and returns the record's path.
+std::string record_run(int seed, const std::string& file) {
+  RuntimeOptions options;
+  options.record_path = ::testing::TempDir() + file;
+  auto runtime = make_runtime(graph(seed), options);
+  EXPECT_TRUE(runtime && runtime->activate());
+  runtime->inject_extra_execution_time(*runtime->index_of("planner"), 150'000'000, 1);
+  runtime->run_lockstep(300);
+  return options.record_path;  // the runtime's destructor flushed the record
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return bytes;
+}
+
+RecordedLog read(const std::string& path) {
+  std::string error;
+  auto log = read_record_log(path, error);
+  EXPECT_TRUE(log) << error;
+  return log ? *log : RecordedLog{};
+}
+
+TEST(ReplayTest, TwoLockstepRunsWithTheSameSeedGiveIdenticalTraces) {
+  const std::string first = bytes_of(record_run(11, "trace_a.hlog"));
+  const std::string second = bytes_of(record_run(11, "trace_b.hlog"));
+  ASSERT_GT(first.size(), 1000u);
+  EXPECT_TRUE(first == second);
+}
+
+TEST(ReplayTest, ADifferentSeedGivesADifferentTrace) {
+  EXPECT_FALSE(bytes_of(record_run(11, "trace_c.hlog")) == bytes_of(record_run(12, "trace_d.hlog")));
+}
+
+TEST(ReplayTest, ReplayingTheLogReproducesTheFilterOutputsBitForBit) {
+  const RecordedLog log = read(record_run(5, "replay_filter.hlog"));
+  NoisyFilter filter;
+  ASSERT_EQ(filter.configure(YAML::Node(), 5), ReturnCode::ok);
+  ASSERT_EQ(filter.activate(), ReturnCode::ok);
+  const ReplayResult result = replay_component(log, "filter", filter);
+  EXPECT_TRUE(result.identical()) << result.first_mismatch << result.error;
+  EXPECT_EQ(result.steps, 60u);
+  EXPECT_EQ(result.compared_outputs, 60u);
+}
+
+TEST(ReplayTest, ReplayOfAWorkerSkipsTheDiscardedStepButFollowsItsState) {
+  const RecordedLog log = read(record_run(5, "replay_planner.hlog"));
+  Planner planner;
+  planner.configure(YAML::Node(), 5);
+  planner.activate();
+  const ReplayResult result = replay_component(log, "planner", planner);
+  EXPECT_TRUE(result.identical()) << result.first_mismatch << result.error;
+  EXPECT_EQ(result.steps, 15u);
+  EXPECT_EQ(result.compared_outputs, 14u);  // the overrun step's result was never published
+}
+
+TEST(ReplayTest, ReplayWithAnotherSeedIsDetected) {
+  const RecordedLog log = read(record_run(5, "replay_seed.hlog"));
+  NoisyFilter filter;
+  filter.configure(YAML::Node(), 6);
+  filter.activate();
+  const ReplayResult result = replay_component(log, "filter", filter);
+  EXPECT_FALSE(result.identical());
+  EXPECT_EQ(result.first_mismatch, "step 1: filter.out differs from the record");
+}
+
+TEST(ReplayTest, UnknownComponentIsAnError) {
+  const RecordedLog log = read(record_run(5, "replay_unknown.hlog"));
+  NoisyFilter filter;
+  const ReplayResult result = replay_component(log, "kalman", filter);
+  EXPECT_EQ(result.error, "the log has no component named kalman");
+}
+
+TEST(ReplayTest, LogOfAnotherSchemaVersionIsRefused) {
+  const std::string path = record_run(5, "replay_version.hlog");
+  std::string bytes = bytes_of(path);
+  bytes[8] = 99;  // the schema version follows the 8-byte magic
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  std::string error;
+  EXPECT_FALSE(read_record_log(path, error));
+  EXPECT_EQ(error, path + ": record schema version 99, this build reads 1");
+}
+
+TEST(ReplayTest, TruncatedLogIsRefused) {
+  const std::string path = record_run(5, "replay_truncated.hlog");
+  std::string bytes = bytes_of(path);
+  bytes.resize(bytes.size() - 3);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  std::string error;
+  EXPECT_FALSE(read_record_log(path, error));
+  EXPECT_NE(error.find("truncated record"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace hitch::rt::testing
