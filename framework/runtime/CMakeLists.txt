@@ -7,7 +7,7 @@ configure_file(deployment_schema.hpp.in ${CMAKE_BINARY_DIR}/generated/framework/
 
 hitch_add_library(hitch_runtime
   SOURCES
-    clock.cpp component.cpp deployment.cpp event.cpp event_log.cpp execution_order.cpp port.cpp
+    builtin_components.cpp chain_deployment.cpp clock.cpp component.cpp deployment.cpp event.cpp event_log.cpp execution_order.cpp port.cpp
     realtime.cpp record_log.cpp registry.cpp replay.cpp runtime.cpp runtime_build.cpp worker.cpp
   DEPS hitch_config yaml-cpp Threads::Threads
   AGGREGATE)
@@ -16,5 +16,5 @@ hitch_add_test(hitch_runtime_test
   SOURCES
     test/test_components.cpp test/port_test.cpp test/lifecycle_test.cpp test/deployment_test.cpp
     test/scheduler_test.cpp test/deadline_test.cpp test/watchdog_test.cpp test/event_test.cpp
-    test/allocation_test.cpp test/replay_test.cpp test/realtime_test.cpp
+    test/allocation_test.cpp test/replay_test.cpp test/realtime_test.cpp test/builtin_components_test.cpp
   DEPS hitch_runtime hitch_test_support)
