@@ -11,3 +11,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   set(hitch_nmpc_gcc12_flags -Wno-uninitialized -Wno-maybe-uninitialized -Wno-array-bounds)
   target_compile_options(hitch_nmpc PRIVATE ${hitch_nmpc_gcc12_flags})
 endif()
+
+hitch_add_test(nmpc_test
+  SOURCES test/nmpc_config_test.cpp test/nmpc_closed_loop_test.cpp
+  DEPS hitch_nmpc hitch_test_support)
+target_compile_options(nmpc_test PRIVATE ${hitch_nmpc_gcc12_flags})

@@ -20,6 +20,7 @@ class DecentralizedNmpc {
   static SetupResult<DecentralizedNmpc> create(const NmpcConfig& config);
 
   int horizon() const noexcept { return tractor_->horizon(); }
+  const NmpcConfig& config() const noexcept { return tractor_->config(); }
   void set_node(int k, const NodeReference& reference, const NodeSignals& signals) noexcept;
   void set_measured_steering(const MeasuredSteering& steering) noexcept;
   ocp::SolveStatus reset(const State& x0) noexcept;

@@ -90,6 +90,7 @@ class OcpSolver {
   // The current plan: x_0..x_N and u_0..u_{N-1}.
   std::span<const State> states() const noexcept { return {x_.data(), x_.size()}; }
   std::span<const Input> inputs() const noexcept { return {u_.data(), u_.size() - 1}; }
+  std::span<const Parameters> parameters() const noexcept { return {p_.data(), p_.size()}; }
   // The NLP objective at the current trajectory (with its shooting gaps, if any).
   double objective() const noexcept;
   // Max-norm of the shooting gaps F(x_k, u_k, p_k) - x_{k+1} of the current trajectory.
