@@ -41,13 +41,13 @@ bool find_type(std::string_view code, SentenceType& out) noexcept {
 bool split_fields(std::string_view body, detail::FieldList& list) noexcept {
   list.count = 0;
   std::size_t start = 0;
-  for (;;) {
+  for (std::size_t i = 0; i <= body.size(); ++i) {
+    if (i < body.size() && body[i] != ',') continue;
     if (list.count == detail::kMaxFields) return false;
-    const std::size_t comma = body.find(',', start);
-    list.fields[list.count++] = body.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
-    if (comma == std::string_view::npos) return true;
-    start = comma + 1;
+    list.fields[list.count++] = body.substr(start, i - start);
+    start = i + 1;
   }
+  return true;
 }
 
 }  // namespace
@@ -61,15 +61,16 @@ std::uint8_t nmea_checksum(std::string_view body) noexcept {
 NmeaParseResult parse_nmea_sentence(std::string_view line, Sentence& out) noexcept {
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
   if (line.size() > kMaxSentenceChars) return {NmeaStatus::kTooLong};
-  for (const char c : line) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte < 0x20 || byte > 0x7E) return {NmeaStatus::kNonAscii};
-  }
-  if (line.empty() || line.front() != '$') return {NmeaStatus::kNoStartDelimiter};
 
+  // Simple loops the compiler vectorises: printable ASCII, then the checksum of the body.
+  bool non_ascii = false;
+  for (const char c : line) non_ascii |= static_cast<unsigned char>(static_cast<unsigned char>(c) - 0x20U) > 0x5EU;
+  if (non_ascii) return {NmeaStatus::kNonAscii};
+  if (line.empty() || line.front() != '$') return {NmeaStatus::kNoStartDelimiter};
   const std::size_t star = line.find('*');
   if (star == std::string_view::npos) return {NmeaStatus::kMissingChecksum};
   const std::string_view body = line.substr(1, star - 1);
+
   const std::string_view checksum_text = line.substr(star + 1);
   if (checksum_text.size() < 2) return {NmeaStatus::kTruncated};
   const int high = hex_value(checksum_text[0]);

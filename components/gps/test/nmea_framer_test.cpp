@@ -64,7 +64,8 @@ TEST(NmeaFramerTest, ReportsALineCutShortByTheNextStart) {
 
 TEST(NmeaFramerTest, DropsAnOverlongLineOnceAndRecovers) {
   NmeaFramer framer;
-  const std::string stream = "$" + std::string(1000, 'A') + "\r\n$GPHDT,274.07,T*03\r\n";
+  std::string stream(1, '$');
+  stream.append(1000, 'A').append("\r\n$GPHDT,274.07,T*03\r\n");
   const auto lines = feed_in_chunks(framer, stream, 64);
   ASSERT_EQ(lines.size(), 2U);
   EXPECT_EQ(lines[0].kind, FramedLineKind::kOverlong);

@@ -205,7 +205,7 @@ TEST(NmeaParserTest, RejectsTooManyFieldsAsMalformed) {
   const auto extra = parse(with_checksum("GPHDT,274.07,T,1"));
   EXPECT_EQ(extra.status, NmeaStatus::kMalformedField);
   EXPECT_EQ(extra.field, 3);
-  EXPECT_EQ(parse(with_checksum("GPGSA" + std::string(30, ','))).status, NmeaStatus::kMalformedField);
+  EXPECT_EQ(parse(with_checksum(std::string("GPGSA").append(30, ','))).status, NmeaStatus::kMalformedField);
 }
 
 TEST(NmeaParserTest, RejectsTruncatedSentenceNamingTheFirstMissingField) {
@@ -217,7 +217,7 @@ TEST(NmeaParserTest, RejectsTruncatedSentenceNamingTheFirstMissingField) {
 }
 
 TEST(NmeaParserTest, RejectsTooLong) {
-  const std::string line = with_checksum("GPHDT,274.07,T" + std::string(kMaxSentenceChars, '0'));
+  const std::string line = with_checksum(std::string("GPHDT,274.07,T").append(kMaxSentenceChars, '0'));
   EXPECT_EQ(parse(line).status, NmeaStatus::kTooLong);
 }
 

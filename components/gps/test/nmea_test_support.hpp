@@ -11,7 +11,10 @@ namespace hitch::gps::test {
 inline std::string with_checksum(std::string_view body) {
   char suffix[4];
   std::snprintf(suffix, sizeof suffix, "*%02X", nmea_checksum(body));
-  return "$" + std::string(body) + suffix;
+  std::string sentence(1, '$');  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "$" + string
+  sentence.append(body);
+  sentence.append(suffix);
+  return sentence;
 }
 
 }  // namespace hitch::gps::test

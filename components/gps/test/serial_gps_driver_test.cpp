@@ -144,7 +144,7 @@ TEST(SerialGpsDriverTest, DeliversEveryGoodSentenceOnceAndCountsEveryBadOne) {
         ++expected_rejected[static_cast<std::size_t>(NmeaStatus::kUnknownSentence)];
         break;
       case 3:
-        stream += "$" + std::string(300, 'A') + terminator;
+        stream.append(1, '$').append(300, 'A').append(terminator);
         ++expected_rejected[static_cast<std::size_t>(NmeaStatus::kTooLong)];
         break;
       case 4:
