@@ -37,7 +37,8 @@ bool find_type(std::string_view code, SentenceType& out) noexcept {
   return false;
 }
 
-// Splits the body (between '$' and '*') at commas; false if it has more than kMaxFields.
+// Splits the body (between '$' and '*') at commas. Returns false if it has more than
+// kMaxFields; the address (field 0) is filled in either case.
 bool split_fields(std::string_view body, detail::FieldList& list) noexcept {
   list.count = 0;
   std::size_t start = 0;
@@ -79,11 +80,14 @@ NmeaParseResult parse_nmea_sentence(std::string_view line, Sentence& out) noexce
   if (static_cast<std::uint8_t>(high * 16 + low) != nmea_checksum(body)) return {NmeaStatus::kBadChecksum};
 
   detail::FieldList fields;
-  if (!split_fields(body, fields)) return {NmeaStatus::kMalformedField, static_cast<std::uint8_t>(detail::kMaxFields)};
+  const bool fields_fit = split_fields(body, fields);
+  // The address decides "unknown" first: a GSV with four satellites has more fields than any
+  // sentence hitch decodes, and is unknown rather than malformed.
   const std::string_view address = fields[0];
   if (address.size() != 5) return {NmeaStatus::kUnknownSentence};
   if (!find_talker(address.substr(0, 2), out.talker)) return {NmeaStatus::kUnknownSentence};
   if (!find_type(address.substr(2), out.type)) return {NmeaStatus::kUnknownSentence};
+  if (!fields_fit) return {NmeaStatus::kMalformedField, static_cast<std::uint8_t>(detail::kMaxFields)};
 
   switch (out.type) {
     case SentenceType::kGga:

@@ -175,6 +175,9 @@ TEST(NmeaParserTest, RejectsMissingChecksum) {
 
 TEST(NmeaParserTest, RejectsUnknownSentencesAndTalkers) {
   EXPECT_EQ(parse("$GPGSV,4,4,13,51,37,160,37,1*55").status, NmeaStatus::kUnknownSentence);
+  // Four satellites: more fields than any decoded sentence, still unknown rather than malformed.
+  EXPECT_EQ(parse("$GPGSV,4,1,13,01,25,070,31,07,13,130,23,13,48,243,32,14,66,049,33,1*64").status,
+            NmeaStatus::kUnknownSentence);
   EXPECT_EQ(parse(with_checksum("PUBX,00,081350.00")).status, NmeaStatus::kUnknownSentence);
   EXPECT_EQ(parse(with_checksum("XXHDT,274.07,T")).status, NmeaStatus::kUnknownSentence);
   EXPECT_EQ(parse(with_checksum("GPHD,274.07,T")).status, NmeaStatus::kUnknownSentence);
