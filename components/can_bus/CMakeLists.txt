@@ -21,3 +21,12 @@ hitch_add_fuzz_target(can_frame_decode_fuzz
   DEPS hitch_can_bus
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/frame_corpus)
 target_compile_definitions(can_frame_decode_fuzz PRIVATE HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc")
+
+# The CLI over a short recorded session of hitch.dbc traffic with four faults at its end.
+add_test(NAME can.cli_decode_prints_verdicts
+  COMMAND hitch can decode --dbc ${CMAKE_SOURCE_DIR}/schemas/hitch.dbc ${CMAKE_CURRENT_SOURCE_DIR}/test/data/session.log)
+set_tests_properties(can.cli_decode_prints_verdicts PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"message\":\"HitchAngle\",\"checksum\":\"mismatch\",\"counter\":\"not_checked\",\"verdict\":\"bad_checksum\"")
+add_test(NAME can.cli_decode_refuses_missing_dbc
+  COMMAND hitch can decode --dbc ${CMAKE_CURRENT_SOURCE_DIR}/test/data/no-such.dbc ${CMAKE_CURRENT_SOURCE_DIR}/test/data/session.log)
+set_tests_properties(can.cli_decode_refuses_missing_dbc PROPERTIES WILL_FAIL TRUE)

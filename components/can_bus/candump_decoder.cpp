@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "components/can_bus/can_receiver.hpp"
@@ -37,6 +40,24 @@ std::string error_flags(const hitch::can::CanErrorReport& e) {
   add(e.tx_timeout, "tx_timeout");
   add(e.bus_error, "bus_error");
   return "[" + flags + "]";
+}
+
+int decimals_of(double step) {
+  int decimals = 0;
+  for (double scaled = std::fabs(step); decimals < 12 && std::fabs(scaled - std::round(scaled)) > 1e-9 * std::max(1.0, scaled);
+       scaled *= 10.0) {
+    ++decimals;
+  }
+  return decimals;
+}
+
+// A physical value with the digits its scale and offset give it (0.001 -> 3 decimals), so
+// 1505 * 0.001 prints as 1.505 and not as the nearest double's 17 digits.
+std::string format_physical(const SignalDef& signal, double value) {
+  const int decimals = std::max(decimals_of(signal.scale), decimals_of(signal.offset));
+  std::string text = fmt::format("{:.{}f}", value, decimals);
+  if (text == "-0" || text.find_first_not_of("-0.") == std::string::npos) text = decimals == 0 ? "0" : fmt::format("{:.{}f}", 0.0, decimals);
+  return text;
 }
 
 const char* fault_name(const FrameCheck& check) {
@@ -109,7 +130,7 @@ CandumpDecodeSummary decode_candump_log(hitch::can::CandumpReader& reader, const
       line += "\"signals\":{";
       const auto values = receiver->last_decoded();
       for (std::size_t i = 0; i < message.signals.size(); ++i) {
-        line += fmt::format("{}\"{}\":{}", i == 0 ? "" : ",", message.signals[i].name, values[i]);
+        line += fmt::format("{}\"{}\":{}", i == 0 ? "" : ",", message.signals[i].name, format_physical(message.signals[i], values[i]));
       }
       line += "}}";
     }

@@ -129,7 +129,11 @@ CandumpParseStatus parse_data(Cursor& in, can_frame& frame) noexcept {
   while (!in.done() && in.peek() != '_') {
     if (length > 0 && in.peek() == '.') ++in.at;  // can-utils accepts '.' between bytes
     const int high = hex_value(in.peek());
-    if (high < 0) return in.done() ? CandumpParseStatus::kBadData : CandumpParseStatus::kTrailingCharacters;
+    if (high < 0) {
+      // After whole bytes, a blank starts something that is not part of the frame.
+      const bool blank = in.peek() == ' ' || in.peek() == '\t' || in.peek() == '\r';
+      return blank && in.peek() != '\0' ? CandumpParseStatus::kTrailingCharacters : CandumpParseStatus::kBadData;
+    }
     ++in.at;
     const int low = hex_value(in.peek());
     if (low < 0 || length == CAN_MAX_DLEN) return CandumpParseStatus::kBadData;
