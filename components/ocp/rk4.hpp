@@ -80,9 +80,14 @@ class Rk4Integrator {
       out.k_u = f_u;
       if constexpr (kParameters) out.k_p = f_p;
     } else {
-      out.k_x = f_x + weight * (f_x * previous->k_x);
-      out.k_u = f_u + weight * (f_x * previous->k_u);
-      if constexpr (kParameters) out.k_p = f_p + weight * (f_x * previous->k_p);
+      out.k_x = f_x;
+      out.k_x.noalias() += (weight * f_x) * previous->k_x;
+      out.k_u = f_u;
+      out.k_u.noalias() += (weight * f_x) * previous->k_u;
+      if constexpr (kParameters) {
+        out.k_p = f_p;
+        out.k_p.noalias() += (weight * f_x) * previous->k_p;
+      }
     }
   }
 
