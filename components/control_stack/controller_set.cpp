@@ -1,0 +1,182 @@
+#include "components/control_stack/controller_set.hpp"
+
+#include <vector>
+
+#include "components/nmpc/decentralized_nmpc.hpp"
+#include "components/nmpc/nmpc_controller.hpp"
+
+namespace hitch::control_stack {
+namespace {
+
+using ocp::SolveStatus;
+
+SolveStatus worse(SolveStatus a, SolveStatus b) noexcept { return a != SolveStatus::kSuccess ? a : b; }
+
+// RTI solves run to the QP's own convergence; no deadline, so lockstep runs replay bit for bit.
+const ocp::SolveBudget kBudget{};
+
+std::int64_t now_or_zero(const ocp::SolverClock* clock) noexcept { return clock ? clock->now_ns() : 0; }
+
+template <class Controller>
+SolveStatus rti(Controller& controller, const typename Controller::State& x0, double& input_rad, int input_index) noexcept {
+  const auto prepared = controller.prepare(kBudget);
+  const auto feedback = controller.feedback(x0, kBudget);
+  input_rad = feedback.input(input_index);
+  return worse(prepared, feedback.status);
+}
+
+class CooperativeSet final : public ControllerSet {
+ public:
+  CooperativeSet(std::unique_ptr<nmpc::CooperativeTractorNmpc> tractor,
+                 std::unique_ptr<nmpc::IndependentTrailerNmpc> trailer)
+      : tractor_(std::move(tractor)), trailer_(std::move(trailer)),
+        tractor_plan_(static_cast<std::size_t>(tractor_->horizon())),
+        trailer_plan_(static_cast<std::size_t>(trailer_->horizon())) {}
+
+  int horizon() const noexcept override { return tractor_->horizon(); }
+  void set_node(int k, const nmpc::NodeReference& r, const nmpc::NodeSignals& s) noexcept override {
+    tractor_->set_node(k, r, s);
+    trailer_->set_node(k, r, s);
+  }
+  void set_measured_steering(const nmpc::MeasuredSteering& m) noexcept override {
+    tractor_->set_measured_steering(m);
+    trailer_->set_measured_steering(m);
+    if (!have_plans_) {
+      tractor_->hold_partner_input(m.trailer_rad);
+      trailer_->hold_partner_input(m.tractor_rad);
+    }
+  }
+  SolveStatus reset(const State& x0) noexcept override {
+    have_plans_ = false;
+    return worse(tractor_->reset(x0), trailer_->reset(x0.tail<3>()));
+  }
+  SteeringReferences step(const State& x0, const ocp::SolverClock* clock) noexcept override {
+    if (have_plans_) {
+      tractor_->set_partner_plan(trailer_plan_, 1);
+      trailer_->set_partner_plan(tractor_plan_, 1);
+    }
+    SteeringReferences out;
+    const auto t0 = now_or_zero(clock);
+    const auto tractor_status = rti(*tractor_, x0, out.tractor_rad, 0);
+    const auto t1 = now_or_zero(clock);
+    const auto trailer_status = rti(*trailer_, x0.tail<3>(), out.trailer_rad, 0);
+    const auto t2 = now_or_zero(clock);
+    last_solve_ns_[0] = t1 - t0;
+    last_solve_ns_[1] = t2 - t1;
+    out.status = worse(tractor_status, trailer_status);
+    // Publish both plans only now: the partner uses them at the next sample.
+    const auto tractor_plan = tractor_->plan();
+    const auto trailer_plan = trailer_->plan();
+    for (std::size_t j = 0; j < tractor_plan_.size(); ++j) tractor_plan_[j] = tractor_plan[j];
+    for (std::size_t j = 0; j < trailer_plan_.size(); ++j) trailer_plan_[j] = trailer_plan[j];
+    have_plans_ = true;
+    return out;
+  }
+  int component_count() const noexcept override { return 2; }
+  const char* component_name(int i) const noexcept override { return i == 0 ? "tractor" : "trailer"; }
+
+ private:
+  std::unique_ptr<nmpc::CooperativeTractorNmpc> tractor_;
+  std::unique_ptr<nmpc::IndependentTrailerNmpc> trailer_;
+  std::vector<Eigen::Matrix<double, 1, 1>> tractor_plan_;
+  std::vector<Eigen::Matrix<double, 1, 1>> trailer_plan_;
+  bool have_plans_ = false;
+};
+
+class CentralizedSet final : public ControllerSet {
+ public:
+  explicit CentralizedSet(std::unique_ptr<nmpc::CentralizedNmpc> controller) : controller_(std::move(controller)) {}
+
+  int horizon() const noexcept override { return controller_->horizon(); }
+  void set_node(int k, const nmpc::NodeReference& r, const nmpc::NodeSignals& s) noexcept override {
+    controller_->set_node(k, r, s);
+  }
+  void set_measured_steering(const nmpc::MeasuredSteering& m) noexcept override { controller_->set_measured_steering(m); }
+  SolveStatus reset(const State& x0) noexcept override { return controller_->reset(x0); }
+  SteeringReferences step(const State& x0, const ocp::SolverClock* clock) noexcept override {
+    SteeringReferences out;
+    const auto t0 = now_or_zero(clock);
+    const auto prepared = controller_->prepare(kBudget);
+    const auto feedback = controller_->feedback(x0, kBudget);
+    last_solve_ns_[0] = now_or_zero(clock) - t0;
+    out.tractor_rad = feedback.input(0);
+    out.trailer_rad = feedback.input(1);
+    out.status = worse(prepared, feedback.status);
+    return out;
+  }
+  int component_count() const noexcept override { return 1; }
+  const char* component_name(int) const noexcept override { return "centralized"; }
+
+ private:
+  std::unique_ptr<nmpc::CentralizedNmpc> controller_;
+};
+
+class DecentralizedSet final : public ControllerSet {
+ public:
+  explicit DecentralizedSet(std::unique_ptr<nmpc::DecentralizedNmpc> controller) : controller_(std::move(controller)) {}
+
+  int horizon() const noexcept override { return controller_->horizon(); }
+  void set_node(int k, const nmpc::NodeReference& r, const nmpc::NodeSignals& s) noexcept override {
+    controller_->set_node(k, r, s);
+  }
+  void set_measured_steering(const nmpc::MeasuredSteering& m) noexcept override { controller_->set_measured_steering(m); }
+  SolveStatus reset(const State& x0) noexcept override { return controller_->reset(x0); }
+  SteeringReferences step(const State& x0, const ocp::SolverClock* clock) noexcept override {
+    SteeringReferences out;
+    const auto t0 = now_or_zero(clock);
+    const auto tractor_status = rti(controller_->tractor(), x0.head<3>(), out.tractor_rad, 0);
+    const auto t1 = now_or_zero(clock);
+    const auto trailer_status = rti(controller_->trailer(), x0.tail<3>(), out.trailer_rad, 0);
+    const auto t2 = now_or_zero(clock);
+    last_solve_ns_[0] = t1 - t0;
+    last_solve_ns_[1] = t2 - t1;
+    out.status = worse(tractor_status, trailer_status);
+    return out;
+  }
+  int component_count() const noexcept override { return 2; }
+  const char* component_name(int i) const noexcept override { return i == 0 ? "tractor" : "trailer"; }
+
+ private:
+  std::unique_ptr<nmpc::DecentralizedNmpc> controller_;
+};
+
+}  // namespace
+
+std::unique_ptr<ControllerSet> ControllerSet::create(ControllerSetKind kind, const nmpc::NmpcConfig& config,
+                                                     std::string& error) {
+  switch (kind) {
+    case ControllerSetKind::kCooperative: {
+      auto tractor = nmpc::CooperativeTractorNmpc::create(config);
+      if (!tractor) {
+        error = tractor.error;
+        return nullptr;
+      }
+      auto trailer = nmpc::IndependentTrailerNmpc::create(config);
+      if (!trailer) {
+        error = trailer.error;
+        return nullptr;
+      }
+      return std::make_unique<CooperativeSet>(std::move(tractor.controller), std::move(trailer.controller));
+    }
+    case ControllerSetKind::kCentralized: {
+      auto controller = nmpc::CentralizedNmpc::create(config);
+      if (!controller) {
+        error = controller.error;
+        return nullptr;
+      }
+      return std::make_unique<CentralizedSet>(std::move(controller.controller));
+    }
+    case ControllerSetKind::kDecentralized: {
+      auto controller = nmpc::DecentralizedNmpc::create(config);
+      if (!controller) {
+        error = controller.error;
+        return nullptr;
+      }
+      return std::make_unique<DecentralizedSet>(std::move(controller.controller));
+    }
+  }
+  error = "unknown controller set";
+  return nullptr;
+}
+
+}  // namespace hitch::control_stack

@@ -1,0 +1,97 @@
+#include "hil/run/run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace hitch::hil {
+namespace {
+
+constexpr double kTractorLimitRad = 35.0 * std::numbers::pi / 180.0;
+constexpr double kTrailerLimitRad = 25.0 * std::numbers::pi / 180.0;
+constexpr double kMovingMps = 0.05;
+// Bounds are checked with a tolerance far below a sensor count: the loops clamp exactly to them.
+constexpr double kBoundToleranceRad = 1e-9;
+
+nlohmann::json stats_json(const ErrorStatistics& s) {
+  return {{"mean_m", s.mean_m()}, {"max_m", s.max_m}, {"samples", s.samples}};
+}
+
+nlohmann::json body_json(const BodyTracking& b) {
+  return {{"straight", stats_json(b.straight)}, {"curve", stats_json(b.curve)}, {"all", stats_json(b.all)}};
+}
+
+nlohmann::json slips_json(const Slips& s) { return {{"mu", s.mu}, {"kappa", s.kappa}, {"eta", s.eta}}; }
+
+// Nearest-rank percentile of a sorted sample.
+double percentile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
+}
+
+nlohmann::json solver_json(const SolverTimes& times, double period_us) {
+  std::vector<double> sorted = times.solve_us;
+  std::sort(sorted.begin(), sorted.end());
+  const auto overruns = std::count_if(sorted.begin(), sorted.end(), [&](double us) { return us > period_us; });
+  double median = 0.0;
+  if (!sorted.empty()) {
+    const std::size_t n = sorted.size();
+    median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  }
+  return {{"median_us", median},
+          {"p99_us", percentile(sorted, 0.99)},
+          {"max_us", sorted.empty() ? 0.0 : sorted.back()},
+          {"overruns", overruns},
+          {"samples", sorted.size()}};
+}
+
+}  // namespace
+
+void RunRecord::observe_safety(double tractor_error_m, double trailer_error_m, double ground_speed_mps,
+                               double corridor_m, double cmd_delta_t_rad, double cmd_delta_i_rad) noexcept {
+  const double worst = std::max(tractor_error_m, trailer_error_m);
+  max_error_m = std::max(max_error_m, worst);
+  if (worst > corridor_m && std::abs(ground_speed_mps) > kMovingMps) left_corridor = true;
+  const bool tractor_ok = std::isfinite(cmd_delta_t_rad) && std::abs(cmd_delta_t_rad) <= kTractorLimitRad + kBoundToleranceRad;
+  const bool trailer_ok = std::isfinite(cmd_delta_i_rad) && std::abs(cmd_delta_i_rad) <= kTrailerLimitRad + kBoundToleranceRad;
+  if (!tractor_ok || !trailer_ok) ++input_bound_violations;
+}
+
+nlohmann::json summary_json(const RunRecord& r) {
+  nlohmann::json j;
+  j["schema"] = "hitch.hil.summary/1";
+  j["scenario"] = r.scenario->name;
+  j["seed"] = r.seed;
+  j["controller"] = to_string(r.scenario->controller);
+  j["reference"] = to_string(r.scenario->reference);
+  j["completed"] = r.completed;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["tracking"] = {{"tractor", body_json(r.tractor)}, {"trailer", body_json(r.trailer)}};
+  j["estimation"] = {{"estimator", "slip_ekf"},
+                     {"yaw_rms_deg", {{"tractor", r.yaw_rms_deg_tractor}, {"trailer", r.yaw_rms_deg_trailer}}},
+                     {"slip_final", slips_json(r.slip_final)},
+                     {"slip_true_final", slips_json(r.slip_true_final)}};
+  j["solver"] = nlohmann::json::object();
+  for (const auto& s : r.solvers) j["solver"][s.component] = solver_json(s, r.control_period_us);
+  j["modes"] = nlohmann::json::array();
+  for (const auto& m : r.modes) j["modes"].push_back({{"t_s", m.t_s}, {"mode", m.mode}, {"reason", m.reason}});
+  j["final_mode"] = r.final_mode;
+  j["faults"] = nlohmann::json::array();
+  nlohmann::json reasons = nlohmann::json::array();
+  if (r.left_corridor) reasons.push_back("tracking error beyond corridor_m while moving");
+  if (r.input_bound_violations > 0) reasons.push_back("steering command outside its bounds or not finite");
+  if (!r.completed) reasons.push_back("run not completed");
+  j["safety"] = {{"unsafe", !reasons.empty()},
+                 {"reasons", reasons},
+                 {"max_error_m", r.max_error_m},
+                 {"input_bound_violations", r.input_bound_violations},
+                 {"stop_requested_at_s", nullptr},
+                 {"standstill_at_s", nullptr},
+                 {"stop_distance_m", nullptr}};
+  j["trace_sha256"] = r.trace_sha256;
+  return j;
+}
+
+}  // namespace hitch::hil

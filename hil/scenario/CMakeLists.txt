@@ -1,0 +1,10 @@
+# hitch_hil_scenario: HIL scenario files, validated against schemas/scenario.schema.json.
+set(scenario_schema ${CMAKE_SOURCE_DIR}/schemas/scenario.schema.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scenario_schema})
+file(READ ${scenario_schema} HITCH_SCENARIO_SCHEMA_JSON)
+configure_file(scenario_schema.hpp.in ${CMAKE_BINARY_DIR}/generated/hil/scenario/scenario_schema.hpp @ONLY)
+
+hitch_add_library(hitch_hil_scenario
+  SOURCES scenario.cpp
+  DEPS hitch_config hitch_reference yaml-cpp
+  AGGREGATE)

@@ -1,0 +1,232 @@
+#include "hil/scenario/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "components/reference/paper_path.hpp"
+#include "framework/config/schema_validator.hpp"
+#include "hil/scenario/scenario_schema.hpp"
+
+namespace hitch::hil {
+namespace {
+
+int line_of(const YAML::Node& node) {
+  if (!node.IsDefined()) return 0;
+  const YAML::Mark mark = node.Mark();
+  return mark.line < 0 ? 0 : mark.line + 1;
+}
+
+const config::SchemaValidator& validator() {
+  static const config::SchemaValidator instance(YAML::Load(kScenarioSchemaJson));
+  return instance;
+}
+
+double number_or(const YAML::Node& map, const char* key, double fallback) {
+  const YAML::Node value = map[key];
+  return value.IsDefined() && !value.IsNull() ? value.as<double>() : fallback;
+}
+
+std::optional<double> optional_number(const YAML::Node& map, const char* key) {
+  const YAML::Node value = map[key];
+  if (!value.IsDefined() || value.IsNull()) return std::nullopt;
+  return value.as<double>();
+}
+
+// Reads the document the schema has accepted, checking what the schema cannot express.
+class ScenarioReader {
+ public:
+  ScenarioReader(const YAML::Node& root, const std::string& file) : root_(root), file_(file) {}
+
+  ScenarioLoad read() {
+    Scenario s;
+    s.file = file_;
+    s.name = root_["name"].as<std::string>();
+    s.seed = static_cast<std::uint64_t>(root_["seed"].IsDefined() ? root_["seed"].as<long long>() : 1);
+    s.speed_mps = number_or(root_, "speed_mps", 1.0);
+    s.duration_s = optional_number(root_, "duration_s");
+    s.settle_s = number_or(root_, "settle_s", 5.0);
+    read_path(s);
+    read_modes(s);
+    read_initial(s);
+    read_plant(s);
+    if (const YAML::Node supervisor = root_["supervisor"]; supervisor.IsMap()) {
+      s.corridor_m = number_or(supervisor, "corridor_m", 1.0);
+    }
+    if (const YAML::Node faults = root_["faults"]; faults.IsSequence() && faults.size() > 0) {
+      fail(faults, "faults", "fault injection is not implemented in this version of hitch hil run "
+                             "(the supervisor issue adds it); remove the faults to run this scenario");
+    }
+    if (s.duration_s && s.settle_s >= *s.duration_s) {
+      fail(root_["settle_s"], "settle_s", "must be less than duration_s");
+    }
+    ScenarioLoad out;
+    out.errors = std::move(errors_);
+    if (out.errors.empty()) out.scenario = std::move(s);
+    return out;
+  }
+
+ private:
+  void fail(const YAML::Node& node, std::string key, std::string message) {
+    errors_.push_back({file_, line_of(node), std::move(key), std::move(message)});
+  }
+
+  void read_path(Scenario& s) {
+    const YAML::Node path = root_["path"];
+    const bool preset = path.IsMap() && path["preset"].IsDefined();
+    const bool explicit_segments = path.IsMap() && path["segments"].IsDefined();
+    if (!path.IsDefined() || (preset && !explicit_segments)) {
+      s.segments.assign(reference::kPaperSegments.begin(), reference::kPaperSegments.end());
+      if (path.IsMap() && path["start"].IsDefined()) {
+        fail(path["start"], "path.start", "the preset paper starts at (0, 0) heading east; give segments to move it");
+      }
+      return;
+    }
+    if (preset && explicit_segments) {
+      fail(path["segments"], "path.segments", "give either preset or segments, not both");
+      return;
+    }
+    if (!explicit_segments) {
+      fail(path, "path", "needs preset or segments");
+      return;
+    }
+    if (const YAML::Node start = path["start"]; start.IsMap()) {
+      s.path_start.x_m = number_or(start, "x_m", 0.0);
+      s.path_start.y_m = number_or(start, "y_m", 0.0);
+      s.path_start.heading_rad = number_or(start, "heading_deg", 0.0) * std::numbers::pi / 180.0;
+    }
+    const YAML::Node segments = path["segments"];
+    const double min_radius_m = reference::tractor_min_turn_radius_m();
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const YAML::Node segment = segments[i];
+      const std::string key = "path.segments[" + std::to_string(i) + "]";
+      if (!segment.IsMap() || segment.size() != 1) {
+        fail(segment, key, "must hold exactly one of line or arc");
+        continue;
+      }
+      if (const YAML::Node line = segment["line"]; line.IsMap()) {
+        s.segments.push_back(reference::SegmentSpec::line(line["length_m"].as<double>()));
+      } else if (const YAML::Node arc = segment["arc"]; arc.IsMap()) {
+        const double radius_m = arc["radius_m"].as<double>();
+        const double angle_deg = arc["angle_deg"].as<double>();
+        if (radius_m < min_radius_m) {
+          std::ostringstream message;
+          message << "radius " << radius_m << " m is below the tractor's turning limit " << min_radius_m
+                  << " m (1.4 m / tan 35 deg)";
+          fail(arc["radius_m"], key + ".arc.radius_m", message.str());
+        }
+        if (angle_deg == 0.0) fail(arc["angle_deg"], key + ".arc.angle_deg", "must not be 0");
+        s.segments.push_back(reference::SegmentSpec::arc(radius_m, angle_deg));
+      }
+    }
+    if (errors_.empty()) {
+      if (const auto problem = reference::Path::validate(s.path_start, s.segments)) {
+        fail(segments, "path.segments", *problem);
+      }
+    }
+  }
+
+  void read_modes(Scenario& s) {
+    if (const YAML::Node c = root_["controller"]; c.IsDefined()) {
+      const std::string name = c.as<std::string>();
+      s.controller = name == "centralized"     ? ControllerKind::kCentralized
+                     : name == "decentralized" ? ControllerKind::kDecentralized
+                                               : ControllerKind::kCooperative;
+    }
+    if (const YAML::Node r = root_["reference"]; r.IsDefined()) {
+      s.reference = r.as<std::string>() == "lookahead" ? reference::ReferenceMode::kLookahead
+                                                       : reference::ReferenceMode::kPreview;
+    }
+  }
+
+  void read_initial(Scenario& s) {
+    if (const YAML::Node initial = root_["initial"]; initial.IsMap()) {
+      s.initial_lateral_offset_m = number_or(initial, "lateral_offset_m", 0.0);
+      s.initial_heading_offset_deg = number_or(initial, "heading_offset_deg", 0.0);
+    }
+  }
+
+  void read_plant(Scenario& s) {
+    const YAML::Node plant = root_["plant"];
+    if (!plant.IsMap()) return;
+    s.plant.mu = number_or(plant, "mu", 0.9);
+    s.plant.kappa = number_or(plant, "kappa", 0.9);
+    s.plant.eta = number_or(plant, "eta", 0.9);
+    s.plant.gps_sigma_m = number_or(plant, "gps_sigma_m", 0.02);
+    const YAML::Node patches = plant["slip_patches"];
+    if (!patches.IsSequence()) return;
+    for (std::size_t i = 0; i < patches.size(); ++i) {
+      const YAML::Node p = patches[i];
+      const std::string key = "plant.slip_patches[" + std::to_string(i) + "]";
+      SlipPatch patch;
+      patch.from_m = p["from_m"].as<double>();
+      patch.to_m = p["to_m"].as<double>();
+      patch.mu = optional_number(p, "mu");
+      patch.kappa = optional_number(p, "kappa");
+      patch.eta = optional_number(p, "eta");
+      if (patch.to_m <= patch.from_m) fail(p["to_m"], key + ".to_m", "must be greater than from_m");
+      for (const auto& earlier : s.plant.slip_patches) {
+        if (patch.from_m < earlier.to_m && earlier.from_m < patch.to_m) {
+          fail(p["from_m"], key + ".from_m", "overlaps an earlier slip patch");
+          break;
+        }
+      }
+      s.plant.slip_patches.push_back(patch);
+    }
+  }
+
+  const YAML::Node& root_;
+  const std::string& file_;
+  std::vector<ScenarioError> errors_;
+};
+
+ScenarioLoad from_loaded(const config::LoadedDocument& loaded, const std::string& file) {
+  ScenarioLoad out;
+  for (const auto& e : loaded.errors) out.errors.push_back({e.file, e.line, e.key, e.message});
+  if (!out.errors.empty()) return out;
+  if (!loaded.document.IsMap()) {
+    out.errors.push_back({file, 1, "", "a scenario is a YAML mapping"});
+    return out;
+  }
+  return ScenarioReader(loaded.document, file).read();
+}
+
+}  // namespace
+
+const char* to_string(ControllerKind kind) noexcept {
+  switch (kind) {
+    case ControllerKind::kCooperative: return "cooperative";
+    case ControllerKind::kCentralized: return "centralized";
+    case ControllerKind::kDecentralized: return "decentralized";
+  }
+  return "unknown";
+}
+
+const char* to_string(reference::ReferenceMode mode) noexcept {
+  return mode == reference::ReferenceMode::kLookahead ? "lookahead" : "preview";
+}
+
+std::string ScenarioError::to_string() const {
+  std::ostringstream out;
+  out << file << ':' << line << ": " << (key.empty() ? "(document)" : key) << ": " << message;
+  return out.str();
+}
+
+ScenarioLoad load_scenario_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    ScenarioLoad out;
+    out.errors.push_back({path, 0, "", "cannot open the scenario file"});
+    return out;
+  }
+  return from_loaded(config::load_and_validate(path, validator()), path);
+}
+
+ScenarioLoad load_scenario_text(const std::string& text, const std::string& file_name) {
+  return from_loaded(config::load_and_validate_string(text, file_name, validator()), file_name);
+}
+
+}  // namespace hitch::hil

@@ -1,0 +1,2 @@
+name: negative-speed
+speed_mps: -1.0

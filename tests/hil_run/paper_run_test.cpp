@@ -1,0 +1,174 @@
+// The paper's scenario end to end (docs/results.md, issue 3 item 6). One full run is shared by
+// the accuracy, schema and output assertions to keep the suite's cost at one run.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "hil/run/hil_run.hpp"
+#include "hil/run/sha256_file.hpp"
+#include "hil/scenario/scenario.hpp"
+
+namespace hitch::hil {
+namespace {
+
+std::string source_dir() {
+  const char* dir = std::getenv("HITCH_SOURCE_DIR");
+  return dir ? dir : ".";
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("hitch_hil_run_test_" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+int validate_with_python(const std::string& schema, const std::string& file) {
+  const std::string command = "/usr/bin/python3 " + source_dir() + "/tests/hil_run/validate_json.py " + schema + " " + file;
+  return std::system(command.c_str());
+}
+
+class PaperRunTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const auto loaded = load_scenario_file(source_dir() + "/hil/scenarios/paper-default.yaml");
+    ASSERT_TRUE(loaded.ok());
+    out_ = new std::filesystem::path(scratch("paper"));
+    RunOptions options;
+    options.out_dir = out_->string();
+    outcome_ = new RunOutcome(run_scenario(*loaded.scenario, options));
+    if (outcome_->completed) summary_ = new nlohmann::json(read_json(*out_ / "summary.json"));
+  }
+  static void TearDownTestSuite() {
+    delete summary_;
+    delete outcome_;
+    std::filesystem::remove_all(*out_);
+    delete out_;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(outcome_ && outcome_->completed) << (outcome_ ? outcome_->error : "");
+    ASSERT_NE(summary_, nullptr);
+  }
+  const nlohmann::json& tracking(const char* body, const char* kind) { return (*summary_)["tracking"][body][kind]; }
+
+  static std::filesystem::path* out_;
+  static RunOutcome* outcome_;
+  static nlohmann::json* summary_;
+};
+std::filesystem::path* PaperRunTest::out_ = nullptr;
+RunOutcome* PaperRunTest::outcome_ = nullptr;
+nlohmann::json* PaperRunTest::summary_ = nullptr;
+
+TEST_F(PaperRunTest, CooperativePreviewTracksStraightsWithin2cm) {
+  EXPECT_LE(tracking("tractor", "straight")["mean_m"].get<double>(), 0.02);
+  EXPECT_LE(tracking("trailer", "straight")["mean_m"].get<double>(), 0.02);
+  EXPECT_GT(tracking("tractor", "straight")["samples"].get<int>(), 300);
+}
+
+TEST_F(PaperRunTest, CooperativePreviewTracksCurvesWithin10cm) {
+  EXPECT_LE(tracking("tractor", "curve")["mean_m"].get<double>(), 0.10);
+  EXPECT_LE(tracking("trailer", "curve")["mean_m"].get<double>(), 0.10);
+  EXPECT_GT(tracking("tractor", "curve")["samples"].get<int>(), 250);
+}
+
+TEST_F(PaperRunTest, RunCompletesAndStopsAtThePathsEnd) {
+  const auto& s = *summary_;
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_EQ(s["final_mode"], "STOPPED");
+  ASSERT_EQ(s["modes"].size(), 2u);
+  EXPECT_EQ(s["modes"][0]["mode"], "COOPERATIVE");
+  EXPECT_EQ(s["modes"][0]["reason"], "engaged");
+  EXPECT_EQ(s["modes"][1]["reason"], "path_complete");
+  EXPECT_GT(s["modes"][1]["t_s"].get<double>(), 150.0);
+  EXPECT_FALSE(s["safety"]["unsafe"].get<bool>());
+  EXPECT_EQ(s["safety"]["input_bound_violations"], 0);
+  EXPECT_TRUE(s["faults"].empty());
+}
+
+TEST_F(PaperRunTest, EstimatorTracksYawAndTheExcitedSlips) {
+  const auto& e = (*summary_)["estimation"];
+  EXPECT_LT(e["yaw_rms_deg"]["tractor"].get<double>(), 2.0);
+  EXPECT_LT(e["yaw_rms_deg"]["trailer"].get<double>(), 2.0);
+  // mu is excited everywhere (the GPS sees the ground speed); the run ends on a straight line.
+  EXPECT_NEAR(e["slip_final"]["mu"].get<double>(), e["slip_true_final"]["mu"].get<double>(), 0.03);
+}
+
+TEST_F(PaperRunTest, SummaryValidatesAgainstItsSchema) {
+  EXPECT_EQ(validate_with_python(source_dir() + "/schemas/summary.schema.json", (*out_ / "summary.json").string()), 0);
+}
+
+TEST_F(PaperRunTest, SummaryHasOneSolverEntryPerComponent) {
+  const auto& solver = (*summary_)["solver"];
+  ASSERT_TRUE(solver.contains("tractor"));
+  ASSERT_TRUE(solver.contains("trailer"));
+  EXPECT_EQ(solver.size(), 2u);
+  EXPECT_GT(solver["tractor"]["max_us"].get<double>(), 0.0);
+  EXPECT_LE(solver["tractor"]["median_us"].get<double>(), solver["tractor"]["p99_us"].get<double>());
+}
+
+TEST_F(PaperRunTest, TraceHasEveryColumnTheSpecNamesAndItsHash) {
+  std::ifstream in(*out_ / "trace.csv");
+  std::string header;
+  std::getline(in, header);
+  std::set<std::string> columns;
+  std::stringstream fields(header);
+  for (std::string field; std::getline(fields, field, ',');) columns.insert(field);
+  for (const char* column :
+       {"t_s", "mode", "true_x_t_m", "true_y_t_m", "true_theta_rad", "true_x_i_m", "true_y_i_m", "true_psi_rad",
+        "est_x_t_m", "est_y_t_m", "est_theta_rad", "est_x_i_m", "est_y_i_m", "est_psi_rad", "est_mu", "est_kappa",
+        "est_eta", "true_mu", "true_kappa", "true_eta", "v_mps", "beta_rad", "cmd_delta_t_rad", "cmd_delta_i_rad",
+        "delta_t_rad", "delta_i_rad"}) {
+    EXPECT_EQ(columns.count(column), 1u) << column;
+  }
+  EXPECT_EQ((*summary_)["trace_sha256"], sha256_file((*out_ / "trace.csv").string()).value_or(""));
+}
+
+// Lockstep determinism on a shorter run (the first curve): same scenario and seed, same bytes.
+TEST(HilRunDeterminismTest, SameScenarioAndSeedGiveTheSameTrace) {
+  const auto loaded = load_scenario_text("name: short\nduration_s: 45\nplant: {kappa: 0.85}\n", "short.yaml");
+  ASSERT_TRUE(loaded.ok());
+  std::string digests[3];
+  for (int run = 0; run < 3; ++run) {
+    RunOptions options;
+    options.out_dir = scratch("det" + std::to_string(run)).string();
+    if (run == 2) options.seed = 2;
+    const auto outcome = run_scenario(*loaded.scenario, options);
+    ASSERT_TRUE(outcome.completed) << outcome.error;
+    digests[run] = read_json(options.out_dir + "/summary.json")["trace_sha256"].get<std::string>();
+    std::filesystem::remove_all(options.out_dir);
+  }
+  EXPECT_EQ(digests[0], digests[1]);
+  EXPECT_NE(digests[0], digests[2]);  // --seed changes the noise
+}
+
+TEST(ScenarioSchemaTest, ShippedScenariosValidateAgainstTheSchema) {
+  for (const auto& entry : std::filesystem::directory_iterator(source_dir() + "/hil/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_EQ(validate_with_python(source_dir() + "/schemas/scenario.schema.json", entry.path().string()), 0)
+        << entry.path();
+  }
+}
+
+TEST(ScenarioSchemaTest, SchemaRejectsWhatTheLoaderRejects) {
+  EXPECT_NE(validate_with_python(source_dir() + "/schemas/scenario.schema.json",
+                                 source_dir() + "/tests/hil_run/data/negative-speed.yaml"),
+            0);
+  EXPECT_NE(validate_with_python(source_dir() + "/schemas/scenario.schema.json",
+                                 source_dir() + "/tests/hil_run/data/tight-radius.yaml"),
+            0);
+}
+
+}  // namespace
+}  // namespace hitch::hil

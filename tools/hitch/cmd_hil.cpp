@@ -1,0 +1,54 @@
+// `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime]` (specs/hil-interface.md):
+// one HIL run. Exit 0 when the run completed (an unsafe run is data, not an error), 2 with
+// file:line: key: message for an invalid scenario, 1 when hitch itself failed.
+#include <fmt/core.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "hil/run/hil_run.hpp"
+#include "hil/scenario/scenario.hpp"
+#include "tools/hitch/command_registry.hpp"
+
+namespace {
+
+struct HilRunArguments {
+  std::string scenario;
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  bool realtime = false;
+};
+
+int run(const HilRunArguments& args) {
+  const auto loaded = hitch::hil::load_scenario_file(args.scenario);
+  if (!loaded.ok()) {
+    for (const auto& e : loaded.errors) fmt::print(stderr, "{}\n", e.to_string());
+    return 2;
+  }
+  hitch::hil::RunOptions options;
+  options.out_dir = args.out;
+  options.seed = args.seed;
+  options.realtime = args.realtime;
+  const auto outcome = hitch::hil::run_scenario(*loaded.scenario, options);
+  if (!outcome.completed) {
+    fmt::print(stderr, "hitch hil run: {}\n", outcome.error);
+    return 1;
+  }
+  fmt::print("{}\n", outcome.summary_path);
+  return 0;
+}
+
+const bool registered = hitch::cli::register_command(
+    "hil", "Hardware-in-the-loop runs against the simulated tractor-trailer", [](CLI::App& hil) {
+      hil.require_subcommand(1);
+      CLI::App* run_cmd = hil.add_subcommand("run", "Run one scenario and write summary.json, trace.csv, events.jsonl");
+      auto args = std::make_shared<HilRunArguments>();
+      run_cmd->add_option("--scenario", args->scenario, "Scenario file (YAML)")->required();
+      run_cmd->add_option("--out", args->out, "Output folder (created if needed)")->required();
+      run_cmd->add_option("--seed", args->seed, "Overrides the scenario's seed");
+      run_cmd->add_flag("--realtime", args->realtime, "Pace simulated time to the wall clock");
+      run_cmd->callback([args] { hitch::cli::set_exit_code(run(*args)); });
+    });
+
+}  // namespace
