@@ -35,20 +35,25 @@ class IpmCore {
 
   int horizon() const noexcept { return horizon_; }
 
-  // Cold start from zero. Keeps `qp` (by address), the final iterate and enough state for
-  // resolve_with_initial_state(); the caller keeps `qp` alive and unchanged until then.
+  // Cold start (x, u = 0; t = max(c(z), 1), lam = 1 / t). Keeps `qp` by address, and the
+  // final iterate, for resolve_with_initial_state(). Pre-solve rejections (non-finite data,
+  // lbu > ubu, a problem or solution of another horizon) return kNonFiniteInput or
+  // kInfeasible and leave `solution` untouched, status field included.
   SolveStatus solve(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& solution,
                     const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton) noexcept;
 
-  // Factorizes the Newton system at the kept final iterate, so that the first iteration of
-  // the next resolve_with_initial_state() is only two triangular sweeps. Returns false if
-  // there is no kept iterate (or the factorization failed).
+  // Factorizes the Newton system at the kept final iterate (preparation phase of an RTI).
+  // Returns false if there is no kept iterate (or the factorization failed).
   bool prepare_resolve(IpmNewtonSolver<NX, NU>& newton) noexcept;
 
-  // Re-solves the last QP with x_0 = initial_state, starting from the kept iterate (and the
-  // factorization of prepare_resolve(), if still current). The last QP must have had a fixed
-  // initial state; otherwise, or without a previous successful-enough solve (any status
-  // other than a pre-solve rejection), returns kNonFiniteInput and touches nothing.
+  // Feedback phase: re-solves the last QP with x_0 = initial_state from the kept iterate.
+  // After prepare_resolve(), it first takes up to 3 full steps with the kept factorization
+  // (only right-hand-side and forward sweeps: at a converged iterate that factorization is
+  // the one of the QP with its active set as equalities, and the QP is linear in x_0); if
+  // they converge the solve is done. If a bound changes status, it restores the kept
+  // iterate, recentres it (t, lam >= 1e-3) and runs ordinary interior point iterations. The
+  // last QP must have had a fixed initial state and must still be alive and unchanged;
+  // otherwise, or before any solve, returns kNonFiniteInput and touches nothing.
   SolveStatus resolve_with_initial_state(const VecX& initial_state, QpSolution<NX, NU>& solution,
                                          const SolveBudget& budget,
                                          IpmNewtonSolver<NX, NU>& newton) noexcept;
@@ -65,8 +70,12 @@ class IpmCore {
   SolveStatus check_input(const OcpQp<NX, NU>& qp, const QpSolution<NX, NU>& solution) const noexcept;
   void set_masks(const OcpQp<NX, NU>& qp) noexcept;
   void cold_start(const OcpQp<NX, NU>& qp) noexcept;
+  void recentre_for_warm_start() noexcept;
   SolveStatus iterate(const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton,
-                      QpSolution<NX, NU>& solution) noexcept;
+                      QpSolution<NX, NU>& solution, int iterations) noexcept;
+  bool tangential_step(const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton) noexcept;
+  void save_iterate() noexcept;
+  void restore_iterate() noexcept;
   Residuals compute_residuals() noexcept;
   void compute_hessian_diagonals() noexcept;
   void compute_gradients(bool corrector, double sigma_mu) noexcept;
@@ -103,6 +112,10 @@ class IpmCore {
   std::vector<VecX> hess_x_diag_, grad_x_, dx_, dpi_, dsl_, dsu_;
   std::vector<VecU> hess_u_diag_, grad_u_, du_;
   std::vector<IneqArray> dt_, dlam_, dt_aff_, dlam_aff_;
+  // The kept iterate, restored when the feedback re-solve meets a changed active set.
+  std::vector<VecX> saved_x_, saved_pi_, saved_sl_, saved_su_;
+  std::vector<VecU> saved_u_;
+  std::vector<IneqArray> saved_t_, saved_lam_;
 };
 
 extern template class IpmCore<6, 2>;

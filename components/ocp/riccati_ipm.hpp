@@ -42,4 +42,9 @@ class RiccatiIpmSolver final : public QpSolver<NX, NU> {
   RiccatiRecursion<NX, NU> recursion_;
 };
 
+extern template class RiccatiIpmSolver<6, 2>;
+extern template class RiccatiIpmSolver<6, 1>;
+extern template class RiccatiIpmSolver<3, 1>;
+extern template class RiccatiIpmSolver<9, 2>;
+
 }  // namespace hitch::ocp
