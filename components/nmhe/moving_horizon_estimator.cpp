@@ -1,0 +1,354 @@
+// The one instantiation of the OCP solver for the estimator's problem, and the estimator.
+#include "components/nmhe/moving_horizon_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "components/nmhe/measurement_screen.hpp"
+#include "components/ocp/ocp_solver_impl.hpp"
+
+template class hitch::ocp::OcpSolver<hitch::nmhe::NmheProblem>;
+
+namespace hitch::nmhe {
+
+namespace {
+
+using Parameters = NmheModel::Parameters;
+
+ocp::OcpSettings<NmheProblem> solver_settings(const NmheSettings& s) {
+  ocp::OcpSettings<NmheProblem> out;
+  out.horizon = s.horizon;
+  out.interval_s = s.interval_s;
+  out.integrator_substeps = s.integrator_substeps;
+  // Unit weights: the per-node square-root weights are in the outputs (nmhe_model.hpp).
+  out.stage_weight.setOnes();
+  out.terminal_weight.setOnes();
+  // No inequalities: the slips are bounded by their logit map and the steering inputs by
+  // the screening of their measurements, so each QP is one Riccati solve.
+  out.input_lower.setConstant(-ocp::kInfinity);
+  out.input_upper.setConstant(ocp::kInfinity);
+  out.state_lower.setConstant(-ocp::kInfinity);
+  out.state_upper.setConstant(ocp::kInfinity);
+  out.initial_state_fixed = false;
+  return out;
+}
+
+const NmheSettings& checked(const NmheSettings& settings) {
+  const std::string problem = validate(settings);
+  if (!problem.empty()) throw std::invalid_argument("NmheSettings: " + problem);
+  return settings;
+}
+
+Parameters node_parameters(const NodeMeasurement& node) noexcept {
+  Parameters p;
+  p << node.speed_mps, node.hitch_angle_rad, node.sqrt_weight;
+  return p;
+}
+
+double drms(const Covariance& p, int first) noexcept { return std::sqrt(p(first, first) + p(first + 1, first + 1)); }
+
+}  // namespace
+
+MovingHorizonEstimator::MovingHorizonEstimator(const NmheSettings& settings, const model::VehicleGeometry& geometry)
+    : settings_(checked(settings)),
+      model_(geometry, SlipMap{settings_.slip_min, settings_.slip_max}),
+      integrator_(model_, settings_.interval_s, settings_.integrator_substeps),
+      solver_(model_, solver_settings(settings_)),
+      nodes_(static_cast<std::size_t>(settings_.horizon) + 1) {
+  rti_.max_iterations = 1;  // real-time iteration: one Gauss-Newton step per tick
+  rti_.step_tolerance = 0.0;
+  rti_.shift_first = true;
+  rti_.qp_budget.max_iterations = settings_.qp_max_iterations;
+  rti_.qp_budget.tolerance = settings_.qp_tolerance;
+  const double dt = settings_.interval_s;
+  const double pos = settings_.position_process_std_m * settings_.position_process_std_m * dt;
+  const double yaw = settings_.yaw_process_std_rad * settings_.yaw_process_std_rad * dt;
+  process_variance_ << pos, pos, yaw, pos, pos, yaw, 0.0, 0.0, 0.0;
+}
+
+// The slip random walk in logit coordinates at the current estimate, capped near the bounds.
+void MovingHorizonEstimator::update_logit_process_variance(const NmheVector& window_state) noexcept {
+  const double dt = settings_.interval_s;
+  const double slip_variance = settings_.slip_process_std * settings_.slip_process_std * dt;
+  const double cap = settings_.max_logit_process_std * settings_.max_logit_process_std * dt;
+  for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) {
+    const double d = model_.slip_map().derivative(window_state(i));
+    process_variance_(i) = d * d * cap > slip_variance ? slip_variance / (d * d) : cap;
+  }
+}
+
+NmheVector MovingHorizonEstimator::to_window(const NmheVector& state) const noexcept {
+  NmheVector out = state;
+  for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) out(i) = model_.slip_map().logit(state(i));
+  return out;
+}
+
+Covariance MovingHorizonEstimator::to_window_covariance(const NmheVector& window_state, const NmheVector& std_dev) const noexcept {
+  NmheVector window_std = std_dev;
+  for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) {
+    window_std(i) = std_dev(i) / std::max(model_.slip_map().derivative(window_state(i)), 1e-6);
+  }
+  return window_std.cwiseProduct(window_std).asDiagonal();
+}
+
+NodeMeasurement MovingHorizonEstimator::make_node(const MeasurementFrame& frame) noexcept {
+  NodeMeasurement node;
+  const double s_gps = 1.0 / settings_.gps_std_m;
+  if (frame.tractor_gps) {
+    node.value.segment<2>(kResidualTractorX) << frame.tractor_gps->x_m, frame.tractor_gps->y_m;
+    node.sqrt_weight.segment<2>(kResidualTractorX).setConstant(s_gps);
+  }
+  if (frame.trailer_gps) {
+    node.value.segment<2>(kResidualTrailerX) << frame.trailer_gps->x_m, frame.trailer_gps->y_m;
+    node.sqrt_weight.segment<2>(kResidualTrailerX).setConstant(s_gps);
+  }
+  const double s_held = 1.0 / settings_.held_steering_std_rad;
+  if (frame.tractor_steering_rad) held_tractor_steering_rad_ = *frame.tractor_steering_rad;
+  if (frame.trailer_steering_rad) held_trailer_steering_rad_ = *frame.trailer_steering_rad;
+  node.value(kResidualTractorSteering) = held_tractor_steering_rad_;
+  node.value(kResidualTrailerSteering) = held_trailer_steering_rad_;
+  node.sqrt_weight(kResidualTractorSteering) = frame.tractor_steering_rad ? 1.0 / settings_.tractor_steering_std_rad : s_held;
+  node.sqrt_weight(kResidualTrailerSteering) = frame.trailer_steering_rad ? 1.0 / settings_.trailer_steering_std_rad : s_held;
+  if (frame.speed_mps) held_speed_mps_ = *frame.speed_mps;
+  if (frame.hitch_angle_rad) held_hitch_angle_rad_ = *frame.hitch_angle_rad;
+  node.speed_mps = held_speed_mps_;
+  node.hitch_angle_rad = held_hitch_angle_rad_;
+  return node;
+}
+
+// A fix is a jump when it is improbable under the predicted covariance and also far in metres
+// (the second test keeps an overconfident covariance from rejecting good fixes).
+void MovingHorizonEstimator::gate_fixes(MeasurementFrame& frame) noexcept {
+  const auto n = static_cast<std::size_t>(settings_.horizon);
+  const NmheVector& newest = solver_.states()[n];
+  NmheVector predicted;
+  NmheModel::StateJacobian a;
+  NmheModel::InputJacobian b;
+  integrator_.step_with_sensitivities(newest, solver_.inputs()[n - 1], node_parameters(nodes_[n]), predicted, a, b);
+  Covariance covariance = current_covariance_;
+  propagate(a, b, nodes_[n], process_variance_, covariance);
+  const double gps_variance = settings_.gps_std_m * settings_.gps_std_m;
+  const double gate = settings_.outlier_gate_sigma * settings_.outlier_gate_sigma;
+  auto is_jump = [&](const PlanarFix& fix, int first) {
+    const Eigen::Vector2d innovation(fix.x_m - predicted(first), fix.y_m - predicted(first + 1));
+    const Eigen::Matrix2d spread = covariance.block<2, 2>(first, first) + gps_variance * Eigen::Matrix2d::Identity();
+    const double mahalanobis2 = innovation.dot(spread.ldlt().solve(innovation));
+    return !(mahalanobis2 <= gate) && innovation.norm() > settings_.outlier_min_jump_m;
+  };
+  RejectionCounts& counts = estimate_.rejected_this_frame;
+  if (frame.tractor_gps && is_jump(*frame.tractor_gps, kTractorX)) {
+    frame.tractor_gps.reset();
+    ++counts.gps_outlier;
+  }
+  if (frame.trailer_gps && is_jump(*frame.trailer_gps, kTrailerX)) {
+    frame.trailer_gps.reset();
+    ++counts.gps_outlier;
+  }
+}
+
+void MovingHorizonEstimator::load_window() noexcept {
+  const int n = settings_.horizon;
+  for (int k = 0; k <= n; ++k) {
+    const NodeMeasurement& node = nodes_[static_cast<std::size_t>(k)];
+    solver_.set_parameters(k, node_parameters(node));
+    const NodeVector reference = node.sqrt_weight.cwiseProduct(node.value);
+    if (k < n) {
+      solver_.set_stage_reference(k, reference);
+    } else {
+      solver_.set_terminal_reference(reference.head<kPositionResiduals>());
+    }
+  }
+  // The solver takes a diagonal prior weight: the inverse marginal variances, which keep the
+  // arrival cost no more confident than the EKF covariance (sdd.md, NMHE-004).
+  const NmheVector weight = prior_covariance_.diagonal().cwiseMax(1e-12).cwiseInverse();
+  solver_.set_prior(prior_mean_, weight);
+}
+
+bool MovingHorizonEstimator::start_window(const NmheVector& state, const Covariance& covariance,
+                                          const MeasurementFrame& frame, double time_s) noexcept {
+  const auto n = static_cast<std::size_t>(settings_.horizon);
+  // The window begins as a fictive standstill at the start pose: no fixes, v = 0, so every
+  // node equals the start and real nodes replace the fictive ones tick by tick.
+  const NodeMeasurement newest = make_node(frame);
+  for (std::size_t k = 0; k < n; ++k) {
+    nodes_[k] = newest;
+    nodes_[k].sqrt_weight.head<kPositionResiduals>().setZero();
+    nodes_[k].speed_mps = 0.0;
+  }
+  nodes_[n] = newest;
+  prior_mean_ = state;
+  prior_covariance_ = covariance;
+  load_window();
+  const NmheModel::Input steering(held_tractor_steering_rad_, held_trailer_steering_rad_);
+  if (solver_.initialize(state, steering) != ocp::SolveStatus::kSuccess) return false;
+  current_covariance_ = covariance;
+  update_with_fixes(nodes_[n], current_covariance_);
+  initialized_ = true;
+  large_step_ticks_ = 0;
+  if (frame.tractor_gps) {
+    have_tractor_fix_ = true;
+    last_tractor_fix_s_ = time_s;
+  }
+  if (frame.trailer_gps) {
+    have_trailer_fix_ = true;
+    last_trailer_fix_s_ = time_s;
+  }
+  estimate_.qp_status = ocp::SolveStatus::kSuccess;
+  estimate_.step_norm = 0.0;
+  return true;
+}
+
+bool MovingHorizonEstimator::initialize(const NmheVector& state, const NmheVector& std_dev, double time_s) noexcept {
+  if (!state.allFinite() || !std_dev.allFinite() || (std_dev.array() <= 0.0).any() || !std::isfinite(time_s)) {
+    return false;
+  }
+  const NmheVector window_state = to_window(state);
+  if (!start_window(window_state, to_window_covariance(window_state, std_dev), MeasurementFrame{}, time_s)) {
+    return false;
+  }
+  have_time_ = true;
+  last_time_s_ = time_s;
+  estimate_.rejected_this_frame = {};
+  publish(time_s);
+  return true;
+}
+
+const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, double time_s) noexcept {
+  estimate_.rejected_this_frame = {};
+  RejectionCounts& counts = estimate_.rejected_this_frame;
+  if (!std::isfinite(time_s) || (have_time_ && time_s <= last_time_s_)) {
+    ++counts.bad_time;
+    ++estimate_.rejected_total.bad_time;
+    estimate_.measurement_rejected = true;
+    estimate_.gps_outlier_rejected = false;
+    estimate_.status = NmheStatus::kRejectedFrame;
+    return estimate_;
+  }
+  have_time_ = true;
+  last_time_s_ = time_s;
+  MeasurementFrame screened = screen_measurements(frame, settings_, counts);
+
+  if (!initialized_) {
+    bool started = false;
+    if (screened.tractor_gps && screened.trailer_gps) {
+      const double dx = screened.tractor_gps->x_m - screened.trailer_gps->x_m;
+      const double dy = screened.tractor_gps->y_m - screened.trailer_gps->y_m;
+      // The trailer antenna trails the tractor's: their vector is the first guess of both yaws.
+      if (std::hypot(dx, dy) > 0.5) {
+        const double yaw = std::atan2(dy, dx);
+        NmheVector state;
+        state << screened.tractor_gps->x_m, screened.tractor_gps->y_m, yaw, screened.trailer_gps->x_m,
+            screened.trailer_gps->y_m, yaw, NmheVector::Constant(settings_.initial_slip).tail<3>();
+        NmheVector std_dev;
+        const double g = settings_.gps_std_m;
+        const double yaw_std = settings_.initial_yaw_std_rad;
+        std_dev << g, g, yaw_std, g, g, yaw_std, NmheVector::Constant(settings_.initial_slip_std).tail<3>();
+        const NmheVector window_state = to_window(state);
+        started = start_window(window_state, to_window_covariance(window_state, std_dev), screened, time_s);
+      }
+    }
+    if (!started) {
+      make_node(screened);  // keep the latest exogenous and steering samples for the start
+      estimate_.status = NmheStatus::kInitializing;
+      estimate_.time_s = time_s;
+      estimate_.measurement_rejected = counts.total() > 0;
+      estimate_.gps_outlier_rejected = false;
+      estimate_.rejected_total.non_finite += counts.non_finite;
+      estimate_.rejected_total.out_of_range += counts.out_of_range;
+      return estimate_;
+    }
+    publish(time_s);
+    return estimate_;
+  }
+
+  gate_fixes(screened);
+  if (screened.tractor_gps) {
+    have_tractor_fix_ = true;
+    last_tractor_fix_s_ = time_s;
+  }
+  if (screened.trailer_gps) {
+    have_trailer_fix_ = true;
+    last_trailer_fix_s_ = time_s;
+  }
+  const auto n = static_cast<std::size_t>(settings_.horizon);
+  for (std::size_t k = 0; k < n; ++k) nodes_[k] = nodes_[k + 1];
+  nodes_[n] = make_node(screened);
+  load_window();
+
+  update_logit_process_variance(solver_.states()[n]);
+  const ocp::SqpResult<NmheModel::kInputs> result = solver_.solve_sqp_free(rti_);
+  estimate_.qp_status = result.status;
+  estimate_.step_norm = result.step_norm;
+  if (result.status != ocp::SolveStatus::kNonFiniteInput) {
+    Covariance next_prior;
+    window_covariance(solver_.last_qp(), nodes_, prior_covariance_, process_variance_, next_prior,
+                      current_covariance_);
+    prior_covariance_ = next_prior;
+  }
+  prior_mean_ = solver_.states()[1];  // the smoothed estimate of the next window's first node
+  large_step_ticks_ = result.step_norm > settings_.divergence_step ? large_step_ticks_ + 1 : 0;
+  publish(time_s);
+  return estimate_;
+}
+
+void MovingHorizonEstimator::publish(double time_s) noexcept {
+  const auto n = static_cast<std::size_t>(settings_.horizon);
+  Estimate& e = estimate_;
+  RejectionCounts& counts = e.rejected_this_frame;
+  e.rejected_total.non_finite += counts.non_finite;
+  e.rejected_total.out_of_range += counts.out_of_range;
+  e.rejected_total.gps_outlier += counts.gps_outlier;
+  e.measurement_rejected = counts.total() > 0;
+  e.gps_outlier_rejected = counts.gps_outlier > 0;
+  e.time_s = time_s;
+
+  const NmheVector& newest = solver_.states()[n];
+  NmheVector state = newest;
+  e.std_dev = current_covariance_.diagonal().cwiseMax(0.0).cwiseSqrt();
+  for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) {
+    state(i) = model_.slip_map().slip(newest(i));
+    e.std_dev(i) *= model_.slip_map().derivative(newest(i));
+  }
+  e.state = state;
+  // Bounds of the estimate: slips (held by construction, checked all the same), and the
+  // bodies' separation and relative yaw that the drawbar allows.
+  const double separation_m = std::hypot(state(kTractorX) - state(kTrailerX), state(kTractorY) - state(kTrailerY));
+  const double yaw_difference_rad = std::remainder(state(kTractorYaw) - state(kTrailerYaw), 2.0 * std::numbers::pi);
+  bool outside = !(separation_m >= settings_.min_body_separation_m && separation_m <= settings_.max_body_separation_m) ||
+                 !(std::abs(yaw_difference_rad) <= settings_.max_abs_yaw_difference_rad);
+  for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) {
+    outside = outside || !(state(i) >= settings_.slip_min && state(i) <= settings_.slip_max);
+  }
+  e.tractor_position_drms_m = drms(current_covariance_, kTractorX);
+  e.trailer_position_drms_m = drms(current_covariance_, kTrailerX);
+  e.speed_mps = held_speed_mps_;
+  e.hitch_angle_rad = held_hitch_angle_rad_;
+  const NmheModel::Input& steering = solver_.inputs()[n - 1];
+  e.tractor_steering_rad = steering(0);
+  e.trailer_steering_rad = steering(1);
+  e.tractor_fix_age_s = have_tractor_fix_ ? time_s - last_tractor_fix_s_ : std::numeric_limits<double>::infinity();
+  e.trailer_fix_age_s = have_trailer_fix_ ? time_s - last_trailer_fix_s_ : std::numeric_limits<double>::infinity();
+  e.dead_reckoning = !(e.tractor_fix_age_s < settings_.dead_reckoning_after_s) ||
+                     !(e.trailer_fix_age_s < settings_.dead_reckoning_after_s);
+  double max_steering = 0.0;
+  for (const NmheModel::Input& u : solver_.inputs()) max_steering = std::max(max_steering, std::abs(u(0)));
+  e.kappa_excited = max_steering >= settings_.kappa_excitation_rad;
+
+  const bool solver_failed = e.qp_status == ocp::SolveStatus::kNonFiniteInput ||
+                             e.qp_status == ocp::SolveStatus::kNonFiniteResult ||
+                             e.qp_status == ocp::SolveStatus::kInfeasible || !newest.allFinite() ||
+                             !current_covariance_.allFinite();
+  if (solver_failed) {
+    e.status = NmheStatus::kSolverFailed;
+  } else if (large_step_ticks_ >= settings_.divergence_ticks) {
+    e.status = NmheStatus::kNotConverging;
+  } else if (outside) {
+    e.status = NmheStatus::kBoundViolation;
+  } else {
+    e.status = NmheStatus::kOk;
+  }
+}
+
+}  // namespace hitch::nmhe

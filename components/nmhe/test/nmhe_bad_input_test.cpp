@@ -1,0 +1,161 @@
+// Bad input never reaches the estimate: non-finite and out-of-range measurements, bad frame
+// times, bad settings; and the statuses that report a degraded estimate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "components/nmhe/measurement_screen.hpp"
+#include "components/nmhe/test/nmhe_harness.hpp"
+
+namespace hitch::nmhe {
+namespace {
+
+using testing::Drive;
+using testing::kDeg;
+using testing::Lockstep;
+using testing::TrueSlips;
+
+constexpr Drive kStraight{0.0, 0.0, 1.0};
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void converge(Lockstep& run) {
+  run.start_with_errors(0.0, 0.0, 0.9);
+  for (int i = 0; i < 60; ++i) run.tick(kStraight);
+}
+
+TEST(NmheBadInputTest, NonFiniteMeasurementOfEveryChannelIsRejectedAndCounted) {
+  Lockstep run(TrueSlips{}, 21);
+  converge(run);
+  const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) {
+    f.tractor_gps->x_m = kNan;
+    f.trailer_gps->y_m = kInf;
+    f.speed_mps = kNan;
+    f.tractor_steering_rad = -kInf;
+    f.trailer_steering_rad = kNan;
+    f.hitch_angle_rad = kNan;
+  });
+  EXPECT_EQ(e.rejected_this_frame.non_finite, 6u);
+  EXPECT_EQ(e.rejected_total.non_finite, 6u);
+  EXPECT_TRUE(e.measurement_rejected);
+  EXPECT_EQ(e.status, NmheStatus::kOk);
+  EXPECT_TRUE(e.state.allFinite());
+  EXPECT_TRUE(e.std_dev.allFinite());
+  EXPECT_DOUBLE_EQ(e.tractor_fix_age_s, run.nmhe.settings().interval_s);  // the fix was not used
+  EXPECT_LT(run.tractor_position_error_m(), 0.06);
+}
+
+TEST(NmheBadInputTest, OutOfRangeMeasurementsAreRejectedAndCounted) {
+  Lockstep run(TrueSlips{}, 22);
+  converge(run);
+  const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) {
+    f.tractor_gps->x_m = 1e7;
+    f.speed_mps = 50.0;
+    f.tractor_steering_rad = 60.0 * kDeg;
+    f.trailer_steering_rad = -45.0 * kDeg;
+    f.hitch_angle_rad = 120.0 * kDeg;
+  });
+  EXPECT_EQ(e.rejected_this_frame.out_of_range, 5u);
+  EXPECT_EQ(e.rejected_this_frame.non_finite, 0u);
+  EXPECT_NE(e.speed_mps, 50.0);
+  EXPECT_LT(std::abs(e.tractor_steering_rad), 0.1);
+  EXPECT_LT(run.tractor_position_error_m(), 0.06);
+  EXPECT_EQ(e.status, NmheStatus::kOk);
+}
+
+TEST(NmheBadInputTest, ScreenKeepsValidChannelsAndDropsOnlyTheBadOne) {
+  MeasurementFrame frame;
+  frame.tractor_gps = PlanarFix{1.0, 2.0};
+  frame.speed_mps = kNan;
+  frame.hitch_angle_rad = 0.1;
+  RejectionCounts counts;
+  const MeasurementFrame screened = screen_measurements(frame, NmheSettings{}, counts);
+  ASSERT_TRUE(screened.tractor_gps.has_value());
+  EXPECT_EQ(screened.tractor_gps->y_m, 2.0);
+  EXPECT_FALSE(screened.speed_mps.has_value());
+  EXPECT_EQ(screened.hitch_angle_rad, 0.1);
+  EXPECT_EQ(counts.non_finite, 1u);
+  EXPECT_EQ(counts.total(), 1u);
+}
+
+TEST(NmheBadInputTest, FrameWithTimeNotAfterTheLastIsRejected) {
+  Lockstep run(TrueSlips{}, 23);
+  converge(run);
+  const NmheVector before = run.nmhe.estimate().state;
+  const Estimate& same = run.nmhe.update(run.sim.measure(), run.time_s);
+  EXPECT_EQ(same.status, NmheStatus::kRejectedFrame);
+  EXPECT_EQ(same.rejected_this_frame.bad_time, 1u);
+  EXPECT_EQ(same.state, before);
+  const Estimate& nan_time = run.nmhe.update(run.sim.measure(), kNan);
+  EXPECT_EQ(nan_time.status, NmheStatus::kRejectedFrame);
+  EXPECT_EQ(nan_time.rejected_total.bad_time, 2u);
+  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kOk);
+}
+
+TEST(NmheBadInputTest, WaitsForValidFixesOfBothBodiesBeforeEstimating) {
+  MovingHorizonEstimator nmhe;
+  MeasurementFrame frame;
+  frame.tractor_gps = PlanarFix{1.0, 0.0};
+  frame.trailer_gps = PlanarFix{kNan, 0.0};
+  EXPECT_EQ(nmhe.update(frame, 0.05).status, NmheStatus::kInitializing);
+  EXPECT_EQ(nmhe.estimate().rejected_total.non_finite, 1u);
+  frame.trailer_gps = PlanarFix{-1.6, 0.0};
+  EXPECT_EQ(nmhe.update(frame, 0.10).status, NmheStatus::kOk);
+  EXPECT_NEAR(nmhe.estimate().state(kTractorYaw), 0.0, 1e-12);
+  EXPECT_NEAR(nmhe.estimate().state(kLongitudinalSlip), 0.9, 1e-9);
+}
+
+TEST(NmheBadInputTest, InitializeRefusesNonFiniteOrNonPositiveInput) {
+  MovingHorizonEstimator nmhe;
+  NmheVector x = NmheVector::Constant(0.5);
+  NmheVector std_dev = NmheVector::Constant(0.1);
+  x(kTractorYaw) = kNan;
+  EXPECT_FALSE(nmhe.initialize(x, std_dev, 0.0));
+  x(kTractorYaw) = 0.0;
+  std_dev(kTrailerYaw) = 0.0;
+  EXPECT_FALSE(nmhe.initialize(x, std_dev, 0.0));
+  EXPECT_FALSE(nmhe.initialized());
+}
+
+TEST(NmheBadInputTest, InvalidSettingsAreRefusedAtConstruction) {
+  NmheSettings settings;
+  settings.horizon = 1;
+  EXPECT_FALSE(validate(settings).empty());
+  EXPECT_THROW(MovingHorizonEstimator{settings}, std::invalid_argument);
+  settings = NmheSettings{};
+  settings.gps_std_m = -1.0;
+  EXPECT_FALSE(validate(settings).empty());
+  settings = NmheSettings{};
+  settings.initial_slip = 1.0;  // on the bound: no logit
+  EXPECT_FALSE(validate(settings).empty());
+  EXPECT_TRUE(validate(NmheSettings{}).empty());
+}
+
+TEST(NmheBadInputTest, EstimateOutsideItsBoundsIsReported) {
+  // Started with the trailer 10 m from the tractor and no fixes to correct it.
+  Lockstep run(TrueSlips{}, 24);
+  NmheVector x;
+  x << run.sim.state(), 0.9, 0.9, 0.9;
+  x(kTrailerX) -= 10.0;
+  NmheVector std_dev = NmheVector::Constant(0.05);
+  ASSERT_TRUE(run.nmhe.initialize(x, std_dev, 0.0));
+  EXPECT_EQ(run.nmhe.estimate().status, NmheStatus::kBoundViolation);
+  const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) { f.trailer_gps.reset(); });
+  EXPECT_EQ(e.status, NmheStatus::kBoundViolation);
+}
+
+TEST(NmheBadInputTest, LargeStepsForSeveralTicksAreReportedAsNotConverging) {
+  NmheSettings settings;
+  settings.divergence_step = 1e-9;  // every step counts as large
+  settings.divergence_ticks = 3;
+  Lockstep run(TrueSlips{}, 25, settings);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kOk);
+  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kOk);
+  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kNotConverging);
+}
+
+}  // namespace
+}  // namespace hitch::nmhe

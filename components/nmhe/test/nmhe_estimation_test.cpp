@@ -1,0 +1,224 @@
+// The estimator on the simulated vehicle (paper model, known slips, sensor noise with a fixed
+// seed, 1-degree angle quantization): yaw without yaw sensors, slips where observable, GPS
+// dropout and jumps, and no heap use on the update path.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "components/nmhe/test/nmhe_harness.hpp"
+#include "tests/support/allocation_counter.hpp"
+
+namespace hitch::nmhe {
+namespace {
+
+using testing::Drive;
+using testing::Lockstep;
+using testing::TrueSlips;
+
+constexpr Drive kStraight{0.0, 0.0, 1.0};
+constexpr Drive kArc{0.25, 0.15, 1.0};
+
+// Ticks until `seconds` have passed, returning the largest |yaw error| of both bodies over
+// the last `window_s` of them.
+struct YawErrors {
+  double tractor_rad = 0.0;
+  double trailer_rad = 0.0;
+};
+YawErrors drive_for(Lockstep& run, const Drive& drive, double seconds, double window_s) {
+  YawErrors worst;
+  const int ticks = static_cast<int>(std::lround(seconds / run.nmhe.settings().interval_s));
+  const int from = ticks - static_cast<int>(std::lround(window_s / run.nmhe.settings().interval_s));
+  for (int i = 0; i < ticks; ++i) {
+    run.tick(drive);
+    if (i >= from) {
+      worst.tractor_rad = std::max(worst.tractor_rad, std::abs(run.tractor_yaw_error_rad()));
+      worst.trailer_rad = std::max(worst.trailer_rad, std::abs(run.trailer_yaw_error_rad()));
+    }
+  }
+  return worst;
+}
+
+TEST(NmheEstimationTest, InitialisesFromFirstFixesOfBothBodies) {
+  Lockstep run(TrueSlips{}, 1);
+  const Estimate& e = run.tick(kStraight);
+  ASSERT_EQ(e.status, NmheStatus::kOk);
+  EXPECT_LT(run.tractor_position_error_m(), 0.1);
+  EXPECT_LT(run.trailer_position_error_m(), 0.1);
+  // Driving straight along x: the trailer-to-tractor vector gives the yaw.
+  EXPECT_LT(std::abs(run.tractor_yaw_error_rad()), 0.05);
+}
+
+TEST(NmheEstimationTest, ConvergesToTrueYawOfBothBodiesWithoutYawMeasurements) {
+  Lockstep run(TrueSlips{}, 2);
+  run.start_with_errors(0.3, -0.25, 0.9);
+  drive_for(run, kStraight, 3.0, 0.0);
+  const YawErrors straight = drive_for(run, kStraight, 3.0, 2.0);
+  EXPECT_LT(straight.tractor_rad, 0.06);
+  EXPECT_LT(straight.trailer_rad, 0.08);
+  const YawErrors arc = drive_for(run, kArc, 8.0, 3.0);
+  EXPECT_LT(arc.tractor_rad, 0.06);
+  EXPECT_LT(arc.trailer_rad, 0.08);
+  EXPECT_EQ(run.nmhe.estimate().status, NmheStatus::kOk);
+}
+
+TEST(NmheEstimationTest, SlipEstimatesConvergeOnArc) {
+  const TrueSlips truth{0.9, 0.8, 0.85};
+  Lockstep run(truth, 3);
+  run.start_with_errors(0.0, 0.0, 0.6);
+  drive_for(run, kArc, 30.0, 0.0);
+  double mu = 0.0, kappa = 0.0, eta = 0.0;
+  const int samples = 100;  // the last 5 s, to average the sensor noise
+  for (int i = 0; i < samples; ++i) {
+    const Estimate& e = run.tick(kArc);
+    mu += e.state(kLongitudinalSlip) / samples;
+    kappa += e.state(kTractorSideSlip) / samples;
+    eta += e.state(kTrailerSideSlip) / samples;
+  }
+  EXPECT_NEAR(mu, truth.mu, 0.03);
+  EXPECT_NEAR(kappa, truth.kappa, 0.06);
+  EXPECT_NEAR(eta, truth.eta, 0.1);
+  EXPECT_TRUE(run.nmhe.estimate().kappa_excited);
+}
+
+TEST(NmheEstimationTest, KappaIsHeldByArrivalCostOnStraightLine) {
+  // tan(kappa delta_t) with delta_t ~ 0: no information on kappa. The arrival cost keeps it
+  // where it was and its standard deviation does not shrink.
+  Lockstep run(TrueSlips{0.9, 0.6, 0.85}, 4);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  run.tick(kStraight);
+  const double kappa_start = run.nmhe.estimate().state(kTractorSideSlip);
+  const double kappa_std_start = run.nmhe.estimate().std_dev(kTractorSideSlip);
+  double largest_change = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const Estimate& e = run.tick(kStraight);
+    largest_change = std::max(largest_change, std::abs(e.state(kTractorSideSlip) - kappa_start));
+    EXPECT_FALSE(e.kappa_excited);
+  }
+  EXPECT_LT(largest_change, 0.05);
+  EXPECT_GE(run.nmhe.estimate().std_dev(kTractorSideSlip), 0.9 * kappa_std_start);
+  EXPECT_NEAR(run.nmhe.estimate().state(kLongitudinalSlip), 0.9, 0.05);  // mu is observable here
+}
+
+TEST(NmheEstimationTest, SlipEstimatesStayWithinBoundsWithTrueSlipsAtTheBound) {
+  Lockstep run(TrueSlips{1.0, 1.0, 1.0}, 5);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  for (int i = 0; i < 600; ++i) {
+    const Estimate& e = run.tick(i < 200 ? kStraight : kArc);
+    for (int s = kLongitudinalSlip; s <= kTrailerSideSlip; ++s) {
+      ASSERT_GE(e.state(s), 0.25) << "tick " << i;
+      ASSERT_LE(e.state(s), 1.0) << "tick " << i;
+    }
+    ASSERT_EQ(e.status, NmheStatus::kOk) << "tick " << i;
+  }
+  EXPECT_GT(run.nmhe.estimate().state(kLongitudinalSlip), 0.95);
+}
+
+TEST(NmheEstimationTest, GpsDropoutDeadReckonsWithGrowingUncertaintyAndRecovers) {
+  Lockstep run(TrueSlips{}, 6);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  drive_for(run, kArc, 15.0, 0.0);
+  ASSERT_LT(run.nmhe.estimate().tractor_position_drms_m, 0.05);
+  double previous_tractor = run.nmhe.estimate().tractor_position_drms_m;
+  double previous_trailer = run.nmhe.estimate().trailer_position_drms_m;
+  const auto no_fixes = [](MeasurementFrame& f) {
+    f.tractor_gps.reset();
+    f.trailer_gps.reset();
+  };
+  for (int i = 0; i < 60; ++i) {  // 3 s
+    const Estimate& e = run.tick(kArc, no_fixes);
+    EXPECT_GT(e.tractor_position_drms_m, previous_tractor) << "tick " << i;
+    EXPECT_GT(e.trailer_position_drms_m, previous_trailer) << "tick " << i;
+    previous_tractor = e.tractor_position_drms_m;
+    previous_trailer = e.trailer_position_drms_m;
+    if (i >= 3) {
+      EXPECT_TRUE(e.dead_reckoning) << "tick " << i;
+    }
+    EXPECT_EQ(e.status, NmheStatus::kOk);
+    // Within a bound, and the reported uncertainty covers the error.
+    EXPECT_LT(run.tractor_position_error_m(), 0.5);
+    EXPECT_LT(run.trailer_position_error_m(), 0.5);
+    EXPECT_LT(run.tractor_position_error_m(), 3.0 * e.tractor_position_drms_m + 0.03);
+    EXPECT_LT(run.trailer_position_error_m(), 3.0 * e.trailer_position_drms_m + 0.03);
+  }
+  EXPECT_GT(previous_tractor, 0.1);
+  EXPECT_NEAR(run.nmhe.estimate().tractor_fix_age_s, 3.0, 1e-9);
+  drive_for(run, kArc, 2.0, 0.0);
+  const Estimate& recovered = run.nmhe.estimate();
+  EXPECT_FALSE(recovered.dead_reckoning);
+  EXPECT_EQ(recovered.rejected_total.gps_outlier, 0u);  // the returning fixes were accepted
+  EXPECT_LT(recovered.tractor_position_drms_m, 0.05);
+  EXPECT_LT(run.tractor_position_error_m(), 0.06);
+  EXPECT_LT(run.trailer_position_error_m(), 0.06);
+}
+
+TEST(NmheEstimationTest, GpsJumpOfFiveMetresIsRejectedAndReported) {
+  Lockstep run(TrueSlips{}, 7);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  drive_for(run, kStraight, 5.0, 0.0);
+  const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) { f.tractor_gps->x_m += 5.0; });
+  EXPECT_TRUE(e.gps_outlier_rejected);
+  EXPECT_TRUE(e.measurement_rejected);
+  EXPECT_EQ(e.rejected_this_frame.gps_outlier, 1u);
+  EXPECT_EQ(e.rejected_total.gps_outlier, 1u);
+  EXPECT_LT(run.tractor_position_error_m(), 0.06);
+  const Estimate& next = run.tick(kStraight);
+  EXPECT_FALSE(next.gps_outlier_rejected);
+  EXPECT_EQ(next.rejected_total.gps_outlier, 1u);
+}
+
+TEST(NmheEstimationTest, PersistentGpsJumpIsNeverFollowed) {
+  Lockstep run(TrueSlips{}, 8);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  drive_for(run, kStraight, 5.0, 0.0);
+  for (int i = 0; i < 20; ++i) {  // 1 s of a receiver reporting 5 m aside
+    const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) { f.trailer_gps->y_m += 5.0; });
+    EXPECT_TRUE(e.gps_outlier_rejected);
+    EXPECT_LT(run.trailer_position_error_m(), 0.2);
+  }
+  EXPECT_EQ(run.nmhe.estimate().rejected_total.gps_outlier, 20u);
+  EXPECT_TRUE(run.nmhe.estimate().dead_reckoning);
+}
+
+TEST(NmheEstimationTest, MeasurementsAtTheirOwnRatesAreUsedWhereTheyArrive) {
+  // Steering and hitch angle at 10 Hz, GPS at 20 Hz; the other ticks carry no such sample.
+  Lockstep run(TrueSlips{}, 9);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  int tick = 0;
+  const auto slow_angles = [&tick](MeasurementFrame& f) {
+    if (tick++ % 2 == 1) {
+      f.tractor_steering_rad.reset();
+      f.trailer_steering_rad.reset();
+      f.hitch_angle_rad.reset();
+    }
+  };
+  for (int i = 0; i < 200; ++i) run.tick(kArc, slow_angles);
+  EXPECT_EQ(run.nmhe.estimate().status, NmheStatus::kOk);
+  EXPECT_LT(run.tractor_position_error_m(), 0.05);
+  EXPECT_LT(std::abs(run.tractor_yaw_error_rad()), 0.08);
+  EXPECT_EQ(run.nmhe.estimate().rejected_total.total(), 0u);
+}
+
+TEST(NmheEstimationTest, UpdateNeverAllocates) {
+  Lockstep run(TrueSlips{}, 10);
+  run.tick(kStraight);  // initialises from the first fixes
+  drive_for(run, kArc, 1.0, 0.0);
+  std::size_t allocations = 0;
+  for (int i = 0; i < 100; ++i) {
+    run.sim.advance(run.nmhe.settings().interval_s, kArc.tractor_steering_rad, kArc.trailer_steering_rad, 1.0);
+    run.time_s += run.nmhe.settings().interval_s;
+    MeasurementFrame frame = run.sim.measure();
+    if (i >= 40 && i < 60) frame.tractor_gps.reset();  // dropout
+    if (i == 70) frame.trailer_gps->x_m += 5.0;         // jump
+    if (i == 80) frame.speed_mps = std::nan("");        // bad value
+    hitch::testing::AllocationCounter counter;
+    run.nmhe.update(frame, run.time_s);
+    allocations += counter.allocations();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(run.nmhe.estimate().rejected_total.gps_outlier, 1u);
+  EXPECT_EQ(run.nmhe.estimate().rejected_total.non_finite, 1u);
+}
+
+}  // namespace
+}  // namespace hitch::nmhe
