@@ -127,8 +127,8 @@ class OutputPort final : public OutputPortBase {
     has_committed_ = true;
     published_.store(Published{committed_, stamp_ns});
   }
+  // Touches only the cyclic thread's copy: a worker may still be writing staged_ and written_.
   bool apply_fallback(std::int64_t stamp_ns) noexcept override {
-    written_ = false;
     if (shift_ == nullptr || !has_committed_) return false;
     shift_(committed_);
     published_.store(Published{committed_, stamp_ns});

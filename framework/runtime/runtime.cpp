@@ -128,7 +128,9 @@ void Runtime::run_release(Slot& slot) noexcept {
   if (component.state() != LifecycleState::active) return;
   if (slot.worker) {
     Worker& worker = *slot.worker;
-    const bool busy = lockstep() ? now_ns_ < slot.simulated_busy_until_ns : worker.busy();
+    // In lockstep a job past its simulated cost is busy until release + cost; a job that really
+    // hung (past lockstep_wait_limit_s) is busy until it returns.
+    const bool busy = worker.busy() || (lockstep() && now_ns_ < slot.simulated_busy_until_ns);
     if (busy) {
       ++slot.health.cycle_slips;
       raise(slot, EventKind::cycle_slip, now_ns_ - slot.release_ns);
@@ -136,6 +138,8 @@ void Runtime::run_release(Slot& slot) noexcept {
       return;
     }
     if (slot.abandoned) {
+      // The abandoned job is back: its result is stale, but its true duration is telemetry.
+      slot.health.max_exec_ns = std::max(slot.health.max_exec_ns, worker.exec_ns());
       worker.acknowledge();
       for (OutputPortBase* port : component.outputs()) port->discard_staged();
       slot.abandoned = false;

@@ -136,9 +136,9 @@ TEST(DeadlineTest, RealTimeWorkerStuckInALoopNeverStallsTheCycle) {
   const ComponentHealth& health = runtime->health(*runtime->index_of("planner"));
   EXPECT_GE(health.overruns, 1u);
   EXPECT_GE(health.cycle_slips, 1u);
-  EXPECT_GE(health.max_exec_ns, 50'000'000);
+  EXPECT_GE(health.max_exec_ns, 400'000'000);  // the spin's true length, once it returned
   EXPECT_GT(health.steps, 5u);  // it came back after the spin
-  (void)planner;
+  EXPECT_GE(planner.steps_run.load(), health.steps + 1);  // the abandoned step ran but never counted
 }
 
 TEST(DeadlineTest, RealTimeWorkerSleepingPastItsBudgetGetsTheFallback) {
