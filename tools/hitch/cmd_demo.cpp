@@ -1,0 +1,98 @@
+// `hitch demo`: the paper's path in closed loop on the nominal model; prints tracking errors
+// per body on straights and curves and the solver times per controller (docs/demo.md).
+#include <fmt/core.h>
+
+#include <chrono>
+#include <string>
+
+#include "components/demo/closed_loop.hpp"
+#include "components/reference/paper_path.hpp"
+#include "tools/hitch/command_registry.hpp"
+
+namespace {
+
+// The demo is not replayed in lockstep: wall-clock solver times are what it reports.
+class SteadySolverClock final : public hitch::ocp::SolverClock {
+ public:
+  std::int64_t now_ns() const noexcept override {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+};
+
+void print_tracking_row(const char* body, const hitch::demo::BodyTracking& tracking) {
+  fmt::print("  {:<8} {:>8.2f} {:>8.2f} {:>6}   {:>8.2f} {:>8.2f} {:>6}\n", body, 100.0 * tracking.straight.mean_m,
+             100.0 * tracking.straight.max_m, tracking.straight.samples, 100.0 * tracking.curve.mean_m,
+             100.0 * tracking.curve.max_m, tracking.curve.samples);
+}
+
+struct DemoArguments {
+  std::string controller = "cooperative";
+  std::string reference = "preview";
+  double speed_mps = 1.0;
+};
+
+int run(const DemoArguments& args) {
+  using hitch::control_stack::ControllerSetKind;
+  hitch::demo::DemoOptions options;
+  if (args.controller == "cooperative") {
+    options.controller = ControllerSetKind::kCooperative;
+  } else if (args.controller == "centralized") {
+    options.controller = ControllerSetKind::kCentralized;
+  } else if (args.controller == "decentralized") {
+    options.controller = ControllerSetKind::kDecentralized;
+  } else {
+    fmt::print(stderr, "hitch demo: --controller must be cooperative, centralized or decentralized\n");
+    return 2;
+  }
+  if (args.reference == "preview") {
+    options.reference = hitch::reference::ReferenceMode::kPreview;
+  } else if (args.reference == "lookahead") {
+    options.reference = hitch::reference::ReferenceMode::kLookahead;
+  } else {
+    fmt::print(stderr, "hitch demo: --reference must be preview or lookahead\n");
+    return 2;
+  }
+  options.speed_mps = args.speed_mps;
+
+  const hitch::reference::Path path = hitch::reference::paper_path();
+  const SteadySolverClock clock;
+  const hitch::demo::DemoResult result = hitch::demo::run_demo(path, options, clock);
+  if (result.samples == 0) {
+    fmt::print(stderr, "hitch demo: {}\n", result.error);
+    return 1;
+  }
+
+  fmt::print("hitch demo: paper path ({:.1f} m), {} controller, {} reference, {:.2f} m/s, {:.0f} Hz\n",
+             path.length_m(), args.controller, args.reference, options.speed_mps,
+             1.0 / options.nmpc.interval_s);
+  fmt::print("nominal plant: RK4 {:.0f} ms steps, mu {} kappa {} eta {}, steering applied directly\n",
+             1e3 * options.plant_step_s, options.slips.longitudinal, options.slips.tractor_side,
+             options.slips.trailer_side);
+  fmt::print("{} after {} samples ({:.1f} s simulated)\n\n",
+             result.completed ? "path completed" : ("stopped: " + result.error), result.samples, result.sim_time_s);
+  fmt::print("tracking error [cm]   straight: mean      max  samples    curve: mean      max  samples\n");
+  print_tracking_row("tractor", result.tractor);
+  print_tracking_row("trailer", result.trailer);
+  fmt::print("\nsolver time per sample (prepare + feedback) [us]\n");
+  fmt::print("  {:<12} {:>8} {:>8} {:>8} {:>8}\n", "controller", "median", "p99", "max", "samples");
+  for (const auto& controller : result.controllers) {
+    fmt::print("  {:<12} {:>8.1f} {:>8.1f} {:>8.1f} {:>8}\n", controller.name, controller.solve_time.median_us,
+               controller.solve_time.p99_us, controller.solve_time.max_us, controller.solve_time.samples);
+  }
+  fmt::print("samples with a solve status other than success: {}\n", result.failed_samples);
+  return result.completed ? 0 : 1;
+}
+
+const bool registered = hitch::cli::register_command(
+    "demo", "Drive the paper's path in closed loop on the nominal model and report tracking and solver times",
+    [](CLI::App& sub) {
+      auto args = std::make_shared<DemoArguments>();
+      sub.add_option("--controller", args->controller, "cooperative | centralized | decentralized")
+          ->capture_default_str();
+      sub.add_option("--reference", args->reference, "preview | lookahead")->capture_default_str();
+      sub.add_option("--speed-mps", args->speed_mps, "planned speed [m/s]")->capture_default_str();
+      sub.callback([args] { hitch::cli::set_exit_code(run(*args)); });
+    });
+
+}  // namespace
