@@ -43,7 +43,7 @@ TEST(NmheBadInputTest, NonFiniteMeasurementOfEveryChannelIsRejectedAndCounted) {
   EXPECT_EQ(e.status, NmheStatus::kOk);
   EXPECT_TRUE(e.state.allFinite());
   EXPECT_TRUE(e.std_dev.allFinite());
-  EXPECT_DOUBLE_EQ(e.tractor_fix_age_s, run.nmhe.settings().interval_s);  // the fix was not used
+  EXPECT_NEAR(e.tractor_fix_age_s, run.nmhe.settings().interval_s, 1e-9);  // the fix was not used
   EXPECT_LT(run.tractor_position_error_m(), 0.06);
 }
 
