@@ -109,6 +109,24 @@ components:
   EXPECT_EQ(component_as<EventSink>(*runtime, "supervisor").count(EventKind::persistent_overrun), 1u);
 }
 
+TEST(DeadlineTest, LockstepJobThatReallyHangsIsBoundedByTheWaitLimit) {
+  auto runtime = make_runtime(R"(
+base_rate_hz: 100
+lockstep_wait_limit_s: 0.05
+rate_groups: [{name: hz20, divisor: 5}]
+components:
+  - {name: planner, type: planner, rate_group: hz20, budget_ms: 50, worker: true}
+)");
+  ASSERT_TRUE(runtime && runtime->activate());
+  auto& planner = component_as<Planner>(*runtime, "planner");
+  planner.spin_ms = 300;  // wall time: longer than the lockstep wait limit
+  runtime->run_lockstep(10);
+  const ComponentHealth& health = runtime->health(0);
+  EXPECT_EQ(health.overruns, 1u);
+  EXPECT_EQ(health.cycle_slips, 1u);  // still running at the release at tick 5
+  EXPECT_EQ(health.steps, 0u);
+}
+
 // Real time: 100 Hz base, a 20 Hz worker with its whole period as budget.
 constexpr const char* kRealtimeGraph = R"(
 base_rate_hz: 100
