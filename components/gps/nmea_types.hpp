@@ -22,6 +22,7 @@ enum class NmeaStatus : std::uint8_t {
   kNoStartDelimiter,  // does not begin with '$'
 };
 inline constexpr std::size_t kNmeaStatusCount = 9;
+static_assert(static_cast<std::size_t>(NmeaStatus::kNoStartDelimiter) + 1 == kNmeaStatusCount);
 
 // NMEA 0183 caps a sentence at 82 characters, but receivers' high-precision modes (Trimble's
 // 8-decimal GGA, u-blox HPNMEA) exceed it; 128 bounds the framer's buffer and still refuses
