@@ -20,8 +20,12 @@ target_compile_options(qp_test PRIVATE ${hitch_qp_gcc12_flags})
 
 # hitch_ocp (ocp helper): RK4 with sensitivities, the NLS optimal control problem, RTI and SQP.
 # Header-only templates; each NMPC problem instantiates them once in components/nmpc/.
-hitch_add_library(hitch_ocp HEADER_ONLY DEPS hitch_model Eigen3::Eigen AGGREGATE)
+hitch_add_library(hitch_ocp HEADER_ONLY DEPS hitch_model hitch_qp Eigen3::Eigen AGGREGATE)
 
 hitch_add_test(rk4_test
   SOURCES test/rk4_sensitivity_test.cpp
   DEPS hitch_ocp hitch_test_support)
+hitch_add_test(ocp_solver_test
+  SOURCES test/ocp_solver_test.cpp
+  DEPS hitch_ocp hitch_test_support nlohmann_json::nlohmann_json)
+target_compile_options(ocp_solver_test PRIVATE ${hitch_qp_gcc12_flags} $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
