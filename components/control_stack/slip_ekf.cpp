@@ -1,5 +1,7 @@
 #include "components/control_stack/slip_ekf.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 
@@ -88,7 +90,8 @@ EkfStatus SlipEkf::update(const EkfInputs& in, const GpsPositions& fix, double d
   r << rp, rp, rp, rp, config_.hitch_angle_sigma_rad * config_.hitch_angle_sigma_rad;
   Eigen::Matrix<double, kMeasurements, kMeasurements> s = h * p_ * h.transpose();
   s.diagonal() += r;
-  const Eigen::Matrix<double, 9, kMeasurements> gain = p_ * h.transpose() * s.inverse();
+  // K = P H^T S^-1, from the symmetric positive definite S: K^T = S^-1 (H P).
+  const Eigen::Matrix<double, 9, kMeasurements> gain = s.ldlt().solve(h * p_).transpose();
   z_ += gain * residual;
   // Joseph form keeps the covariance symmetric and positive semi-definite.
   const Matrix9 i_kh = Matrix9::Identity() - gain * h;

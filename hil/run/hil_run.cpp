@@ -54,15 +54,15 @@ const char* tracking_mode(ControllerKind kind) {
   return "COOPERATIVE";
 }
 
-// The start pose: on the path at s = 0 (or shifted sideways and turned by `initial`), the
-// trailer straight behind the tractor (hitch angle zero). The trailer centre sits l + L_i
-// behind the tractor's rear axle along the heading, consistent with beta = theta - psi = 0.
+// The start pose: both bodies on the path (shifted sideways and turned by `initial`), the
+// trailer straight behind the tractor (hitch angle zero): the trailer centre at the path's
+// start and the tractor's rear axle l + L_i = 2.4 m ahead of it, consistent with beta = 0.
 PlantState initial_state(const reference::Path& path, const Scenario& s, const PlantConfig& config) {
-  const auto start = path.at(0.0);
+  const double behind_m = config.geometry.drawbar_length_m + config.geometry.trailer_length_m;
+  const auto start = path.at(behind_m);
   const double heading = start.heading_rad + s.initial_heading_offset_deg * std::numbers::pi / 180.0;
   const double x = start.x_m - std::sin(start.heading_rad) * s.initial_lateral_offset_m;
   const double y = start.y_m + std::cos(start.heading_rad) * s.initial_lateral_offset_m;
-  const double behind_m = config.geometry.drawbar_length_m + config.geometry.trailer_length_m;
   PlantState state;
   state.pose << x, y, heading, x - behind_m * std::cos(heading), y - behind_m * std::sin(heading), heading;
   return state;

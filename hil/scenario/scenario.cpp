@@ -20,6 +20,10 @@ int line_of(const YAML::Node& node) {
   return mark.line < 0 ? 0 : mark.line + 1;
 }
 
+// yaml-cpp throws on the type query of a missing key's node; these ask IsDefined first.
+bool is_map(const YAML::Node& node) { return node.IsDefined() && node.IsMap(); }
+bool is_sequence(const YAML::Node& node) { return node.IsDefined() && node.IsSequence(); }
+
 const config::SchemaValidator& validator() {
   static const config::SchemaValidator instance(YAML::Load(kScenarioSchemaJson));
   return instance;
@@ -53,10 +57,10 @@ class ScenarioReader {
     read_modes(s);
     read_initial(s);
     read_plant(s);
-    if (const YAML::Node supervisor = root_["supervisor"]; supervisor.IsMap()) {
+    if (const YAML::Node supervisor = root_["supervisor"]; is_map(supervisor)) {
       s.corridor_m = number_or(supervisor, "corridor_m", 1.0);
     }
-    if (const YAML::Node faults = root_["faults"]; faults.IsSequence() && faults.size() > 0) {
+    if (const YAML::Node faults = root_["faults"]; is_sequence(faults) && faults.size() > 0) {
       fail(faults, "faults", "fault injection is not implemented in this version of hitch hil run "
                              "(the supervisor issue adds it); remove the faults to run this scenario");
     }
@@ -76,11 +80,11 @@ class ScenarioReader {
 
   void read_path(Scenario& s) {
     const YAML::Node path = root_["path"];
-    const bool preset = path.IsMap() && path["preset"].IsDefined();
-    const bool explicit_segments = path.IsMap() && path["segments"].IsDefined();
+    const bool preset = is_map(path) && path["preset"].IsDefined();
+    const bool explicit_segments = is_map(path) && path["segments"].IsDefined();
     if (!path.IsDefined() || (preset && !explicit_segments)) {
       s.segments.assign(reference::kPaperSegments.begin(), reference::kPaperSegments.end());
-      if (path.IsMap() && path["start"].IsDefined()) {
+      if (is_map(path) && path["start"].IsDefined()) {
         fail(path["start"], "path.start", "the preset paper starts at (0, 0) heading east; give segments to move it");
       }
       return;
@@ -93,7 +97,7 @@ class ScenarioReader {
       fail(path, "path", "needs preset or segments");
       return;
     }
-    if (const YAML::Node start = path["start"]; start.IsMap()) {
+    if (const YAML::Node start = path["start"]; is_map(start)) {
       s.path_start.x_m = number_or(start, "x_m", 0.0);
       s.path_start.y_m = number_or(start, "y_m", 0.0);
       s.path_start.heading_rad = number_or(start, "heading_deg", 0.0) * std::numbers::pi / 180.0;
@@ -103,13 +107,13 @@ class ScenarioReader {
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const YAML::Node segment = segments[i];
       const std::string key = "path.segments[" + std::to_string(i) + "]";
-      if (!segment.IsMap() || segment.size() != 1) {
+      if (!is_map(segment) || segment.size() != 1) {
         fail(segment, key, "must hold exactly one of line or arc");
         continue;
       }
-      if (const YAML::Node line = segment["line"]; line.IsMap()) {
+      if (const YAML::Node line = segment["line"]; is_map(line)) {
         s.segments.push_back(reference::SegmentSpec::line(line["length_m"].as<double>()));
-      } else if (const YAML::Node arc = segment["arc"]; arc.IsMap()) {
+      } else if (const YAML::Node arc = segment["arc"]; is_map(arc)) {
         const double radius_m = arc["radius_m"].as<double>();
         const double angle_deg = arc["angle_deg"].as<double>();
         if (radius_m < min_radius_m) {
@@ -143,7 +147,7 @@ class ScenarioReader {
   }
 
   void read_initial(Scenario& s) {
-    if (const YAML::Node initial = root_["initial"]; initial.IsMap()) {
+    if (const YAML::Node initial = root_["initial"]; is_map(initial)) {
       s.initial_lateral_offset_m = number_or(initial, "lateral_offset_m", 0.0);
       s.initial_heading_offset_deg = number_or(initial, "heading_offset_deg", 0.0);
     }
@@ -151,13 +155,13 @@ class ScenarioReader {
 
   void read_plant(Scenario& s) {
     const YAML::Node plant = root_["plant"];
-    if (!plant.IsMap()) return;
+    if (!is_map(plant)) return;
     s.plant.mu = number_or(plant, "mu", 0.9);
     s.plant.kappa = number_or(plant, "kappa", 0.9);
     s.plant.eta = number_or(plant, "eta", 0.9);
     s.plant.gps_sigma_m = number_or(plant, "gps_sigma_m", 0.02);
     const YAML::Node patches = plant["slip_patches"];
-    if (!patches.IsSequence()) return;
+    if (!is_sequence(patches)) return;
     for (std::size_t i = 0; i < patches.size(); ++i) {
       const YAML::Node p = patches[i];
       const std::string key = "plant.slip_patches[" + std::to_string(i) + "]";
@@ -187,7 +191,7 @@ ScenarioLoad from_loaded(const config::LoadedDocument& loaded, const std::string
   ScenarioLoad out;
   for (const auto& e : loaded.errors) out.errors.push_back({e.file, e.line, e.key, e.message});
   if (!out.errors.empty()) return out;
-  if (!loaded.document.IsMap()) {
+  if (!is_map(loaded.document)) {
     out.errors.push_back({file, 1, "", "a scenario is a YAML mapping"});
     return out;
   }
