@@ -8,7 +8,7 @@ find_package(CLI11 QUIET CONFIG)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(CycloneDDS QUIET)
-find_package(OpenSSL QUIET)
+find_package(OpenSSL REQUIRED)
 
 if(NOT TARGET CLI11::CLI11)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
