@@ -32,7 +32,7 @@ double max_abs(const Eigen::DenseBase<Derived>& v) noexcept {
 
 template <int NX, int NU>
 double IpmCore<NX, NU>::Residuals::max() const noexcept {
-  return std::max(std::max(stationarity, dynamics), std::max(inequality, complementarity));
+  return std::max(std::max(stationarity, dynamics), std::max(inequality, max_complementarity));
 }
 
 template <int NX, int NU>
@@ -197,7 +197,9 @@ typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::compute_residuals() noexcep
     res_ineq_[kk] = mask * (constraint_product(k, x_[kk], u_[kk], sl_[kk], su_[kk]) -
                             offset_[kk] - t_[kk]);
     res.inequality = std::max(res.inequality, max_abs(res_ineq_[kk]));
-    complementarity_sum += (mask * t_[kk] * lam).sum();
+    const IneqArray products = mask * t_[kk] * lam;
+    complementarity_sum += products.sum();
+    res.max_complementarity = std::max(res.max_complementarity, products.maxCoeff());
   }
   res.complementarity =
       present_inequalities_ > 0 ? complementarity_sum / present_inequalities_ : 0.0;

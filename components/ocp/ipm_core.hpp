@@ -63,7 +63,10 @@ class IpmCore {
     double stationarity = 0.0;
     double dynamics = 0.0;
     double inequality = 0.0;
-    double complementarity = 0.0;  // mean of t .* lam over the present inequalities
+    double complementarity = 0.0;      // mean of t .* lam over the present inequalities (mu)
+    // Converged means every pair complementary: with the mean alone, a nearly degenerate
+    // bound can stop the method with the primal solution still 1e-5 away.
+    double max_complementarity = 0.0;
     double max() const noexcept;
   };
 

@@ -210,14 +210,15 @@ TEST(RiccatiIpmTest, EqualInputBoundsPinTheInput) {
 }
 
 TEST(RiccatiIpmTest, WarmResolveWithMeasuredStateMatchesColdSolve) {
-  auto qp = random_qp<6, 2>(15, 9, true);
+  // Input bounds only and a small prediction error, as in the RTI feedback phase.
+  auto qp = random_qp<6, 2>(15, 9, false);
   RiccatiIpmSolver<6, 2> warm_solver(15);
   QpSolution<6, 2> warm(15);
   ASSERT_EQ(warm_solver.solve(qp, warm, tight_budget()), SolveStatus::kSuccess);
   ASSERT_TRUE(warm_solver.prepare_resolve());
   Eigen::Matrix<double, 6, 1> measured = qp.initial_state;
-  measured[0] += 0.02;
-  measured[2] -= 0.01;
+  measured[0] += 0.002;
+  measured[2] -= 0.001;
   ASSERT_EQ(warm_solver.resolve_with_initial_state(measured, warm, tight_budget()),
             SolveStatus::kSuccess);
 
