@@ -157,19 +157,42 @@ double objective_at(const OcpQp<NX, NU>& qp, const QpSolution<NX, NU>& sol) {
   return f;
 }
 
+// Largest difference over the primal solution (states, inputs, slacks): absolute.
 template <int NX, int NU>
-double max_difference(const QpSolution<NX, NU>& a, const QpSolution<NX, NU>& b) {
+double max_primal_difference(const QpSolution<NX, NU>& a, const QpSolution<NX, NU>& b) {
   double d = 0.0;
   for (std::size_t k = 0; k < a.x.size(); ++k) {
     d = std::max(d, (a.x[k] - b.x[k]).cwiseAbs().maxCoeff());
     d = std::max(d, (a.u[k] - b.u[k]).cwiseAbs().maxCoeff());
-    d = std::max(d, (a.lam_lbu[k] - b.lam_lbu[k]).cwiseAbs().maxCoeff());
-    d = std::max(d, (a.lam_ubu[k] - b.lam_ubu[k]).cwiseAbs().maxCoeff());
     d = std::max(d, (a.slack_lower[k] - b.slack_lower[k]).cwiseAbs().maxCoeff());
     d = std::max(d, (a.slack_upper[k] - b.slack_upper[k]).cwiseAbs().maxCoeff());
-    if (k < a.pi.size()) d = std::max(d, (a.pi[k] - b.pi[k]).cwiseAbs().maxCoeff());
   }
   return d;
+}
+
+// Largest difference over the multipliers, relative to max(1, |multiplier|): soft-bound
+// multipliers sit near the slack penalty (1e2 here), so an absolute 1e-8 on them would ask
+// for 1e-10 relative accuracy, beyond what a 1e-10 complementarity tolerance delivers.
+template <int NX, int NU>
+double max_dual_difference(const QpSolution<NX, NU>& a, const QpSolution<NX, NU>& b) {
+  double d = 0.0;
+  const auto rel = [](const auto& p, const auto& q) {
+    return ((p - q).array().abs() / p.array().abs().max(1.0)).maxCoeff();
+  };
+  for (std::size_t k = 0; k < a.x.size(); ++k) {
+    d = std::max(d, rel(a.lam_lbu[k], b.lam_lbu[k]));
+    d = std::max(d, rel(a.lam_ubu[k], b.lam_ubu[k]));
+    d = std::max(d, rel(a.lam_lbx[k], b.lam_lbx[k]));
+    d = std::max(d, rel(a.lam_ubx[k], b.lam_ubx[k]));
+    if (k < a.pi.size()) d = std::max(d, rel(a.pi[k], b.pi[k]));
+  }
+  return d;
+}
+
+// Both measures at once, for comparisons where either kind of difference matters.
+template <int NX, int NU>
+double max_difference(const QpSolution<NX, NU>& a, const QpSolution<NX, NU>& b) {
+  return std::max(max_primal_difference(a, b), max_dual_difference(a, b));
 }
 
 }  // namespace hitch::ocp::test
