@@ -60,7 +60,10 @@ std::uint8_t nmea_checksum(std::string_view body) noexcept {
 }
 
 NmeaParseResult parse_nmea_sentence(std::string_view line, Sentence& out) noexcept {
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
+  // One line terminator ("\r\n", "\n" or "\r") is stripped; any further control byte stays
+  // in the line and is refused below, so a garbled tail never passes as a good sentence.
+  if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   if (line.size() > kMaxSentenceChars) return {NmeaStatus::kTooLong};
 
   // Simple loops the compiler vectorises: printable ASCII, then the checksum of the body.

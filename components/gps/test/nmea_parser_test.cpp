@@ -247,3 +247,20 @@ TEST(NmeaParserTest, ParsingAllocatesNothing) {
 
 }  // namespace
 }  // namespace hitch::gps
+
+namespace hitch::gps {
+namespace {
+
+// Found by the fuzzer: only one line terminator is stripped, so a garbled tail of extra
+// carriage returns is refused instead of passing as a good sentence.
+TEST(NmeaParserTest, OneLineTerminatorIsStrippedAndExtraCarriageReturnsAreRefused) {
+  const std::string gga(kTrimbleRtkGga);
+  Sentence sentence;
+  EXPECT_EQ(parse_nmea_sentence(gga + "\r\n", sentence).status, NmeaStatus::kOk);
+  EXPECT_EQ(parse_nmea_sentence(gga + "\n", sentence).status, NmeaStatus::kOk);
+  EXPECT_NE(parse_nmea_sentence(gga + "\r\r\n", sentence).status, NmeaStatus::kOk);
+  EXPECT_NE(parse_nmea_sentence(gga + std::string(100, '\r') + "\n", sentence).status, NmeaStatus::kOk);
+}
+
+}  // namespace
+}  // namespace hitch::gps

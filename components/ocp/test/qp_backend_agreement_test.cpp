@@ -14,14 +14,18 @@ void expect_backends_agree(int horizon, unsigned seed, bool state_bounds, bool f
   auto qp = test::random_qp<NX, NU>(horizon, seed, state_bounds);
   qp.initial_state_fixed = fixed_x0;
   if (!fixed_x0) qp.stages[0].Q.diagonal().array() += 1.0;  // a prior on the free x_0
+  // 1e-9, not tighter: without FMA (the sanitizer build) the Riccati backend's Schur
+  // complements lose PD-ness to rounding on two of these QPs below about 1e-10.
   SolveBudget budget;
-  budget.tolerance = 1e-10;
+  budget.tolerance = 1e-9;
   RiccatiIpmSolver<NX, NU> riccati(horizon);
   SparseLdlIpmSolver<NX, NU> ldl(horizon);
   QpSolution<NX, NU> a(horizon);
   QpSolution<NX, NU> b(horizon);
-  ASSERT_EQ(riccati.solve(qp, a, budget), SolveStatus::kSuccess);
-  ASSERT_EQ(ldl.solve(qp, b, budget), SolveStatus::kSuccess);
+  ASSERT_EQ(riccati.solve(qp, a, budget), SolveStatus::kSuccess)
+      << "N=" << horizon << " seed=" << seed << " state bounds=" << state_bounds;
+  ASSERT_EQ(ldl.solve(qp, b, budget), SolveStatus::kSuccess)
+      << "N=" << horizon << " seed=" << seed << " state bounds=" << state_bounds;
   EXPECT_LT(test::max_primal_difference(a, b), 1e-8)
       << "N=" << horizon << " seed=" << seed << " state bounds=" << state_bounds;
   // The multipliers of a soft bound whose slack ends at its kink (violation exactly zero) are
