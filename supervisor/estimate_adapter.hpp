@@ -1,0 +1,30 @@
+#pragma once
+// Fills the supervisor's estimator and GPS-jump inputs from an nmhe::Estimate. Kept out of
+// supervisor_inputs.hpp so that the supervisor's own headers need no Eigen.
+#include "components/nmhe/nmhe_types.hpp"
+#include "supervisor/supervisor_inputs.hpp"
+
+namespace hitch::supervisor {
+
+static_assert(static_cast<int>(EstimatorStatus::kRejectedFrame) ==
+              static_cast<int>(nmhe::NmheStatus::kRejectedFrame));
+
+// heartbeat: the caller's count of estimates produced (the Estimate itself has none).
+inline EstimatorInput to_estimator_input(const nmhe::Estimate& estimate, std::uint64_t heartbeat) noexcept {
+  EstimatorInput in;
+  in.present = true;
+  in.status = static_cast<EstimatorStatus>(estimate.status);
+  in.heartbeat = heartbeat;
+  in.tractor_position_drms_m = estimate.tractor_position_drms_m;
+  in.trailer_position_drms_m = estimate.trailer_position_drms_m;
+  in.dead_reckoning = estimate.dead_reckoning;
+  in.tractor_x_m = estimate.state(0);
+  in.tractor_y_m = estimate.state(1);
+  in.tractor_yaw_rad = estimate.state(2);
+  in.trailer_x_m = estimate.state(3);
+  in.trailer_y_m = estimate.state(4);
+  in.trailer_yaw_rad = estimate.state(5);
+  return in;
+}
+
+}  // namespace hitch::supervisor

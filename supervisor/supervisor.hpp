@@ -1,0 +1,103 @@
+#pragma once
+// The fault-tolerant supervisor (issue 6). Each tick it reads plain inputs (GPS, estimator,
+// solver statuses and timings, measurements and commands, component health, CAN), lets every
+// monitor raise or clear faults, and arbitrates the mode in one place: the most severe request
+// wins; a milder mode only after the cause has cleared for hold_s; SAFE_STOP and STOPPED are
+// left only on an operator resume; latching faults clear only on acknowledgement.
+// It never sees solver internals: statuses and timings only. After create(), step() does not
+// allocate, lock, throw or log; events go into a fixed ring that the caller drains.
+//
+// Call step() at 20 Hz or faster (the HIL: at the low-level rate, 100 Hz) so that the
+// detection budgets of hil-interface.md hold; docs/supervisor.md has the arithmetic.
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "components/reference/path.hpp"
+#include "supervisor/fault.hpp"
+#include "supervisor/mode.hpp"
+#include "supervisor/safe_stop_controller.hpp"
+#include "supervisor/supervisor_config.hpp"
+#include "supervisor/supervisor_event.hpp"
+#include "supervisor/supervisor_inputs.hpp"
+
+namespace hitch::supervisor {
+
+// Which controllers the mode runs (as ros2_control's controller manager selects a set).
+enum class ControllerSet : std::uint8_t {
+  kNone = 0,       // IDLE
+  kCooperative,    // cDiNMPC tractor + iDiNMPC trailer
+  kCentralized,    // CeNMPC
+  kDecentralized,  // decentralized MPC pair
+  kSafeStop,       // SafeStopController (pure pursuit or emergency straight)
+  kHold,           // STOPPED: steering held, speed setpoint zero, valve closed
+};
+const char* to_string(ControllerSet set) noexcept;
+ControllerSet controller_set_of(Mode mode) noexcept;
+
+inline constexpr double kNotYet = std::numeric_limits<double>::quiet_NaN();
+
+struct SupervisorOutput {
+  Mode mode = Mode::kIdle;
+  ControllerSet controllers = ControllerSet::kNone;
+  const char* reason = "";        // why the current mode was entered
+  double mode_since_s = 0.0;
+  double speed_limit_mps = 0.0;   // the tracking controllers' speed must stay under this
+  bool estimate_valid = false;
+
+  // Tracking modes: the active controller's steering commands, clamped to their bounds and
+  // replaced by the last finite command if not finite (commands_clamped says it happened).
+  double tractor_steering_cmd_rad = 0.0;
+  double trailer_steering_cmd_rad = 0.0;
+  bool commands_clamped = false;
+
+  // SAFE_STOP and STOPPED: the commands to apply instead of the tracking controllers'.
+  bool safe_stop_active = false;
+  SafeStopCommand safe_stop;
+  bool speed_valve_closed = false;  // STOPPED (and IDLE)
+
+  FaultSet active_faults;   // causes present this tick
+  FaultSet held_faults;     // active, still within hold_s of clearing, or latched
+  FaultSet latched_faults;  // waiting for an operator acknowledgement
+
+  // The newest safe stop: NaN until it happened (summary.json's safety block).
+  double stop_requested_at_s = kNotYet;
+  double stop_request_speed_mps = kNotYet;
+  double standstill_at_s = kNotYet;
+  double stop_distance_m = kNotYet;  // travelled from the request to standstill (so far)
+  std::size_t events_dropped = 0;
+};
+
+class Supervisor {
+ public:
+  static constexpr std::size_t kEventCapacity = 256;
+
+  // Validates config (error: what is wrong, and nullptr returned). path may be null: a safe
+  // stop is then straight ahead. Both are copied; all allocation happens here.
+  static std::unique_ptr<Supervisor> create(const SupervisorConfig& config,
+                                            const reference::Path* path, std::string& error);
+  ~Supervisor();
+  Supervisor(const Supervisor&) = delete;
+  Supervisor& operator=(const Supervisor&) = delete;
+
+  // One tick at time t_s (seconds, non-decreasing; a NaN or earlier t_s is ignored and
+  // counted in bad_time_count()). Never allocates, locks, throws or logs.
+  SupervisorOutput step(const SupervisorInputs& inputs, double t_s) noexcept;
+
+  // Events since the last drain, oldest first.
+  bool pop_event(SupervisorEvent& event) noexcept;
+  std::size_t pending_events() const noexcept;
+
+  Mode mode() const noexcept;
+  const SupervisorConfig& config() const noexcept;
+  std::size_t bad_time_count() const noexcept;
+
+ private:
+  struct State;
+  explicit Supervisor(std::unique_ptr<State> state) noexcept;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace hitch::supervisor

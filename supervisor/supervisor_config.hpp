@@ -1,0 +1,135 @@
+#pragma once
+// Every threshold of the supervisor, with its default and why. Loaded from YAML by
+// load_supervisor_config (supervisor_config_loader.hpp, schema schemas/supervisor.schema.json);
+// names here are the YAML keys. Defaults are sized so that the detection budgets of
+// hil-interface.md hold with the HIL's rates (control 5 Hz, GPS 20 Hz, low level 100 Hz) when
+// step() runs at 20 Hz or faster (docs/supervisor.md shows the arithmetic).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "supervisor/fault.hpp"
+#include "supervisor/mode.hpp"
+#include "supervisor/supervisor_inputs.hpp"
+
+namespace hitch::supervisor {
+
+// GGA qualities in order of goodness (the GGA codes are not: float is 5, fixed 4).
+enum class FixRank : std::uint8_t { kNone = 0, kSingle, kDgps, kRtkFloat, kRtkFixed };
+FixRank rank_of(gps::FixQuality quality) noexcept;
+const char* to_string(FixRank rank) noexcept;  // "none", "single", "dgps", "rtk_float", "rtk_fixed"
+
+struct GpsMonitorConfig {
+  double dropout_s = 0.25;  // 4 missing fixes at 20 Hz; a dropout under 0.2 s is not a fault
+  double lost_s = 2.0;      // issue 6: a dropout over 2 s is a safe stop
+  FixRank min_quality = FixRank::kRtkFixed;  // the estimator's 3 cm weights assume RTK fixed
+  double degraded_s = 0.2;  // quality below min_quality this long
+  double max_position_drms_m = 0.3;  // issue 6: estimate uncertainty over 0.3 m is a safe stop
+};
+
+struct EstimatorMonitorConfig {
+  double max_bad_s = 0.4;         // a non-ok status this long (two control samples)
+  double initialization_s = 2.0;  // kInitializing is tolerated this long after the first tick
+  double heartbeat_timeout_s = 0.5;  // no new estimate this long: the estimate is invalid
+};
+
+struct SolverMonitorConfig {
+  int window_samples = 10;     // sliding window of solver samples (issue 6: 3 in 10)
+  int overruns_in_window = 3;  // overruns (or timeouts) in the window that raise the fault
+  int mild_failures_in_window = 3;  // max_iterations / min_step samples in the window
+  // non_finite_*, infeasible: one sample raises kSolverStatus.
+};
+
+struct ConstraintMonitorConfig {
+  std::array<double, kBodies> steering_bound_rad{0.6108652381980153, 0.4363323129985824};  // 35, 25 deg
+  double jackknife_limit_rad = 0.7853981633974483;  // 45 deg; the paper's path needs under 15
+  double overspeed_margin_mps = 0.3;  // measured speed over the mode's limit by more than this
+  double overspeed_s = 1.0;           // ... for this long (a mode change slows down first)
+};
+
+struct ActuatorMonitorConfig {
+  double mismatch_rad = 0.03;  // 1.7 deg: the budget is 1 s after the command differs by 2 deg
+  double mismatch_s = 0.5;     // a healthy PI loop settles a 5 deg step well within this
+};
+
+struct TrackingMonitorConfig {
+  double warning_m = 0.5;   // warning band: an event, no mode change
+  double corridor_m = 0.8;  // safe stop, before the HIL's unsafe limit (corridor_m 1.0)
+};
+
+struct StuckSensorMonitorConfig {
+  // Residual test: measurement against what the estimate implies.
+  double hitch_residual_rad = 0.07;  // |beta - (theta - psi)| (4 deg)
+  double speed_residual_mps = 0.35;  // |v - ground speed of the estimate| over this ...
+  double speed_residual_ratio = 0.35;  // ... plus this fraction of |v| (slip: mu in [0.7, 1])
+  double residual_s = 1.0;
+  double ground_speed_window_s = 0.5;  // finite difference of the estimated tractor position
+  // Frozen test: the reading has not changed at all while what it measures moved.
+  double frozen_min_s = 0.5;
+  double frozen_angle_rad = 0.035;   // 2 deg, the HIL's "moved away" threshold
+  double frozen_speed_mps = 0.1;     // 0.1 m/s, likewise
+};
+
+struct HealthComponentConfig {
+  std::string name;              // as the runtime names it (reported in events)
+  double period_s = 0.2;         // its rate group's period
+  double max_input_age_s = 0.0;  // 0: input age not checked
+  FaultAction action = FaultAction::kSafeStop;  // on watchdog, error or stale input
+};
+
+struct HealthMonitorConfig {
+  double watchdog_margin_s = 0.1;  // heartbeat older than period + margin: the budget is + 0.2 s
+  std::vector<HealthComponentConfig> components;  // index i is SupervisorInputs::components[i]
+};
+
+struct CanMessageConfig {
+  std::string name;          // the DBC message name (reported in events)
+  double max_age_s = 0.3;    // can_loss budget 0.5 s
+  FaultAction action = FaultAction::kSafeStop;  // when lost
+};
+
+struct CanMonitorConfig {
+  bool required = false;          // a CAN input must be present (vehicle and HIL: true)
+  int corrupt_failures = 3;       // counter + checksum failures within the window
+  double corrupt_window_s = 1.0;
+  std::vector<CanMessageConfig> messages;  // index i is CanInput::messages[i]
+};
+
+struct SafeStopConfig {
+  double decel_mps2 = 0.5;            // issue 6: at least 0.5 m/s^2 (the schema enforces it)
+  double emergency_decel_mps2 = 1.5;  // when even the estimate is invalid
+  double standstill_mps = 0.05;       // the HIL's "moving" threshold
+  double lookahead_m = 1.6;           // pure pursuit look-ahead (the paper's 1.6 m)
+  double min_lookahead_m = 0.8;
+  double tractor_wheelbase_m = 1.4;   // model::VehicleGeometry::tractor_wheelbase_m
+};
+
+struct FaultPolicy {
+  FaultAction action = FaultAction::kSafeStop;
+  bool latching = false;  // clears only on operator acknowledgement once its cause has gone
+};
+
+struct SupervisorConfig {
+  Mode nominal_mode = Mode::kCooperative;  // engaged mode: cooperative or centralized
+  double nominal_speed_limit_mps = 1.5;
+  double decentralized_speed_limit_mps = 0.5;  // issue 6: DECENTRALIZED at reduced speed
+  double hold_s = 3.0;            // a cause must stay cleared this long before a milder mode
+  bool resume_required = true;    // leaving SAFE_STOP / STOPPED needs an operator resume
+  GpsMonitorConfig gps;
+  EstimatorMonitorConfig estimator;
+  SolverMonitorConfig solver;
+  ConstraintMonitorConfig constraints;
+  ActuatorMonitorConfig actuator;
+  TrackingMonitorConfig tracking;
+  StuckSensorMonitorConfig stuck_sensor;
+  HealthMonitorConfig health;
+  CanMonitorConfig can;
+  SafeStopConfig safe_stop;
+  std::array<FaultPolicy, kFaultCount> faults = default_fault_policies();
+
+  static std::array<FaultPolicy, kFaultCount> default_fault_policies() noexcept;
+  // Empty when consistent, else the first problem ("gps.lost_s must be > gps.dropout_s").
+  std::string validate() const;
+};
+
+}  // namespace hitch::supervisor

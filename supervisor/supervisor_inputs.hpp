@@ -1,0 +1,123 @@
+#pragma once
+// What the supervisor reads each tick: plain values in fixed-size arrays, no strings or
+// vectors, all times in seconds of the clock the caller steps it with (simulated in the HIL).
+// Every field has a default that means "nothing received", so a caller that forgets to fill a
+// configured source makes a fault, never a silent pass.
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include "components/gps/nmea_types.hpp"
+#include "components/ocp/solve_status.hpp"
+#include "framework/runtime/health.hpp"
+#include "supervisor/mode.hpp"
+
+namespace hitch::supervisor {
+
+inline constexpr double kNever = std::numeric_limits<double>::infinity();
+
+enum class Body : std::uint8_t { kTractor = 0, kTrailer = 1 };
+inline constexpr int kBodies = 2;  // antennas, steered axles and tracked bodies alike
+
+// Solver components the HIL names (scenario `solver_overrun.component`).
+enum class SolverSlot : std::uint8_t { kTractor = 0, kTrailer, kCentralized, kEstimator };
+inline constexpr int kSolverSlots = 4;
+const char* to_string(SolverSlot slot) noexcept;
+
+inline constexpr int kMaxComponents = 16;
+inline constexpr int kMaxCanMessages = 16;
+
+struct GpsInput {
+  bool has_fix = false;        // a valid fix arrived at least once
+  double fix_age_s = kNever;   // since the newest valid fix (ReceiverFixTracker::fix_age_s)
+  gps::FixQuality quality = gps::FixQuality::kInvalid;  // of the newest GGA
+  bool jump_rejected = false;  // the estimator rejected this antenna's fix as a jump this tick
+};
+
+// Mirrors nmhe::NmheStatus (same order; supervisor/estimate_adapter.hpp converts), so that
+// this header needs no Eigen.
+enum class EstimatorStatus : std::uint8_t {
+  kOk = 0, kInitializing, kBoundViolation, kNotConverging, kSolverFailed, kRejectedFrame,
+};
+
+struct EstimatorInput {
+  bool present = false;          // the estimator produced an estimate (ever)
+  EstimatorStatus status = EstimatorStatus::kInitializing;
+  std::uint64_t heartbeat = 0;   // estimate count: must advance
+  double tractor_position_drms_m = kNever;
+  double trailer_position_drms_m = kNever;
+  bool dead_reckoning = false;
+  // The estimated pose at the newest node (local east-north frame).
+  double tractor_x_m = 0.0;
+  double tractor_y_m = 0.0;
+  double tractor_yaw_rad = 0.0;  // theta
+  double trailer_x_m = 0.0;
+  double trailer_y_m = 0.0;
+  double trailer_yaw_rad = 0.0;  // psi
+};
+
+struct SolverInput {
+  bool present = false;          // the solver is part of the graph (it ran at least once)
+  std::uint64_t heartbeat = 0;   // solve count: a new value is a new sample to judge
+  ocp::SolveStatus status = ocp::SolveStatus::kSuccess;  // of the newest sample
+  bool overrun = false;          // the newest sample missed its deadline
+  double solve_time_s = 0.0;     // of the newest sample (reported, not judged)
+};
+
+// The newest measured values the low-level loops see (raw: NaN is possible and a fault).
+struct MeasuredSignals {
+  double speed_mps = 0.0;
+  double hitch_angle_rad = 0.0;  // beta at RJ1
+  double tractor_steering_rad = 0.0;
+  double trailer_steering_rad = 0.0;
+};
+
+// What the active controller commands this tick, before the supervisor's clamp.
+struct ControllerCommands {
+  double tractor_steering_rad = 0.0;
+  double trailer_steering_rad = 0.0;
+  double speed_setpoint_mps = 0.0;
+};
+
+struct ComponentHealthInput {
+  bool present = false;              // a health sample was received for this component
+  rt::ComponentHealth health;        // heartbeat is health.steps
+  double newest_input_age_s = 0.0;   // age of the newest sample on its input ports
+};
+
+struct CanMessageInput {
+  bool present = false;               // the driver reports this message
+  double age_s = kNever;              // since its newest valid frame (kNever before the first)
+  std::uint64_t counter_failures = 0;   // cumulative (repeats and skips)
+  std::uint64_t checksum_failures = 0;  // cumulative
+};
+
+struct CanInput {
+  bool present = false;  // the CAN driver reports at all
+  bool bus_off = false;
+  std::array<CanMessageInput, kMaxCanMessages> messages{};  // in config.can.messages order
+};
+
+// Operator requests: engage, resume, acknowledge and stop are true on the tick they arrive.
+struct OperatorInput {
+  bool engage = false;
+  bool resume = false;        // leave SAFE_STOP / STOPPED when nothing holds them
+  bool acknowledge = false;   // clears latched faults whose cause has gone
+  bool stop = false;          // a safe stop on the operator's request
+  Mode nominal_mode = Mode::kIdle;  // kCooperative / kCentralized / kDecentralized; kIdle: keep
+  bool path_complete = false;       // the reference reached the path's end: stop on it
+};
+
+struct SupervisorInputs {
+  std::array<GpsInput, kBodies> gps{};
+  EstimatorInput estimator;
+  std::array<SolverInput, kSolverSlots> solvers{};
+  MeasuredSignals measured;
+  ControllerCommands commands;
+  std::array<double, kBodies> tracking_error_m{};  // Euclidean, estimate to path, per body
+  std::array<ComponentHealthInput, kMaxComponents> components{};  // config.components order
+  CanInput can;
+  OperatorInput operator_input;
+};
+
+}  // namespace hitch::supervisor

@@ -1,0 +1,29 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "supervisor/supervisor.hpp"
+
+namespace hitch::supervisor {
+namespace {
+
+TEST(SupervisorModeTest, NamesAreTheSpecsAndOrderIsSeverity) {
+  EXPECT_STREQ(to_string(Mode::kCooperative), "COOPERATIVE");
+  EXPECT_STREQ(to_string(Mode::kSafeStop), "SAFE_STOP");
+  EXPECT_EQ(most_severe(Mode::kDecentralized, Mode::kSafeStop), Mode::kSafeStop);
+  EXPECT_EQ(most_severe(Mode::kStopped, Mode::kCooperative), Mode::kStopped);
+}
+
+TEST(SupervisorFaultTest, EveryFaultHasANameAndAMonitorAndParsesBack) {
+  for (int i = 0; i < kFaultCount; ++i) {
+    const auto fault = static_cast<Fault>(i);
+    Fault parsed{};
+    ASSERT_TRUE(parse_fault(to_string(fault), parsed)) << i;
+    EXPECT_EQ(parsed, fault);
+    EXPECT_GT(std::strlen(monitor_name(fault)), 0u);
+  }
+  EXPECT_STREQ(injected_kind(Fault::kCanMessageLost), "can_loss");
+}
+
+}  // namespace
+}  // namespace hitch::supervisor
