@@ -1,0 +1,109 @@
+#include "framework/dds/dds_bridge.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <string>
+#include <thread>
+
+#include "tests/support/allocation_counter.hpp"
+
+namespace hitch::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+// ctest runs each test in its own process, possibly in parallel: a domain and partition per
+// process keep them apart.
+std::uint32_t test_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
+std::string test_partition() { return "bridge-test-" + std::to_string(::getpid()); }
+
+class DdsBridgeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto opened = Participant::open(test_domain(), test_partition());
+    ASSERT_TRUE(opened.participant) << opened.error;
+    participant_ = std::move(opened.participant);
+    profile_.reliability = Reliability::reliable;
+    profile_.history = HistoryKind::keep_last;
+    profile_.history_depth = 16;
+  }
+  std::unique_ptr<Participant> participant_;
+  QosProfile profile_;
+};
+
+TEST(DdsLoopbackConfigTest, IsLoopbackUnicastWithAtLeast32ParticipantIndices) {
+  const std::string xml = loopback_config_xml();
+  EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>"), std::string::npos);
+}
+
+TEST(DdsParticipantTest, RefusesDomainOutsideCycloneRange) {
+  const auto opened = Participant::open(231, "x");
+  EXPECT_FALSE(opened.participant);
+  EXPECT_EQ(opened.error, "DDS: domain id 231 is outside 0..230");
+}
+
+TEST_F(DdsBridgeTest, SampleCrossesFromRealTimeSideToReaderWithoutRealTimeAllocation) {
+  DdsBridge bridge(*participant_, 1ms);
+  std::string error;
+  auto* publisher = bridge.add_publisher<hitch_msg_ControlCommand>("bridge_command", profile_, 8, error);
+  ASSERT_NE(publisher, nullptr) << error;
+  auto* subscriber = bridge.add_subscriber<hitch_msg_ControlCommand>("bridge_command", profile_, 8, error);
+  ASSERT_NE(subscriber, nullptr) << error;
+  ASSERT_TRUE(bridge.start(error)) << error;
+  std::this_thread::sleep_for(50ms);  // writer and reader match
+
+  hitch_msg_ControlCommand command{};
+  command.sample = 42;
+  command.tractor_steer_rad = 0.125;
+  hitch_msg_ControlCommand received{};
+  bool got = false;
+  std::size_t allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    const bool pushed = publisher->publish(command);
+    for (int i = 0; i < 2000 && !got; ++i) {
+      got = subscriber->try_take(received);
+      bridge.heartbeat();
+      if (!got) std::this_thread::yield();
+    }
+    allocations = counter.allocations();
+    EXPECT_TRUE(pushed);
+  }
+  for (int i = 0; i < 200 && !got; ++i) {
+    std::this_thread::sleep_for(5ms);
+    got = subscriber->try_take(received);
+  }
+  ASSERT_TRUE(got);
+  EXPECT_EQ(received.sample, 42u);
+  EXPECT_DOUBLE_EQ(received.tractor_steer_rad, 0.125);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(publisher->counts().transferred.load(), 1u);
+}
+
+TEST_F(DdsBridgeTest, FullQueueRefusesAndCountsInsteadOfBlocking) {
+  DdsBridge bridge(*participant_, 1ms);  // not started: nothing drains the queue
+  std::string error;
+  auto* publisher = bridge.add_publisher<hitch_msg_Event>("bridge_event", profile_, 2, error);
+  ASSERT_NE(publisher, nullptr) << error;
+  hitch_msg_Event event{};
+  EXPECT_TRUE(publisher->publish(event));
+  EXPECT_TRUE(publisher->publish(event));
+  EXPECT_FALSE(publisher->publish(event));
+  EXPECT_EQ(publisher->counts().queue_full.load(), 1u);
+  EXPECT_EQ(publisher->counts().queued.load(), 2u);
+}
+
+TEST_F(DdsBridgeTest, RefusesEndpointsAfterStart) {
+  DdsBridge bridge(*participant_, 1ms);
+  std::string error;
+  ASSERT_TRUE(bridge.start(error)) << error;
+  EXPECT_EQ(bridge.add_publisher<hitch_msg_Event>("bridge_late", profile_, 2, error), nullptr);
+  EXPECT_EQ(error, "DDS bridge: endpoints must be added before start()");
+}
+
+}  // namespace
+}  // namespace hitch::dds
