@@ -5,7 +5,12 @@ file(READ ${supervisor_schema} HITCH_SUPERVISOR_SCHEMA_JSON)
 configure_file(supervisor_schema.hpp.in ${CMAKE_BINARY_DIR}/generated/supervisor/supervisor_schema.hpp @ONLY)
 
 hitch_add_library(hitch_supervisor
-  SOURCES fault.cpp
+  SOURCES
+    fault.cpp fault_table.cpp mode_arbiter.cpp safe_stop_controller.cpp supervisor.cpp
+    supervisor_config.cpp supervisor_config_loader.cpp supervisor_names.cpp
+    monitors/actuator_monitor.cpp monitors/can_monitor.cpp monitors/constraint_monitor.cpp
+    monitors/estimator_monitor.cpp monitors/gps_monitor.cpp monitors/health_monitor.cpp
+    monitors/input_monitor.cpp monitors/solver_monitor.cpp monitors/stuck_sensor_monitor.cpp
   DEPS hitch_reference hitch_config yaml-cpp
   AGGREGATE)
 

@@ -72,7 +72,7 @@ struct SupervisorOutput {
 
 class Supervisor {
  public:
-  static constexpr std::size_t kEventCapacity = 256;
+  static constexpr std::size_t kEventCapacity = kSupervisorEventCapacity;
 
   // Validates config (error: what is wrong, and nullptr returned). path may be null: a safe
   // stop is then straight ahead. Both are copied; all allocation happens here.

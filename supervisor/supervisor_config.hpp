@@ -44,12 +44,14 @@ struct ConstraintMonitorConfig {
   std::array<double, kBodies> steering_bound_rad{0.6108652381980153, 0.4363323129985824};  // 35, 25 deg
   double jackknife_limit_rad = 0.7853981633974483;  // 45 deg; the paper's path needs under 15
   double overspeed_margin_mps = 0.3;  // measured speed over the mode's limit by more than this
-  double overspeed_s = 1.0;           // ... for this long (a mode change slows down first)
+  double overspeed_s = 2.0;           // ... for this long (a lower limit takes time to reach)
 };
 
 struct ActuatorMonitorConfig {
   double mismatch_rad = 0.03;  // 1.7 deg: the budget is 1 s after the command differs by 2 deg
-  double mismatch_s = 0.5;     // a healthy PI loop settles a 5 deg step well within this
+  double mismatch_s = 0.5;     // ... for this long while the steering does not move
+  double progress_rad = 0.035; // a steering that moved this much is alive: the timer restarts
+                               // (a healthy actuator is rate-limited at 40 deg/s, not stuck)
 };
 
 struct TrackingMonitorConfig {
@@ -115,6 +117,9 @@ struct SupervisorConfig {
   double decentralized_speed_limit_mps = 0.5;  // issue 6: DECENTRALIZED at reduced speed
   double hold_s = 3.0;            // a cause must stay cleared this long before a milder mode
   bool resume_required = true;    // leaving SAFE_STOP / STOPPED needs an operator resume
+  // Low-pass time constant of the measured angles and speed the monitors compare (the HIL's
+  // sensors carry 1 deg / 0.1 m/s noise at 100 Hz; 0.1 s leaves about 0.2 deg).
+  double measurement_filter_s = 0.1;
   GpsMonitorConfig gps;
   EstimatorMonitorConfig estimator;
   SolverMonitorConfig solver;

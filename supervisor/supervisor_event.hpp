@@ -17,6 +17,7 @@ enum class SupervisorEventKind : std::uint8_t {
   kFaultRaised,     // a monitor's condition became true
   kFaultCleared,    // its cause went away (the hold time starts)
   kFaultReleased,   // held or latched fault released (hold time over, or acknowledged)
+  kRequestRefused,  // an operator request that a held fault forbids (reason says which)
 };
 const char* to_string(SupervisorEventKind kind) noexcept;
 
@@ -65,5 +66,8 @@ class EventRing {
   std::size_t size_ = 0;
   std::size_t dropped_ = 0;
 };
+
+inline constexpr std::size_t kSupervisorEventCapacity = 256;
+using SupervisorEventRing = EventRing<kSupervisorEventCapacity>;
 
 }  // namespace hitch::supervisor

@@ -22,7 +22,7 @@ inline constexpr int kBodies = 2;  // antennas, steered axles and tracked bodies
 // Solver components the HIL names (scenario `solver_overrun.component`).
 enum class SolverSlot : std::uint8_t { kTractor = 0, kTrailer, kCentralized, kEstimator };
 inline constexpr int kSolverSlots = 4;
-const char* to_string(SolverSlot slot) noexcept;
+const char* to_string(SolverSlot slot) noexcept;  // "tractor", "trailer", "centralized", "estimator"
 
 inline constexpr int kMaxComponents = 16;
 inline constexpr int kMaxCanMessages = 16;
@@ -39,6 +39,7 @@ struct GpsInput {
 enum class EstimatorStatus : std::uint8_t {
   kOk = 0, kInitializing, kBoundViolation, kNotConverging, kSolverFailed, kRejectedFrame,
 };
+const char* to_string(EstimatorStatus status) noexcept;  // as nmhe::to_string
 
 struct EstimatorInput {
   bool present = false;          // the estimator produced an estimate (ever)

@@ -1,0 +1,114 @@
+#include "supervisor/fault_table.hpp"
+
+namespace hitch::supervisor {
+
+Mode requested_mode(FaultAction action, Mode current) noexcept {
+  switch (action) {
+    case FaultAction::kReport: return Mode::kIdle;
+    case FaultAction::kDecentralized: return Mode::kDecentralized;
+    case FaultAction::kEscalate:
+      return more_severe(current, Mode::kCentralized) ? Mode::kSafeStop : Mode::kDecentralized;
+    case FaultAction::kSafeStop: return Mode::kSafeStop;
+    case FaultAction::kStop: return Mode::kStopped;
+  }
+  return Mode::kSafeStop;
+}
+
+void FaultTable::emit(SupervisorEventKind kind, int index, double t_s, Mode mode, const char* reason,
+                      SupervisorEventRing& events) const noexcept {
+  const FaultRecord& r = records_[static_cast<std::size_t>(index)];
+  const auto fault = static_cast<Fault>(index);
+  SupervisorEvent e;
+  e.kind = kind;
+  e.t_s = t_s;
+  e.from = mode;
+  e.to = mode;
+  e.has_fault = true;
+  e.fault = fault;
+  e.reason = reason;
+  e.monitor = monitor_name(fault);
+  e.injected_kind = injected_kind(fault);
+  e.subject = r.onset.subject;
+  e.action = r.onset.action;
+  e.value = r.onset.value;
+  e.threshold = r.onset.threshold;
+  events.push(e);
+}
+
+void FaultTable::update(const FaultReporter& reports, double t_s, Mode mode, bool acknowledge,
+                        SupervisorEventRing& events) noexcept {
+  request_ = Mode::kIdle;
+  cause_ = -1;
+  bool refused_ack = false;
+  for (int i = 0; i < kFaultCount; ++i) {
+    FaultRecord& r = records_[static_cast<std::size_t>(i)];
+    const FaultReport& report = reports.at(i);
+    const FaultPolicy& policy = config_.faults[static_cast<std::size_t>(i)];
+    const Fault fault = static_cast<Fault>(i);
+    if (report.active) {
+      const Mode wanted = requested_mode(report.action, mode);
+      if (!r.active) {
+        // A new onset: a fault still held keeps its request if that is the more severe.
+        r.request = r.held ? most_severe(r.request, wanted) : wanted;
+        r.onset_s = t_s;
+        r.onset = report;
+        r.active = true;
+        if (policy.latching) r.latched = true;
+        emit(SupervisorEventKind::kFaultRaised, i, t_s, mode, to_string(fault), events);
+      } else {
+        r.request = most_severe(r.request, wanted);
+      }
+      r.last_active_s = t_s;
+    } else if (r.active) {
+      r.active = false;
+      emit(SupervisorEventKind::kFaultCleared, i, t_s, mode, to_string(fault), events);
+    }
+    if (acknowledge && r.latched) {
+      if (r.active) {
+        refused_ack = true;
+      } else {
+        r.latched = false;
+        emit(SupervisorEventKind::kFaultReleased, i, t_s, mode, "acknowledged", events);
+      }
+    }
+    const bool was_held = r.held;
+    r.held = r.active || r.latched || (was_held && t_s - r.last_active_s < config_.hold_s);
+    if (!r.held) {
+      if (was_held) emit(SupervisorEventKind::kFaultReleased, i, t_s, mode, "cleared", events);
+      continue;
+    }
+    if (more_severe(r.request, request_) ||
+        (r.request == request_ && cause_ >= 0 && r.onset_s > records_[static_cast<std::size_t>(cause_)].onset_s)) {
+      request_ = r.request;
+      cause_ = i;
+    }
+  }
+  if (refused_ack) {
+    SupervisorEvent e;
+    e.kind = SupervisorEventKind::kRequestRefused;
+    e.t_s = t_s;
+    e.from = mode;
+    e.to = mode;
+    e.reason = "acknowledge_refused";
+    e.monitor = "operator";
+    events.push(e);
+  }
+}
+
+FaultSet FaultTable::active() const noexcept {
+  FaultSet set;
+  for (int i = 0; i < kFaultCount; ++i) set[static_cast<std::size_t>(i)] = records_[static_cast<std::size_t>(i)].active;
+  return set;
+}
+FaultSet FaultTable::held() const noexcept {
+  FaultSet set;
+  for (int i = 0; i < kFaultCount; ++i) set[static_cast<std::size_t>(i)] = records_[static_cast<std::size_t>(i)].held;
+  return set;
+}
+FaultSet FaultTable::latched() const noexcept {
+  FaultSet set;
+  for (int i = 0; i < kFaultCount; ++i) set[static_cast<std::size_t>(i)] = records_[static_cast<std::size_t>(i)].latched;
+  return set;
+}
+
+}  // namespace hitch::supervisor

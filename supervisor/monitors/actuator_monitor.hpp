@@ -1,0 +1,29 @@
+#pragma once
+// Steering actuators: the measured steering (low-passed) far from the command in force, while
+// the steering does not move, is an actuator fault (latching by default). A healthy actuator
+// far from its command moves (rate-limited at 40 deg/s in the HIL plant), which restarts the
+// timer; a stuck one does not. A stuck steering sensor looks the same from here: both are
+// reported, as actuator_mismatch and as sensor_stuck, and both stop the vehicle.
+#include <array>
+
+#include "supervisor/monitors/fault_reporter.hpp"
+#include "supervisor/monitors/monitor_context.hpp"
+
+namespace hitch::supervisor {
+
+class ActuatorMonitor {
+ public:
+  explicit ActuatorMonitor(const ActuatorMonitorConfig& config) noexcept : config_(config) {}
+  void evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept;
+
+ private:
+  struct Axle {
+    bool holding = false;
+    double since_s = 0.0;
+    double reference_rad = 0.0;  // measured steering when the timer (re)started
+  };
+  ActuatorMonitorConfig config_;
+  std::array<Axle, kBodies> axles_{};
+};
+
+}  // namespace hitch::supervisor

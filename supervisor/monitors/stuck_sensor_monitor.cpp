@@ -1,0 +1,82 @@
+#include "supervisor/monitors/stuck_sensor_monitor.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace hitch::supervisor {
+
+double StuckSensorMonitor::Frozen::update(double reading_now, double reference, double t_s, double min_s) noexcept {
+  if (!std::isfinite(reading_now) || !std::isfinite(reference)) {
+    seen = false;
+    return 0.0;
+  }
+  // Exact comparison on purpose: a live sensor's noise changes the value every sample.
+  if (!seen || reading_now != reading) {
+    seen = true;
+    reading = reading_now;
+    since_s = t_s;
+    reference_at_change = reference;
+    return 0.0;
+  }
+  return t_s - since_s >= min_s ? std::abs(reference - reference_at_change) : 0.0;
+}
+
+void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept {
+  const EstimatorInput& est = in.estimator;
+  const bool usable = ctx.estimate_valid && !est.dead_reckoning;
+
+  // Hitch angle: the plant defines beta = theta - psi.
+  const double implied_beta_rad = wrap_angle_rad(est.tractor_yaw_rad - est.trailer_yaw_rad);
+  const double residual_rad = wrap_angle_rad(ctx.filtered.hitch_angle_rad - implied_beta_rad);
+  if (hitch_residual_.update(usable && std::abs(residual_rad) > config_.hitch_residual_rad, ctx.t_s,
+                             config_.residual_s)) {
+    out.report(Fault::kSensorStuck, "hitch_angle", residual_rad, config_.hitch_residual_rad);
+  }
+  const double hitch_moved_rad = hitch_frozen_.update(in.measured.hitch_angle_rad,
+                                                      usable ? implied_beta_rad : std::numeric_limits<double>::quiet_NaN(), ctx.t_s, config_.frozen_min_s);
+  if (hitch_moved_rad > config_.frozen_angle_rad) {
+    out.report(Fault::kSensorStuck, "hitch_angle", hitch_moved_rad, config_.frozen_angle_rad);
+  }
+
+  evaluate_speed_residual(in, ctx, usable);
+  if (speed_residual_.update(speed_residual_high_, ctx.t_s, config_.residual_s)) {
+    out.report(Fault::kSensorStuck, "speed", speed_residual_mps_, speed_residual_limit_mps_);
+  }
+  const double speed_moved_mps = speed_frozen_.update(in.measured.speed_mps, ctx.applied.speed_setpoint_mps,
+                                                      ctx.t_s, config_.frozen_min_s);
+  if (ctx.engaged() && speed_moved_mps > config_.frozen_speed_mps) {
+    out.report(Fault::kSensorStuck, "speed", speed_moved_mps, config_.frozen_speed_mps);
+  }
+}
+
+void StuckSensorMonitor::evaluate_speed_residual(const SupervisorInputs& in, const MonitorContext& ctx,
+                                                 bool usable) noexcept {
+  const EstimatorInput& est = in.estimator;
+  if (!usable) {
+    anchored_ = false;
+    speed_residual_high_ = false;
+    return;
+  }
+  if (!anchored_) {
+    anchored_ = true;
+    anchor_s_ = ctx.t_s;
+    anchor_x_m_ = est.tractor_x_m;
+    anchor_y_m_ = est.tractor_y_m;
+    distance_measured_m_ = 0.0;
+    return;
+  }
+  if (std::isfinite(in.measured.speed_mps)) distance_measured_m_ += std::abs(in.measured.speed_mps) * ctx.dt_s;
+  const double span_s = ctx.t_s - anchor_s_;
+  if (span_s < config_.ground_speed_window_s) return;
+  const double ground_mps = std::hypot(est.tractor_x_m - anchor_x_m_, est.tractor_y_m - anchor_y_m_) / span_s;
+  const double measured_mps = distance_measured_m_ / span_s;
+  speed_residual_mps_ = measured_mps - ground_mps;
+  speed_residual_limit_mps_ = config_.speed_residual_mps + config_.speed_residual_ratio * measured_mps;
+  speed_residual_high_ = std::abs(speed_residual_mps_) > speed_residual_limit_mps_;
+  anchor_s_ = ctx.t_s;
+  anchor_x_m_ = est.tractor_x_m;
+  anchor_y_m_ = est.tractor_y_m;
+  distance_measured_m_ = 0.0;
+}
+
+}  // namespace hitch::supervisor

@@ -1,0 +1,50 @@
+#pragma once
+// Stuck sensors: a measurement compared with what the estimate (or the command) says it
+// should read. Two tests per signal:
+//  - residual: hitch angle against the yaw difference of the estimate, beta = theta - psi
+//    (the plant's definition); speed against the estimate's ground speed (the finite
+//    difference of the estimated tractor position over ground_speed_window_s, which comes from
+//    GPS, not from the encoder), allowing for slip. Off while dead-reckoning (the estimate then
+//    integrates the very speed under test) or while the estimate is invalid.
+//  - frozen: the raw reading has not changed at all for frozen_min_s while what it measures
+//    moved (the implied hitch angle by frozen_angle_rad, the commanded speed by
+//    frozen_speed_mps): a noisy sensor never repeats a value, a stuck one does.
+#include "supervisor/monitors/fault_reporter.hpp"
+#include "supervisor/monitors/monitor_context.hpp"
+#include "supervisor/monitors/timing.hpp"
+
+namespace hitch::supervisor {
+
+class StuckSensorMonitor {
+ public:
+  explicit StuckSensorMonitor(const StuckSensorMonitorConfig& config) noexcept : config_(config) {}
+  void evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept;
+
+ private:
+  struct Frozen {
+    bool seen = false;
+    double reading = 0.0;
+    double since_s = 0.0;
+    double reference_at_change = 0.0;  // what the reading should follow, when it last changed
+    // Moved: |reference - reference_at_change|, when the reading has been frozen for min_s.
+    double update(double reading_now, double reference, double t_s, double min_s) noexcept;
+  };
+  void evaluate_speed_residual(const SupervisorInputs& in, const MonitorContext& ctx, bool usable) noexcept;
+
+  StuckSensorMonitorConfig config_;
+  Persistence hitch_residual_;
+  Frozen hitch_frozen_;
+  Frozen speed_frozen_;
+  // Speed residual over windows of the estimated tractor position.
+  bool anchored_ = false;
+  double anchor_s_ = 0.0;
+  double anchor_x_m_ = 0.0;
+  double anchor_y_m_ = 0.0;
+  double distance_measured_m_ = 0.0;  // integral of |measured speed| since the anchor
+  bool speed_residual_high_ = false;  // the last window's verdict
+  double speed_residual_mps_ = 0.0;
+  double speed_residual_limit_mps_ = 0.0;
+  Persistence speed_residual_;
+};
+
+}  // namespace hitch::supervisor

@@ -1,0 +1,152 @@
+#include "supervisor/supervisor_config.hpp"
+
+#include <cmath>
+
+#include "supervisor/monitors/can_monitor.hpp"
+
+namespace hitch::supervisor {
+
+FixRank rank_of(gps::FixQuality quality) noexcept {
+  switch (quality) {
+    case gps::FixQuality::kRtkFixed: return FixRank::kRtkFixed;
+    case gps::FixQuality::kRtkFloat: return FixRank::kRtkFloat;
+    case gps::FixQuality::kDgps: return FixRank::kDgps;
+    case gps::FixQuality::kGps:
+    case gps::FixQuality::kPps: return FixRank::kSingle;
+    // Estimated (dead reckoning), manual and simulation fixes are not measurements.
+    case gps::FixQuality::kInvalid:
+    case gps::FixQuality::kEstimated:
+    case gps::FixQuality::kManual:
+    case gps::FixQuality::kSimulation: return FixRank::kNone;
+  }
+  return FixRank::kNone;
+}
+
+const char* to_string(FixRank rank) noexcept {
+  switch (rank) {
+    case FixRank::kNone: return "none";
+    case FixRank::kSingle: return "single";
+    case FixRank::kDgps: return "dgps";
+    case FixRank::kRtkFloat: return "rtk_float";
+    case FixRank::kRtkFixed: return "rtk_fixed";
+  }
+  return "unknown";
+}
+
+std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() noexcept {
+  std::array<FaultPolicy, kFaultCount> p{};
+  const auto set = [&p](Fault fault, FaultAction action, bool latching) {
+    p[static_cast<std::size_t>(index_of(fault))] = FaultPolicy{action, latching};
+  };
+  set(Fault::kGpsDropout, FaultAction::kDecentralized, false);
+  set(Fault::kGpsLost, FaultAction::kSafeStop, false);
+  set(Fault::kGpsDegraded, FaultAction::kDecentralized, false);
+  set(Fault::kGpsJump, FaultAction::kDecentralized, false);
+  set(Fault::kPositionUncertainty, FaultAction::kSafeStop, false);
+  set(Fault::kEstimatorFailed, FaultAction::kSafeStop, false);
+  set(Fault::kSolverOverrun, FaultAction::kEscalate, false);
+  set(Fault::kSolverStatus, FaultAction::kEscalate, false);
+  set(Fault::kNonFiniteInput, FaultAction::kSafeStop, false);
+  set(Fault::kCommandOutOfBounds, FaultAction::kDecentralized, false);
+  set(Fault::kActuatorMismatch, FaultAction::kSafeStop, true);
+  set(Fault::kJackknife, FaultAction::kSafeStop, false);
+  set(Fault::kTrackingWarning, FaultAction::kReport, false);
+  set(Fault::kTrackingCorridor, FaultAction::kSafeStop, false);
+  set(Fault::kOverspeed, FaultAction::kSafeStop, false);
+  set(Fault::kSensorStuck, FaultAction::kSafeStop, true);
+  set(Fault::kWatchdog, FaultAction::kSafeStop, false);
+  set(Fault::kComponentError, FaultAction::kSafeStop, false);
+  set(Fault::kStaleInput, FaultAction::kSafeStop, false);
+  set(Fault::kHealthMissing, FaultAction::kSafeStop, false);
+  set(Fault::kCanBusOff, FaultAction::kSafeStop, false);
+  set(Fault::kCanMessageLost, FaultAction::kSafeStop, false);
+  set(Fault::kCanCorrupt, FaultAction::kReport, false);
+  return p;
+}
+
+namespace {
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+std::string SupervisorConfig::validate() const {
+  if (nominal_mode != Mode::kCooperative && nominal_mode != Mode::kCentralized && nominal_mode != Mode::kDecentralized) {
+    return "nominal_mode must be cooperative, centralized or decentralized";
+  }
+  if (!positive(nominal_speed_limit_mps)) return "nominal_speed_limit_mps must be > 0";
+  if (!positive(decentralized_speed_limit_mps)) return "decentralized_speed_limit_mps must be > 0";
+  if (!non_negative(hold_s)) return "hold_s must be >= 0";
+  if (!non_negative(measurement_filter_s)) return "measurement_filter_s must be >= 0";
+  if (!positive(gps.dropout_s)) return "gps.dropout_s must be > 0";
+  if (!(gps.lost_s > gps.dropout_s) || !std::isfinite(gps.lost_s)) return "gps.lost_s must be > gps.dropout_s";
+  if (!non_negative(gps.degraded_s)) return "gps.degraded_s must be >= 0";
+  if (!positive(gps.max_position_drms_m)) return "gps.max_position_drms_m must be > 0";
+  if (!non_negative(estimator.max_bad_s)) return "estimator.max_bad_s must be >= 0";
+  if (!non_negative(estimator.initialization_s)) return "estimator.initialization_s must be >= 0";
+  if (!positive(estimator.heartbeat_timeout_s)) return "estimator.heartbeat_timeout_s must be > 0";
+  if (solver.window_samples < 1 || solver.window_samples > 64) return "solver.window_samples must be in [1, 64]";
+  if (solver.overruns_in_window < 1 || solver.overruns_in_window > solver.window_samples) {
+    return "solver.overruns_in_window must be in [1, solver.window_samples]";
+  }
+  if (solver.mild_failures_in_window < 1 || solver.mild_failures_in_window > solver.window_samples) {
+    return "solver.mild_failures_in_window must be in [1, solver.window_samples]";
+  }
+  for (double bound : constraints.steering_bound_rad) {
+    if (!positive(bound)) return "constraints: steering bounds must be > 0";
+  }
+  if (!positive(constraints.jackknife_limit_rad)) return "constraints.jackknife_limit_rad must be > 0";
+  if (!non_negative(constraints.overspeed_margin_mps)) return "constraints.overspeed_margin_mps must be >= 0";
+  if (!non_negative(constraints.overspeed_s)) return "constraints.overspeed_s must be >= 0";
+  if (!positive(actuator.mismatch_rad)) return "actuator.mismatch_rad must be > 0";
+  if (!non_negative(actuator.mismatch_s)) return "actuator.mismatch_s must be >= 0";
+  if (!positive(actuator.progress_rad)) return "actuator.progress_rad must be > 0";
+  if (!positive(tracking.warning_m)) return "tracking.warning_m must be > 0";
+  if (!(tracking.corridor_m > tracking.warning_m) || !std::isfinite(tracking.corridor_m)) {
+    return "tracking.corridor_m must be > tracking.warning_m";
+  }
+  const StuckSensorMonitorConfig& s = stuck_sensor;
+  if (!positive(s.hitch_residual_rad) || !positive(s.speed_residual_mps) || !non_negative(s.speed_residual_ratio) ||
+      !non_negative(s.residual_s) || !positive(s.ground_speed_window_s) || !positive(s.frozen_min_s) ||
+      !positive(s.frozen_angle_rad) || !positive(s.frozen_speed_mps)) {
+    return "stuck_sensor: thresholds and windows must be > 0 (ratio and residual_s >= 0)";
+  }
+  if (!non_negative(health.watchdog_margin_s)) return "health.watchdog_margin_s must be >= 0";
+  if (health.components.size() > static_cast<std::size_t>(kMaxComponents)) {
+    return "health.components: at most " + std::to_string(kMaxComponents) + " components";
+  }
+  for (const HealthComponentConfig& c : health.components) {
+    if (c.name.empty()) return "health.components: every component needs a name";
+    if (!positive(c.period_s)) return "health.components." + c.name + ".period_s must be > 0";
+    if (!non_negative(c.max_input_age_s)) return "health.components." + c.name + ".max_input_age_s must be >= 0";
+  }
+  if (can.messages.size() > static_cast<std::size_t>(kMaxCanMessages)) {
+    return "can.messages: at most " + std::to_string(kMaxCanMessages) + " messages";
+  }
+  if (can.corrupt_failures < 1 || can.corrupt_failures > kMaxCorruptFailures) {
+    return "can.corrupt_failures must be in [1, " + std::to_string(kMaxCorruptFailures) + "]";
+  }
+  if (!positive(can.corrupt_window_s)) return "can.corrupt_window_s must be > 0";
+  for (const CanMessageConfig& m : can.messages) {
+    if (m.name.empty()) return "can.messages: every message needs a name";
+    if (!positive(m.max_age_s)) return "can.messages." + m.name + ".max_age_s must be > 0";
+  }
+  if (!(safe_stop.decel_mps2 >= 0.5) || !std::isfinite(safe_stop.decel_mps2)) {
+    return "safe_stop.decel_mps2 must be >= 0.5 (issue 6)";
+  }
+  if (!(safe_stop.emergency_decel_mps2 >= safe_stop.decel_mps2) || !std::isfinite(safe_stop.emergency_decel_mps2)) {
+    return "safe_stop.emergency_decel_mps2 must be >= safe_stop.decel_mps2";
+  }
+  if (!positive(safe_stop.standstill_mps)) return "safe_stop.standstill_mps must be > 0";
+  if (!positive(safe_stop.min_lookahead_m) || !(safe_stop.lookahead_m >= safe_stop.min_lookahead_m)) {
+    return "safe_stop.lookahead_m must be >= safe_stop.min_lookahead_m > 0";
+  }
+  if (!positive(safe_stop.tractor_wheelbase_m)) return "safe_stop.tractor_wheelbase_m must be > 0";
+  for (const FaultPolicy& policy : faults) {
+    if (static_cast<int>(policy.action) >= kFaultActionCount) return "faults: unknown action";
+  }
+  return {};
+}
+
+}  // namespace hitch::supervisor

@@ -1,0 +1,62 @@
+#include "supervisor/supervisor.hpp"
+
+namespace hitch::supervisor {
+
+const char* to_string(SolverSlot slot) noexcept {
+  switch (slot) {
+    case SolverSlot::kTractor: return "tractor";
+    case SolverSlot::kTrailer: return "trailer";
+    case SolverSlot::kCentralized: return "centralized";
+    case SolverSlot::kEstimator: return "estimator";
+  }
+  return "unknown";
+}
+
+const char* to_string(EstimatorStatus status) noexcept {
+  switch (status) {
+    case EstimatorStatus::kOk: return "ok";
+    case EstimatorStatus::kInitializing: return "initializing";
+    case EstimatorStatus::kBoundViolation: return "bound_violation";
+    case EstimatorStatus::kNotConverging: return "not_converging";
+    case EstimatorStatus::kSolverFailed: return "solver_failed";
+    case EstimatorStatus::kRejectedFrame: return "rejected_frame";
+  }
+  return "unknown";
+}
+
+const char* to_string(SupervisorEventKind kind) noexcept {
+  switch (kind) {
+    case SupervisorEventKind::kModeChange: return "mode_change";
+    case SupervisorEventKind::kFaultRaised: return "fault_raised";
+    case SupervisorEventKind::kFaultCleared: return "fault_cleared";
+    case SupervisorEventKind::kFaultReleased: return "fault_released";
+    case SupervisorEventKind::kRequestRefused: return "request_refused";
+  }
+  return "unknown";
+}
+
+const char* to_string(ControllerSet set) noexcept {
+  switch (set) {
+    case ControllerSet::kNone: return "none";
+    case ControllerSet::kCooperative: return "cooperative";
+    case ControllerSet::kCentralized: return "centralized";
+    case ControllerSet::kDecentralized: return "decentralized";
+    case ControllerSet::kSafeStop: return "safe_stop";
+    case ControllerSet::kHold: return "hold";
+  }
+  return "unknown";
+}
+
+ControllerSet controller_set_of(Mode mode) noexcept {
+  switch (mode) {
+    case Mode::kIdle: return ControllerSet::kNone;
+    case Mode::kCooperative: return ControllerSet::kCooperative;
+    case Mode::kCentralized: return ControllerSet::kCentralized;
+    case Mode::kDecentralized: return ControllerSet::kDecentralized;
+    case Mode::kSafeStop: return ControllerSet::kSafeStop;
+    case Mode::kStopped: return ControllerSet::kHold;
+  }
+  return ControllerSet::kNone;
+}
+
+}  // namespace hitch::supervisor
