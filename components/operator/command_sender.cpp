@@ -1,0 +1,113 @@
+#include "components/operator/command_sender.hpp"
+
+#include <time.h>
+
+#include <cstring>
+#include <string_view>
+#include <thread>
+
+#include <fmt/core.h>
+
+#include "framework/dds/participant.hpp"
+#include "framework/dds/topics.hpp"
+
+namespace hitch::operator_io {
+
+namespace {
+
+std::int64_t clock_ns(clockid_t clock) {
+  timespec now{};
+  clock_gettime(clock, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
+}
+
+}  // namespace
+
+bool parse_command_kind(const std::string& word, hitch_msg_OperatorCommandKind& kind) noexcept {
+  if (word == "engage") kind = hitch_msg_COMMAND_ENGAGE;
+  else if (word == "resume") kind = hitch_msg_COMMAND_RESUME;
+  else if (word == "ack") kind = hitch_msg_COMMAND_ACKNOWLEDGE;
+  else if (word == "stop") kind = hitch_msg_COMMAND_STOP;
+  else if (word == "mode") kind = hitch_msg_COMMAND_REQUEST_MODE;
+  else return false;
+  return true;
+}
+
+CommandOutcome send_operator_command(const dds::DdsSettings& settings, const CommandKey& key, const CommandRequest& request) {
+  CommandOutcome outcome;
+  std::string error;
+  const auto* command_port = settings.find_publish("operator.command");
+  const auto* event_port = settings.find_subscribe("operator.events");
+  if (command_port == nullptr || event_port == nullptr) {
+    outcome.text = "the dds section must publish operator.command and subscribe operator.events";
+    return outcome;
+  }
+  auto opened = dds::Participant::open(settings.domain_id, settings.partition);
+  if (!opened.participant) {
+    outcome.text = opened.error;
+    return outcome;
+  }
+  dds::Participant& participant = *opened.participant;
+  const dds_entity_t command_topic =
+      participant.topic(dds::TopicType<hitch_msg_OperatorCommand>::descriptor(), command_port->topic, error);
+  const dds_entity_t event_topic = participant.topic(dds::TopicType<hitch_msg_Event>::descriptor(), event_port->topic, error);
+  const dds_entity_t writer = command_topic < 0 ? -1 : participant.writer(command_topic, settings.profile(*command_port), error);
+  const dds_entity_t reader = event_topic < 0 ? -1 : participant.reader(event_topic, settings.profile(*event_port), error);
+  if (writer < 0 || reader < 0) {
+    outcome.text = error;
+    return outcome;
+  }
+  const std::int64_t deadline_ns = clock_ns(CLOCK_MONOTONIC) + static_cast<std::int64_t>(request.timeout_s * 1e9);
+  dds_set_status_mask(writer, DDS_PUBLICATION_MATCHED_STATUS);
+  dds_publication_matched_status_t matched{};
+  while (dds_get_publication_matched_status(writer, &matched) == DDS_RETCODE_OK && matched.current_count == 0) {
+    if (clock_ns(CLOCK_MONOTONIC) > deadline_ns) {
+      outcome.result = CommandOutcome::Result::kNoSupervisor;
+      outcome.text = "no supervisor subscribed to " + command_port->topic + " in partition " + settings.partition;
+      return outcome;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // The event reader must be matched too, or the verdict could pass before it listens.
+  dds_set_status_mask(reader, DDS_SUBSCRIPTION_MATCHED_STATUS);
+  dds_subscription_matched_status_t subscribed{};
+  while (dds_get_subscription_matched_status(reader, &subscribed) == DDS_RETCODE_OK && subscribed.current_count == 0 &&
+         clock_ns(CLOCK_MONOTONIC) < deadline_ns) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+
+  hitch_msg_OperatorCommand command{};
+  dds::copy_bounded(command.operator_id, request.operator_id.c_str());
+  command.issued_unix_ns = clock_ns(CLOCK_REALTIME);
+  command.sequence_number = static_cast<std::uint64_t>(command.issued_unix_ns);
+  command.kind = request.kind;
+  dds::copy_bounded(command.mode, request.mode.c_str());
+  sign_command(key, command);
+  outcome.sequence_number = command.sequence_number;
+  const dds_return_t written = dds_write(writer, &command);
+  if (written != DDS_RETCODE_OK) {
+    outcome.text = dds::dds_error("DDS: write operator command", written);
+    return outcome;
+  }
+  const std::string marker = fmt::format("#{} ", command.sequence_number);
+  while (clock_ns(CLOCK_MONOTONIC) < deadline_ns) {
+    hitch_msg_Event event{};
+    void* samples[1] = {&event};
+    dds_sample_info_t info{};
+    if (dds_take(reader, samples, &info, 1, 1) == 1) {
+      event.text[sizeof(event.text) - 1] = '\0';
+      const std::string_view text(event.text);
+      if (!info.valid_data || text.find(marker) == std::string_view::npos) continue;
+      outcome.text = event.text;
+      outcome.result = text.find(" accepted") != std::string_view::npos ? CommandOutcome::Result::kAccepted
+                                                                          : CommandOutcome::Result::kRefused;
+      return outcome;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  outcome.result = CommandOutcome::Result::kNoVerdict;
+  outcome.text = "the supervisor gave no verdict within the timeout";
+  return outcome;
+}
+
+}  // namespace hitch::operator_io
