@@ -1,0 +1,8 @@
+# The vehicle side of hitch's I/O: the two RTK receivers over serial lines, the CAN sensor
+# inputs and actuator outputs over any CanTransport (docs/pxi.md). The same code runs on the
+# vehicle (real serial ports, SocketCAN) and against the HIL (pseudo-terminals, userspace or
+# in-process bus).
+hitch_add_library(hitch_vehicle_io
+  SOURCES gps_link.cpp cyclic_frame_sender.cpp can_sensor_link.cpp can_actuator_link.cpp
+  DEPS hitch_gps hitch_can_bus hitch_can_transport
+  AGGREGATE)

@@ -1,0 +1,8 @@
+# hitch_hil_pxi: the HIL's emulation of the vehicle's I/O hardware (docs/pxi.md): serial RTK
+# receivers on pseudo-terminals, CAN sensor and actuator nodes speaking schemas/hitch.dbc, the
+# can.log writer, and the lockstep rig that ties them to the rich plant.
+hitch_add_library(hitch_hil_pxi
+  SOURCES byte_sinks.cpp nmea_sentence_writer.cpp gps_receiver_emulator.cpp can_actuator_nodes.cpp
+          can_sensor_nodes.cpp can_bus_log.cpp pxi_hil.cpp
+  DEPS hitch_hil_plant hitch_vehicle_io hitch_gps hitch_can_bus hitch_can_transport
+  AGGREGATE)
