@@ -6,3 +6,7 @@ hitch_add_library(hitch_hil_pxi
           can_sensor_nodes.cpp can_bus_log.cpp pxi_hil.cpp
   DEPS hitch_hil_plant hitch_vehicle_io hitch_gps hitch_can_bus hitch_can_transport
   AGGREGATE)
+
+hitch_add_test(hil_pxi_lockstep_test
+  SOURCES test/pxi_lockstep_test.cpp
+  DEPS hitch_hil_pxi hitch_test_support)
