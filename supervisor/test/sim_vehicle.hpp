@@ -198,6 +198,7 @@ class SimVehicle {
       c.health.state = rt::LifecycleState::active;
       c.newest_input_age_s = 0.01;
     }
+    in.can.bus_off = false;
     for (std::size_t i = 0; i < message_count_; ++i) in.can.messages[i].age_s = 0.01;
   }
 
