@@ -9,6 +9,7 @@
 
 #include "components/reference/paper_path.hpp"
 #include "framework/config/schema_validator.hpp"
+#include "hil/scenario/fault_reader.hpp"
 #include "hil/scenario/scenario_schema.hpp"
 
 namespace hitch::hil {
@@ -60,10 +61,7 @@ class ScenarioReader {
     if (const YAML::Node supervisor = root_["supervisor"]; is_map(supervisor)) {
       s.corridor_m = number_or(supervisor, "corridor_m", 1.0);
     }
-    if (const YAML::Node faults = root_["faults"]; is_sequence(faults) && faults.size() > 0) {
-      fail(faults, "faults", "fault injection is not implemented in this version of hitch hil run "
-                             "(the supervisor issue adds it); remove the faults to run this scenario");
-    }
+    read_faults(root_["faults"], file_, s.controller, s.faults, errors_);
     if (s.duration_s && s.settle_s >= *s.duration_s) {
       fail(root_["settle_s"], "settle_s", "must be less than duration_s");
     }

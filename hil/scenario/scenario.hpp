@@ -10,6 +10,7 @@
 
 #include "components/reference/path.hpp"
 #include "components/reference/tracking_reference.hpp"
+#include "hil/scenario/fault_spec.hpp"
 
 namespace hitch::hil {
 
@@ -50,6 +51,7 @@ struct Scenario {
   double initial_heading_offset_deg = 0.0;
   PlantSpec plant;
   double corridor_m = 1.0;
+  std::vector<FaultSpec> faults;  // in the scenario's order
 };
 
 struct ScenarioError {

@@ -1,15 +1,27 @@
 # HIL run: scenario loading, the paper plant, and `hitch hil run` end to end (issue 3, items 4-6).
 hitch_add_test(hil_run_test
-  SOURCES scenario_test.cpp plant_test.cpp paper_run_test.cpp
-  DEPS hitch_hil_run hitch_test_support nlohmann_json::nlohmann_json
+  SOURCES scenario_test.cpp fault_spec_test.cpp plant_test.cpp paper_run_test.cpp
+  DEPS hitch_hil_run hitch_can_bus hitch_test_support nlohmann_json::nlohmann_json
   TIMEOUT 300)
 
 # The CLI's exit status 2 with file:line: key for an invalid scenario.
 foreach(case "negative-speed;negative-speed.yaml:2: speed_mps: must be > 0"
-             "tight-radius;tight-radius.yaml:5: path.segments[1].arc.radius_m:")
+             "tight-radius;tight-radius.yaml:5: path.segments[1].arc.radius_m:"
+             "fault-field-of-another-kind;fault-field-of-another-kind.yaml:4: faults[1].antenna: not a field of solver_overrun"
+             "fault-unknown-kind;fault-unknown-kind.yaml:4: faults[1].kind: 'meteor_strike' is not one of")
   list(GET case 0 name)
   list(GET case 1 expected)
   add_test(NAME hil_run.cli_invalid_scenario_exits_2.${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_invalid_scenario.sh $<TARGET_FILE:hitch>
             ${CMAKE_CURRENT_SOURCE_DIR}/data/${name}.yaml "${expected}")
 endforeach()
+
+# The reference validator (python3-jsonschema) agrees with the scenario schema: every fault kind
+# of the spec and the shipped scenarios pass; a field of another kind is refused (allOf/if-then).
+add_test(NAME hil_run.scenario_schema_accepts_every_fault_kind
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${CMAKE_SOURCE_DIR}/schemas/scenario.schema.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/every-fault-kind.yaml ${CMAKE_SOURCE_DIR}/hil/scenarios/paper-default.yaml)
+add_test(NAME hil_run.scenario_schema_refuses_a_field_of_another_kind
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${CMAKE_SOURCE_DIR}/schemas/scenario.schema.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/fault-field-of-another-kind.yaml)
+set_tests_properties(hil_run.scenario_schema_refuses_a_field_of_another_kind PROPERTIES WILL_FAIL TRUE)

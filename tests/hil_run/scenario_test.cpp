@@ -93,11 +93,6 @@ TEST(ScenarioTest, RejectsMissingName) {
   EXPECT_EQ(first_error("seed: 3\n"), "bad.yaml:1: name: required key is missing");
 }
 
-TEST(ScenarioTest, RefusesFaultsThisVersionCannotInject) {
-  const auto e = first_error("name: x\nfaults:\n  - {kind: gps_dropout, at_s: 30, duration_s: 3, antenna: tractor}\n");
-  EXPECT_EQ(e.rfind("bad.yaml:3: faults: fault injection is not implemented", 0), 0u) << e;
-}
-
 TEST(ScenarioTest, ReportsYamlSyntaxErrorsWithTheirLine) {
   const auto e = first_error("name: x\nplant: {mu: 0.9\n");
   EXPECT_EQ(e.rfind("bad.yaml:", 0), 0u) << e;
