@@ -6,3 +6,7 @@ hitch_add_library(hitch_vehicle_io
   SOURCES gps_link.cpp cyclic_frame_sender.cpp can_sensor_link.cpp can_actuator_link.cpp
   DEPS hitch_gps hitch_can_bus hitch_can_transport
   AGGREGATE)
+
+hitch_add_test(vehicle_io_can_test SOURCES test/can_links_test.cpp DEPS hitch_vehicle_io hitch_test_support)
+# The GPS link is tested against the HIL's receiver emulator on pseudo-terminals, as it runs there.
+hitch_add_test(vehicle_io_gps_test SOURCES test/gps_link_test.cpp DEPS hitch_vehicle_io hitch_hil_pxi)
