@@ -1,0 +1,121 @@
+// Stuck sensors: detected within 3 s of the true signal moving 2 degrees (0.1 m/s for speed)
+// away from the stuck value (hil-interface.md), whether the stuck reading is frozen or noisy.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "supervisor/test/sim_vehicle.hpp"
+
+namespace hitch::supervisor::test {
+namespace {
+
+// Runs until the fault is raised; returns (time the truth moved away, time raised).
+struct StuckRun {
+  double moved_s = -1.0;
+  double raised_s = -1.0;
+};
+
+StuckRun run_until_stuck(SimVehicle& sim, const std::function<double(const Plant&)>& truth, double stuck_value,
+                         double moved_by, double duration_s) {
+  StuckRun run;
+  const double end_s = sim.t_s + duration_s;
+  while (sim.t_s < end_s && run.raised_s < 0.0) {
+    sim.step();
+    if (run.moved_s < 0.0 && std::abs(truth(sim.plant) - stuck_value) > moved_by) run.moved_s = sim.t_s;
+    const SupervisorEvent* e = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck);
+    if (e != nullptr) run.raised_s = e->t_s;
+  }
+  return run;
+}
+
+TEST(StuckSensorTest, FrozenHitchAngleIsDetectedWithin3sOfTheTruthMoving2Degrees) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(3.0);
+  const double stuck = sim.inputs.measured.hitch_angle_rad;
+  sim.fault = [stuck](SupervisorInputs& in, double) {
+    in.measured.hitch_angle_rad = stuck;
+    in.commands.trailer_steering_rad = 0.2;  // the trailer swings out: beta moves
+  };
+  const StuckRun run = run_until_stuck(sim, [](const Plant& p) { return p.beta_rad(); }, stuck, 2 * kDeg, 10.0);
+  ASSERT_GE(run.moved_s, 0.0);
+  ASSERT_GE(run.raised_s, 0.0);
+  EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  EXPECT_STREQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck)->subject, "hitch_angle");
+}
+
+TEST(StuckSensorTest, NoisyStuckHitchAngleIsDetectedByItsResidual) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(3.0);
+  const double stuck = sim.plant.beta_rad();
+  auto noise = std::make_shared<std::mt19937>(7);
+  sim.fault = [stuck, noise](SupervisorInputs& in, double) {
+    std::normal_distribution<double> n(0.0, 0.0175);
+    in.measured.hitch_angle_rad = std::round((stuck + n(*noise)) / kDeg) * kDeg;
+    in.commands.trailer_steering_rad = 0.2;
+  };
+  const StuckRun run = run_until_stuck(sim, [](const Plant& p) { return p.beta_rad(); }, stuck, 2 * kDeg, 10.0);
+  ASSERT_GE(run.moved_s, 0.0);
+  ASSERT_GE(run.raised_s, 0.0);
+  EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+}
+
+TEST(StuckSensorTest, FrozenSpeedIsDetectedWithin3sOfTheTruthMoving0_1mps) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(3.0);
+  const double stuck = sim.inputs.measured.speed_mps;
+  sim.fault = [stuck](SupervisorInputs& in, double) { in.measured.speed_mps = stuck; };
+  sim.speed_setpoint_mps = 0.3;
+  const StuckRun run = run_until_stuck(sim, [](const Plant& p) { return p.speed_mps; }, stuck, 0.1, 10.0);
+  ASSERT_GE(run.moved_s, 0.0);
+  ASSERT_GE(run.raised_s, 0.0);
+  EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  EXPECT_STREQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck)->subject, "speed");
+}
+
+TEST(StuckSensorTest, NoisyStuckSpeedIsDetectedAgainstTheEstimatesGroundSpeed) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(3.0);
+  auto noise = std::make_shared<std::mt19937>(9);
+  sim.fault = [noise](SupervisorInputs& in, double) {
+    std::normal_distribution<double> n(0.0, 0.1);
+    in.measured.speed_mps = 1.0 + n(*noise);
+  };
+  sim.speed_setpoint_mps = 0.0;
+  const StuckRun run = run_until_stuck(sim, [](const Plant& p) { return p.speed_mps; }, 1.0, 0.1, 10.0);
+  ASSERT_GE(run.moved_s, 0.0);
+  ASSERT_GE(run.raised_s, 0.0);
+  EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+}
+
+TEST(StuckSensorTest, AStuckSensorWhoseSignalDoesNotMoveRaisesNothing) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(3.0);
+  const double stuck = sim.inputs.measured.hitch_angle_rad;
+  sim.fault = [stuck](SupervisorInputs& in, double) { in.measured.hitch_angle_rad = stuck; };
+  sim.run(10.0);
+  EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck), nullptr);
+  EXPECT_EQ(sim.output.mode, Mode::kCooperative);
+}
+
+TEST(StuckSensorTest, SpeedResidualIsOffWhileDeadReckoning) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(3.0);
+  // Dead reckoning integrates the encoder: the estimate's ground speed is no independent check.
+  // (The same reading without dead reckoning is a residual of 1 m/s: see the test above.)
+  sim.fault = [](SupervisorInputs& in, double) {
+    in.estimator.dead_reckoning = true;
+    in.measured.speed_mps = 0.0;
+  };
+  sim.run(3.0);
+  const SupervisorEvent* e = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck);
+  EXPECT_EQ(e, nullptr) << e->subject << " " << e->value << " " << e->threshold << " at " << e->t_s;
+}
+
+}  // namespace
+}  // namespace hitch::supervisor::test
