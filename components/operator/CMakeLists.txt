@@ -12,6 +12,7 @@ hitch_add_library(hitch_operator
   AGGREGATE)
 
 hitch_add_test(hitch_operator_test
-  SOURCES test/key_file_test.cpp test/command_auth_test.cpp test/standby_stop_test.cpp
+  SOURCES test/key_file_test.cpp test/command_auth_test.cpp test/standby_stop_test.cpp test/supervisor_config_test.cpp
   DEPS hitch_operator hitch_test_support)
-target_compile_definitions(hitch_operator_test PRIVATE HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc")
+target_compile_definitions(hitch_operator_test PRIVATE HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc"
+  HITCH_SHIPPED_DDS_YAML="${CMAKE_SOURCE_DIR}/framework/dds/hitch-dds.yaml")

@@ -117,9 +117,9 @@ nlohmann::json MonitorView::snapshot() const {
   return out;
 }
 
-std::string MonitorView::render_text() const {
+std::string MonitorView::render_text(bool live) const {
   const nlohmann::json s = snapshot();
-  std::string page = "\x1b[H\x1b[2J";  // home and clear: a live page, not a scrolling log
+  std::string page = live ? "\x1b[H\x1b[2J" : "";  // home and clear: a page, not a scrolling log
   if (status_) {
     page += fmt::format("mode {}  engaged {}  standby stop {}\n", text(status_->mode), status_->engaged ? "yes" : "no",
                         status_->standby_stop_active ? "ACTIVE" : "off");

@@ -27,7 +27,8 @@ class MonitorView {
   bool has_any() const noexcept { return state_ || command_ || status_ || !health_.empty(); }
 
   nlohmann::json snapshot() const;
-  std::string render_text() const;
+  // The terminal page; live adds the escape codes that redraw it in place.
+  std::string render_text(bool live) const;
 
  private:
   std::unique_ptr<dds::Participant> participant_;
