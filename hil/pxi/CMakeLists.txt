@@ -14,3 +14,7 @@ hitch_add_test(hil_pxi_lockstep_test
 hitch_add_test(hil_pxi_devices_test
   SOURCES test/nmea_sentence_writer_test.cpp test/gps_receiver_emulator_test.cpp test/can_nodes_test.cpp
   DEPS hitch_hil_pxi hitch_test_support)
+
+hitch_add_test(hil_pxi_realtime_test
+  SOURCES test/pxi_realtime_test.cpp
+  DEPS hitch_hil_pxi)

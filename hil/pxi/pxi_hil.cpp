@@ -38,7 +38,7 @@ std::unique_ptr<PxiHil> PxiHil::create(const can_bus::CanDatabase& database, con
   hil->transport_ = config.transport;
   std::array<can::CanTransport*, kNodes> t{};
   if (config.transport == PxiTransport::kLockstep) {
-    hil->bus_ = std::make_unique<can::InProcessCanBus>(can::InProcessCanBusConfig{kNodes + 1, 256, config.seed});
+    hil->bus_ = std::make_unique<can::InProcessCanBus>(can::InProcessCanBusConfig{kNodes + 1, 64, config.seed});
     for (std::size_t i = 0; i < kNodes; ++i) t[i] = &hil->bus_->endpoint(i);
   } else {
     auto opened = can::CanBroker::open(can::CanBrokerConfig{config.broker_socket_path, 16, 256, config.seed});
