@@ -1,0 +1,119 @@
+// campaign.md from campaign.json (campaign_report.hpp): the same figures, as tables.
+#include <fmt/core.h>
+
+#include <string>
+
+#include "hil/campaign/campaign_report.hpp"
+#include "hil/campaign/json_access.hpp"
+
+namespace hitch::hil::campaign {
+namespace {
+
+using nlohmann::json;
+
+std::string seconds(const json& value) { return value.is_number() ? fmt::format("{:.3f}", value.get<double>()) : "-"; }
+std::string centimetres(const json& value) {
+  return value.is_number() ? fmt::format("{:.1f}", 100.0 * value.get<double>()) : "-";
+}
+std::string text(const json& value) { return value.is_string() ? value.get<std::string>() : value.dump(); }
+
+std::string led_to(const json& histogram) {
+  std::string out;
+  for (const auto& [mode, count] : histogram.items()) {
+    out += fmt::format("{}{} {}", out.empty() ? "" : ", ", mode, count.get<int>());
+  }
+  return out.empty() ? "-" : out;
+}
+
+void fault_kind_table(const json& kinds, std::string& md) {
+  md += "## Detection per fault kind (completed runs)\n\n";
+  if (kinds.empty()) {
+    md += "No fault was injected.\n\n";
+    return;
+  }
+  md += "| fault kind | injected | detected | latency p50 [s] | p99 [s] | max [s] | led to |\n";
+  md += "| --- | ---: | ---: | ---: | ---: | ---: | --- |\n";
+  for (const auto& [kind, k] : kinds.items()) {
+    const json& latency = k["detection_latency_s"];
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", kind, k["injected"].get<int>(), k["detected"].get<int>(),
+                      seconds(latency["p50"]), seconds(latency["p99"]), seconds(latency["max"]), led_to(k["led_to"]));
+  }
+  md += "\n";
+}
+
+void grid_table(const json& grid, std::string& md) {
+  md += fmt::format("## Grid: {} (each combination {} time(s))\n\n", grid["fault"].dump(), grid["repeat"].get<int>());
+  std::string header = "|", rule = "|";
+  for (const auto& axis : grid["axes"]) {
+    header += fmt::format(" {} |", axis.get<std::string>());
+    rule += " ---: |";
+  }
+  md += header + " runs | unsafe | mean error tractor / trailer [cm] | max error [cm] | most severe mode | detected | latency p50 [s] | max [s] |\n";
+  md += rule + " ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |\n";
+  for (const auto& c : grid["combinations"]) {
+    std::string row = "|";
+    for (const auto& axis : grid["axes"]) row += fmt::format(" {} |", text(c["values"][axis.get<std::string>()]));
+    const json& mean = c["tracking_mean_m"];
+    const std::string mean_cell =
+        mean.is_object() ? centimetres(mean["tractor"]) + " / " + centimetres(mean["trailer"]) : std::string("-");
+    md += row + fmt::format(" {} | {} | {} | {} | {} | {}/{} | {} | {} |\n", c["runs"].get<int>(), c["unsafe"].get<int>(),
+                            mean_cell, centimetres(c["tracking_max_m"]), text(c["most_severe_mode"]),
+                            c["detected"].get<int>(), c["faults"].get<int>(), seconds(c["detection_latency_s"]["p50"]),
+                            seconds(c["detection_latency_s"]["max"]));
+  }
+  md += "\n";
+}
+
+void run_lists(const json& runs, std::string& md) {
+  std::string incomplete, unsafe;
+  int unsafe_listed = 0;
+  constexpr int kListed = 50;
+  for (const auto& run : runs) {
+    const std::string dir = run["dir"].get<std::string>();
+    if (!run["completed"].get<bool>()) {
+      incomplete += fmt::format("| {} | {} | {} | `{}/hitch.log` |\n", run["index"].get<int>(), run["seed"].get<std::uint64_t>(),
+                                string_at(run, {"incomplete_reason"}, "-"), dir);
+    } else if (run["unsafe"].get<bool>() && unsafe_listed++ < kListed) {
+      std::string reasons;
+      if (const json* listed = json_at(run, {"summary", "safety", "reasons"}); listed != nullptr && listed->is_array()) {
+        for (const auto& r : *listed) reasons += (reasons.empty() ? "" : "; ") + text(r);
+      }
+      unsafe += fmt::format("| {} | {} | {} | `{}/scenario.yaml` |\n", run["index"].get<int>(), run["seed"].get<std::uint64_t>(),
+                            reasons.empty() ? "-" : reasons, dir);
+    }
+  }
+  if (!incomplete.empty()) {
+    md += "## Incomplete runs\n\n| run | seed | why | log |\n| ---: | ---: | --- | --- |\n" + incomplete + "\n";
+  }
+  if (!unsafe.empty()) {
+    md += fmt::format("## Unsafe runs (first {})\n\n| run | seed | reasons | reproduce with |\n| ---: | ---: | --- | --- |\n",
+                      kListed) + unsafe + "\n";
+  }
+}
+
+}  // namespace
+
+std::string campaign_markdown(const json& campaign) {
+  const json& a = campaign["aggregates"];
+  std::string md = fmt::format("# Campaign {}\n\n", campaign["name"].get<std::string>());
+  md += fmt::format("Spec `{}`, base scenario `{}`, campaign seed {}, {} jobs, {:.1f} s wall time.\n"
+                    "Run k is in `runs/kkkk/`; `hitch hil run --scenario runs/kkkk/scenario.yaml --out DIR` "
+                    "reproduces it alone.\n\n",
+                    campaign["spec"].get<std::string>(), campaign["base"].get<std::string>(),
+                    campaign["seed"].get<std::uint64_t>(), campaign["jobs"].get<int>(),
+                    campaign["wall_time_s"].get<double>());
+  md += "| runs | completed | incomplete | unsafe |\n| ---: | ---: | ---: | ---: |\n";
+  md += fmt::format("| {} | {} | {} | {} |\n\n", a["runs"].get<int>(), a["completed"].get<int>(),
+                    a["incomplete"].get<int>(), a["unsafe"].get<int>());
+  if (!a["unsafe_reasons"].empty()) {
+    md += "## Unsafe reasons\n\n| reason | runs |\n| --- | ---: |\n";
+    for (const auto& [reason, count] : a["unsafe_reasons"].items()) md += fmt::format("| {} | {} |\n", reason, count.get<int>());
+    md += "\n";
+  }
+  fault_kind_table(a["fault_kinds"], md);
+  if (campaign.contains("grid")) grid_table(campaign["grid"], md);
+  run_lists(campaign["runs"], md);
+  return md;
+}
+
+}  // namespace hitch::hil::campaign
