@@ -1,0 +1,188 @@
+#include "supervisor/supervisor_config_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+namespace hitch::supervisor {
+namespace {
+
+TEST(SupervisorConfigLoaderTest, EmptyDocumentGivesTheDocumentedDefaults) {
+  SupervisorConfig config;
+  config.hold_s = 99.0;
+  std::string error;
+  ASSERT_TRUE(load_supervisor_config_string("{}", "sup.yaml", config, error)) << error;
+  EXPECT_DOUBLE_EQ(config.hold_s, 3.0);
+  EXPECT_DOUBLE_EQ(config.gps.dropout_s, 0.25);
+  EXPECT_EQ(config.nominal_mode, Mode::kCooperative);
+}
+
+// Every scalar of the configuration, for comparisons (sections' lists and faults excepted).
+std::string describe(const SupervisorConfig& c) {
+  std::ostringstream o;
+  o.precision(17);
+  o << static_cast<int>(c.nominal_mode) << ' ' << c.nominal_speed_limit_mps << ' ' << c.decentralized_speed_limit_mps
+    << ' ' << c.hold_s << ' ' << c.resume_required << ' ' << c.measurement_filter_s << " | " << c.gps.dropout_s << ' '
+    << c.gps.lost_s << ' ' << static_cast<int>(c.gps.min_quality) << ' ' << c.gps.degraded_s << ' '
+    << c.gps.max_position_drms_m << " | " << c.estimator.max_bad_s << ' ' << c.estimator.initialization_s << ' '
+    << c.estimator.heartbeat_timeout_s << " | " << c.solver.window_samples << ' ' << c.solver.overruns_in_window << ' '
+    << c.solver.mild_failures_in_window << " | " << c.constraints.steering_bound_rad[0] << ' '
+    << c.constraints.steering_bound_rad[1] << ' ' << c.constraints.jackknife_limit_rad << ' '
+    << c.constraints.overspeed_margin_mps << ' ' << c.constraints.overspeed_s << " | " << c.actuator.mismatch_rad << ' '
+    << c.actuator.mismatch_s << ' ' << c.actuator.progress_rad << " | " << c.tracking.warning_m << ' '
+    << c.tracking.corridor_m << " | " << c.stuck_sensor.hitch_residual_rad << ' ' << c.stuck_sensor.speed_residual_mps
+    << ' ' << c.stuck_sensor.speed_residual_ratio << ' ' << c.stuck_sensor.residual_s << ' '
+    << c.stuck_sensor.ground_speed_window_s << ' ' << c.stuck_sensor.frozen_min_s << ' '
+    << c.stuck_sensor.frozen_angle_rad << ' ' << c.stuck_sensor.frozen_speed_mps << " | "
+    << c.health.watchdog_margin_s << " | " << c.can.required << ' ' << c.can.corrupt_failures << ' '
+    << c.can.corrupt_window_s << " | " << c.safe_stop.decel_mps2 << ' ' << c.safe_stop.emergency_decel_mps2 << ' '
+    << c.safe_stop.standstill_mps << ' ' << c.safe_stop.lookahead_m << ' ' << c.safe_stop.min_lookahead_m << ' '
+    << c.safe_stop.tractor_wheelbase_m;
+  return o.str();
+}
+
+// For every defaulted scalar of the schema: loading its default changes nothing (the schema
+// documents the code's default), and loading another value changes the configuration (the
+// loader reads the key).
+TEST(SupervisorConfigLoaderTest, SchemaDefaultsAreTheCodesDefaultsAndEveryKeyIsRead) {
+  const YAML::Node schema = YAML::Load(supervisor_schema_json());
+  const std::string defaults = describe(SupervisorConfig{});
+  int compared = 0;
+  const auto check = [&](const std::string& section, const std::string& key, const YAML::Node& property) {
+    const YAML::Node def = property["default"];
+    YAML::Node other;
+    if (property["enum"]) {
+      for (const auto& v : property["enum"]) {
+        if (v.as<std::string>() != def.as<std::string>()) { other = v.as<std::string>(); break; }
+      }
+    } else if (property["type"].as<std::string>() == "boolean") {
+      other = !def.as<bool>();
+    } else if (property["type"].as<std::string>() == "integer") {
+      other = def.as<int>() + 1;
+    } else {
+      other = def.as<double>() * 1.1 + 0.01;
+    }
+    for (const bool use_default : {true, false}) {
+      YAML::Node doc(YAML::NodeType::Map);
+      if (section.empty()) {
+        doc[key] = use_default ? def : other;
+      } else {
+        doc[section][key] = use_default ? def : other;
+      }
+      SupervisorConfig loaded;
+      std::string error;
+      // Through text, as a file arrives (the validator reads a scalar's type from its text).
+      ASSERT_TRUE(load_supervisor_config_string(YAML::Dump(doc), "defaults.yaml", loaded, error)) << section << "." << key << ": " << error;
+      if (use_default) {
+        EXPECT_EQ(describe(loaded), defaults) << section << "." << key << ": schema default differs from the code's";
+      } else {
+        EXPECT_NE(describe(loaded), defaults) << section << "." << key << ": not read";
+      }
+    }
+    ++compared;
+  };
+  for (const auto& p : schema["properties"]) {
+    const std::string name = p.first.as<std::string>();
+    if (p.second["properties"]) {
+      for (const auto& q : p.second["properties"]) {
+        if (q.second["default"] && !q.second["default"].IsSequence()) check(name, q.first.as<std::string>(), q.second);
+      }
+    } else if (p.second["default"]) {
+      check("", name, p.second);
+    }
+  }
+  EXPECT_EQ(compared, 45);  // 6 top-level, gps 5, estimator 3, solver 3, constraints 5, actuator 3,
+                            // tracking 2, stuck_sensor 8, health 1, can 3, safe_stop 6
+}
+
+TEST(SupervisorConfigLoaderTest, ReadsEverySectionAndTheFaultPolicies) {
+  const char* yaml = R"(
+nominal_mode: centralized
+hold_s: 5
+gps: {dropout_s: 0.3, lost_s: 1.5, min_quality: rtk_float}
+solver: {window_samples: 8, overruns_in_window: 2}
+tracking: {warning_m: 0.4, corridor_m: 0.9}
+safe_stop: {decel_mps2: 0.8, emergency_decel_mps2: 2.0}
+health:
+  components:
+    - {name: estimator, period_s: 0.2, max_input_age_s: 0.5}
+    - {name: tractor_nmpc, action: escalate}
+can:
+  required: true
+  messages: [{name: SteeringReport, max_age_s: 0.25}]
+faults:
+  gps_jump: {action: report}
+  jackknife: {latching: true}
+)";
+  SupervisorConfig c;
+  std::string error;
+  ASSERT_TRUE(load_supervisor_config_string(yaml, "sup.yaml", c, error)) << error;
+  EXPECT_EQ(c.nominal_mode, Mode::kCentralized);
+  EXPECT_DOUBLE_EQ(c.hold_s, 5.0);
+  EXPECT_DOUBLE_EQ(c.gps.lost_s, 1.5);
+  EXPECT_EQ(c.gps.min_quality, FixRank::kRtkFloat);
+  EXPECT_EQ(c.solver.overruns_in_window, 2);
+  EXPECT_DOUBLE_EQ(c.tracking.corridor_m, 0.9);
+  EXPECT_DOUBLE_EQ(c.safe_stop.decel_mps2, 0.8);
+  ASSERT_EQ(c.health.components.size(), 2u);
+  EXPECT_EQ(c.health.components[1].name, "tractor_nmpc");
+  EXPECT_EQ(c.health.components[1].action, FaultAction::kEscalate);
+  EXPECT_DOUBLE_EQ(c.health.components[1].period_s, 0.2);
+  EXPECT_DOUBLE_EQ(c.health.components[0].max_input_age_s, 0.5);
+  ASSERT_EQ(c.can.messages.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.can.messages[0].max_age_s, 0.25);
+  EXPECT_TRUE(c.can.required);
+  EXPECT_EQ(c.faults[static_cast<std::size_t>(index_of(Fault::kGpsJump))].action, FaultAction::kReport);
+  EXPECT_TRUE(c.faults[static_cast<std::size_t>(index_of(Fault::kJackknife))].latching);
+  EXPECT_EQ(c.faults[static_cast<std::size_t>(index_of(Fault::kJackknife))].action, FaultAction::kSafeStop);
+  EXPECT_TRUE(c.faults[static_cast<std::size_t>(index_of(Fault::kActuatorMismatch))].latching);
+}
+
+TEST(SupervisorConfigLoaderTest, UnknownKeyIsAnErrorWithFileLineAndKey) {
+  SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(load_supervisor_config_string("hold_s: 3\ngps:\n  dropuot_s: 0.3\n", "sup.yaml", c, error));
+  EXPECT_NE(error.find("sup.yaml:3: gps.dropuot_s:"), std::string::npos) << error;
+}
+
+TEST(SupervisorConfigLoaderTest, DecelerationUnder0_5IsRejected) {
+  SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(load_supervisor_config_string("safe_stop:\n  decel_mps2: 0.3\n", "sup.yaml", c, error));
+  EXPECT_NE(error.find("sup.yaml:2: safe_stop.decel_mps2:"), std::string::npos) << error;
+}
+
+TEST(SupervisorConfigLoaderTest, UnknownFaultOrActionIsRejected) {
+  SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(load_supervisor_config_string("faults:\n  gps_dropout: {action: panic}\n", "sup.yaml", c, error));
+  EXPECT_NE(error.find("faults.gps_dropout.action"), std::string::npos) << error;
+  EXPECT_FALSE(load_supervisor_config_string("faults:\n  meteor_strike: {action: report}\n", "sup.yaml", c, error));
+  EXPECT_NE(error.find("faults.meteor_strike"), std::string::npos) << error;
+}
+
+TEST(SupervisorConfigLoaderTest, InconsistentThresholdsAreRejectedWithTheirRelation) {
+  SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(load_supervisor_config_string("gps: {dropout_s: 0.5, lost_s: 0.4}\n", "sup.yaml", c, error));
+  EXPECT_NE(error.find("gps.lost_s must be > gps.dropout_s"), std::string::npos) << error;
+  EXPECT_FALSE(load_supervisor_config_string("tracking: {warning_m: 0.9, corridor_m: 0.8}\n", "sup.yaml", c, error));
+  EXPECT_NE(error.find("tracking.corridor_m must be > tracking.warning_m"), std::string::npos) << error;
+}
+
+TEST(SupervisorConfigLoaderTest, YamlSyntaxErrorNamesTheLine) {
+  SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(load_supervisor_config_string("gps:\n  dropout_s: [0.3\n", "sup.yaml", c, error));
+  EXPECT_EQ(error.rfind("sup.yaml:", 0), 0u) << error;
+}
+
+TEST(SupervisorConfigLoaderTest, MissingFileIsAnError) {
+  SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(load_supervisor_config_file("/nonexistent/sup.yaml", c, error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hitch::supervisor
