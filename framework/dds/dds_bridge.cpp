@@ -1,19 +1,24 @@
 #include "framework/dds/dds_bridge.hpp"
 
+#include <time.h>
+
 namespace hitch::dds {
 
 DdsBridge::DdsBridge(Participant& participant, std::chrono::microseconds poll_period)
     : participant_(participant), poll_period_(poll_period),
       waitset_(dds_create_waitset(participant.handle())),
-      wake_(dds_create_guardcondition(participant.handle())) {
-  if (waitset_ > 0 && wake_ > 0) dds_waitset_attach(waitset_, wake_, wake_);
+      wake_reader_(dds_create_guardcondition(participant.handle())) {
+  sem_init(&wake_writer_, 0, 0);
+  if (waitset_ > 0 && wake_reader_ > 0) dds_waitset_attach(waitset_, wake_reader_, wake_reader_);
 }
 
 DdsBridge::~DdsBridge() {
   stop();
-  endpoints_.clear();
+  publishers_.clear();
+  subscribers_.clear();
   if (waitset_ > 0) dds_delete(waitset_);
-  if (wake_ > 0) dds_delete(wake_);
+  if (wake_reader_ > 0) dds_delete(wake_reader_);
+  sem_destroy(&wake_writer_);
 }
 
 bool DdsBridge::watch_reader(dds_entity_t reader, std::string& error) {
@@ -27,8 +32,8 @@ bool DdsBridge::watch_reader(dds_entity_t reader, std::string& error) {
 }
 
 bool DdsBridge::start(std::string& error) {
-  if (waitset_ <= 0 || wake_ <= 0) {
-    error = dds_error("DDS bridge: waitset", waitset_ <= 0 ? waitset_ : wake_);
+  if (waitset_ <= 0 || wake_reader_ <= 0) {
+    error = dds_error("DDS bridge: waitset", waitset_ <= 0 ? waitset_ : wake_reader_);
     return false;
   }
   if (started()) {
@@ -36,24 +41,31 @@ bool DdsBridge::start(std::string& error) {
     return false;
   }
   running_.store(true, std::memory_order_release);
-  thread_ = std::thread([this] { run(); });
+  writer_thread_ = std::thread([this] { run_writer(); });
+  reader_thread_ = std::thread([this] { run_reader(); });
   return true;
 }
 
 void DdsBridge::stop() noexcept {
-  if (!thread_.joinable()) return;
+  if (!writer_thread_.joinable()) return;
   running_.store(false, std::memory_order_release);
-  dds_set_guardcondition(wake_, true);
-  thread_.join();
-  dds_set_guardcondition(wake_, false);
+  sem_post(&wake_writer_);
+  dds_set_guardcondition(wake_reader_, true);
+  writer_thread_.join();
+  reader_thread_.join();
+  dds_set_guardcondition(wake_reader_, false);
 }
 
-void DdsBridge::run() noexcept {
+void DdsBridge::run_writer() noexcept {
   std::uint64_t asserted_heartbeat = 0;
-  const dds_duration_t timeout = static_cast<dds_duration_t>(poll_period_.count()) * 1000;
   while (running_.load(std::memory_order_acquire)) {
-    dds_waitset_wait(waitset_, nullptr, 0, timeout);
-    for (const auto& endpoint : endpoints_) endpoint->service();
+    timespec until{};
+    clock_gettime(CLOCK_REALTIME, &until);  // sem_timedwait takes CLOCK_REALTIME
+    const long long until_ns = until.tv_nsec + static_cast<long long>(poll_period_.count()) * 1000;
+    until.tv_sec += static_cast<time_t>(until_ns / 1000000000);
+    until.tv_nsec = static_cast<long>(until_ns % 1000000000);
+    sem_timedwait(&wake_writer_, &until);
+    for (const auto& endpoint : publishers_) endpoint->service();
     const std::uint64_t heartbeat = heartbeat_.load(std::memory_order_relaxed);
     if (heartbeat != asserted_heartbeat) {
       asserted_heartbeat = heartbeat;
@@ -61,7 +73,15 @@ void DdsBridge::run() noexcept {
     }
     loops_.fetch_add(1, std::memory_order_relaxed);
   }
-  for (const auto& endpoint : endpoints_) endpoint->service();  // flush what was pushed last
+  for (const auto& endpoint : publishers_) endpoint->service();  // flush what was pushed last
+}
+
+void DdsBridge::run_reader() noexcept {
+  const dds_duration_t timeout = DDS_MSECS(100);  // data and stop() wake it; this is a backstop
+  while (running_.load(std::memory_order_acquire)) {
+    dds_waitset_wait(waitset_, nullptr, 0, timeout);
+    for (const auto& endpoint : subscribers_) endpoint->service();
+  }
 }
 
 }  // namespace hitch::dds

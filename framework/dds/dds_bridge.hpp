@@ -1,8 +1,12 @@
 #pragma once
 // The bridge between a real-time thread and DDS. The real-time side only pushes samples into,
-// or pops samples from, bounded SPSC queues (no lock, no allocation, no system call); a DDS
-// thread owned by the bridge writes what was pushed and queues what readers received.
-// Endpoints are added before start(); the thread stops in stop() or the destructor.
+// or pops samples from, bounded SPSC queues (no lock, no allocation); a push also posts a
+// semaphore (an atomic increment, and a futex wake only when the writer thread sleeps on it).
+// Two threads owned by the bridge do the DDS work: the writer thread writes what was pushed
+// and asserts liveliness, the reader thread waits on the readers and queues what arrived.
+// Endpoints are added before start(); the threads stop in stop() or the destructor.
+#include <semaphore.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -39,7 +43,7 @@ class BridgeEndpoint {
 template <typename T>
 class BridgePublisher final : public BridgeEndpoint {
  public:
-  BridgePublisher(dds_entity_t writer, std::size_t capacity) : writer_(writer), queue_(capacity) {}
+  BridgePublisher(dds_entity_t writer, std::size_t capacity, sem_t* wake) : writer_(writer), queue_(capacity), wake_(wake) {}
   // Real-time side. False when the queue is full (counted; the sample is not sent).
   bool publish(const T& sample) noexcept {
     if (!queue_.try_push(sample)) {
@@ -47,6 +51,7 @@ class BridgePublisher final : public BridgeEndpoint {
       return false;
     }
     counts_.queued.fetch_add(1, std::memory_order_relaxed);
+    sem_post(wake_);
     return true;
   }
   void service() noexcept override {
@@ -63,6 +68,7 @@ class BridgePublisher final : public BridgeEndpoint {
  private:
   dds_entity_t writer_;
   rt::SpscQueue<T> queue_;
+  sem_t* wake_;
   T scratch_{};
 };
 
@@ -101,8 +107,8 @@ class BridgeSubscriber final : public BridgeEndpoint {
 
 class DdsBridge {
  public:
-  // poll_period bounds how long a pushed sample waits for the bridge thread; received
-  // samples wake the thread at once.
+  // poll_period: how often the writer thread looks at the heartbeat when nothing is pushed.
+  // Pushed and received samples wake their thread at once.
   DdsBridge(Participant& participant, std::chrono::microseconds poll_period);
   ~DdsBridge();
   DdsBridge(const DdsBridge&) = delete;
@@ -116,9 +122,9 @@ class DdsBridge {
     if (topic < 0) return nullptr;
     const dds_entity_t writer = participant_.writer(topic, qos, error);
     if (writer < 0) return nullptr;
-    auto endpoint = std::make_unique<BridgePublisher<T>>(writer, capacity);
+    auto endpoint = std::make_unique<BridgePublisher<T>>(writer, capacity, &wake_writer_);
     BridgePublisher<T>* raw = endpoint.get();
-    endpoints_.push_back(std::move(endpoint));
+    publishers_.push_back(std::move(endpoint));
     return raw;
   }
 
@@ -133,13 +139,13 @@ class DdsBridge {
     auto endpoint = std::make_unique<BridgeSubscriber<T>>(reader, capacity);
     BridgeSubscriber<T>* raw = endpoint.get();
     if (!watch_reader(reader, error)) return nullptr;
-    endpoints_.push_back(std::move(endpoint));
+    subscribers_.push_back(std::move(endpoint));
     return raw;
   }
 
   bool start(std::string& error);
   void stop() noexcept;
-  bool started() const noexcept { return thread_.joinable(); }
+  bool started() const noexcept { return writer_thread_.joinable(); }
 
   // Real-time side: one completed step. With MANUAL_BY_PARTICIPANT liveliness the bridge
   // asserts the participant's liveliness only while this keeps advancing, so a hung
@@ -153,17 +159,21 @@ class DdsBridge {
     return started();
   }
   bool watch_reader(dds_entity_t reader, std::string& error);
-  void run() noexcept;
+  void run_writer() noexcept;
+  void run_reader() noexcept;
 
   Participant& participant_;
   std::chrono::microseconds poll_period_;
   dds_entity_t waitset_;
-  dds_entity_t wake_;
-  std::vector<std::unique_ptr<BridgeEndpoint>> endpoints_;
+  dds_entity_t wake_reader_;
+  sem_t wake_writer_;
+  std::vector<std::unique_ptr<BridgeEndpoint>> publishers_;
+  std::vector<std::unique_ptr<BridgeEndpoint>> subscribers_;
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> heartbeat_{0};
   std::atomic<std::uint64_t> loops_{0};
-  std::thread thread_;
+  std::thread writer_thread_;
+  std::thread reader_thread_;
 };
 
 }  // namespace hitch::dds

@@ -4,7 +4,8 @@
 //   hitch_dds_node supervisor FILE SECONDS    run the supervisor process for SECONDS
 //   hitch_dds_node state-echo FILE SECONDS    echo VehicleState samples back, sample + 1000
 //   hitch_dds_node plan-peer FILE SECONDS     answer each tractor plan with a trailer plan
-//   hitch_dds_node plan-latency FILE SAMPLES  measure plan exchange latency against plan-peer
+//   hitch_dds_node plan-latency FILE SAMPLES bridge|direct
+//                                             measure plan exchange latency against plan-peer
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -168,9 +169,11 @@ double percentile(std::vector<double> values, double p) {
   return values[index];
 }
 
-// The tractor side: pushes its plan through the DDS bridge as the real-time thread would,
-// and measures push -> taken by the trailer process (one way) and push -> reply taken here.
-int run_plan_latency(const char* self, const char* file, int samples) {
+// The tractor side: pushes its plan through the DDS bridge as the real-time thread would
+// (bridge), or writes it from this thread (direct: the transport alone), and measures
+// push -> taken by the trailer process (one way) and push -> reply taken here (round trip).
+// Samples start at pseudo-random gaps of 2..7 ms so that no thread's phase locks to them.
+int run_plan_latency(const char* self, const char* file, int samples, bool through_bridge) {
   const pid_t peer = spawn_self(self, {"plan-peer", file, "120"});
   if (peer < 0) return 2;
   Node node;
@@ -181,7 +184,8 @@ int run_plan_latency(const char* self, const char* file, int samples) {
   dds::DdsBridge bridge(*node.participant, 1000us);
   std::string error;
   auto* publisher = bridge.add_publisher<hitch_msg_Plan>(out->topic, node.settings.profile(*out), 4, error);
-  if (publisher == nullptr || !bridge.start(error)) {
+  const dds_entity_t direct_writer = endpoint<hitch_msg_Plan>(node, "tractor.plan", true);
+  if (publisher == nullptr || direct_writer < 0 || !bridge.start(error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 2;
   }
@@ -190,6 +194,7 @@ int run_plan_latency(const char* self, const char* file, int samples) {
   dds_waitset_attach(waitset, reader, reader);
   std::vector<double> one_way_us, round_trip_us;
   int lost = 0;
+  std::uint64_t gap_state = 1;
   hitch_msg_Plan plan{};
   plan.source = hitch_msg_PLAN_TRACTOR;
   plan.steps = 15;  // t_h = 3 s at 5 Hz
@@ -198,7 +203,11 @@ int run_plan_latency(const char* self, const char* file, int samples) {
     plan.sample = static_cast<std::uint32_t>(k + 50);
     for (int i = 0; i < plan.steps; ++i) plan.steer_rad[i] = 0.01 * i;
     plan.stamp_ns = monotonic_ns();
-    publisher->publish(plan);
+    if (through_bridge) {
+      publisher->publish(plan);
+    } else {
+      dds_write(direct_writer, &plan);
+    }
     hitch_msg_Plan reply{};
     bool answered = false;
     const std::int64_t give_up = plan.stamp_ns + 2'000'000'000;
@@ -207,21 +216,22 @@ int run_plan_latency(const char* self, const char* file, int samples) {
     }
     const std::int64_t back = monotonic_ns();
     if (!answered) {
-      ++lost;
+      lost += k >= 0 ? 1 : 0;
       continue;
     }
     if (k >= 0) {
       one_way_us.push_back(static_cast<double>(reply.stamp_ns - plan.stamp_ns) * 1e-3);
       round_trip_us.push_back(static_cast<double>(back - plan.stamp_ns) * 1e-3);
     }
-    std::this_thread::sleep_for(2ms);
+    gap_state = gap_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    std::this_thread::sleep_for(std::chrono::microseconds(2000 + static_cast<int>((gap_state >> 33) % 5000)));
   }
   kill(peer, SIGTERM);
   waitpid(peer, nullptr, 0);
   if (one_way_us.empty()) return 1;
-  std::printf("{\"samples\":%zu,\"lost\":%d,\"one_way_us\":{\"median\":%.1f,\"p99\":%.1f,\"max\":%.1f},"
+  std::printf("{\"path\":\"%s\",\"samples\":%zu,\"lost\":%d,\"one_way_us\":{\"median\":%.1f,\"p99\":%.1f,\"max\":%.1f},"
               "\"round_trip_us\":{\"median\":%.1f,\"p99\":%.1f,\"max\":%.1f}}\n",
-              one_way_us.size(), lost, percentile(one_way_us, 0.5), percentile(one_way_us, 0.99),
+              through_bridge ? "bridge" : "direct", one_way_us.size(), lost, percentile(one_way_us, 0.5), percentile(one_way_us, 0.99),
               percentile(one_way_us, 1.0), percentile(round_trip_us, 0.5), percentile(round_trip_us, 0.99),
               percentile(round_trip_us, 1.0));
   return lost == 0 ? 0 : 1;
@@ -236,7 +246,9 @@ int main(int argc, char** argv) {
   if (mode == "controller" && argc == 3) return run_controller(argv[2]);
   if (mode == "state-echo" && argc == 4) return run_state_echo(argv[2], std::atof(argv[3]));
   if (mode == "plan-peer" && argc == 4) return run_plan_peer(argv[2], std::atof(argv[3]));
-  if (mode == "plan-latency" && argc == 4) return run_plan_latency(argv[0], argv[2], std::atoi(argv[3]));
+  if (mode == "plan-latency" && argc == 5) {
+    return run_plan_latency(argv[0], argv[2], std::atoi(argv[3]), std::string(argv[4]) != "direct");
+  }
   if (mode == "supervisor" && argc == 4) {
     std::string error;
     const auto config = operator_io::load_supervisor_config(argv[2], error);
@@ -246,6 +258,6 @@ int main(int argc, char** argv) {
     }
     return operator_io::run_supervisor_process(*config, g_stop, std::atof(argv[3]));
   }
-  std::fprintf(stderr, "usage: hitch_dds_node controller|state-echo|plan-peer|plan-latency|supervisor FILE [ARG]\n");
+  std::fprintf(stderr, "usage: hitch_dds_node controller|state-echo|plan-peer|plan-latency|supervisor FILE [ARG...]\n");
   return 2;
 }
