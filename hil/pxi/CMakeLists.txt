@@ -3,8 +3,8 @@
 # can.log writer, and the lockstep rig that ties them to the rich plant.
 hitch_add_library(hitch_hil_pxi
   SOURCES byte_sinks.cpp nmea_sentence_writer.cpp gps_receiver_emulator.cpp can_actuator_nodes.cpp
-          can_sensor_nodes.cpp can_bus_log.cpp pxi_hil.cpp
-  DEPS hitch_hil_plant hitch_vehicle_io hitch_gps hitch_can_bus hitch_can_transport
+          can_sensor_nodes.cpp can_bus_log.cpp pxi_hil.cpp pxi_faults.cpp
+  DEPS hitch_hil_plant hitch_hil_scenario hitch_vehicle_io hitch_gps hitch_can_bus hitch_can_transport
   AGGREGATE)
 
 hitch_add_test(hil_pxi_lockstep_test
@@ -17,4 +17,8 @@ hitch_add_test(hil_pxi_devices_test
 
 hitch_add_test(hil_pxi_realtime_test
   SOURCES test/pxi_realtime_test.cpp
+  DEPS hitch_hil_pxi)
+
+hitch_add_test(hil_pxi_faults_test
+  SOURCES test/pxi_faults_test.cpp
   DEPS hitch_hil_pxi)
