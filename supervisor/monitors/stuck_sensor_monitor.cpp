@@ -1,11 +1,13 @@
 #include "supervisor/monitors/stuck_sensor_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace hitch::supervisor {
 
-double StuckSensorMonitor::Frozen::update(double reading_now, double reference, double t_s, double min_s) noexcept {
+double StuckSensorMonitor::Frozen::update(double reading_now, double reference, double t_s, double min_s,
+                                          double threshold) noexcept {
   if (!std::isfinite(reading_now) || !std::isfinite(reference)) {
     seen = false;
     return 0.0;
@@ -14,11 +16,22 @@ double StuckSensorMonitor::Frozen::update(double reading_now, double reference, 
   if (!seen || reading_now != reading) {
     seen = true;
     reading = reading_now;
-    since_s = t_s;
     reference_at_change = reference;
+    away = false;
     return 0.0;
   }
-  return t_s - since_s >= min_s ? std::abs(reference - reference_at_change) : 0.0;
+  // What the reading follows has moved away from where it froze and from the reading itself;
+  // the reading then had min_s to follow (a vehicle needs time to change speed).
+  const double moved = std::min(std::abs(reference - reference_at_change), std::abs(reference - reading));
+  if (moved <= threshold) {
+    away = false;
+    return 0.0;
+  }
+  if (!away) {
+    away = true;
+    away_since_s = t_s;
+  }
+  return t_s - away_since_s >= min_s ? moved : 0.0;
 }
 
 void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept {
@@ -32,8 +45,9 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
                              config_.residual_s)) {
     out.report(Fault::kSensorStuck, "hitch_angle", residual_rad, config_.hitch_residual_rad);
   }
-  const double hitch_moved_rad = hitch_frozen_.update(in.measured.hitch_angle_rad,
-                                                      usable ? implied_beta_rad : std::numeric_limits<double>::quiet_NaN(), ctx.t_s, config_.frozen_min_s);
+  const double hitch_moved_rad =
+      hitch_frozen_.update(in.measured.hitch_angle_rad, usable ? implied_beta_rad : std::numeric_limits<double>::quiet_NaN(),
+                           ctx.t_s, config_.frozen_min_s, config_.frozen_angle_rad);
   if (hitch_moved_rad > config_.frozen_angle_rad) {
     out.report(Fault::kSensorStuck, "hitch_angle", hitch_moved_rad, config_.frozen_angle_rad);
   }
@@ -42,8 +56,8 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
   if (speed_residual_.update(speed_residual_high_, ctx.t_s, config_.residual_s)) {
     out.report(Fault::kSensorStuck, "speed", speed_residual_mps_, speed_residual_limit_mps_);
   }
-  const double speed_moved_mps = speed_frozen_.update(in.measured.speed_mps, ctx.applied.speed_setpoint_mps,
-                                                      ctx.t_s, config_.frozen_min_s);
+  const double speed_moved_mps = speed_frozen_.update(in.measured.speed_mps, ctx.applied.speed_setpoint_mps, ctx.t_s,
+                                                      config_.frozen_min_s, config_.frozen_speed_mps);
   if (ctx.engaged() && speed_moved_mps > config_.frozen_speed_mps) {
     out.report(Fault::kSensorStuck, "speed", speed_moved_mps, config_.frozen_speed_mps);
   }

@@ -6,9 +6,9 @@
 //    difference of the estimated tractor position over ground_speed_window_s, which comes from
 //    GPS, not from the encoder), allowing for slip. Off while dead-reckoning (the estimate then
 //    integrates the very speed under test) or while the estimate is invalid.
-//  - frozen: the raw reading has not changed at all for frozen_min_s while what it measures
-//    moved (the implied hitch angle by frozen_angle_rad, the commanded speed by
-//    frozen_speed_mps): a noisy sensor never repeats a value, a stuck one does.
+//  - frozen: the raw reading has not changed at all while what it measures moved away from it
+//    (the implied hitch angle by frozen_angle_rad, the commanded speed by frozen_speed_mps) and
+//    stayed away for frozen_min_s: a noisy sensor never repeats a value, a stuck one does.
 #include "supervisor/monitors/fault_reporter.hpp"
 #include "supervisor/monitors/monitor_context.hpp"
 #include "supervisor/monitors/timing.hpp"
@@ -24,10 +24,12 @@ class StuckSensorMonitor {
   struct Frozen {
     bool seen = false;
     double reading = 0.0;
-    double since_s = 0.0;
     double reference_at_change = 0.0;  // what the reading should follow, when it last changed
-    // Moved: |reference - reference_at_change|, when the reading has been frozen for min_s.
-    double update(double reading_now, double reference, double t_s, double min_s) noexcept;
+    bool away = false;                 // the reference is more than threshold away
+    double away_since_s = 0.0;
+    // How far what it follows moved away, once it has been away for min_s with the reading
+    // frozen; 0 otherwise.
+    double update(double reading_now, double reference, double t_s, double min_s, double threshold) noexcept;
   };
   void evaluate_speed_residual(const SupervisorInputs& in, const MonitorContext& ctx, bool usable) noexcept;
 
