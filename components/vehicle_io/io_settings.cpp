@@ -1,0 +1,118 @@
+#include "components/vehicle_io/io_settings.hpp"
+
+#include "framework/can/socketcan_transport.hpp"
+#include "framework/can/userspace_can_bus.hpp"
+
+namespace hitch::vehicle_io {
+namespace {
+
+std::string where(const YAML::Node& node, const std::string& key) {
+  const auto mark = node.Mark();
+  return (mark.line >= 0 ? "line " + std::to_string(mark.line + 1) + ": " : std::string()) + "io." + key;
+}
+
+bool read_string(const YAML::Node& map, const char* key, const std::string& path, std::string& out, bool required,
+                 std::string& error) {
+  const YAML::Node node = map[key];
+  if (!node) {
+    if (required) error = where(map, path + key) + ": missing";
+    return !required;
+  }
+  if (!node.IsScalar() || node.Scalar().empty()) {
+    error = where(node, path + key) + ": must be a non-empty string";
+    return false;
+  }
+  out = node.Scalar();
+  return true;
+}
+
+bool read_double(const YAML::Node& map, const char* key, const std::string& path, double& out, std::string& error) {
+  const YAML::Node node = map[key];
+  if (!node) {
+    error = where(map, path + key) + ": missing";
+    return false;
+  }
+  try {
+    out = node.as<double>();
+  } catch (const YAML::Exception&) {
+    error = where(node, path + key) + ": must be a number";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool parse_vehicle_io_settings(const YAML::Node& io, VehicleIoSettings& out, std::string& error) {
+  if (!io || !io.IsMap()) {
+    error = "io: must be a mapping with gps and can";
+    return false;
+  }
+  const YAML::Node gps = io["gps"];
+  const YAML::Node can = io["can"];
+  if (!gps || !gps.IsMap()) {
+    error = where(io, "gps") + ": missing or not a mapping";
+    return false;
+  }
+  if (!can || !can.IsMap()) {
+    error = where(io, "can") + ": missing or not a mapping";
+    return false;
+  }
+  VehicleIoSettings s;
+  if (!read_string(gps, "tractor", "gps.", s.gps.tractor.device_path, true, error) ||
+      !read_string(gps, "trailer", "gps.", s.gps.trailer.device_path, true, error)) {
+    return false;
+  }
+  if (const YAML::Node baud = gps["baud"]) {
+    try {
+      s.gps.tractor.baud = s.gps.trailer.baud = baud.as<int>();
+    } catch (const YAML::Exception&) {
+      error = where(baud, "gps.baud") + ": must be an integer";
+      return false;
+    }
+    if (!gps::is_supported_baud(s.gps.tractor.baud)) {
+      error = where(baud, "gps.baud") + ": not one of 9600 ... 921600";
+      return false;
+    }
+  }
+  const YAML::Node datum = gps["datum"];
+  if (!datum || !datum.IsMap()) {
+    error = where(gps, "gps.datum") + ": missing or not a mapping";
+    return false;
+  }
+  if (!read_double(datum, "lat_deg", "gps.datum.", s.gps.datum.lat_deg, error) ||
+      !read_double(datum, "lon_deg", "gps.datum.", s.gps.datum.lon_deg, error) ||
+      !read_double(datum, "height_m", "gps.datum.", s.gps.datum.height_m, error)) {
+    return false;
+  }
+  std::string backend;
+  if (!read_string(can, "backend", "can.", backend, true, error)) return false;
+  if (backend == "socketcan") {
+    s.can.backend = CanBackend::kSocketCan;
+    if (!read_string(can, "interface", "can.", s.can.interface_name, true, error)) return false;
+  } else if (backend == "userspace") {
+    s.can.backend = CanBackend::kUserspace;
+    if (!read_string(can, "socket", "can.", s.can.socket_path, true, error) ||
+        !read_string(can, "node", "can.", s.can.node_name, false, error)) {
+      return false;
+    }
+  } else {
+    error = where(can["backend"], "can.backend") + ": '" + backend + "' is neither socketcan nor userspace";
+    return false;
+  }
+  out = std::move(s);
+  return true;
+}
+
+std::unique_ptr<can::CanTransport> open_can_transport(const CanBackendSettings& settings, std::string& error) {
+  if (settings.backend == CanBackend::kSocketCan) {
+    auto opened = can::SocketCanTransport::open(can::SocketCanConfig{settings.interface_name, {}, true});
+    if (!opened.transport) error = "SocketCAN " + settings.interface_name + ": " + opened.error;
+    return std::move(opened.transport);
+  }
+  auto opened = can::UserspaceCanClient::connect(settings.socket_path, settings.node_name);
+  if (!opened.client) error = "CAN broker " + settings.socket_path + ": " + opened.error;
+  return std::move(opened.client);
+}
+
+}  // namespace hitch::vehicle_io

@@ -1,0 +1,49 @@
+#pragma once
+// The I/O part of a deployment file: which serial lines the RTK receivers are on and which CAN
+// backend carries the DBC traffic. The same controller graph runs on the vehicle (SocketCAN on
+// can0, /dev/gps-*) or against a real-time HIL (its broker's socket, its pseudo-terminals) by
+// this section alone; in lockstep the HIL hands its in-process endpoint and pty paths over
+// directly (docs/pxi.md).
+//
+//     io:
+//       gps:
+//         tractor: /dev/gps-tractor
+//         trailer: /dev/gps-trailer
+//         baud: 115200                                   # optional
+//         datum: {lat_deg: 50.864, lon_deg: 4.679, height_m: 60}
+//       can:
+//         backend: socketcan                             # or userspace
+//         interface: can0                                # socketcan
+//         socket: /run/hitch/can.sock                    # userspace
+//         node: HITCH_CTRL                               # userspace, optional
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <string>
+
+#include "components/vehicle_io/gps_link.hpp"
+#include "framework/can/can_transport.hpp"
+
+namespace hitch::vehicle_io {
+
+enum class CanBackend : std::uint8_t { kSocketCan, kUserspace };
+
+struct CanBackendSettings {
+  CanBackend backend = CanBackend::kSocketCan;
+  std::string interface_name = "can0";
+  std::string socket_path;
+  std::string node_name = "HITCH_CTRL";
+};
+
+struct VehicleIoSettings {
+  GpsLinkConfig gps;
+  CanBackendSettings can;
+};
+
+// Reads the `io` mapping; false with "io.<key>: what is wrong" (and the line) on an error.
+bool parse_vehicle_io_settings(const YAML::Node& io, VehicleIoSettings& out, std::string& error);
+
+// Opens the configured backend; null with the reason on failure.
+std::unique_ptr<can::CanTransport> open_can_transport(const CanBackendSettings& settings, std::string& error);
+
+}  // namespace hitch::vehicle_io

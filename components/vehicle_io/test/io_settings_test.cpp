@@ -1,0 +1,80 @@
+#include "components/vehicle_io/io_settings.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "framework/can/userspace_can_bus.hpp"
+
+namespace hitch::vehicle_io {
+namespace {
+
+constexpr const char* kVehicle = R"(io:
+  gps:
+    tractor: /dev/gps-tractor
+    trailer: /dev/gps-trailer
+    baud: 230400
+    datum: {lat_deg: 50.864, lon_deg: 4.679, height_m: 60}
+  can:
+    backend: socketcan
+    interface: can0
+)";
+
+bool parse(const std::string& text, VehicleIoSettings& out, std::string& error) {
+  return parse_vehicle_io_settings(YAML::Load(text)["io"], out, error);
+}
+
+TEST(IoSettingsTest, ReadsTheVehiclesSerialLinesAndSocketCan) {
+  VehicleIoSettings s;
+  std::string error;
+  ASSERT_TRUE(parse(kVehicle, s, error)) << error;
+  EXPECT_EQ(s.gps.tractor.device_path, "/dev/gps-tractor");
+  EXPECT_EQ(s.gps.trailer.baud, 230400);
+  EXPECT_DOUBLE_EQ(s.gps.datum.lat_deg, 50.864);
+  EXPECT_EQ(s.can.backend, CanBackend::kSocketCan);
+  EXPECT_EQ(s.can.interface_name, "can0");
+}
+
+TEST(IoSettingsTest, RefusesAnUnknownBackendWithItsLine) {
+  std::string text = kVehicle;
+  text.replace(text.find("socketcan"), 9, "carrier-pigeon");
+  VehicleIoSettings s;
+  std::string error;
+  EXPECT_FALSE(parse(text, s, error));
+  EXPECT_EQ(error, "line 8: io.can.backend: 'carrier-pigeon' is neither socketcan nor userspace");
+}
+
+TEST(IoSettingsTest, RefusesAMissingReceiverPath) {
+  VehicleIoSettings s;
+  std::string error;
+  EXPECT_FALSE(parse("io:\n  gps:\n    tractor: /dev/a\n    datum: {lat_deg: 0, lon_deg: 0, height_m: 0}\n  can: {backend: socketcan, interface: can0}\n", s, error));
+  EXPECT_EQ(error, "line 3: io.gps.trailer: missing");
+}
+
+TEST(IoSettingsTest, UserspaceBackendConnectsToTheBroker) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("hitch_io_" + std::to_string(::getpid()) + ".sock")).string();
+  auto broker = can::CanBroker::open(can::CanBrokerConfig{path, 4, 16, 1});
+  ASSERT_NE(broker.broker, nullptr) << broker.error;
+  VehicleIoSettings s;
+  std::string error;
+  ASSERT_TRUE(parse("io:\n  gps: {tractor: /dev/a, trailer: /dev/b, datum: {lat_deg: 0, lon_deg: 0, height_m: 0}}\n"
+                    "  can: {backend: userspace, socket: " + path + "}\n", s, error)) << error;
+  auto transport = open_can_transport(s.can, error);
+  ASSERT_NE(transport, nullptr) << error;
+  broker.broker->service(0);
+  EXPECT_TRUE(broker.broker->has_client("HITCH_CTRL"));
+  std::filesystem::remove(path);
+}
+
+TEST(IoSettingsTest, SocketCanOnAMissingInterfaceFailsWithTheReason) {
+  CanBackendSettings s;
+  s.interface_name = "nosuchcan7";
+  std::string error;
+  EXPECT_EQ(open_can_transport(s, error), nullptr);
+  EXPECT_NE(error.find("SocketCAN nosuchcan7"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace hitch::vehicle_io
