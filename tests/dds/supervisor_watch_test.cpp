@@ -3,6 +3,7 @@
 // CAN bus (speed valve closed, steering held) within 500 ms, and in its log.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -96,6 +97,7 @@ TEST_F(SupervisorWatchTest, KillNineOfControllerEndsInStopFramesWithin500ms) {
   controller.signal_and_wait(SIGKILL);
   ASSERT_TRUE(watch_bus(2'000'000'000, valve, tractor, seen_ns)) << "no stop frames after kill -9\n" << log_text();
   const double detected_ms = static_cast<double>(seen_ns - killed_ns) * 1e-6;
+  std::printf("kill -9 to first stop frame: %.1f ms\n", detected_ms);
   EXPECT_LT(detected_ms, 500.0);
   RecordProperty("kill_to_stop_frame_ms", std::to_string(detected_ms));
   EXPECT_EQ(signal(valve, "ValveOpeningCmd"), 0.0);

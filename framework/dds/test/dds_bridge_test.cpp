@@ -105,5 +105,37 @@ TEST_F(DdsBridgeTest, RefusesEndpointsAfterStart) {
   EXPECT_EQ(error, "DDS bridge: endpoints must be added before start()");
 }
 
+TEST_F(DdsBridgeTest, LivelinessFollowsTheRealTimeHeartbeatNotTheBridgeThread) {
+  QosProfile manual = profile_;
+  manual.liveliness = LivelinessKind::manual_by_participant;
+  manual.lease_s = 0.2;
+  DdsBridge bridge(*participant_, 10ms);
+  std::string error;
+  auto* publisher = bridge.add_publisher<hitch_msg_ControlCommand>("bridge_live", manual, 8, error);
+  ASSERT_NE(publisher, nullptr) << error;
+  ASSERT_TRUE(bridge.start(error)) << error;
+  // The watcher is another participant, as the supervisor would be.
+  auto watcher = Participant::open(test_domain(), test_partition());
+  ASSERT_TRUE(watcher.participant) << watcher.error;
+  const dds_entity_t topic = watcher.participant->topic(TopicType<hitch_msg_ControlCommand>::descriptor(), "bridge_live", error);
+  const dds_entity_t reader = watcher.participant->reader(topic, manual, error);
+  ASSERT_GT(reader, 0) << error;
+  dds_set_status_mask(reader, DDS_LIVELINESS_CHANGED_STATUS);
+  dds_liveliness_changed_status_t status{};
+  for (int i = 0; i < 100 && status.alive_count == 0; ++i) {  // the real-time side steps
+    bridge.heartbeat();
+    std::this_thread::sleep_for(10ms);
+    dds_get_liveliness_changed_status(reader, &status);
+  }
+  ASSERT_EQ(status.alive_count, 1u);
+  // The real-time side hangs; the bridge thread still runs but must stop asserting.
+  for (int i = 0; i < 100 && status.alive_count == 1; ++i) {
+    std::this_thread::sleep_for(10ms);
+    dds_get_liveliness_changed_status(reader, &status);
+  }
+  EXPECT_EQ(status.alive_count, 0u);
+  EXPECT_GT(bridge.loops(), 0u);
+}
+
 }  // namespace
 }  // namespace hitch::dds
