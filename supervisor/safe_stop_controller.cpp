@@ -13,10 +13,10 @@ SafeStopController::SafeStopController(const SafeStopConfig& config, const Const
 
 void SafeStopController::begin(double t_s, double speed_mps, bool estimate_valid, const SafeStopPose& pose) noexcept {
   active_ = true;
-  emergency_ = !estimate_valid || !path_.has_value();
+  emergency_ = !estimate_valid;
   ramp_start_t_s_ = t_s;
   ramp_start_speed_mps_ = std::isfinite(speed_mps) ? std::max(0.0, std::abs(speed_mps)) : 0.0;
-  if (!emergency_) path_hint_s_m_ = path_->closest(pose.x_m, pose.y_m).point.s_m;
+  if (!emergency_ && path_.has_value()) path_hint_s_m_ = path_->closest(pose.x_m, pose.y_m).point.s_m;
 }
 
 double SafeStopController::pure_pursuit_steering_rad(const SafeStopPose& pose) noexcept {
@@ -70,7 +70,7 @@ SafeStopCommand SafeStopController::step(double t_s, double measured_speed_mps, 
   const double elapsed_s = std::max(0.0, t_s - ramp_start_t_s_);
   cmd.speed_setpoint_mps = std::max(0.0, ramp_start_speed_mps_ - rate_mps2 * elapsed_s);
   cmd.emergency = emergency_;
-  cmd.tractor_steering_rad = emergency_ ? 0.0 : pure_pursuit_steering_rad(pose);
+  cmd.tractor_steering_rad = emergency_ || !path_.has_value() ? 0.0 : pure_pursuit_steering_rad(pose);
   cmd.trailer_steering_rad = 0.0;
   // A non-finite measured speed cannot confirm standstill: the ramp's end then does.
   const bool slow = std::isfinite(measured_speed_mps) ? std::abs(measured_speed_mps) < config_.standstill_mps : true;

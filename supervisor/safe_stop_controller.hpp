@@ -27,7 +27,7 @@ struct SafeStopCommand {
 
 class SafeStopController {
  public:
-  // path may be null: the stop is then straight ahead (as an emergency stop, at decel_mps2).
+  // path may be null: the stop is then straight ahead, at decel_mps2.
   SafeStopController(const SafeStopConfig& config, const ConstraintMonitorConfig& bounds,
                      const reference::Path* path);
 

@@ -227,6 +227,7 @@ TEST(SupervisorRecoveryTest, SafeStopReportsRequestStandstillAndDistanceWithinTh
   sim.inputs.operator_input.stop = true;
   sim.step();
   ASSERT_EQ(sim.output.mode, Mode::kSafeStop);
+  EXPECT_FALSE(sim.output.safe_stop.emergency);
   EXPECT_STREQ(sim.output.reason, "operator_stop");
   const double requested_s = sim.output.stop_requested_at_s;
   EXPECT_DOUBLE_EQ(requested_s, sim.t_s);
@@ -237,8 +238,9 @@ TEST(SupervisorRecoveryTest, SafeStopReportsRequestStandstillAndDistanceWithinTh
   EXPECT_DOUBLE_EQ(sim.output.standstill_at_s, stopped_s);
   // hil-interface.md: standstill within speed / 0.5 m/s^2 + 2 s.
   EXPECT_LE(stopped_s - requested_s, v0 / 0.5 + 2.0);
-  // A ramp at 0.5 m/s^2 from 1 m/s covers 1 m; the plant lags the setpoint a little.
-  EXPECT_NEAR(sim.output.stop_distance_m, v0 * v0 / (2 * 0.5), 0.4);
+  EXPECT_GE(stopped_s - requested_s, v0 / 0.5) << "the ramp must be the configured 0.5 m/s^2, not steeper";
+  // A ramp at 0.5 m/s^2 from 1 m/s covers 1 m; the plant lags the setpoint by 0.3 s (0.3 m).
+  EXPECT_NEAR(sim.output.stop_distance_m, v0 * v0 / (2 * 0.5) + 0.3 * v0, 0.15);
   EXPECT_STREQ(sim.output.reason, "standstill");
   EXPECT_TRUE(sim.output.speed_valve_closed);
 }
