@@ -41,7 +41,7 @@ struct HydraulicSteeringConfig {
 
 // Hydrostatic drive: the valve opening sets the wheel speed it settles at; the speed lags it
 // and is acceleration-limited; the brake decelerates to standstill.
-struct DriveConfig {
+struct HydrostaticDriveConfig {
   double speed_at_full_valve_mps = 2.5;
   double valve_dead_band_percent = 2.0;
   double lag_s = 0.4;
@@ -52,7 +52,7 @@ struct DriveConfig {
 // Slip that varies along the path and with speed. Each slip is the scenario's value, replaced
 // inside slip patches (entered and left over ramp_m, not as a step), plus a slow undulation
 // with the distance travelled, minus a loss per m/s of wheel speed; clamped to [0.25, 1].
-struct SlipConfig {
+struct SlipFieldConfig {
   double mu = 0.9;
   double kappa = 0.9;
   double eta = 0.9;
@@ -71,7 +71,7 @@ struct PlantSensorConfig {
   std::uint32_t encoder_ticks_per_rev = 1024;
 };
 
-struct AntennaConfig {
+struct GpsAntennaConfig {
   double gps_sigma_m = 0.02;      // RTK noise per horizontal axis
   double latency_s = 0.03;        // measurement epoch -> first byte on the serial line
   double rate_hz = 20.0;
@@ -87,10 +87,10 @@ struct RichPlantConfig {
     c.max_rate_rad_per_s = 30.0 * kDegToRad;
     return c;
   }();
-  DriveConfig drive{};
-  SlipConfig slip{};
+  HydrostaticDriveConfig drive{};
+  SlipFieldConfig slip{};
   PlantSensorConfig sensors{};
-  AntennaConfig antennas{};
+  GpsAntennaConfig antennas{};
   std::uint64_t seed = 1;
 };
 

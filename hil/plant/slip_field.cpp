@@ -22,8 +22,8 @@ double blend(double base, const std::optional<double>& patch_value, double weigh
 
 }  // namespace
 
-Slips slips_at(const SlipConfig& c, double distance_m, double wheel_speed_mps) noexcept {
-  Slips s{c.mu, c.kappa, c.eta};
+PlantSlips slips_at(const SlipFieldConfig& c, double distance_m, double wheel_speed_mps) noexcept {
+  PlantSlips s{c.mu, c.kappa, c.eta};
   for (const auto& patch : c.patches) {
     const double w = patch_weight(patch, distance_m, c.ramp_m);
     if (w <= 0.0) continue;

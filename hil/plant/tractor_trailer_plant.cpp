@@ -17,7 +17,7 @@ struct HeldInputs {
   double delta_t_rad;
   double delta_i_rad;
   double delta_i_rate_rad_per_s;
-  Slips slips;
+  PlantSlips slips;
 };
 
 Kinematic flow(const Kinematic& y, const HeldInputs& u, const DrawbarGeometry& g) noexcept {
@@ -122,27 +122,27 @@ void TractorTrailerPlant::step(const PlantInputs& inputs) noexcept {
   state_.t_s += h;
 }
 
-PlanarPoint TractorTrailerPlant::rj1() const noexcept {
+PlantPoint TractorTrailerPlant::rj1() const noexcept {
   const double a = config_.geometry.rj1_behind_rear_axle_m;
   return {state_.x_t_m - a * std::cos(state_.theta_rad), state_.y_t_m - a * std::sin(state_.theta_rad)};
 }
 
-PlanarPoint TractorTrailerPlant::rj2() const noexcept {
-  const PlanarPoint p = rj1();
+PlantPoint TractorTrailerPlant::rj2() const noexcept {
+  const PlantPoint p = rj1();
   const double phi = drawbar_heading_rad();
   const double d = config_.geometry.drawbar_m;
   return {p.x_m - d * std::cos(phi), p.y_m - d * std::sin(phi)};
 }
 
-PlanarPoint TractorTrailerPlant::trailer_axle() const noexcept {
-  const PlanarPoint p = rj2();
+PlantPoint TractorTrailerPlant::trailer_axle() const noexcept {
+  const PlantPoint p = rj2();
   const double psi = trailer_heading_rad();
   const double l = config_.geometry.rj2_to_trailer_axle_m;
   return {p.x_m - l * std::cos(psi), p.y_m - l * std::sin(psi)};
 }
 
-PlanarPoint TractorTrailerPlant::trailer_antenna() const noexcept {
-  const PlanarPoint p = trailer_axle();
+PlantPoint TractorTrailerPlant::trailer_antenna() const noexcept {
+  const PlantPoint p = trailer_axle();
   const double psi = trailer_heading_rad();
   const double ahead = config_.geometry.trailer_antenna_ahead_of_axle_m;
   return {p.x_m + ahead * std::cos(psi), p.y_m + ahead * std::sin(psi)};
@@ -158,7 +158,7 @@ std::int64_t TractorTrailerPlant::right_encoder_ticks() const noexcept {
 
 PlantState TractorTrailerPlant::paper_view() const noexcept {
   PlantState view;
-  const PlanarPoint trailer = trailer_antenna();
+  const PlantPoint trailer = trailer_antenna();
   view.pose << state_.x_t_m, state_.y_t_m, state_.theta_rad, trailer.x_m, trailer.y_m, trailer_heading_rad();
   view.speed_mps = state_.wheel_speed_mps;
   view.delta_t_rad = state_.delta_t_rad;

@@ -26,7 +26,7 @@ struct PlantInputs {
   bool brake = true;
 };
 
-struct PlanarPoint {
+struct PlantPoint {
   double x_m = 0.0;
   double y_m = 0.0;
 };
@@ -45,7 +45,7 @@ struct RichPlantState {
   double odometer_m = 0.0;       // ground distance of the rear-axle centre
   double left_wheel_m = 0.0;     // rolled distance of each rear wheel
   double right_wheel_m = 0.0;
-  Slips slips{};
+  PlantSlips slips{};
   bool braking = true;
 };
 
@@ -64,11 +64,11 @@ class TractorTrailerPlant {
 
   double drawbar_heading_rad() const noexcept { return state_.theta_rad - state_.beta_rad; }
   double trailer_heading_rad() const noexcept { return drawbar_heading_rad() + state_.delta_i_rad; }
-  PlanarPoint rj1() const noexcept;
-  PlanarPoint rj2() const noexcept;
-  PlanarPoint trailer_axle() const noexcept;
-  PlanarPoint tractor_antenna() const noexcept { return {state_.x_t_m, state_.y_t_m}; }
-  PlanarPoint trailer_antenna() const noexcept;
+  PlantPoint rj1() const noexcept;
+  PlantPoint rj2() const noexcept;
+  PlantPoint trailer_axle() const noexcept;
+  PlantPoint tractor_antenna() const noexcept { return {state_.x_t_m, state_.y_t_m}; }
+  PlantPoint trailer_antenna() const noexcept;
   std::int64_t left_encoder_ticks() const noexcept;
   std::int64_t right_encoder_ticks() const noexcept;
 

@@ -109,8 +109,8 @@ void PxiHil::service(std::int64_t now_ns) noexcept {
 
 void PxiHil::sense(std::int64_t now_ns, const TractorTrailerPlant& plant) noexcept {
   service(now_ns);
-  const PlanarPoint tractor = plant.tractor_antenna();
-  const PlanarPoint trailer = plant.trailer_antenna();
+  const PlantPoint tractor = plant.tractor_antenna();
+  const PlantPoint trailer = plant.trailer_antenna();
   receivers_[0]->tick(now_ns, tractor.x_m, tractor.y_m);
   receivers_[1]->tick(now_ns, trailer.x_m, trailer.y_m);
   sensors_.tick(now_ns, plant, actuators_);

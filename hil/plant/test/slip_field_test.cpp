@@ -5,8 +5,8 @@
 namespace hitch::hil {
 namespace {
 
-SlipConfig flat() {
-  SlipConfig c;
+SlipFieldConfig flat() {
+  SlipFieldConfig c;
   c.undulation_amplitude = 0.0;
   c.mu_loss_per_mps = 0.0;
   c.side_slip_loss_per_mps = 0.0;
@@ -14,7 +14,7 @@ SlipConfig flat() {
 }
 
 TEST(SlipFieldTest, PatchIsEnteredOverItsRamp) {
-  SlipConfig c = flat();
+  SlipFieldConfig c = flat();
   c.patches.push_back({10.0, 20.0, 0.5, std::nullopt, std::nullopt});
   EXPECT_DOUBLE_EQ(slips_at(c, 9.0, 1.0).mu, 0.9);
   EXPECT_DOUBLE_EQ(slips_at(c, 10.0, 1.0).mu, 0.7);  // half-way through the 1 m ramp
@@ -24,14 +24,14 @@ TEST(SlipFieldTest, PatchIsEnteredOverItsRamp) {
 }
 
 TEST(SlipFieldTest, SlipGrowsWithSpeed) {
-  SlipConfig c = flat();
+  SlipFieldConfig c = flat();
   c.mu_loss_per_mps = 0.05;
   EXPECT_DOUBLE_EQ(slips_at(c, 0.0, 0.0).mu, 0.9);
   EXPECT_DOUBLE_EQ(slips_at(c, 0.0, 2.0).mu, 0.8);
 }
 
 TEST(SlipFieldTest, UndulatesAlongThePath) {
-  SlipConfig c = flat();
+  SlipFieldConfig c = flat();
   c.undulation_amplitude = 0.02;
   c.undulation_wavelength_m = 8.0;
   EXPECT_NEAR(slips_at(c, 2.0, 0.0).mu, 0.92, 1e-12);  // a quarter wavelength: the crest
@@ -39,7 +39,7 @@ TEST(SlipFieldTest, UndulatesAlongThePath) {
 }
 
 TEST(SlipFieldTest, StaysInsideThePapersBounds) {
-  SlipConfig c = flat();
+  SlipFieldConfig c = flat();
   c.mu = 0.3;
   c.mu_loss_per_mps = 0.5;
   EXPECT_DOUBLE_EQ(slips_at(c, 0.0, 3.0).mu, 0.25);

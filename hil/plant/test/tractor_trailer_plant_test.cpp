@@ -20,7 +20,7 @@ RichPlantConfig ideal() {
   return c;
 }
 
-double distance(const PlanarPoint& a, const PlanarPoint& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
+double distance(const PlantPoint& a, const PlantPoint& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
 
 PlantInputs drive(double valve_percent, double tractor_rad = 0.0, double trailer_rad = 0.0) {
   return PlantInputs{tractor_rad, trailer_rad, valve_percent, false};

@@ -163,7 +163,7 @@ class Rig {
 
  private:
   struct Truth {
-    PlanarPoint tractor, trailer;
+    PlantPoint tractor, trailer;
   };
   can_bus::CanDatabase database_;
   RichPlantConfig plant_config_;
