@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 
 namespace hitch::supervisor {
 namespace {
@@ -62,6 +63,7 @@ TEST(SafeStopControllerTest, StopsWithinSpeedOverRatePlusMargin) {
   ASSERT_GT(r.standstill_after_s, 0.0);
   EXPECT_LE(r.standstill_after_s, 1.5 / 0.5 + 1.0);
   EXPECT_GE(r.standstill_after_s, 1.5 / 0.5) << "the ramp must not be steeper than configured";
+  RecordProperty("standstill_after_s", std::to_string(r.standstill_after_s));
 }
 
 TEST(SafeStopControllerTest, ConvergesToALineFromAnOffset) {
@@ -75,6 +77,7 @@ TEST(SafeStopControllerTest, ConvergesToALineFromAnOffset) {
   const StopResult r = stop_on(path, tractor, config, true);
   ASSERT_GT(r.standstill_after_s, 0.0);
   EXPECT_LE(r.max_distance_to_path_m, 0.41);
+  RecordProperty("final_distance_m", std::to_string(r.final_distance_to_path_m));
   EXPECT_LT(r.final_distance_to_path_m, 0.15);
 }
 
@@ -90,8 +93,26 @@ TEST(SafeStopControllerTest, StaysNearAnArcOfRadius10m) {
   tractor.speed_mps = 1.0;
   const StopResult r = stop_on(path, tractor, SafeStopConfig{}, true);
   ASSERT_GT(r.standstill_after_s, 0.0);
-  // Pure pursuit cuts the inside of a curve by about L_d^2 / (2 R) = 0.13 m here.
-  EXPECT_LT(r.max_distance_to_path_m, 0.2);
+  // On the circle and tangent to it, the arc through the vehicle and a target on the circle is
+  // the circle itself: pursuit holds the path (the steering lag is the only disturbance).
+  EXPECT_LT(r.max_distance_to_path_m, 0.05);
+  RecordProperty("max_distance_m", std::to_string(r.max_distance_to_path_m));
+}
+
+TEST(SafeStopControllerTest, ConvergesToAnArcFromOutside) {
+  const reference::Path path({0.0, 0.0, 0.0}, kArc);
+  const reference::PathPoint p = path.at(2.0 + 10.0 * 3.14159265358979 / 4.0);
+  Tractor tractor;
+  // 0.4 m outside the left-turning arc (to the right of the path), heading along it.
+  tractor.x_m = p.x_m + 0.4 * std::sin(p.heading_rad);
+  tractor.y_m = p.y_m - 0.4 * std::cos(p.heading_rad);
+  tractor.yaw_rad = p.heading_rad;
+  tractor.speed_mps = 2.0;
+  const StopResult r = stop_on(path, tractor, SafeStopConfig{}, true);
+  ASSERT_GT(r.standstill_after_s, 0.0);
+  EXPECT_LE(r.max_distance_to_path_m, 0.41);
+  EXPECT_LT(r.final_distance_to_path_m, 0.15);
+  RecordProperty("final_distance_m", std::to_string(r.final_distance_to_path_m));
 }
 
 TEST(SafeStopControllerTest, PastThePathsEndItStopsStraightOn) {
