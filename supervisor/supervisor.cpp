@@ -125,6 +125,8 @@ SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s)
 
   reporter.begin_tick();
   ctx.estimate_valid = estimator.evaluate(in, ctx, reporter);
+  can.evaluate(in, ctx, reporter);
+  ctx.measurements_held = reporter[Fault::kCanMessageLost].active || reporter[Fault::kCanBusOff].active;
   input.evaluate(in, ctx, reporter);
   gps.evaluate(in, ctx, reporter);
   solver.evaluate(in, ctx, reporter);
@@ -133,7 +135,6 @@ SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s)
   actuator.evaluate(in, ctx, reporter);
   stuck.evaluate(in, ctx, reporter);
   health.evaluate(in, ctx, reporter);
-  can.evaluate(in, ctx, reporter);
 
   faults.update(reporter, t_s, ctx.mode, in.operator_input.acknowledge, events);
   const Mode before = arbiter.mode();

@@ -13,7 +13,7 @@ void ActuatorMonitor::evaluate(const SupervisorInputs&, const MonitorContext& ct
   for (std::size_t a = 0; a < axles_.size(); ++a) {
     Axle& axle = axles_[a];
     const double error_rad = measured[a] - command[a];
-    const bool far = ctx.engaged() && std::abs(error_rad) > config_.mismatch_rad;
+    const bool far = ctx.engaged() && !ctx.measurements_held && std::abs(error_rad) > config_.mismatch_rad;
     if (!far) {
       axle.holding = false;
       continue;

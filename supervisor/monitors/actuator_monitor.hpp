@@ -3,7 +3,8 @@
 // the steering does not move, is an actuator fault (latching by default). A healthy actuator
 // far from its command moves (rate-limited at 40 deg/s in the HIL plant), which restarts the
 // timer; a stuck one does not. A stuck steering sensor looks the same from here: both are
-// reported, as actuator_mismatch and as sensor_stuck, and both stop the vehicle.
+// reported, as actuator_mismatch and as sensor_stuck, and both stop the vehicle. Off while CAN
+// measurements are held (a lost message is the CAN monitor's fault, and must not latch this).
 #include <array>
 
 #include "supervisor/monitors/fault_reporter.hpp"

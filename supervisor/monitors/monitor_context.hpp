@@ -30,6 +30,10 @@ struct MonitorContext {
   AppliedCommand applied;       // the previous tick's command in force
   FilteredSignals filtered;     // this tick's, low-passed
   bool estimate_valid = false;  // this tick's (EstimatorMonitor decides it first)
+  // A needed CAN message is lost or the bus is off (CanMonitor decides it first): the drivers
+  // then hold their last values, so a reading that does not move is no evidence of a stuck
+  // sensor or actuator.
+  bool measurements_held = false;
   bool engaged() const noexcept { return mode != Mode::kIdle; }
 };
 

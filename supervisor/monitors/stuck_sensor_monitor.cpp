@@ -35,6 +35,17 @@ double StuckSensorMonitor::Frozen::update(double reading_now, double reference, 
 }
 
 void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept {
+  if (ctx.measurements_held) {
+    // Held values neither move nor follow the estimate: every test starts afresh when the
+    // data flows again.
+    hitch_frozen_.seen = false;
+    speed_frozen_.seen = false;
+    hitch_residual_.reset();
+    speed_residual_.reset();
+    anchored_ = false;
+    speed_residual_high_ = false;
+    return;
+  }
   const EstimatorInput& est = in.estimator;
   const bool usable = ctx.estimate_valid && !est.dead_reckoning;
 

@@ -183,6 +183,34 @@ TEST(SupervisorRecoveryTest, MilderFaultClearingDoesNotLowerASevererOnesMode) {
   EXPECT_NE(sim.output.mode, Mode::kDecentralized);
 }
 
+TEST(SupervisorRecoveryTest, CanLossDoesNotLatchStuckSensorOrActuatorFaults) {
+  SupervisorConfig config;
+  config.can.messages.push_back(CanMessageConfig{"SensorReport", 0.3, FaultAction::kSafeStop});
+  SimVehicle sim(config);
+  sim.engage();
+  sim.run(2.0);
+  // All sensor frames lost for 3 s: the driver holds the last readings while the safe stop
+  // moves the vehicle (speed ramps down, steering follows pure pursuit).
+  const MeasuredSignals held = sim.inputs.measured;
+  const double t0 = sim.t_s;
+  sim.fault = [held, t0](SupervisorInputs& in, double t) {
+    in.measured = held;
+    in.can.messages[0].age_s = 0.01 + (t - t0);
+    in.commands.trailer_steering_rad = 0.1;
+  };
+  sim.run(3.0);
+  ASSERT_TRUE(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kCanMessageLost) != nullptr);
+  sim.fault = nullptr;
+  ASSERT_GE(sim.run(6.0, [](const SupervisorOutput& o) { return o.mode == Mode::kStopped; }), 0.0);
+  sim.run(4.0);
+  EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck), nullptr);
+  EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kActuatorMismatch), nullptr);
+  EXPECT_TRUE(sim.output.latched_faults.none());
+  sim.inputs.operator_input.resume = true;
+  sim.step();
+  EXPECT_EQ(sim.output.mode, Mode::kCooperative) << "no acknowledgement needed after a CAN loss";
+}
+
 TEST(SupervisorRecoveryTest, TrackingWarningBandIsReportedWithoutModeChange) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();
