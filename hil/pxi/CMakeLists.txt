@@ -21,4 +21,4 @@ hitch_add_test(hil_pxi_realtime_test
 
 hitch_add_test(hil_pxi_faults_test
   SOURCES test/pxi_faults_test.cpp
-  DEPS hitch_hil_pxi)
+  DEPS hitch_hil_pxi hitch_test_support)

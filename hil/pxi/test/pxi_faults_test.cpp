@@ -12,6 +12,7 @@
 #include "components/vehicle_io/can_actuator_link.hpp"
 #include "components/vehicle_io/can_sensor_link.hpp"
 #include "components/vehicle_io/gps_link.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 namespace hitch::hil::pxi {
 namespace {
@@ -162,6 +163,21 @@ TEST_F(PxiFaultsTest, SensorStuckAndActuatorStuckReachTheirNodes) {
   run_until(2.0);
   EXPECT_FALSE(hil_->sensor_nodes().fault(SensorChannel::kHitchAngle).stuck);
   EXPECT_EQ(hil_->actuator_nodes().state(ActuatorNode::kTrailerSteer), ActuatorState::kActive);
+}
+
+TEST_F(PxiFaultsTest, ApplyingFaultsDoesNotAllocate) {
+  FaultSpec loss = fault(FaultKind::kCanLoss, 0.3, 0.2);
+  loss.message = "WheelEncoders";
+  FaultSpec jump = fault(FaultKind::kGpsJump, 0.3, 0.2);
+  jump.offset_m = 2.0;
+  FaultSpec noise = fault(FaultKind::kSensorNoise, 0.3, 0.2);
+  noise.sigma = 0.1;
+  start({loss, jump, noise, fault(FaultKind::kCanBusOff, 0.4, 0.1), fault(FaultKind::kGpsDegraded, 0.3, 0.3)});
+  run_until(0.2);
+  testing::AllocationCounter counter;
+  run_until(0.8);  // every fault starts and ends in here
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_EQ(faults_.started(), 5u);
 }
 
 TEST_F(PxiFaultsTest, RefusesACanMessageTheDbcLacks) {
