@@ -1,9 +1,13 @@
 #include "components/control_stack/control_stack.hpp"
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace hitch::control_stack {
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double wrap_angle(double a) noexcept { return std::remainder(a, 2.0 * 3.14159265358979323846); }
 
@@ -32,7 +36,35 @@ reference::ReferenceConfig reference_config(const ControlStackConfig& c) {
   return r;
 }
 
+bool finite(const SteeringReferences& r) noexcept { return std::isfinite(r.tractor_rad) && std::isfinite(r.trailer_rad); }
+
 }  // namespace
+
+nmhe::NmheSettings loop_estimator_settings() {
+  nmhe::NmheSettings s;
+  s.position_process_std_m = 0.01;
+  s.yaw_process_std_rad = 0.005;
+  s.slip_process_std = 0.02;
+  return s;
+}
+
+lowlevel::SpeedCascadeConfig default_speed_cascade(double sample_s) {
+  lowlevel::SpeedCascadeConfig config;
+  config.speed.kp = 1.0;
+  config.speed.ki_per_s = 1.0;
+  config.speed.kd_s = 0.02;
+  config.speed.derivative_filter_s = 0.05;
+  config.speed.output_min = 0.0;
+  config.speed.output_max = 1.0;
+  config.speed.sample_time_s = sample_s;
+  config.pedal.kp = 20.0;
+  config.pedal.ki_per_s = 200.0;
+  config.pedal.output_min = -10.0;
+  config.pedal.output_max = 10.0;
+  config.pedal.output_rate_per_s = 200.0;
+  config.pedal.sample_time_s = sample_s;
+  return config;
+}
 
 std::unique_ptr<ControlStack> ControlStack::create(const reference::Path& path, const ControlStackConfig& config,
                                                    std::string& error) {
@@ -40,10 +72,18 @@ std::unique_ptr<ControlStack> ControlStack::create(const reference::Path& path, 
     error = "planned speed, low-level sample time and speed filter must be positive";
     return nullptr;
   }
-  auto controllers = ControllerSet::create(config.controller, config.nmpc, error);
-  if (!controllers) return nullptr;
+  if (!(config.initial_slip > config.estimator.slip_min && config.initial_slip < config.estimator.slip_max) ||
+      !(config.initial_slip_std > 0.0) || !(config.initial_yaw_std_rad > 0.0)) {
+    error = "initial slip must lie strictly inside the slip bounds, its and the yaw's deviation positive";
+    return nullptr;
+  }
+  std::array<std::unique_ptr<ControllerSet>, 3> sets;
+  for (auto kind : {ControllerSetKind::kCooperative, ControllerSetKind::kCentralized, ControllerSetKind::kDecentralized}) {
+    sets[index(kind)] = ControllerSet::create(kind, config.nmpc, error);
+    if (!sets[index(kind)]) return nullptr;
+  }
   try {
-    return std::unique_ptr<ControlStack>(new ControlStack(path, config, std::move(controllers)));
+    return std::unique_ptr<ControlStack>(new ControlStack(path, config, std::move(sets)));
   } catch (const std::invalid_argument& e) {
     error = e.what();
     return nullptr;
@@ -51,78 +91,121 @@ std::unique_ptr<ControlStack> ControlStack::create(const reference::Path& path, 
 }
 
 ControlStack::ControlStack(const reference::Path& path, const ControlStackConfig& config,
-                           std::unique_ptr<ControllerSet> controllers)
+                           std::array<std::unique_ptr<ControllerSet>, 3> sets)
     : path_(path),
       config_(config),
-      controllers_(std::move(controllers)),
-      estimator_(config.estimator),
+      sets_(std::move(sets)),
+      active_(config.controller),
+      estimator_(config.estimator, config.nmpc.geometry),
+      window_(config.estimator),
       reference_(path, reference_config(config)),
       tractor_loop_(steering_loop(config.nmpc.tractor_steer_limit_rad, config.lowlevel_sample_s)),
       trailer_loop_(steering_loop(config.nmpc.trailer_steer_limit_rad, config.lowlevel_sample_s)),
+      speed_cascade_(config.speed_cascade.value_or(default_speed_cascade(config.lowlevel_sample_s))),
       tractor_nodes_(static_cast<std::size_t>(config.nmpc.intervals) + 1),
-      trailer_nodes_(static_cast<std::size_t>(config.nmpc.intervals) + 1) {}
+      trailer_nodes_(static_cast<std::size_t>(config.nmpc.intervals) + 1),
+      speed_setpoint_mps_(config.planned_speed_mps) {}
 
-EkfStatus ControlStack::start(const GpsPositions& fix, const SensorSample& sample) noexcept {
-  const auto closest = path_.closest(fix.tractor_x_m, fix.tractor_y_m);
+nmhe::NmheStatus ControlStack::start(const GpsFrame& fix, const SensorChannels& sample) noexcept {
+  window_.clear();
+  const SensorChannels accepted = window_.add(sample);
+  window_.clear();
+  if (!fix.tractor || !fix.trailer || !accepted.hitch_angle_rad || !std::isfinite(fix.tractor->x_m) ||
+      !std::isfinite(fix.tractor->y_m)) {
+    return nmhe::NmheStatus::kInitializing;
+  }
+  const auto closest = path_.closest(fix.tractor->x_m, fix.tractor->y_m);
   const double tractor_yaw = closest.point.heading_rad;
-  const auto status = estimator_.initialise(fix, tractor_yaw, tractor_yaw - sample.hitch_angle_rad);
-  if (status != EkfStatus::kOk) return status;
-  last_sample_ = sample;
-  filtered_speed_mps_ = sample.speed_mps;
-  sum_since_fix_ = {};
-  samples_since_fix_ = 0;
+  nmhe::NmheVector state;
+  state << fix.tractor->x_m, fix.tractor->y_m, tractor_yaw, fix.trailer->x_m, fix.trailer->y_m,
+      tractor_yaw - *accepted.hitch_angle_rad, config_.initial_slip, config_.initial_slip, config_.initial_slip;
+  nmhe::NmheVector std_dev;
+  const double g = config_.estimator.gps_std_m;
+  const double y = config_.initial_yaw_std_rad;
+  const double s = config_.initial_slip_std;
+  std_dev << g, g, y, g, g, y, s, s, s;
+  time_s_ = 0.0;
+  nmhe::MeasurementFrame at_start;
+  at_start.tractor_gps = fix.tractor;
+  at_start.trailer_gps = fix.trailer;
+  at_start.tractor_steering_rad = accepted.delta_t_rad;
+  at_start.trailer_steering_rad = accepted.delta_i_rad;
+  at_start.hitch_angle_rad = accepted.hitch_angle_rad;
+  at_start.speed_mps = accepted.speed_mps;
+  if (!estimator_.initialize(state, std_dev, time_s_, at_start)) return nmhe::NmheStatus::kInitializing;
+  started_ = true;
+  publish_view();
+
+  measured_steering_ = {accepted.delta_t_rad.value_or(0.0), accepted.delta_i_rad.value_or(0.0)};
+  filtered_speed_mps_ = accepted.speed_mps.value_or(0.0);
   reference_.reset();
-  tractor_loop_.reset(sample.delta_t_rad);
-  trailer_loop_.reset(sample.delta_i_rad);
-  references_ = {sample.delta_t_rad, sample.delta_i_rad, ocp::SolveStatus::kSuccess};
+  tractor_loop_.reset(measured_steering_.tractor_rad);
+  trailer_loop_.reset(measured_steering_.trailer_rad);
+  speed_cascade_.reset(0.0, 0.0);
+  references_ = {measured_steering_.tractor_rad, measured_steering_.trailer_rad, ocp::SolveStatus::kSuccess};
+  held_ = false;
   load_nodes();
-  controllers_->set_measured_steering({sample.delta_t_rad, sample.delta_i_rad});
-  controllers_->reset(estimator_.estimate().pose);
-  return status;
+  active().set_measured_steering(measured_steering_);
+  active().reset(view_.pose);
+  return estimator_.estimate().status;
 }
 
-SteeringCommands ControlStack::sense_step(const SensorSample& sample) noexcept {
-  const bool finite = std::isfinite(sample.delta_t_rad + sample.delta_i_rad + sample.hitch_angle_rad + sample.speed_mps);
-  if (finite) {
-    last_sample_ = sample;
-    sum_since_fix_.delta_t_rad += sample.delta_t_rad;
-    sum_since_fix_.delta_i_rad += sample.delta_i_rad;
-    sum_since_fix_.hitch_angle_rad += sample.hitch_angle_rad;
-    sum_since_fix_.speed_mps += sample.speed_mps;
-    ++samples_since_fix_;
+SteeringCommands ControlStack::sense_step(const SensorChannels& sample) noexcept {
+  ++lowlevel_steps_;
+  const SensorChannels accepted = window_.add(sample);
+  if (accepted.delta_t_rad) measured_steering_.tractor_rad = *accepted.delta_t_rad;
+  if (accepted.delta_i_rad) measured_steering_.trailer_rad = *accepted.delta_i_rad;
+  if (accepted.speed_mps) {
     const double a = 1.0 - std::exp(-config_.lowlevel_sample_s / config_.speed_filter_s);
-    filtered_speed_mps_ += a * (sample.speed_mps - filtered_speed_mps_);
+    filtered_speed_mps_ += a * (*accepted.speed_mps - filtered_speed_mps_);
   }
+  // A missing or rejected measurement reaches each loop as NaN: the loop holds its command and
+  // reports kNonFiniteInput rather than acting on a stale angle.
   SteeringCommands out;
-  out.delta_t_rad = tractor_loop_.step(references_.tractor_rad, sample.delta_t_rad).command;
-  out.delta_i_rad = trailer_loop_.step(references_.trailer_rad, sample.delta_i_rad).command;
+  out.delta_t_rad = tractor_loop_.step(references_.tractor_rad, accepted.delta_t_rad.value_or(kNaN)).command;
+  out.delta_i_rad = trailer_loop_.step(references_.trailer_rad, accepted.delta_i_rad.value_or(kNaN)).command;
+  out.speed_setpoint_mps = speed_setpoint_mps_;
+  const auto speed = speed_cascade_.step(speed_setpoint_mps_, accepted.speed_mps.value_or(kNaN),
+                                         sample.pedal_position.value_or(kNaN));
+  out.pedal_reference = speed.pedal_reference;
+  out.valve_voltage_v = speed.valve_voltage_v;
+  out.speed_status = speed.pedal_status != lowlevel::LoopStatus::kOk ? speed.pedal_status : speed.speed_status;
   return out;
 }
 
-EkfStatus ControlStack::gps_step(const GpsPositions& fix, double dt_s) noexcept {
-  EkfInputs inputs;
-  if (samples_since_fix_ > 0) {
-    const double n = samples_since_fix_;
-    inputs = {sum_since_fix_.delta_t_rad / n, sum_since_fix_.delta_i_rad / n, sum_since_fix_.speed_mps / n,
-              sum_since_fix_.hitch_angle_rad / n};
-  } else {
-    inputs = {last_sample_.delta_t_rad, last_sample_.delta_i_rad, last_sample_.speed_mps, last_sample_.hitch_angle_rad};
-  }
-  sum_since_fix_ = {};
-  samples_since_fix_ = 0;
-  return estimator_.update(inputs, fix, dt_s);
+nmhe::NmheStatus ControlStack::gps_step(const GpsFrame& fix, double dt_s) noexcept {
+  if (!started_) return nmhe::NmheStatus::kInitializing;
+  nmhe::MeasurementFrame frame;
+  frame.tractor_gps = fix.tractor;
+  frame.trailer_gps = fix.trailer;
+  window_.drain_into(frame);
+  // A non-finite or non-positive dt gives a time the NMHE rejects (kRejectedFrame); the
+  // stack's clock only moves with accepted ticks.
+  const double time_s = time_s_ + dt_s;
+  const auto& estimate = estimator_.update(frame, time_s);
+  if (estimate.status != nmhe::NmheStatus::kRejectedFrame) time_s_ = time_s;
+  ++estimator_ticks_;
+  publish_view();
+  return estimate.status;
 }
 
-void ControlStack::load_nodes() noexcept {
-  const auto& x = estimator_.estimate();
+void ControlStack::publish_view() noexcept {
+  const auto& e = estimator_.estimate();
+  if (e.status == nmhe::NmheStatus::kInitializing || !e.state.allFinite()) return;
+  view_.pose = e.state.head<6>();
+  view_.mu = e.state(nmhe::kLongitudinalSlip);
+  view_.kappa = e.state(nmhe::kTractorSideSlip);
+  view_.eta = e.state(nmhe::kTrailerSideSlip);
+}
+
+reference::ReferenceStatus ControlStack::load_nodes() noexcept {
+  const auto& x = view_;
   reference::TrackedPoses poses;
   poses.tractor = {x.pose(0), x.pose(1)};
   poses.tractor_heading_rad = x.pose(2);
   poses.trailer = {x.pose(3), x.pose(4)};
-  if (reference_.update(poses, config_.planned_speed_mps, tractor_nodes_, trailer_nodes_) !=
-      reference::ReferenceStatus::kOk) {
-    return;
-  }
+  const auto status = reference_.update(poses, config_.planned_speed_mps, tractor_nodes_, trailer_nodes_);
+  if (status != reference::ReferenceStatus::kOk) return status;
   // The NMPC predicts with the estimated slips, the filtered wheel speed and the estimated hitch
   // angle, held over the horizon (eq. 1 takes v and beta as measured exogenous signals).
   nmpc::NodeSignals signals;
@@ -131,7 +214,8 @@ void ControlStack::load_nodes() noexcept {
   signals.longitudinal_slip = x.mu;
   signals.tractor_side_slip = x.kappa;
   signals.trailer_side_slip = x.eta;
-  for (int k = 0; k <= controllers_->horizon(); ++k) {
+  ControllerSet& set = active();
+  for (int k = 0; k <= set.horizon(); ++k) {
     const auto& t = tractor_nodes_[static_cast<std::size_t>(k)];
     const auto& i = trailer_nodes_[static_cast<std::size_t>(k)];
     nmpc::NodeReference r;
@@ -142,24 +226,78 @@ void ControlStack::load_nodes() noexcept {
     r.trailer_x_m = i.x_m;
     r.trailer_y_m = i.y_m;
     r.trailer_yaw_rad = x.pose(5) + wrap_angle(i.heading_rad - x.pose(5));
-    controllers_->set_node(k, r, signals);
+    set.set_node(k, r, signals);
   }
   tractor_progress_m_ = reference_.tractor_closest().point.s_m;
+  return status;
+}
+
+ControlSample ControlStack::run_sample(const ocp::SolverClock* timing_clock, bool overrun) noexcept {
+  ++control_samples_;
+  ControlSample out;
+  out.controller = active_;
+  out.reference_status = load_nodes();
+  out.tractor_progress_m = tractor_progress_m_;
+  if (held_) {
+    out.steering = references_;
+    out.source = SteeringSource::kExternal;
+    return out;
+  }
+  ControllerSet& set = active();
+  const SteeringReferences shifted = set.shifted_plan();  // the previous sample's plan, before this solve
+  set.set_measured_steering(measured_steering_);
+  const SteeringReferences solved = set.step(view_.pose, timing_clock);
+  const SteeringReferences& applied = overrun ? shifted : solved;
+  if (finite(applied)) {
+    references_ = applied;
+  } else {
+    references_.status = applied.status;
+  }
+  out.steering = references_;
+  out.source = overrun ? SteeringSource::kShiftedPlan : SteeringSource::kSolve;
+  return out;
 }
 
 ControlSample ControlStack::control_step(const ocp::SolverClock* timing_clock) noexcept {
-  ControlSample out;
+  return run_sample(timing_clock, false);
+}
+
+ControlSample ControlStack::control_step_overrun(const ocp::SolverClock* timing_clock) noexcept {
+  return run_sample(timing_clock, true);
+}
+
+ocp::SolveStatus ControlStack::select(ControllerSetKind kind) noexcept {
+  if (kind == active_) return ocp::SolveStatus::kSuccess;
+  active_ = kind;
   load_nodes();
-  controllers_->set_measured_steering({last_sample_.delta_t_rad, last_sample_.delta_i_rad});
-  const auto refs = controllers_->step(estimator_.estimate().pose, timing_clock);
-  if (std::isfinite(refs.tractor_rad) && std::isfinite(refs.trailer_rad)) {
-    references_ = refs;
+  active().set_measured_steering(measured_steering_);
+  return active().reset(view_.pose);
+}
+
+void ControlStack::hold_references(const SteeringReferences& references) noexcept {
+  held_ = true;
+  if (finite(references)) {
+    references_ = references;
   } else {
-    references_.status = refs.status;
+    references_.status = ocp::SolveStatus::kNonFiniteInput;
   }
-  out.steering = references_;
-  out.tractor_progress_m = tractor_progress_m_;
-  return out;
+}
+
+ocp::SolveStatus ControlStack::release_references() noexcept {
+  if (!held_) return ocp::SolveStatus::kSuccess;
+  held_ = false;
+  load_nodes();
+  active().set_measured_steering(measured_steering_);
+  return active().reset(view_.pose);
+}
+
+Heartbeats ControlStack::heartbeats() const noexcept {
+  Heartbeats h;
+  h.lowlevel_steps = lowlevel_steps_;
+  h.estimator_ticks = estimator_ticks_;
+  h.control_samples = control_samples_;
+  for (int i = 0; i < ControllerSet::kMaxComponents; ++i) h.solver_steps[i] = controllers().solve_count(i);
+  return h;
 }
 
 }  // namespace hitch::control_stack

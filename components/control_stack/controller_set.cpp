@@ -17,6 +17,12 @@ const ocp::SolveBudget kBudget{};
 
 std::int64_t now_or_zero(const ocp::SolverClock* clock) noexcept { return clock ? clock->now_ns() : 0; }
 
+// Node 1 of a plan, or node 0 of a one-interval horizon.
+template <class Plan>
+const auto& next_of(const Plan& plan) noexcept {
+  return plan[plan.size() > 1 ? 1 : 0];
+}
+
 template <class Controller>
 SolveStatus rti(Controller& controller, const typename Controller::State& x0, double& input_rad, int input_index) noexcept {
   const auto prepared = controller.prepare(kBudget);
@@ -48,7 +54,9 @@ class CooperativeSet final : public ControllerSet {
   }
   SolveStatus reset(const State& x0) noexcept override {
     have_plans_ = false;
-    return worse(tractor_->reset(x0), trailer_->reset(x0.tail<3>()));
+    const auto status = worse(tractor_->reset(x0), trailer_->reset(x0.tail<3>()));
+    shifted_plan_ = {next_of(tractor_->plan())(0), next_of(trailer_->plan())(0), status};
+    return status;
   }
   SteeringReferences step(const State& x0, const ocp::SolverClock* clock) noexcept override {
     if (have_plans_) {
@@ -70,6 +78,9 @@ class CooperativeSet final : public ControllerSet {
     for (std::size_t j = 0; j < tractor_plan_.size(); ++j) tractor_plan_[j] = tractor_plan[j];
     for (std::size_t j = 0; j < trailer_plan_.size(); ++j) trailer_plan_[j] = trailer_plan[j];
     have_plans_ = true;
+    ++solve_count_[0];
+    ++solve_count_[1];
+    shifted_plan_ = {next_of(tractor_plan)(0), next_of(trailer_plan)(0), out.status};
     return out;
   }
   int component_count() const noexcept override { return 2; }
@@ -92,7 +103,12 @@ class CentralizedSet final : public ControllerSet {
     controller_->set_node(k, r, s);
   }
   void set_measured_steering(const nmpc::MeasuredSteering& m) noexcept override { controller_->set_measured_steering(m); }
-  SolveStatus reset(const State& x0) noexcept override { return controller_->reset(x0); }
+  SolveStatus reset(const State& x0) noexcept override {
+    const auto status = controller_->reset(x0);
+    const auto& next = next_of(controller_->plan());
+    shifted_plan_ = {next(0), next(1), status};
+    return status;
+  }
   SteeringReferences step(const State& x0, const ocp::SolverClock* clock) noexcept override {
     SteeringReferences out;
     const auto t0 = now_or_zero(clock);
@@ -102,6 +118,9 @@ class CentralizedSet final : public ControllerSet {
     out.tractor_rad = feedback.input(0);
     out.trailer_rad = feedback.input(1);
     out.status = worse(prepared, feedback.status);
+    ++solve_count_[0];
+    const auto& next = next_of(controller_->plan());
+    shifted_plan_ = {next(0), next(1), out.status};
     return out;
   }
   int component_count() const noexcept override { return 1; }
@@ -120,7 +139,11 @@ class DecentralizedSet final : public ControllerSet {
     controller_->set_node(k, r, s);
   }
   void set_measured_steering(const nmpc::MeasuredSteering& m) noexcept override { controller_->set_measured_steering(m); }
-  SolveStatus reset(const State& x0) noexcept override { return controller_->reset(x0); }
+  SolveStatus reset(const State& x0) noexcept override {
+    const auto status = controller_->reset(x0);
+    shifted_plan_ = {next_of(controller_->tractor().plan())(0), next_of(controller_->trailer().plan())(0), status};
+    return status;
+  }
   SteeringReferences step(const State& x0, const ocp::SolverClock* clock) noexcept override {
     SteeringReferences out;
     const auto t0 = now_or_zero(clock);
@@ -131,6 +154,9 @@ class DecentralizedSet final : public ControllerSet {
     last_solve_ns_[0] = t1 - t0;
     last_solve_ns_[1] = t2 - t1;
     out.status = worse(tractor_status, trailer_status);
+    ++solve_count_[0];
+    ++solve_count_[1];
+    shifted_plan_ = {next_of(controller_->tractor().plan())(0), next_of(controller_->trailer().plan())(0), out.status};
     return out;
   }
   int component_count() const noexcept override { return 2; }

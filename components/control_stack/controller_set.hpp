@@ -49,6 +49,8 @@ class ControllerSet {
   virtual int horizon() const noexcept = 0;
   virtual void set_node(int k, const nmpc::NodeReference& reference, const nmpc::NodeSignals& signals) noexcept = 0;
   virtual void set_measured_steering(const nmpc::MeasuredSteering& steering) noexcept = 0;
+  // Initial guess from x0 and the last measured steering (set_measured_steering first): used at
+  // start and when a set takes over from another at run time.
   virtual ocp::SolveStatus reset(const State& x0) noexcept = 0;
   // One sample: prepare and feedback of every controller of the set. `timing_clock` (may be null)
   // only measures each component's solve time; nothing the set computes depends on it.
@@ -59,9 +61,18 @@ class ControllerSet {
   virtual int component_count() const noexcept = 0;
   virtual const char* component_name(int i) const noexcept = 0;
   std::int64_t last_solve_ns(int i) const noexcept { return i >= 0 && i < kMaxComponents ? last_solve_ns_[i] : 0; }
+  // How many solves component i has run since create(): its heartbeat.
+  std::uint64_t solve_count(int i) const noexcept { return i >= 0 && i < kMaxComponents ? solve_count_[i] : 0; }
+
+  // The last plan shifted by one sample: its inputs at node 1, which the plan computed at the
+  // previous sample intended for this one (the runtime's `shift` fallback when a result came
+  // too late). Before any step: the measured steering given to reset(). Status: the plan's.
+  const SteeringReferences& shifted_plan() const noexcept { return shifted_plan_; }
 
  protected:
   std::int64_t last_solve_ns_[kMaxComponents] = {0, 0};
+  std::uint64_t solve_count_[kMaxComponents] = {0, 0};
+  SteeringReferences shifted_plan_{};
 };
 
 }  // namespace hitch::control_stack

@@ -1,6 +1,8 @@
 // The one instantiation of the OCP solver for the estimator's problem, and the estimator.
 #include "components/nmhe/moving_horizon_estimator.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -200,17 +202,20 @@ bool MovingHorizonEstimator::start_window(const NmheVector& state, const Covaria
   return true;
 }
 
-bool MovingHorizonEstimator::initialize(const NmheVector& state, const NmheVector& std_dev, double time_s) noexcept {
+bool MovingHorizonEstimator::initialize(const NmheVector& state, const NmheVector& std_dev, double time_s,
+                                        const MeasurementFrame& at_start) noexcept {
   if (!state.allFinite() || !std_dev.allFinite() || (std_dev.array() <= 0.0).any() || !std::isfinite(time_s)) {
     return false;
   }
+  RejectionCounts counts;
+  const MeasurementFrame screened = screen_measurements(at_start, settings_, counts);
   const NmheVector window_state = to_window(state);
-  if (!start_window(window_state, to_window_covariance(window_state, std_dev), MeasurementFrame{}, time_s)) {
+  if (!start_window(window_state, to_window_covariance(window_state, std_dev), screened, time_s)) {
     return false;
   }
   have_time_ = true;
   last_time_s_ = time_s;
-  estimate_.rejected_this_frame = {};
+  estimate_.rejected_this_frame = counts;
   publish(time_s);
   return true;
 }

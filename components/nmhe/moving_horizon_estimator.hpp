@@ -31,9 +31,11 @@ class MovingHorizonEstimator {
   MovingHorizonEstimator& operator=(const MovingHorizonEstimator&) = delete;
 
   // Starts the window at `state` (slips as slips, as in Estimate) with the given standard
-  // deviations instead of waiting for the first fixes (a restart from a known pose). False,
-  // and nothing changed, on non-finite or non-positive input.
-  bool initialize(const NmheVector& state, const NmheVector& std_dev, double time_s) noexcept;
+  // deviations instead of waiting for the first fixes (a restart from a known pose). The
+  // measurements of `at_start` (screened) become the newest node, and its fixes start the fix
+  // ages. False, and nothing changed, on non-finite or non-positive input.
+  bool initialize(const NmheVector& state, const NmheVector& std_dev, double time_s,
+                  const MeasurementFrame& at_start = {}) noexcept;
 
   const Estimate& update(const MeasurementFrame& frame, double time_s) noexcept;
 
