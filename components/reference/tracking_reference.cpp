@@ -9,6 +9,10 @@ PathPoint lookahead_target(const Path& path, const ClosestPoint& front_axle_clos
   return path.at(front_axle_closest.point.s_m + lookahead_m);
 }
 
+PathPoint trailer_lookahead_target(const Path& path, const ClosestPoint& trailer_closest, double advance_m) noexcept {
+  return path.at(trailer_closest.point.s_m + advance_m);
+}
+
 void preview_points(const Path& path, double s0_m, double speed_mps, double node_dt_s,
                     std::span<PathPoint> out) noexcept {
   for (std::size_t k = 0; k < out.size(); ++k) {
@@ -59,7 +63,8 @@ ReferenceStatus TrackingReference::update(const TrackedPoses& poses, double spee
     tractor_closest_ = find(front_axle, tractor_closest_.point.s_m);
     trailer_closest_ = find(poses.trailer, trailer_closest_.point.s_m);
     const PathPoint tractor_target = lookahead_target(path_, tractor_closest_, config_.lookahead_m);
-    const PathPoint trailer_target = lookahead_target(path_, trailer_closest_, config_.lookahead_m);
+    const PathPoint trailer_target =
+        trailer_lookahead_target(path_, trailer_closest_, config_.tractor_wheelbase_m + config_.lookahead_m);
     for (std::size_t k = 0; k < nodes; ++k) {
       tractor_out[k] = tractor_target;
       trailer_out[k] = trailer_target;

@@ -5,8 +5,12 @@
 //    speed, s_k = s_closest + v t_k, clamped at the path's end;
 //  - lookahead (paper section 4.4): every node gets one target, `lookahead_m` (1.6 m) ahead of
 //    the closest path point to the tractor's FRONT axle (rear axle + L_t along theta). The
-//    trailer, which has no front axle, gets the point `lookahead_m` ahead of its own closest
-//    point (our choice; the paper does not say how the trailer's target was placed).
+//    paper does not say how the trailer's target was placed. The trailer gets the point it
+//    reaches when the tractor's rear axle (the point the NMPC tracks) reaches its target: its
+//    own closest point advanced by the same arc length, L_t + lookahead_m. So both targets are
+//    a pose pair the vehicle can occupy together on the path. (A target only lookahead_m ahead
+//    of the trailer, as before, put the two targets L_t further apart than the bodies can be:
+//    on the arcs the trailer's controller pulled it off the path, 4.8 m in hitch demo.)
 // Each body keeps its last s as a hint, so that a closest-point search never jumps to another
 // pass of the path; the first update (or one after reset()) searches the whole path.
 #include <cstdint>
@@ -46,6 +50,8 @@ struct TrackedPoses {
 
 // The paper's target: lookahead_m ahead of the closest point to the front axle.
 PathPoint lookahead_target(const Path& path, const ClosestPoint& front_axle_closest, double lookahead_m) noexcept;
+// The trailer's target: advance_m (L_t + lookahead_m) ahead of its closest point.
+PathPoint trailer_lookahead_target(const Path& path, const ClosestPoint& trailer_closest, double advance_m) noexcept;
 
 // Preview of one body: out[k] = path.at(s0 + speed * k * dt), k = 0..out.size()-1.
 void preview_points(const Path& path, double s0_m, double speed_mps, double node_dt_s,

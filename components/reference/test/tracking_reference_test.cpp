@@ -75,7 +75,30 @@ TEST(TrackingReferenceTest, LookaheadTargetIsAheadOfTheFrontAxle) {
     EXPECT_NEAR(node.x_m, front_axle_x + 1.6, 1e-12);
     EXPECT_NEAR(node.y_m, 0.0, 1e-12);
   }
-  for (const PathPoint& node : trailer) EXPECT_NEAR(node.x_m, 3.0 + 1.6, 1e-12);
+}
+
+TEST(TrackingReferenceTest, LookaheadTrailerTargetIsWhereTheTrailerIsWhenTheTractorReachesItsTarget) {
+  const Path path = paper_path();
+  ReferenceConfig config;
+  config.mode = ReferenceMode::kLookahead;
+  TrackingReference reference(path, config);
+  Nodes tractor{}, trailer{};
+  // Aligned on the first line, rear axle at 5 m, trailer 2.4 m behind it.
+  ASSERT_EQ(reference.update({{5.0, 0.0}, 0.0, {2.6, 0.0}}, 1.0, tractor, trailer), ReferenceStatus::kOk);
+  // The rear axle's target is L_t + 1.6 = 3 m ahead of it; the trailer's the same 3 m ahead of
+  // the trailer, so the two targets are as far apart as the bodies are.
+  EXPECT_NEAR(tractor[0].s_m - 5.0, 3.0, 1e-12);
+  for (const PathPoint& node : trailer) EXPECT_NEAR(node.s_m, 2.6 + 3.0, 1e-12);
+  EXPECT_NEAR(tractor[0].s_m - trailer[0].s_m, 5.0 - 2.6, 1e-12);
+  // On the arc, the trailer's target is on the path, its own closest point advanced by 3 m.
+  const PathPoint rear = path.at(40.0);
+  const PathPoint trailer_on_path = path.at(37.6);
+  reference.reset();
+  ASSERT_EQ(reference.update({{rear.x_m, rear.y_m}, rear.heading_rad, {trailer_on_path.x_m, trailer_on_path.y_m}}, 1.0,
+                             tractor, trailer),
+            ReferenceStatus::kOk);
+  EXPECT_NEAR(trailer[0].s_m, 37.6 + 3.0, 1e-9);
+  EXPECT_EQ(trailer[0].kind, SegmentKind::kCurve);
 }
 
 TEST(TrackingReferenceTest, LookaheadDistanceIsConfigurable) {
