@@ -21,6 +21,15 @@ TEST(SupervisorRecoveryTest, HealthyRunOverCurvesRaisesNoFault) {
   }
 }
 
+TEST(SupervisorRecoveryTest, SlipPatchIsNotAStuckSpeedSensor) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.mu = 0.7;  // the scenarios' slip patches: the ground speed is 70 % of the wheel speed
+  sim.engage();
+  sim.run(30.0);
+  EXPECT_EQ(sim.output.mode, Mode::kCooperative);
+  EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck), nullptr);
+}
+
 TEST(SupervisorRecoveryTest, ReturnsToNominalOnlyAfterTheCauseClearedForHoldTime) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();

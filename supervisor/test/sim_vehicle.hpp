@@ -56,6 +56,7 @@ class SimVehicle {
   double tractor_steer_cmd_rad = 0.0;  // added to the path-holding steering
   bool angle_noise = true;
   bool ignore_speed_limit = false;  // a runaway speed loop
+  double mu = 1.0;                  // longitudinal slip of eq. (1): ground speed mu v
   std::array<bool, kBodies> gps_silent{false, false};  // no new fixes (a dropout)
 
   const SupervisorOutput& step() {
@@ -131,10 +132,10 @@ class SimVehicle {
     // Paper eq. (1) with mu = kappa = eta = 1.
     const double v = plant.speed_mps;
     const double beta = plant.beta_rad();
-    plant.x_m += v * std::cos(plant.theta_rad) * kDt;
-    plant.y_m += v * std::sin(plant.theta_rad) * kDt;
-    plant.theta_rad += v * std::tan(plant.delta_t_rad) / 1.4 * kDt;
-    plant.psi_rad += v / 1.3 * (std::sin(plant.delta_i_rad + beta) -
+    plant.x_m += mu * v * std::cos(plant.theta_rad) * kDt;
+    plant.y_m += mu * v * std::sin(plant.theta_rad) * kDt;
+    plant.theta_rad += mu * v * std::tan(plant.delta_t_rad) / 1.4 * kDt;
+    plant.psi_rad += mu * v / 1.3 * (std::sin(plant.delta_i_rad + beta) -
                                 1.1 / 1.4 * std::tan(plant.delta_t_rad) * std::cos(plant.delta_i_rad + beta)) * kDt;
     ++ticks_;
   }
@@ -171,12 +172,14 @@ class SimVehicle {
       est.tractor_position_drms_m = 0.03;
       est.trailer_position_drms_m = 0.03;
       est.dead_reckoning = false;
-      est.tractor_x_m = plant.x_m;
-      est.tractor_y_m = plant.y_m;
-      est.tractor_yaw_rad = plant.theta_rad;
-      est.trailer_x_m = plant.x_m - 2.0 * std::cos(plant.psi_rad);
-      est.trailer_y_m = plant.y_m - 2.0 * std::sin(plant.psi_rad);
-      est.trailer_yaw_rad = plant.psi_rad;
+      // The estimate's errors as the project measured them (docs/results.md: yaw RMS about
+      // 0.23 deg per body) plus 2 cm of position noise.
+      est.tractor_x_m = plant.x_m + position_noise_(noise_);
+      est.tractor_y_m = plant.y_m + position_noise_(noise_);
+      est.tractor_yaw_rad = plant.theta_rad + yaw_noise_(noise_);
+      est.trailer_x_m = plant.x_m - 2.0 * std::cos(plant.psi_rad) + position_noise_(noise_);
+      est.trailer_y_m = plant.y_m - 2.0 * std::sin(plant.psi_rad) + position_noise_(noise_);
+      est.trailer_yaw_rad = plant.psi_rad + yaw_noise_(noise_);
       for (auto& solver : in.solvers) {
         if (!solver.present) continue;
         ++solver.heartbeat;
@@ -206,6 +209,8 @@ class SimVehicle {
   std::mt19937 noise_;
   std::normal_distribution<double> angle_noise_dist_{0.0, 0.0175};
   std::normal_distribution<double> speed_noise_dist_{0.0, 0.1};
+  std::normal_distribution<double> position_noise_{0.0, 0.02};
+  std::normal_distribution<double> yaw_noise_{0.0, 0.004};
   std::uint64_t ticks_ = 0;
   std::size_t component_count_ = 0;
   std::size_t message_count_ = 0;
