@@ -63,12 +63,6 @@ const char* kind_name(hitch_msg_OperatorCommandKind kind) {
   return "unknown";
 }
 
-struct Endpoints {
-  dds_entity_t operator_reader = 0;
-  dds_entity_t status_writer = 0;
-  dds_entity_t event_writer = 0;
-};
-
 const dds::PortBinding* need(const dds::PortBinding* binding, const char* port, std::string& error) {
   if (binding == nullptr) error = std::string("supervisor: the dds section binds no port ") + port;
   return binding;
@@ -134,195 +128,234 @@ std::optional<SupervisorProcessConfig> load_supervisor_config(const std::string&
   }
 }
 
-int run_supervisor_process(const SupervisorProcessConfig& config, const std::atomic<bool>& stop, double run_for_s) {
-  std::string error;
-  ProcessLog log(config.log_path);
-  auto fail = [&](const std::string& what) {
-    log.write({{"event", "setup_failed"}, {"error", what}});
-    return 2;
-  };
-  if (!log.ok()) return fail("cannot open log " + config.log_path);
+namespace {
 
-  can_bus::CanDatabase database;
-  if (!can_bus::load_dbc_file(config.dbc_path, database, error)) return fail(error);
-  StandbyStop standby;
-  if (!standby.init(database, error)) return fail(error);
+// The process's state and its loop, one method per concern.
+class SupervisorLoop {
+ public:
+  explicit SupervisorLoop(const SupervisorProcessConfig& config) : config_(config), log_(config.log_path) {}
+  bool setup(std::string& error);
+  void run(const std::atomic<bool>& stop, double run_for_s);
 
-  std::unique_ptr<can::CanTransport> can_bus;
-  if (config.can.kind == CanAccess::Kind::userspace) {
-    auto opened = can::UserspaceCanClient::connect(config.can.socket_path, config.can.node_name);
-    if (!opened.client) return fail(opened.error);
-    can_bus = std::move(opened.client);
+ private:
+  void watch_controller(std::int64_t now_ns);
+  void handle_commands();
+  std::string apply(const hitch_msg_OperatorCommand& command);
+  void publish_status(std::int64_t now_ns);
+  void publish_event(hitch_msg_EventSeverity severity, std::uint32_t code, const std::string& text);
+  StopCommand last_commanded() const {
+    return StopCommand{watch_.last_command().tractor_steer_rad, watch_.last_command().trailer_steer_rad};
+  }
+
+  const SupervisorProcessConfig& config_;
+  ProcessLog log_;
+  can_bus::CanDatabase database_;
+  StandbyStop standby_;
+  std::unique_ptr<can::CanTransport> can_bus_;
+  std::optional<CommandVerifier> verifier_;
+  std::unique_ptr<dds::Participant> participant_;
+  ControllerWatch watch_;
+  dds_entity_t operator_reader_ = 0;
+  dds_entity_t status_writer_ = 0;
+  dds_entity_t event_writer_ = 0;
+
+  ControllerState state_ = ControllerState::kNotSeen;
+  bool engaged_ = false;
+  bool standby_active_ = false;
+  bool loss_latched_ = false;  // the controller was lost: resume needs an acknowledgement first
+  bool operator_stopped_ = false;
+  std::string loss_reason_;
+  std::string requested_mode_;
+  StopCommand hold_;
+  bool status_dirty_ = true;
+  std::int64_t next_status_ns_ = 0;
+};
+
+bool SupervisorLoop::setup(std::string& error) {
+  if (!log_.ok()) {
+    error = "cannot open log " + config_.log_path;
+    return false;
+  }
+  requested_mode_ = config_.nominal_mode;
+  if (!can_bus::load_dbc_file(config_.dbc_path, database_, error) || !standby_.init(database_, error)) return false;
+  if (config_.can.kind == CanAccess::Kind::userspace) {
+    auto opened = can::UserspaceCanClient::connect(config_.can.socket_path, config_.can.node_name);
+    error = opened.error;
+    can_bus_ = std::move(opened.client);
   } else {
-    auto opened = can::SocketCanTransport::open(can::SocketCanConfig{config.can.interface_name, {}, true});
-    if (!opened.transport) return fail(opened.error);
-    can_bus = std::move(opened.transport);
+    auto opened = can::SocketCanTransport::open(can::SocketCanConfig{config_.can.interface_name, {}, true});
+    error = opened.error;
+    can_bus_ = std::move(opened.transport);
   }
-
-  std::optional<CommandVerifier> verifier;
-  if (!config.key_path.empty()) {
+  if (!can_bus_) return false;
+  if (!config_.key_path.empty()) {
     CommandKey key;
-    if (!load_key_file(config.key_path, key, error)) return fail(error);
-    verifier.emplace(std::move(key), config.command_policy);
+    if (!load_key_file(config_.key_path, key, error)) return false;
+    verifier_.emplace(std::move(key), config_.command_policy);
   }
-
-  auto opened = dds::Participant::open(config.dds.domain_id, config.dds.partition);
-  if (!opened.participant) return fail(opened.error);
-  dds::Participant& participant = *opened.participant;
-  const dds::DdsSettings& dds = config.dds;
+  auto opened = dds::Participant::open(config_.dds.domain_id, config_.dds.partition);
+  if (!opened.participant) {
+    error = opened.error;
+    return false;
+  }
+  participant_ = std::move(opened.participant);
+  const dds::DdsSettings& dds = config_.dds;
   const auto* controller_port = need(dds.find_subscribe("supervisor.controller_command"), "supervisor.controller_command", error);
   const auto* operator_port = need(dds.find_subscribe("supervisor.operator_command"), "supervisor.operator_command", error);
   const auto* status_port = need(dds.find_publish("supervisor.status"), "supervisor.status", error);
   const auto* event_port = need(dds.find_publish("supervisor.events"), "supervisor.events", error);
-  if (!controller_port || !operator_port || !status_port || !event_port) return fail(error);
-
-  ControllerWatch watch;
-  if (!watch.open(participant, controller_port->topic, dds.profile(*controller_port), error)) return fail(error);
-  Endpoints endpoints;
+  if (!controller_port || !operator_port || !status_port || !event_port) return false;
+  if (!watch_.open(*participant_, controller_port->topic, dds.profile(*controller_port), error)) return false;
+  dds::Participant& participant = *participant_;
   const dds_entity_t operator_topic =
       participant.topic(dds::TopicType<hitch_msg_OperatorCommand>::descriptor(), operator_port->topic, error);
   const dds_entity_t status_topic =
       participant.topic(dds::TopicType<hitch_msg_SupervisorStatus>::descriptor(), status_port->topic, error);
   const dds_entity_t event_topic = participant.topic(dds::TopicType<hitch_msg_Event>::descriptor(), event_port->topic, error);
-  if (operator_topic < 0 || status_topic < 0 || event_topic < 0) return fail(error);
-  endpoints.operator_reader = participant.reader(operator_topic, dds.profile(*operator_port), error);
-  endpoints.status_writer = participant.writer(status_topic, dds.profile(*status_port), error);
-  endpoints.event_writer = participant.writer(event_topic, dds.profile(*event_port), error);
-  if (endpoints.operator_reader < 0 || endpoints.status_writer < 0 || endpoints.event_writer < 0) return fail(error);
+  if (operator_topic < 0 || status_topic < 0 || event_topic < 0) return false;
+  operator_reader_ = participant.reader(operator_topic, dds.profile(*operator_port), error);
+  status_writer_ = participant.writer(status_topic, dds.profile(*status_port), error);
+  event_writer_ = participant.writer(event_topic, dds.profile(*event_port), error);
+  return operator_reader_ > 0 && status_writer_ > 0 && event_writer_ > 0;
+}
 
-  auto publish_event = [&](hitch_msg_EventSeverity severity, std::uint32_t code, const std::string& text) {
-    hitch_msg_Event event{};
-    event.stamp_ns = monotonic_ns();
-    dds::copy_bounded(event.source, "supervisor");
-    event.severity = severity;
-    event.code = code;
-    dds::copy_bounded(event.text, text.c_str());
-    dds_write(endpoints.event_writer, &event);
+void SupervisorLoop::publish_event(hitch_msg_EventSeverity severity, std::uint32_t code, const std::string& text) {
+  hitch_msg_Event event{};
+  event.stamp_ns = monotonic_ns();
+  dds::copy_bounded(event.source, "supervisor");
+  event.severity = severity;
+  event.code = code;
+  dds::copy_bounded(event.text, text.c_str());
+  dds_write(event_writer_, &event);
+}
+
+void SupervisorLoop::watch_controller(std::int64_t now_ns) {
+  const ControllerState state = watch_.poll(now_ns);
+  if (state != state_) {
+    log_.write({{"event", "controller_state"}, {"state", to_string(state)}, {"alive_writers", watch_.alive_writers()}});
+    status_dirty_ = true;
+  }
+  state_ = state;
+  const bool lost = state == ControllerState::kLivelinessLost || state == ControllerState::kDeadlineMissed;
+  if (!lost || loss_latched_) return;
+  loss_latched_ = true;
+  loss_reason_ = to_string(state);
+  const double since_ms = watch_.has_command() ? static_cast<double>(now_ns - watch_.last_command_ns()) * 1e-6 : -1;
+  if (!standby_active_) hold_ = last_commanded();
+  standby_active_ = true;
+  log_.write({{"event", "controller_lost"}, {"reason", loss_reason_}, {"since_last_command_ms", since_ms},
+              {"action", "standby stop: speed valve closed, steering held"},
+              {"hold_tractor_steer_rad", hold_.tractor_steer_rad}, {"hold_trailer_steer_rad", hold_.trailer_steer_rad}});
+  publish_event(hitch_msg_EVENT_CRITICAL, 1, "controller lost (" + loss_reason_ + "): standby stop");
+  status_dirty_ = true;
+}
+
+// Applies an authenticated command; returns why it is refused, or "" when it took effect.
+std::string SupervisorLoop::apply(const hitch_msg_OperatorCommand& command) {
+  const bool alive = state_ == ControllerState::kAlive;
+  switch (command.kind) {
+    case hitch_msg_COMMAND_ENGAGE:
+      if (standby_active_ || !alive) return "controller not alive or vehicle stopped";
+      engaged_ = true;
+      return "";
+    case hitch_msg_COMMAND_STOP:
+      if (!standby_active_) hold_ = last_commanded();
+      standby_active_ = operator_stopped_ = true;
+      return "";
+    case hitch_msg_COMMAND_ACKNOWLEDGE:
+      if (!alive) return "controller still lost";
+      loss_latched_ = false;
+      return "";
+    case hitch_msg_COMMAND_RESUME:
+      if (loss_latched_) return "controller loss not acknowledged";
+      if (!alive) return "controller not alive";
+      standby_active_ = operator_stopped_ = false;
+      return "";
+    case hitch_msg_COMMAND_REQUEST_MODE:
+      requested_mode_ = command.mode;
+      return "";
+  }
+  return "unknown command";
+}
+
+void SupervisorLoop::handle_commands() {
+  for (;;) {
+    hitch_msg_OperatorCommand command{};
+    void* samples[1] = {&command};
+    dds_sample_info_t info{};
+    if (dds_take(operator_reader_, samples, &info, 1, 1) != 1) return;
+    if (!info.valid_data) continue;
+    const CommandVerdict verdict = verifier_ ? verifier_->verify(command, unix_ns()) : CommandVerdict::kBadTag;
+    command.operator_id[sizeof(command.operator_id) - 1] = '\0';
+    command.mode[sizeof(command.mode) - 1] = '\0';
+    const std::string refusal = verdict != CommandVerdict::kAccepted ? (verifier_ ? to_string(verdict) : "no key_file configured")
+                                                                     : apply(command);
+    const bool accepted = refusal.empty();
+    log_.write({{"event", accepted ? "command_accepted" : "command_refused"}, {"command", kind_name(command.kind)},
+                {"mode", command.mode}, {"operator", command.operator_id}, {"sequence", command.sequence_number},
+                {"reason", refusal}});
+    publish_event(accepted ? hitch_msg_EVENT_INFO : hitch_msg_EVENT_WARNING, accepted ? 10 : 11,
+                  fmt::format("command {} #{} from {} {}{}", kind_name(command.kind), command.sequence_number,
+                              command.operator_id, accepted ? "accepted" : "refused: ", refusal));
+    status_dirty_ = true;
+  }
+}
+
+void SupervisorLoop::publish_status(std::int64_t now_ns) {
+  if (!status_dirty_ && now_ns < next_status_ns_) return;
+  hitch_msg_SupervisorStatus status{};
+  status.stamp_ns = now_ns;
+  dds::copy_bounded(status.mode, standby_active_ ? "STOPPED" : engaged_ ? requested_mode_.c_str() : "IDLE");
+  status.engaged = engaged_;
+  status.standby_stop_active = standby_active_;
+  auto add_fault = [&status](const char* fault, const char* reason) {
+    dds::copy_bounded(status.active_faults[status.active_fault_count], fault);
+    dds::copy_bounded(status.reasons[status.active_fault_count], reason);
+    ++status.active_fault_count;
   };
+  if (loss_latched_) add_fault("controller_lost", loss_reason_.c_str());
+  if (operator_stopped_) add_fault("operator_stop", "stop commanded by the operator");
+  dds_write(status_writer_, &status);
+  status_dirty_ = false;
+  next_status_ns_ = now_ns + static_cast<std::int64_t>(config_.status_period_s * 1e9);
+}
 
-  bool engaged = false;
-  bool standby_active = false;
-  bool loss_latched = false;     // the controller was lost: resume needs an acknowledgement first
-  bool operator_stopped = false;
-  std::string loss_reason;
-  std::string requested_mode = config.nominal_mode;
-  StopCommand hold;
-  ControllerState previous = ControllerState::kNotSeen;
-  bool status_dirty = true;
-  std::int64_t next_status_ns = 0;
-
-  log.write({{"event", "started"}, {"domain_id", dds.domain_id}, {"partition", dds.partition},
-             {"commands", verifier ? "authenticated" : "refused (no key_file)"}});
-  const std::int64_t period_ns = static_cast<std::int64_t>(config.loop_period_s * 1e9);
+void SupervisorLoop::run(const std::atomic<bool>& stop, double run_for_s) {
+  log_.write({{"event", "started"}, {"domain_id", config_.dds.domain_id}, {"partition", config_.dds.partition},
+              {"commands", verifier_ ? "authenticated" : "refused (no key_file)"}});
+  const std::int64_t period_ns = static_cast<std::int64_t>(config_.loop_period_s * 1e9);
   const std::int64_t start_ns = monotonic_ns();
   const std::int64_t end_ns = run_for_s > 0 ? start_ns + static_cast<std::int64_t>(run_for_s * 1e9) : INT64_MAX;
   std::int64_t wake_ns = start_ns;
   while (!stop.load(std::memory_order_relaxed) && wake_ns < end_ns) {
     const std::int64_t now = monotonic_ns();
-    const ControllerState state = watch.poll(now);
-    if (state != previous) {
-      log.write({{"event", "controller_state"}, {"state", to_string(state)}, {"alive_writers", watch.alive_writers()}});
-      status_dirty = true;
-    }
-    const bool lost = state == ControllerState::kLivelinessLost || state == ControllerState::kDeadlineMissed;
-    if (lost && !loss_latched) {
-      loss_latched = true;
-      loss_reason = to_string(state);
-      const double since_ms = watch.has_command() ? static_cast<double>(now - watch.last_command_ns()) * 1e-6 : -1;
-      if (!standby_active) {
-        hold = StopCommand{watch.last_command().tractor_steer_rad, watch.last_command().trailer_steer_rad};
-      }
-      standby_active = true;
-      log.write({{"event", "controller_lost"}, {"reason", loss_reason}, {"since_last_command_ms", since_ms},
-                 {"action", "standby stop: speed valve closed, steering held"},
-                 {"hold_tractor_steer_rad", hold.tractor_steer_rad}, {"hold_trailer_steer_rad", hold.trailer_steer_rad}});
-      publish_event(hitch_msg_EVENT_CRITICAL, 1, "controller lost (" + loss_reason + "): standby stop");
-      status_dirty = true;
-    }
-    previous = state;
-
-    for (;;) {
-      hitch_msg_OperatorCommand command{};
-      void* samples[1] = {&command};
-      dds_sample_info_t info{};
-      if (dds_take(endpoints.operator_reader, samples, &info, 1, 1) != 1) break;
-      if (!info.valid_data) continue;
-      const CommandVerdict verdict = verifier ? verifier->verify(command, unix_ns()) : CommandVerdict::kBadTag;
-      command.operator_id[sizeof(command.operator_id) - 1] = '\0';
-      command.mode[sizeof(command.mode) - 1] = '\0';
-      std::string refusal;
-      if (verdict != CommandVerdict::kAccepted) {
-        refusal = verifier ? to_string(verdict) : "no key_file configured";
-      } else {
-        switch (command.kind) {
-          case hitch_msg_COMMAND_ENGAGE:
-            if (standby_active || state != ControllerState::kAlive) refusal = "controller not alive or vehicle stopped";
-            else engaged = true;
-            break;
-          case hitch_msg_COMMAND_STOP:
-            if (!standby_active) hold = StopCommand{watch.last_command().tractor_steer_rad, watch.last_command().trailer_steer_rad};
-            standby_active = true;
-            operator_stopped = true;
-            break;
-          case hitch_msg_COMMAND_ACKNOWLEDGE:
-            if (state == ControllerState::kAlive) loss_latched = false;
-            else refusal = "controller still lost";
-            break;
-          case hitch_msg_COMMAND_RESUME:
-            if (loss_latched) refusal = "controller loss not acknowledged";
-            else if (state != ControllerState::kAlive) refusal = "controller not alive";
-            else standby_active = operator_stopped = false;
-            break;
-          case hitch_msg_COMMAND_REQUEST_MODE:
-            requested_mode = command.mode;
-            break;
-        }
-      }
-      const bool accepted = refusal.empty();
-      log.write({{"event", accepted ? "command_accepted" : "command_refused"}, {"command", kind_name(command.kind)},
-                 {"mode", command.mode}, {"operator", command.operator_id}, {"sequence", command.sequence_number},
-                 {"reason", accepted ? "" : refusal}});
-      publish_event(accepted ? hitch_msg_EVENT_INFO : hitch_msg_EVENT_WARNING, accepted ? 10 : 11,
-                    fmt::format("command {} #{} from {} {}{}", kind_name(command.kind), command.sequence_number, command.operator_id,
-                                accepted ? "accepted" : "refused: ", refusal));
-      status_dirty = true;
-    }
-
-    if (standby_active) standby.step(now, hold, *can_bus);
+    watch_controller(now);
+    handle_commands();
+    if (standby_active_) standby_.step(now, hold_, *can_bus_);
     can::CanReceived received;
     for (;;) {  // the supervisor only sends, but its receive queue must not fill
-      const can::CanIoStatus got = can_bus->receive(received);
+      const can::CanIoStatus got = can_bus_->receive(received);
       if (got == can::CanIoStatus::kWouldBlock || got == can::CanIoStatus::kClosed || got == can::CanIoStatus::kIoError) break;
     }
-
-    if (status_dirty || now >= next_status_ns) {
-      hitch_msg_SupervisorStatus status{};
-      status.stamp_ns = now;
-      const char* mode = standby_active ? "STOPPED" : engaged ? requested_mode.c_str() : "IDLE";
-      dds::copy_bounded(status.mode, mode);
-      status.engaged = engaged;
-      status.standby_stop_active = standby_active;
-      if (loss_latched) {
-        dds::copy_bounded(status.active_faults[status.active_fault_count], "controller_lost");
-        dds::copy_bounded(status.reasons[status.active_fault_count], loss_reason.c_str());
-        ++status.active_fault_count;
-      }
-      if (operator_stopped) {
-        dds::copy_bounded(status.active_faults[status.active_fault_count], "operator_stop");
-        dds::copy_bounded(status.reasons[status.active_fault_count], "stop commanded by the operator");
-        ++status.active_fault_count;
-      }
-      dds_write(endpoints.status_writer, &status);
-      status_dirty = false;
-      next_status_ns = now + static_cast<std::int64_t>(config.status_period_s * 1e9);
-    }
-
+    publish_status(now);
     wake_ns += period_ns;
     if (wake_ns < monotonic_ns()) wake_ns = monotonic_ns();  // overran: do not try to catch up
     const timespec wake{static_cast<time_t>(wake_ns / 1000000000), static_cast<long>(wake_ns % 1000000000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
   }
-  log.write({{"event", "stopped"}, {"stop_frames", standby.sent().frames}, {"stop_frames_refused", standby.sent().refused}});
+  log_.write({{"event", "stopped"}, {"stop_frames", standby_.sent().frames}, {"stop_frames_refused", standby_.sent().refused}});
+}
+
+}  // namespace
+
+int run_supervisor_process(const SupervisorProcessConfig& config, const std::atomic<bool>& stop, double run_for_s) {
+  SupervisorLoop loop(config);
+  std::string error;
+  if (!loop.setup(error)) {
+    ProcessLog(config.log_path).write({{"event", "setup_failed"}, {"error", error}});
+    return 2;
+  }
+  loop.run(stop, run_for_s);
   return 0;
 }
 

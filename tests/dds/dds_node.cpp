@@ -4,6 +4,7 @@
 //   hitch_dds_node supervisor FILE SECONDS    run the supervisor process for SECONDS
 //   hitch_dds_node state-echo FILE SECONDS    echo VehicleState samples back, sample + 1000
 //   hitch_dds_node plan-peer FILE SECONDS     answer each tractor plan with a trailer plan
+//   hitch_dds_node can-broker SOCKET SECONDS  run a userspace CAN broker (the HIL's side)
 //   hitch_dds_node plan-latency FILE SAMPLES bridge|direct
 //                                             measure plan exchange latency against plan-peer
 #include <signal.h>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "components/operator/supervisor_process.hpp"
+#include "framework/can/userspace_can_bus.hpp"
 #include "framework/dds/dds_bridge.hpp"
 #include "framework/dds/dds_settings.hpp"
 
@@ -153,6 +155,20 @@ int run_plan_peer(const char* file, double seconds) {
   return 0;
 }
 
+int run_can_broker(const char* socket_path, double seconds) {
+  auto opened = can::CanBroker::open(can::CanBrokerConfig{socket_path, 8, 16, 1});
+  if (!opened.broker) {
+    std::fprintf(stderr, "%s\n", opened.error.c_str());
+    return 2;
+  }
+  const std::int64_t end = monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9);
+  while (!g_stop.load() && monotonic_ns() < end) {
+    opened.broker->wait(5);
+    opened.broker->service(monotonic_ns());
+  }
+  return 0;
+}
+
 pid_t spawn_self(const char* self, std::vector<std::string> args) {
   std::vector<char*> argv;
   std::string program = self;
@@ -249,6 +265,7 @@ int main(int argc, char** argv) {
   if (mode == "plan-latency" && argc == 5) {
     return run_plan_latency(argv[0], argv[2], std::atoi(argv[3]), std::string(argv[4]) != "direct");
   }
+  if (mode == "can-broker" && argc == 4) return run_can_broker(argv[2], std::atof(argv[3]));
   if (mode == "supervisor" && argc == 4) {
     std::string error;
     const auto config = operator_io::load_supervisor_config(argv[2], error);
@@ -258,6 +275,6 @@ int main(int argc, char** argv) {
     }
     return operator_io::run_supervisor_process(*config, g_stop, std::atof(argv[3]));
   }
-  std::fprintf(stderr, "usage: hitch_dds_node controller|state-echo|plan-peer|plan-latency|supervisor FILE [ARG...]\n");
+  std::fprintf(stderr, "usage: hitch_dds_node controller|state-echo|plan-peer|plan-latency|can-broker|supervisor FILE [ARG...]\n");
   return 2;
 }
