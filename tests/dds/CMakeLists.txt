@@ -15,3 +15,11 @@ hitch_add_test(dds_process_test
 target_compile_definitions(dds_process_test PRIVATE
   HITCH_DDS_NODE="$<TARGET_FILE:hitch_dds_node>" HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc")
 add_dependencies(dds_process_test hitch_dds_node)
+
+# The CLI end to end: hitch supervisor, hitch command (accepted, refused, bad key file),
+# hitch monitor --once --json.
+add_test(NAME dds.cli_supervisor_command_monitor
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.sh $<TARGET_FILE:hitch> $<TARGET_FILE:hitch_dds_node>
+          ${CMAKE_SOURCE_DIR}/schemas/hitch.dbc)
+set_tests_properties(dds.cli_supervisor_command_monitor PROPERTIES
+  TIMEOUT 60 LABELS dds PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:")
