@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
 #include "supervisor/test/sim_vehicle.hpp"
 
@@ -41,6 +42,7 @@ TEST(StuckSensorTest, FrozenHitchAngleIsDetectedWithin3sOfTheTruthMoving2Degrees
   ASSERT_GE(run.moved_s, 0.0);
   ASSERT_GE(run.raised_s, 0.0);
   EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
   EXPECT_STREQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck)->subject, "hitch_angle");
 }
 
@@ -59,6 +61,7 @@ TEST(StuckSensorTest, NoisyStuckHitchAngleIsDetectedByItsResidual) {
   ASSERT_GE(run.moved_s, 0.0);
   ASSERT_GE(run.raised_s, 0.0);
   EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
 }
 
 TEST(StuckSensorTest, FrozenSpeedIsDetectedWithin3sOfTheTruthMoving0_1mps) {
@@ -72,6 +75,7 @@ TEST(StuckSensorTest, FrozenSpeedIsDetectedWithin3sOfTheTruthMoving0_1mps) {
   ASSERT_GE(run.moved_s, 0.0);
   ASSERT_GE(run.raised_s, 0.0);
   EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
   EXPECT_STREQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck)->subject, "speed");
 }
 
@@ -89,6 +93,7 @@ TEST(StuckSensorTest, NoisyStuckSpeedIsDetectedAgainstTheEstimatesGroundSpeed) {
   ASSERT_GE(run.moved_s, 0.0);
   ASSERT_GE(run.raised_s, 0.0);
   EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
 }
 
 TEST(StuckSensorTest, AStuckSensorWhoseSignalDoesNotMoveRaisesNothing) {
