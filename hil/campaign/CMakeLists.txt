@@ -13,7 +13,7 @@ hitch_add_library(hitch_hil_campaign
 target_compile_definitions(hitch_hil_campaign PRIVATE HITCH_CAMPAIGN_SOURCE_ROOT="${CMAKE_SOURCE_DIR}")
 
 hitch_add_test(hil_campaign_test
-  SOURCES test/campaign_spec_test.cpp test/scenario_draw_test.cpp test/process_pool_test.cpp
+  SOURCES test/campaign_spec_test.cpp test/scenario_draw_test.cpp test/process_pool_test.cpp test/campaign_report_test.cpp
   DEPS hitch_hil_campaign)
 
 # These tests start real runs: they need the hitch binary, whose path they are given.

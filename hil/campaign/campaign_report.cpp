@@ -175,8 +175,10 @@ std::string most_severe_mode(const json& summary) {
   const json* modes = json_at(summary, {"modes"});
   if (modes == nullptr || !modes->is_array()) return worst;
   for (const auto& change : *modes) {
+    // The end of the path (SAFE_STOP or STOPPED with reason path_complete, then STOPPED) is the
+    // normal end of a run, not a mode a fault led to.
+    if (string_at(change, {"reason"}, "") == "path_complete") break;
     const std::string mode = string_at(change, {"mode"}, "");
-    if (mode == "STOPPED" && string_at(change, {"reason"}, "") == "path_complete") continue;
     if (mode_severity(mode) > mode_severity(worst)) worst = mode;
   }
   return worst;

@@ -26,8 +26,9 @@ struct RunResult {
   std::string incomplete_reason;          // empty when completed
 };
 
-// Mode severity as the supervisor orders its modes; STOPPED at the path's end (reason
-// path_complete) is the normal end of a run and does not count as reached.
+// Mode severity as the supervisor orders its modes. The modes from the first change with reason
+// path_complete on (the brake at the path's end and the standstill after it) are the normal end
+// of a run and do not count as reached.
 int mode_severity(const std::string& mode) noexcept;
 std::string most_severe_mode(const nlohmann::json& summary);
 
