@@ -1,5 +1,8 @@
-// `hitch demo`: the paper's path in closed loop on the nominal model; prints tracking errors
-// per body on straights and curves and the solver times per controller (docs/demo.md).
+// `hitch demo`: the paper's experiment in the HIL (hil/scenarios/paper-default.yaml) with the
+// cooperative, centralized and decentralized controllers, three runs in parallel, printed beside
+// the paper's figures, plots in out/demo/<controller>/ (hil/campaign/controller_comparison.hpp).
+// `hitch demo --nominal`: the paper's path in closed loop on the nominal model instead, tracking
+// errors per body and solver times per controller (components/demo/). docs/demo.md.
 #include <fmt/core.h>
 
 #include <chrono>
@@ -7,6 +10,7 @@
 
 #include "components/demo/closed_loop.hpp"
 #include "components/reference/paper_path.hpp"
+#include "hil/campaign/controller_comparison.hpp"
 #include "tools/hitch/command_registry.hpp"
 
 namespace {
@@ -27,12 +31,34 @@ void print_tracking_row(const char* body, const hitch::demo::BodyTracking& track
 }
 
 struct DemoArguments {
+  bool nominal = false;
   std::string controller = "cooperative";
   std::string reference = "preview";
   double speed_mps = 1.0;
+  std::string scenario;
+  std::string out = "out/demo";
+  bool no_plots = false;
 };
 
-int run(const DemoArguments& args) {
+int run_hil(const DemoArguments& args) {
+  hitch::hil::campaign::ComparisonOptions options;
+  options.scenario_file = args.scenario.empty() ? hitch::hil::campaign::default_paper_scenario() : args.scenario;
+  options.out_dir = args.out;
+  options.plots = !args.no_plots;
+  fmt::print("hitch demo: running {} with {} controller sets in parallel ...\n", options.scenario_file,
+             options.controllers.size());
+  std::fflush(stdout);
+  const auto outcome = hitch::hil::campaign::compare_controllers(options);
+  if (outcome.exit_code == 2) {
+    for (const auto& e : outcome.errors) fmt::print(stderr, "{}\n", e);
+    return 2;
+  }
+  fmt::print("{}", hitch::hil::campaign::comparison_table(outcome, options.scenario_file));
+  for (const auto& e : outcome.errors) fmt::print(stderr, "hitch demo: {}\n", e);
+  return outcome.exit_code;
+}
+
+int run_nominal(const DemoArguments& args) {
   using hitch::control_stack::ControllerSetKind;
   hitch::demo::DemoOptions options;
   if (args.controller == "cooperative") {
@@ -85,14 +111,19 @@ int run(const DemoArguments& args) {
 }
 
 const bool registered = hitch::cli::register_command(
-    "demo", "Drive the paper's path in closed loop on the nominal model and report tracking and solver times",
+    "demo", "The paper's experiment in the HIL with three controller sets beside the paper's figures (--nominal: "
+            "on the nominal model)",
     [](CLI::App& sub) {
       auto args = std::make_shared<DemoArguments>();
-      sub.add_option("--controller", args->controller, "cooperative | centralized | decentralized")
+      sub.add_flag("--nominal", args->nominal, "Nominal-model closed loop instead of the HIL");
+      sub.add_option("--scenario", args->scenario, "HIL scenario (default hil/scenarios/paper-default.yaml)");
+      sub.add_option("--out", args->out, "HIL output folder, one subfolder per controller")->capture_default_str();
+      sub.add_flag("--no-plots", args->no_plots, "HIL: skip the PNG plots");
+      sub.add_option("--controller", args->controller, "--nominal: cooperative | centralized | decentralized")
           ->capture_default_str();
-      sub.add_option("--reference", args->reference, "preview | lookahead")->capture_default_str();
-      sub.add_option("--speed-mps", args->speed_mps, "planned speed [m/s]")->capture_default_str();
-      sub.callback([args] { hitch::cli::set_exit_code(run(*args)); });
+      sub.add_option("--reference", args->reference, "--nominal: preview | lookahead")->capture_default_str();
+      sub.add_option("--speed-mps", args->speed_mps, "--nominal: planned speed [m/s]")->capture_default_str();
+      sub.callback([args] { hitch::cli::set_exit_code(args->nominal ? run_nominal(*args) : run_hil(*args)); });
     });
 
 }  // namespace
