@@ -67,11 +67,13 @@ class SampleTimes {
   std::size_t saturated_ = 0;
 };
 
-class CentralizedLoop {
+// One controller closing the loop alone (centralized, or the decentralized pair, which has the
+// same calls). Returns the time of the timed part of a sample; advances the plant.
+template <class Controller>
+class SingleControllerLoop {
  public:
-  CentralizedLoop() : controller_(std::move(CentralizedNmpc::create(NmpcConfig{}).controller)), plant_(0.2) {}
+  SingleControllerLoop() : controller_(std::move(Controller::create(NmpcConfig{}).controller)), plant_(0.2) {}
 
-  // Returns the time of the timed part; advances the plant.
   double sample(bool feedback_only, bool& saturated) {
     if (count_++ % kSamplesPerRun == 0) restart();
     set_line_references(*controller_, x_);
@@ -94,15 +96,18 @@ class CentralizedLoop {
     x_ = offset_start();
     measured_ = {};
     set_line_references(*controller_, x_);
+    controller_->set_measured_steering(measured_);
     controller_->reset(x_);
   }
 
-  std::unique_ptr<CentralizedNmpc> controller_;
+  std::unique_ptr<Controller> controller_;
   NominalPlant plant_;
   FullState x_ = offset_start();
   MeasuredSteering measured_{};
   long count_ = 0;
 };
+using CentralizedLoop = SingleControllerLoop<CentralizedNmpc>;
+using DecentralizedLoop = SingleControllerLoop<DecentralizedNmpc>;
 
 // The distributed pair (cooperative tractor, eq. 8; independent trailer, eq. 10), each holding
 // the other's plan of the previous sample. Only the selected controller is timed.
@@ -156,43 +161,6 @@ class DistributedLoop {
 
   std::unique_ptr<CooperativeTractorNmpc> tractor_;
   std::unique_ptr<IndependentTrailerNmpc> trailer_;
-  NominalPlant plant_;
-  FullState x_ = offset_start();
-  MeasuredSteering measured_{};
-  long count_ = 0;
-};
-
-class DecentralizedLoop {
- public:
-  DecentralizedLoop() : controller_(std::move(DecentralizedNmpc::create(NmpcConfig{}).controller)), plant_(0.2) {}
-
-  double sample(bool feedback_only, bool& saturated) {
-    if (count_++ % kSamplesPerRun == 0) restart();
-    set_line_references(*controller_, x_);
-    controller_->set_measured_steering(measured_);
-    const auto t0 = Clock::now();
-    controller_->prepare(SolveBudget{});
-    const auto t1 = Clock::now();
-    const auto feedback = controller_->feedback(x_, SolveBudget{});
-    const auto t2 = Clock::now();
-    const auto& config = controller_->config();
-    saturated = on_bound(feedback.input(0), config.tractor_steer_limit_rad) ||
-                on_bound(feedback.input(1), config.trailer_steer_limit_rad);
-    measured_ = {feedback.input(0), feedback.input(1)};
-    x_ = plant_.step(x_, feedback.input(0), feedback.input(1));
-    return feedback_only ? seconds(t1, t2) : seconds(t0, t2);
-  }
-
- private:
-  void restart() {
-    x_ = offset_start();
-    measured_ = {};
-    set_line_references(*controller_, x_);
-    controller_->set_measured_steering(measured_);
-    controller_->reset(x_);
-  }
-
-  std::unique_ptr<DecentralizedNmpc> controller_;
   NominalPlant plant_;
   FullState x_ = offset_start();
   MeasuredSteering measured_{};

@@ -5,7 +5,7 @@
 //                        the exogenous p(kHeldInput) (the tractor's plan, or its measured steering)
 //   TractorInputModel:   the whole system with u = delta_t only and delta_i held as p(kHeldInput)
 //                        (the cooperative tractor controller, eq. 8, holds the trailer's plan u2*)
-// Same interface as TractorTrailerModel.
+// Same interface as TractorTrailerModel (including the Frozen input terms).
 #include <Eigen/Core>
 
 #include "components/model/subsystem_kinematics.hpp"
@@ -31,19 +31,22 @@ class TractorModel : public ModelTypes<3, 1, kCommonParameters> {
   explicit TractorModel(const VehicleGeometry& geometry) : geometry_(geometry) {}
   const VehicleGeometry& geometry() const noexcept { return geometry_; }
 
-  State flow(const State& x, const Input& u, const Parameters& p) const noexcept {
+  using Frozen = TractorTerms;
+  Frozen freeze(const Input& u, const Parameters& p) const noexcept { return tractor_terms(geometry_, u(0), p); }
+  State flow(const State& x, const Frozen& frozen) const noexcept { return tractor_flow(frozen, x); }
+  State flow(const State& x, const Input& u, const Parameters& p) const noexcept { return flow(x, freeze(u, p)); }
+  void linearize(const State& x, const Frozen& frozen, State& f, StateJacobian& f_x, InputJacobian& f_u,
+                 ParameterJacobian& f_p) const noexcept {
     BodyRates rates;
-    tractor_rates(geometry_, x, u(0), p, rates);
-    return rates.f;
-  }
-  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
-                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
-    BodyRates rates;
-    tractor_rates(geometry_, x, u(0), p, rates);
+    tractor_rates(frozen, x, rates);
     f = rates.f;
     f_x = rates.f_x;
     f_u = rates.f_tractor_steer;
     f_p = rates.f_p;
+  }
+  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
+                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
+    linearize(x, freeze(u, p), f, f_x, f_u, f_p);
   }
 
  private:
@@ -56,19 +59,24 @@ class TrailerModel : public ModelTypes<3, 1, kCommonParameters + 1> {
   explicit TrailerModel(const VehicleGeometry& geometry) : geometry_(geometry) {}
   const VehicleGeometry& geometry() const noexcept { return geometry_; }
 
-  State flow(const State& x, const Input& u, const Parameters& p) const noexcept {
-    BodyRates rates;
-    trailer_rates(geometry_, x, p(kHeldInput), u(0), p.head<kCommonParameters>(), rates);
-    return rates.f;
+  using Frozen = TrailerTerms;
+  Frozen freeze(const Input& u, const Parameters& p) const noexcept {
+    return trailer_terms(geometry_, p(kHeldInput), u(0), p.head<kCommonParameters>());
   }
-  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
-                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
+  State flow(const State& x, const Frozen& frozen) const noexcept { return trailer_flow(frozen, x); }
+  State flow(const State& x, const Input& u, const Parameters& p) const noexcept { return flow(x, freeze(u, p)); }
+  void linearize(const State& x, const Frozen& frozen, State& f, StateJacobian& f_x, InputJacobian& f_u,
+                 ParameterJacobian& f_p) const noexcept {
     BodyRates rates;
-    trailer_rates(geometry_, x, p(kHeldInput), u(0), p.head<kCommonParameters>(), rates);
+    trailer_rates(frozen, x, rates);
     f = rates.f;
     f_x = rates.f_x;
     f_u = rates.f_trailer_steer;
     f_p << rates.f_p, rates.f_tractor_steer;
+  }
+  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
+                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
+    linearize(x, freeze(u, p), f, f_x, f_u, f_p);
   }
 
  private:
@@ -81,21 +89,26 @@ class TractorInputModel : public ModelTypes<6, 1, kCommonParameters + 1> {
   explicit TractorInputModel(const VehicleGeometry& geometry) : geometry_(geometry) {}
   const VehicleGeometry& geometry() const noexcept { return geometry_; }
 
-  State flow(const State& x, const Input& u, const Parameters& p) const noexcept {
+  struct Frozen {
+    TractorTerms tractor;
+    TrailerTerms trailer;
+  };
+  Frozen freeze(const Input& u, const Parameters& p) const noexcept {
+    const CommonParameters common = p.head<kCommonParameters>();
+    return {tractor_terms(geometry_, u(0), common), trailer_terms(geometry_, u(0), p(kHeldInput), common)};
+  }
+  State flow(const State& x, const Frozen& frozen) const noexcept {
     State f;
-    StateJacobian f_x;
-    InputJacobian f_u;
-    ParameterJacobian f_p;
-    linearize(x, u, p, f, f_x, f_u, f_p);
+    f << tractor_flow(frozen.tractor, x.head<3>()), trailer_flow(frozen.trailer, x.tail<3>());
     return f;
   }
-  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
-                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
-    const CommonParameters common = p.head<kCommonParameters>();
+  State flow(const State& x, const Input& u, const Parameters& p) const noexcept { return flow(x, freeze(u, p)); }
+  void linearize(const State& x, const Frozen& frozen, State& f, StateJacobian& f_x, InputJacobian& f_u,
+                 ParameterJacobian& f_p) const noexcept {
     BodyRates tractor;
     BodyRates trailer;
-    tractor_rates(geometry_, x.head<3>(), u(0), common, tractor);
-    trailer_rates(geometry_, x.tail<3>(), u(0), p(kHeldInput), common, trailer);
+    tractor_rates(frozen.tractor, x.head<3>(), tractor);
+    trailer_rates(frozen.trailer, x.tail<3>(), trailer);
     f << tractor.f, trailer.f;
     f_x.setZero();
     f_x.topLeftCorner<3, 3>() = tractor.f_x;
@@ -104,6 +117,10 @@ class TractorInputModel : public ModelTypes<6, 1, kCommonParameters + 1> {
     f_p.topLeftCorner<3, kCommonParameters>() = tractor.f_p;
     f_p.bottomLeftCorner<3, kCommonParameters>() = trailer.f_p;
     f_p.col(kHeldInput) << tractor.f_trailer_steer, trailer.f_trailer_steer;
+  }
+  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
+                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
+    linearize(x, freeze(u, p), f, f_x, f_u, f_p);
   }
 
  private:

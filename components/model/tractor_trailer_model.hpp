@@ -6,6 +6,8 @@
 // which the RK4 integrator (components/ocp/rk4.hpp) is generic over:
 //   kStates, kInputs, kParameters, the State/Input/Parameters/...Jacobian types,
 //   State flow(x, u, p) const, and linearize(x, u, p, f, f_x, f_u, f_p) const.
+// Optionally (rk4.hpp uses it when present) a Frozen type with freeze(u, p), flow(x, frozen)
+// and linearize(x, frozen, ...): the input-only terms evaluated once per interval.
 #include <Eigen/Core>
 
 #include "components/model/subsystem_kinematics.hpp"
@@ -28,21 +30,29 @@ class TractorTrailerModel {
   explicit TractorTrailerModel(const VehicleGeometry& geometry) : geometry_(geometry) {}
   const VehicleGeometry& geometry() const noexcept { return geometry_; }
 
-  State flow(const State& x, const Input& u, const Parameters& p) const noexcept {
-    State f;
-    StateJacobian f_x;
-    InputJacobian f_u;
-    ParameterJacobian f_p;
-    linearize(x, u, p, f, f_x, f_u, f_p);
-    return f;
+  // The terms constant over an integration interval (inputs and parameters only); see
+  // subsystem_kinematics.hpp.
+  struct Frozen {
+    TractorTerms tractor;
+    TrailerTerms trailer;
+  };
+  Frozen freeze(const Input& u, const Parameters& p) const noexcept {
+    return {tractor_terms(geometry_, u(0), p), trailer_terms(geometry_, u(0), u(1), p)};
   }
 
-  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
-                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
+  State flow(const State& x, const Frozen& frozen) const noexcept {
+    State f;
+    f << tractor_flow(frozen.tractor, x.head<3>()), trailer_flow(frozen.trailer, x.tail<3>());
+    return f;
+  }
+  State flow(const State& x, const Input& u, const Parameters& p) const noexcept { return flow(x, freeze(u, p)); }
+
+  void linearize(const State& x, const Frozen& frozen, State& f, StateJacobian& f_x, InputJacobian& f_u,
+                 ParameterJacobian& f_p) const noexcept {
     BodyRates tractor;
     BodyRates trailer;
-    tractor_rates(geometry_, x.head<3>(), u(0), p, tractor);
-    trailer_rates(geometry_, x.tail<3>(), u(0), u(1), p, trailer);
+    tractor_rates(frozen.tractor, x.head<3>(), tractor);
+    trailer_rates(frozen.trailer, x.tail<3>(), trailer);
     f << tractor.f, trailer.f;
     f_x.setZero();
     f_x.topLeftCorner<3, 3>() = tractor.f_x;
@@ -50,6 +60,10 @@ class TractorTrailerModel {
     f_u << tractor.f_tractor_steer, tractor.f_trailer_steer, trailer.f_tractor_steer,
         trailer.f_trailer_steer;
     f_p << tractor.f_p, trailer.f_p;
+  }
+  void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
+                 InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
+    linearize(x, freeze(u, p), f, f_x, f_u, f_p);
   }
 
  private:

@@ -51,6 +51,20 @@ inline model::CommonParameters common_parameters(const NodeSignals& s) noexcept 
   return p;
 }
 
+// The (x, y, yaw) reference of one body at a node, and the weights on one body's pose.
+inline Eigen::Vector3d tractor_pose(const NodeReference& r) noexcept {
+  return {r.tractor_x_m, r.tractor_y_m, r.tractor_yaw_rad};
+}
+inline Eigen::Vector3d trailer_pose(const NodeReference& r) noexcept {
+  return {r.trailer_x_m, r.trailer_y_m, r.trailer_yaw_rad};
+}
+inline Eigen::Vector3d pose_weight(const NmpcConfig& c) noexcept {
+  return {c.position_weight, c.position_weight, c.yaw_weight};
+}
+inline Eigen::Vector3d terminal_pose_weight(const NmpcConfig& c) noexcept {
+  return {c.terminal_position_weight, c.terminal_position_weight, c.terminal_yaw_weight};
+}
+
 template <class Problem>
 ocp::OcpSettings<Problem> base_settings(const NmpcConfig& c) {
   ocp::OcpSettings<Problem> s;
@@ -60,32 +74,36 @@ ocp::OcpSettings<Problem> base_settings(const NmpcConfig& c) {
   return s;
 }
 
-struct CentralizedProblem : StateAndInputOutputs<model::TractorTrailerModel> {
+// The two problems on the whole vehicle (nx 6): both poses are tracked, y_N = both poses.
+template <class ModelView>
+struct WholeVehicleOutputs : StateAndInputOutputs<ModelView> {
+  using typename StateAndInputOutputs<ModelView>::TerminalOutput;
+  static TerminalOutput terminal_reference(const NodeReference& r) noexcept {
+    TerminalOutput y;
+    y << tractor_pose(r), trailer_pose(r);
+    return y;
+  }
+};
+
+struct CentralizedProblem : WholeVehicleOutputs<model::TractorTrailerModel> {
   static constexpr bool kHoldsPartnerInput = false;
   static Model::Parameters parameters(const NodeSignals& s, double) noexcept { return common_parameters(s); }
   static StageOutput stage_reference(const NodeReference& r, const MeasuredSteering& m) noexcept {
     StageOutput y;
-    y << r.tractor_x_m, r.tractor_y_m, r.tractor_yaw_rad, r.trailer_x_m, r.trailer_y_m, r.trailer_yaw_rad,
-        m.tractor_rad, m.trailer_rad;
-    return y;
-  }
-  static TerminalOutput terminal_reference(const NodeReference& r) noexcept {
-    TerminalOutput y;
-    y << r.tractor_x_m, r.tractor_y_m, r.tractor_yaw_rad, r.trailer_x_m, r.trailer_y_m, r.trailer_yaw_rad;
+    y << tractor_pose(r), trailer_pose(r), m.tractor_rad, m.trailer_rad;
     return y;
   }
   static ocp::OcpSettings<CentralizedProblem> settings(const NmpcConfig& c) {
     auto s = base_settings<CentralizedProblem>(c);
-    const double q = c.position_weight, qy = c.yaw_weight, sq = c.terminal_position_weight, sy = c.terminal_yaw_weight;
-    s.stage_weight << q, q, qy, q, q, qy, c.input_weight, c.input_weight;
-    s.terminal_weight << sq, sq, sy, sq, sq, sy;
+    s.stage_weight << pose_weight(c), pose_weight(c), c.input_weight, c.input_weight;
+    s.terminal_weight << terminal_pose_weight(c), terminal_pose_weight(c);
     s.input_upper << c.tractor_steer_limit_rad, c.trailer_steer_limit_rad;
     s.input_lower = -s.input_upper;
     return s;
   }
 };
 
-struct CooperativeTractorProblem : StateAndInputOutputs<model::TractorInputModel> {
+struct CooperativeTractorProblem : WholeVehicleOutputs<model::TractorInputModel> {
   static constexpr bool kHoldsPartnerInput = true;  // the trailer's predicted delta_i
   static Model::Parameters parameters(const NodeSignals& s, double held_trailer_steer_rad) noexcept {
     Model::Parameters p;
@@ -94,72 +112,67 @@ struct CooperativeTractorProblem : StateAndInputOutputs<model::TractorInputModel
   }
   static StageOutput stage_reference(const NodeReference& r, const MeasuredSteering& m) noexcept {
     StageOutput y;
-    y << r.tractor_x_m, r.tractor_y_m, r.tractor_yaw_rad, r.trailer_x_m, r.trailer_y_m, r.trailer_yaw_rad,
-        m.tractor_rad;
-    return y;
-  }
-  static TerminalOutput terminal_reference(const NodeReference& r) noexcept {
-    TerminalOutput y;
-    y << r.tractor_x_m, r.tractor_y_m, r.tractor_yaw_rad, r.trailer_x_m, r.trailer_y_m, r.trailer_yaw_rad;
+    y << tractor_pose(r), trailer_pose(r), m.tractor_rad;
     return y;
   }
   static ocp::OcpSettings<CooperativeTractorProblem> settings(const NmpcConfig& c) {
     auto s = base_settings<CooperativeTractorProblem>(c);
     const double rho1 = c.tractor_cost_share;
     const double rho2 = c.trailer_cost_share;
-    const double q = c.position_weight, qy = c.yaw_weight, sq = c.terminal_position_weight, sy = c.terminal_yaw_weight;
-    s.stage_weight << rho1 * q, rho1 * q, rho1 * qy, rho2 * q, rho2 * q, rho2 * qy, rho1 * c.input_weight;
-    s.terminal_weight << rho1 * sq, rho1 * sq, rho1 * sy, rho2 * sq, rho2 * sq, rho2 * sy;
+    s.stage_weight << rho1 * pose_weight(c), rho2 * pose_weight(c), rho1 * c.input_weight;
+    s.terminal_weight << rho1 * terminal_pose_weight(c), rho2 * terminal_pose_weight(c);
     s.input_upper << c.tractor_steer_limit_rad;
     s.input_lower = -s.input_upper;
     return s;
   }
 };
 
-struct TrailerProblem : StateAndInputOutputs<model::TrailerModel> {
+// The two problems on one body (nx 3, nu 1): that body's pose and steering. Body supplies
+// pose(reference), steering(measured) and steer_limit(config).
+template <class Self, class ModelView, class Body>
+struct OneBodyProblem : StateAndInputOutputs<ModelView> {
+  using Base = StateAndInputOutputs<ModelView>;
+  using typename Base::StageOutput;
+  using typename Base::TerminalOutput;
+  static StageOutput stage_reference(const NodeReference& r, const MeasuredSteering& m) noexcept {
+    StageOutput y;
+    y << Body::pose(r), Body::steering(m);
+    return y;
+  }
+  static TerminalOutput terminal_reference(const NodeReference& r) noexcept { return Body::pose(r); }
+  static ocp::OcpSettings<Self> settings(const NmpcConfig& c) {
+    auto s = base_settings<Self>(c);
+    s.stage_weight << pose_weight(c), c.input_weight;
+    s.terminal_weight = terminal_pose_weight(c);
+    s.input_upper << Body::steer_limit(c);
+    s.input_lower = -s.input_upper;
+    return s;
+  }
+};
+
+struct TrailerBody {
+  static Eigen::Vector3d pose(const NodeReference& r) noexcept { return trailer_pose(r); }
+  static double steering(const MeasuredSteering& m) noexcept { return m.trailer_rad; }
+  static double steer_limit(const NmpcConfig& c) noexcept { return c.trailer_steer_limit_rad; }
+};
+struct TractorBody {
+  static Eigen::Vector3d pose(const NodeReference& r) noexcept { return tractor_pose(r); }
+  static double steering(const MeasuredSteering& m) noexcept { return m.tractor_rad; }
+  static double steer_limit(const NmpcConfig& c) noexcept { return c.tractor_steer_limit_rad; }
+};
+
+struct TrailerProblem : OneBodyProblem<TrailerProblem, model::TrailerModel, TrailerBody> {
   static constexpr bool kHoldsPartnerInput = true;  // the tractor's delta_t (plan or measurement)
   static Model::Parameters parameters(const NodeSignals& s, double held_tractor_steer_rad) noexcept {
     Model::Parameters p;
     p << common_parameters(s), held_tractor_steer_rad;
     return p;
   }
-  static StageOutput stage_reference(const NodeReference& r, const MeasuredSteering& m) noexcept {
-    StageOutput y;
-    y << r.trailer_x_m, r.trailer_y_m, r.trailer_yaw_rad, m.trailer_rad;
-    return y;
-  }
-  static TerminalOutput terminal_reference(const NodeReference& r) noexcept {
-    return TerminalOutput(r.trailer_x_m, r.trailer_y_m, r.trailer_yaw_rad);
-  }
-  static ocp::OcpSettings<TrailerProblem> settings(const NmpcConfig& c) {
-    auto s = base_settings<TrailerProblem>(c);
-    s.stage_weight << c.position_weight, c.position_weight, c.yaw_weight, c.input_weight;
-    s.terminal_weight << c.terminal_position_weight, c.terminal_position_weight, c.terminal_yaw_weight;
-    s.input_upper << c.trailer_steer_limit_rad;
-    s.input_lower = -s.input_upper;
-    return s;
-  }
 };
 
-struct TractorProblem : StateAndInputOutputs<model::TractorModel> {
+struct TractorProblem : OneBodyProblem<TractorProblem, model::TractorModel, TractorBody> {
   static constexpr bool kHoldsPartnerInput = false;
   static Model::Parameters parameters(const NodeSignals& s, double) noexcept { return common_parameters(s); }
-  static StageOutput stage_reference(const NodeReference& r, const MeasuredSteering& m) noexcept {
-    StageOutput y;
-    y << r.tractor_x_m, r.tractor_y_m, r.tractor_yaw_rad, m.tractor_rad;
-    return y;
-  }
-  static TerminalOutput terminal_reference(const NodeReference& r) noexcept {
-    return TerminalOutput(r.tractor_x_m, r.tractor_y_m, r.tractor_yaw_rad);
-  }
-  static ocp::OcpSettings<TractorProblem> settings(const NmpcConfig& c) {
-    auto s = base_settings<TractorProblem>(c);
-    s.stage_weight << c.position_weight, c.position_weight, c.yaw_weight, c.input_weight;
-    s.terminal_weight << c.terminal_position_weight, c.terminal_position_weight, c.terminal_yaw_weight;
-    s.input_upper << c.tractor_steer_limit_rad;
-    s.input_lower = -s.input_upper;
-    return s;
-  }
 };
 
 }  // namespace hitch::nmpc

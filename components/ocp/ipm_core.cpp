@@ -14,6 +14,8 @@ constexpr double kMinStepLength = 1e-12;
 // inequality, from where a changed x_0 leaves no room to move (the step collapses). Lifting
 // both to this floor recentres it, a few iterations from the tolerance.
 constexpr double kWarmStartFloor = 1e-3;
+// Shifted start of the next preparation: the floor of t and lam (see solve_shifted).
+constexpr double kShiftedStartFloor = 1e-2;
 // Feedback re-solve: full steps with the kept factorization. t or lam that cross zero by less
 // than kActiveSetChange are a bound keeping its status (clamped to a fraction of the
 // tolerance); a larger crossing means the active set changed.
@@ -53,6 +55,7 @@ IpmCore<NX, NU>::IpmCore(int horizon) : horizon_(horizon) {
                   &dt_aff_, &dlam_aff_}) {
     v->assign(stages, IneqArray::Zero());
   }
+  state_bounded_.assign(stages, 1);
 }
 
 template <int NX, int NU>
@@ -109,6 +112,17 @@ void IpmCore<NX, NU>::set_masks(const OcpQp<NX, NU>& qp) noexcept {
       }
     }
     present_inequalities_ += static_cast<int>(mask.sum());
+    const bool bounded = mask.template tail<4 * NX>().any();
+    state_bounded_[kk] = bounded ? 1 : 0;
+    if (!bounded) {
+      // Never written while the stage stays unbounded: zero once, so that full-width reads
+      // (the feedback's active-set check, the solution) see absent rows.
+      for (auto* v : {&res_sl_, &res_su_, &inv_diag_sl_, &inv_diag_su_, &grad_sl_, &grad_su_, &hess_x_diag_,
+                      &dsl_, &dsu_}) {
+        (*v)[kk].setZero();
+      }
+      for (auto* v : {&res_ineq_, &weight_, &rho_, &dt_, &dlam_, &dt_aff_, &dlam_aff_}) (*v)[kk].setZero();
+    }
   }
 }
 
@@ -127,6 +141,25 @@ typename IpmCore<NX, NU>::IneqArray IpmCore<NX, NU>::constraint_product(
   g.template segment<NX>(2 * NU + 2 * NX) = dsl.array();
   g.template segment<NX>(2 * NU + 3 * NX) = dsu.array();
   return g;
+}
+
+template <int NX, int NU>
+template <int M>
+Eigen::Array<double, M, 1> IpmCore<NX, NU>::constraint_rows(int k, const VecX& dx, const VecU& du, const VecX& dsl,
+                                                            const VecX& dsu) const noexcept {
+  if constexpr (M == kStageInequalities) {
+    return constraint_product(k, dx, du, dsl, dsu);
+  } else {
+    static_assert(M == 2 * NU);
+    Eigen::Array<double, M, 1> g;
+    if (k < horizon_) {
+      g.template head<NU>() = du.array();
+      g.template tail<NU>() = -du.array();
+    } else {
+      g.setZero();
+    }
+    return g;
+  }
 }
 
 template <int NX, int NU>
@@ -150,6 +183,34 @@ void IpmCore<NX, NU>::cold_start(const OcpQp<NX, NU>& qp) noexcept {
 }
 
 template <int NX, int NU>
+bool IpmCore<NX, NU>::shifted_start(const OcpQp<NX, NU>& qp) noexcept {
+  double sum = 0.0;
+  for (int k = 0; k < horizon_; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (k + 1 < horizon_) pi_[kk] = pi_[kk + 1];
+    lam_[kk] = lam_[kk + 1];
+    sum += pi_[kk].sum() + lam_[kk].sum();
+  }
+  if (!std::isfinite(sum)) return false;
+  for (int k = 0; k <= horizon_; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    x_[kk].setZero();
+    u_[kk].setZero();
+    sl_[kk].setZero();
+    su_[kk].setZero();
+  }
+  if (qp.initial_state_fixed) x_[0] = qp.initial_state;
+  for (int k = 0; k <= horizon_; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const IneqArray c = constraint_product(k, x_[kk], u_[kk], sl_[kk], su_[kk]) - offset_[kk];
+    const IneqArray& mask = mask_[kk];
+    t_[kk] = (mask > 0.0).select(c.max(kShiftedStartFloor), 1.0);
+    lam_[kk] = (mask > 0.0).select(lam_[kk].max(kShiftedStartFloor), 0.0);
+  }
+  return true;
+}
+
+template <int NX, int NU>
 typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::compute_residuals() noexcept {
   const OcpQp<NX, NU>& qp = *qp_;
   Residuals res;
@@ -159,10 +220,11 @@ typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::compute_residuals() noexcep
     const auto& s = qp.stages[kk];
     const IneqArray& lam = lam_[kk];
     const IneqArray& mask = mask_[kk];
+    const bool bounded = state_bounded_[kk] != 0;
     VecX& rx = res_x_[kk];
     rx = s.q;
     rx.noalias() += s.Q * x_[kk];
-    rx.array() -= lam.template segment<NX>(2 * NU) - lam.template segment<NX>(2 * NU + NX);
+    if (bounded) rx.array() -= lam.template segment<NX>(2 * NU) - lam.template segment<NX>(2 * NU + NX);
     if (k < horizon_) {
       rx.noalias() += s.S.transpose() * u_[kk];
       rx.noalias() += s.A.transpose() * pi_[kk];
@@ -184,22 +246,29 @@ typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::compute_residuals() noexcep
     if (k > 0) rx -= pi_[kk - 1];
     if (k > 0 || !qp.initial_state_fixed) res.stationarity = std::max(res.stationarity, max_abs(rx));
 
-    const auto mask_l = mask.template segment<NX>(2 * NU);
-    const auto mask_u = mask.template segment<NX>(2 * NU + NX);
-    res_sl_[kk] = (mask_l * (s.slack_quadratic.array() * sl_[kk].array() + s.slack_linear.array() -
-                             lam.template segment<NX>(2 * NU) -
-                             lam.template segment<NX>(2 * NU + 2 * NX))).matrix();
-    res_su_[kk] = (mask_u * (s.slack_quadratic.array() * su_[kk].array() + s.slack_linear.array() -
-                             lam.template segment<NX>(2 * NU + NX) -
-                             lam.template segment<NX>(2 * NU + 3 * NX))).matrix();
-    res.stationarity = std::max(res.stationarity, std::max(max_abs(res_sl_[kk]), max_abs(res_su_[kk])));
+    if (bounded) {
+      const auto mask_l = mask.template segment<NX>(2 * NU);
+      const auto mask_u = mask.template segment<NX>(2 * NU + NX);
+      res_sl_[kk] = (mask_l * (s.slack_quadratic.array() * sl_[kk].array() + s.slack_linear.array() -
+                               lam.template segment<NX>(2 * NU) -
+                               lam.template segment<NX>(2 * NU + 2 * NX))).matrix();
+      res_su_[kk] = (mask_u * (s.slack_quadratic.array() * su_[kk].array() + s.slack_linear.array() -
+                               lam.template segment<NX>(2 * NU + NX) -
+                               lam.template segment<NX>(2 * NU + 3 * NX))).matrix();
+      res.stationarity = std::max(res.stationarity, std::max(max_abs(res_sl_[kk]), max_abs(res_su_[kk])));
+    }
 
-    res_ineq_[kk] = mask * (constraint_product(k, x_[kk], u_[kk], sl_[kk], su_[kk]) -
-                            offset_[kk] - t_[kk]);
-    res.inequality = std::max(res.inequality, max_abs(res_ineq_[kk]));
-    const IneqArray products = mask * t_[kk] * lam;
-    complementarity_sum += products.sum();
-    res.max_complementarity = std::max(res.max_complementarity, products.maxCoeff());
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      const auto m = mask.template head<M>();
+      auto ri = res_ineq_[kk].template head<M>();
+      ri = m * (constraint_rows<M>(k, x_[kk], u_[kk], sl_[kk], su_[kk]) - offset_[kk].template head<M>() -
+                t_[kk].template head<M>());
+      res.inequality = std::max(res.inequality, max_abs(ri));
+      const Eigen::Array<double, M, 1> products = m * t_[kk].template head<M>() * lam.template head<M>();
+      complementarity_sum += products.sum();
+      res.max_complementarity = std::max(res.max_complementarity, products.maxCoeff());
+    });
   }
   res.complementarity =
       present_inequalities_ > 0 ? complementarity_sum / present_inequalities_ : 0.0;
@@ -212,9 +281,14 @@ void IpmCore<NX, NU>::compute_hessian_diagonals() noexcept {
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const auto& s = qp.stages[kk];
-    const IneqArray w = mask_[kk] * lam_[kk] / t_[kk];
-    weight_[kk] = w;
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      weight_[kk].template head<M>() =
+          mask_[kk].template head<M>() * lam_[kk].template head<M>() / t_[kk].template head<M>();
+    });
+    const IneqArray& w = weight_[kk];
     hess_u_diag_[kk] = (w.template segment<NU>(0) + w.template segment<NU>(NU)).matrix();
+    if (state_bounded_[kk] == 0) continue;  // hess_x_diag and inv_diag stay zero (set_masks)
     const auto z = s.slack_quadratic.array();
     const auto w_lbx = w.template segment<NX>(2 * NU);
     const auto w_ubx = w.template segment<NX>(2 * NU + NX);
@@ -235,15 +309,26 @@ template <int NX, int NU>
 void IpmCore<NX, NU>::compute_gradients(bool corrector, double sigma_mu) noexcept {
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const IneqArray& mask = mask_[kk];
-    IneqArray complementarity = t_[kk] * lam_[kk];
-    if (corrector) complementarity += dt_aff_[kk] * dlam_aff_[kk] - sigma_mu;
-    const IneqArray rho = mask * (lam_[kk] * res_ineq_[kk] + complementarity) / t_[kk];
-    rho_[kk] = rho;
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      const auto t = t_[kk].template head<M>();
+      const auto lam = lam_[kk].template head<M>();
+      Eigen::Array<double, M, 1> complementarity = t * lam;
+      if (corrector) {
+        complementarity += dt_aff_[kk].template head<M>() * dlam_aff_[kk].template head<M>() - sigma_mu;
+      }
+      rho_[kk].template head<M>() =
+          mask_[kk].template head<M>() * (lam * res_ineq_[kk].template head<M>() + complementarity) / t;
+    });
+    const IneqArray& rho = rho_[kk];
     const IneqArray& w = weight_[kk];
     grad_u_[kk] = res_u_[kk];
     if (k < horizon_) {
       grad_u_[kk].array() += rho.template segment<NU>(0) - rho.template segment<NU>(NU);
+    }
+    if (state_bounded_[kk] == 0) {
+      grad_x_[kk] = res_x_[kk];
+      continue;
     }
     grad_sl_[kk] = res_sl_[kk] + (rho.template segment<NX>(2 * NU) +
                                   rho.template segment<NX>(2 * NU + 2 * NX)).matrix();
@@ -261,13 +346,19 @@ void IpmCore<NX, NU>::recover_step() noexcept {
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const IneqArray& w = weight_[kk];
-    dsl_[kk] = (-(grad_sl_[kk].array() + w.template segment<NX>(2 * NU) * dx_[kk].array()) *
-                inv_diag_sl_[kk].array()).matrix();
-    dsu_[kk] = (-(grad_su_[kk].array() - w.template segment<NX>(2 * NU + NX) * dx_[kk].array()) *
-                inv_diag_su_[kk].array()).matrix();
-    const IneqArray g = constraint_product(k, dx_[kk], du_[kk], dsl_[kk], dsu_[kk]);
-    dt_[kk] = mask_[kk] * (g + res_ineq_[kk]);
-    dlam_[kk] = mask_[kk] * (-rho_[kk] - w * g);
+    if (state_bounded_[kk] != 0) {
+      dsl_[kk] = (-(grad_sl_[kk].array() + w.template segment<NX>(2 * NU) * dx_[kk].array()) *
+                  inv_diag_sl_[kk].array()).matrix();
+      dsu_[kk] = (-(grad_su_[kk].array() - w.template segment<NX>(2 * NU + NX) * dx_[kk].array()) *
+                  inv_diag_su_[kk].array()).matrix();
+    }
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      const auto m = mask_[kk].template head<M>();
+      const Eigen::Array<double, M, 1> g = constraint_rows<M>(k, dx_[kk], du_[kk], dsl_[kk], dsu_[kk]);
+      dt_[kk].template head<M>() = m * (g + res_ineq_[kk].template head<M>());
+      dlam_[kk].template head<M>() = m * (-rho_[kk].template head<M>() - w.template head<M>() * g);
+    });
   }
 }
 
@@ -276,10 +367,13 @@ double IpmCore<NX, NU>::max_step_to_boundary() const noexcept {
   double alpha = kUnbounded;
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const IneqArray& dt = dt_[kk];
-    const IneqArray& dlam = dlam_[kk];
-    alpha = std::min(alpha, (dt < 0.0).select(-t_[kk] / dt, kUnbounded).minCoeff());
-    alpha = std::min(alpha, (dlam < 0.0).select(-lam_[kk] / dlam, kUnbounded).minCoeff());
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      const auto dt = dt_[kk].template head<M>();
+      const auto dlam = dlam_[kk].template head<M>();
+      alpha = std::min(alpha, (dt < 0.0).select(-t_[kk].template head<M>() / dt, kUnbounded).minCoeff());
+      alpha = std::min(alpha, (dlam < 0.0).select(-lam_[kk].template head<M>() / dlam, kUnbounded).minCoeff());
+    });
   }
   return alpha;
 }
@@ -289,8 +383,12 @@ bool IpmCore<NX, NU>::step_is_finite() const noexcept {
   double sum = 0.0;
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    sum += dx_[kk].sum() + du_[kk].sum() + dsl_[kk].sum() + dsu_[kk].sum() + dt_[kk].sum() +
-           dlam_[kk].sum();
+    sum += dx_[kk].sum() + du_[kk].sum();
+    if (state_bounded_[kk] != 0) sum += dsl_[kk].sum() + dsu_[kk].sum();
+    sum += with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      return dt_[kk].template head<M>().sum() + dlam_[kk].template head<M>().sum();
+    });
     if (k < horizon_) sum += dpi_[kk].sum();
   }
   return std::isfinite(sum);
@@ -302,10 +400,15 @@ void IpmCore<NX, NU>::take_step(double alpha) noexcept {
     const auto kk = static_cast<std::size_t>(k);
     x_[kk] += alpha * dx_[kk];
     u_[kk] += alpha * du_[kk];
-    sl_[kk] += alpha * dsl_[kk];
-    su_[kk] += alpha * dsu_[kk];
-    t_[kk] += alpha * dt_[kk];
-    lam_[kk] += alpha * dlam_[kk];
+    if (state_bounded_[kk] != 0) {
+      sl_[kk] += alpha * dsl_[kk];
+      su_[kk] += alpha * dsu_[kk];
+    }
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      t_[kk].template head<M>() += alpha * dt_[kk].template head<M>();
+      lam_[kk].template head<M>() += alpha * dlam_[kk].template head<M>();
+    });
     if (k < horizon_) pi_[kk] += alpha * dpi_[kk];
   }
   factorization_at_iterate_ = false;
@@ -343,8 +446,12 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
       const double alpha_affine = std::min(1.0, max_step_to_boundary());
       double mu_affine = 0.0;
       for (std::size_t kk = 0; kk < t_.size(); ++kk) {
-        mu_affine += (mask_[kk] * (t_[kk] + alpha_affine * dt_[kk]) *
-                      (lam_[kk] + alpha_affine * dlam_[kk])).sum();
+        mu_affine += with_rows(kk, [&](auto rows) {
+          constexpr int M = decltype(rows)::value;
+          return (mask_[kk].template head<M>() *
+                  (t_[kk].template head<M>() + alpha_affine * dt_[kk].template head<M>()) *
+                  (lam_[kk].template head<M>() + alpha_affine * dlam_[kk].template head<M>())).sum();
+        });
       }
       mu_affine /= m;
       const double mu = res.complementarity;
@@ -418,6 +525,20 @@ SolveStatus IpmCore<NX, NU>::solve(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& 
   qp_ = &qp;
   set_masks(qp);
   cold_start(qp);
+  have_iterate_ = true;
+  factorization_at_iterate_ = false;
+  return iterate(budget, newton, solution, 0);
+}
+
+template <int NX, int NU>
+SolveStatus IpmCore<NX, NU>::solve_shifted(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& solution,
+                                           const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton) noexcept {
+  const SolveStatus input_status = check_input(qp, solution);
+  if (input_status != SolveStatus::kSuccess) return input_status;
+  const bool warm = have_iterate_;
+  qp_ = &qp;
+  set_masks(qp);
+  if (!warm || !shifted_start(qp)) cold_start(qp);
   have_iterate_ = true;
   factorization_at_iterate_ = false;
   return iterate(budget, newton, solution, 0);

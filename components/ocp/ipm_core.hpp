@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "components/ocp/ipm_newton_solver.hpp"
@@ -41,6 +42,15 @@ class IpmCore {
   // kInfeasible and leave `solution` untouched, status field included.
   SolveStatus solve(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& solution,
                     const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton) noexcept;
+
+  // Preparation of the next real-time iteration: `qp` linearizes around the last solution
+  // shifted by one stage (OcpSolver::prepare after a feedback), so the kept iterate, shifted
+  // alike, is a close guess: primal part zero (the linearization point), pi and lam taken
+  // from the next stage (the last stage repeats), t = c(0); t and lam are lifted to at least
+  // kShiftedStartFloor, since a converged iterate's zeros leave no room to move. Without a
+  // kept iterate, a cold start. Same rejections as solve().
+  SolveStatus solve_shifted(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& solution, const SolveBudget& budget,
+                            IpmNewtonSolver<NX, NU>& newton) noexcept;
 
   // Factorizes the Newton system at the kept final iterate (preparation phase of an RTI).
   // Returns false if there is no kept iterate (or the factorization failed).
@@ -73,6 +83,7 @@ class IpmCore {
   SolveStatus check_input(const OcpQp<NX, NU>& qp, const QpSolution<NX, NU>& solution) const noexcept;
   void set_masks(const OcpQp<NX, NU>& qp) noexcept;
   void cold_start(const OcpQp<NX, NU>& qp) noexcept;
+  bool shifted_start(const OcpQp<NX, NU>& qp) noexcept;  // false (nothing usable) on a non-finite kept iterate
   void recentre_for_warm_start() noexcept;
   SolveStatus iterate(const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton,
                       QpSolution<NX, NU>& solution, int iterations) noexcept;
@@ -92,6 +103,19 @@ class IpmCore {
 
   IneqArray constraint_product(int k, const VecX& dx, const VecU& du, const VecX& dsl,
                                const VecX& dsu) const noexcept;
+  // The first M rows of constraint_product (M = 2 NU: the input bounds only).
+  template <int M>
+  Eigen::Array<double, M, 1> constraint_rows(int k, const VecX& dx, const VecU& du, const VecX& dsl,
+                                             const VecX& dsu) const noexcept;
+
+  // Calls f(std::integral_constant<int, M>{}) with M the number of leading inequality rows of
+  // stage kk that can be present: all, or 2 NU when the stage has no state bound (the NMPC
+  // problems and the reference QPs have none: the other 4 NX rows would be masked work).
+  template <class F>
+  auto with_rows(std::size_t kk, F&& f) const {
+    if (state_bounded_[kk]) return f(std::integral_constant<int, kStageInequalities>{});
+    return f(std::integral_constant<int, 2 * NU>{});
+  }
 
   int horizon_;
   const OcpQp<NX, NU>* qp_ = nullptr;
@@ -103,8 +127,10 @@ class IpmCore {
   std::vector<VecX> x_, sl_, su_, pi_;
   std::vector<VecU> u_;
   std::vector<IneqArray> t_, lam_;
-  // Problem-derived per stage: masks (1 present, 0 absent) and offsets d in c(z) = G z - d.
+  // Problem-derived per stage: masks (1 present, 0 absent) and offsets d in c(z) = G z - d,
+  // and whether any state bound is present (else the slack and state rows are skipped).
   std::vector<IneqArray> mask_, offset_;
+  std::vector<unsigned char> state_bounded_;
   // Residuals at the iterate.
   std::vector<VecX> res_x_, res_sl_, res_su_, res_dyn_;
   std::vector<VecU> res_u_;

@@ -23,11 +23,12 @@ void add_gauss_newton_stage(const Eigen::Matrix<double, NY, 1>& residual,
                             const Eigen::Matrix<double, NY, NX>& jac_x,
                             const Eigen::Matrix<double, NY, NU>& jac_u, const ResidualWeight<NY>& weight,
                             QpStage<NX, NU>& stage) noexcept {
+  // lazyProduct: at these sizes Eigen would otherwise pick its general (packing) GEMM kernel.
   const Eigen::Matrix<double, NY, NX> w_jac_x = weight.asDiagonal() * jac_x;
   const Eigen::Matrix<double, NY, NU> w_jac_u = weight.asDiagonal() * jac_u;
-  stage.Q.noalias() += jac_x.transpose() * w_jac_x;
-  stage.S.noalias() += jac_u.transpose() * w_jac_x;
-  stage.R.noalias() += jac_u.transpose() * w_jac_u;
+  stage.Q.noalias() += jac_x.transpose().lazyProduct(w_jac_x);
+  stage.S.noalias() += jac_u.transpose().lazyProduct(w_jac_x);
+  stage.R.noalias() += jac_u.transpose().lazyProduct(w_jac_u);
   stage.q.noalias() += w_jac_x.transpose() * residual;
   stage.r.noalias() += w_jac_u.transpose() * residual;
 }
@@ -37,7 +38,7 @@ void add_gauss_newton_terminal(const Eigen::Matrix<double, NY, 1>& residual,
                                const Eigen::Matrix<double, NY, NX>& jac_x, const ResidualWeight<NY>& weight,
                                QpStage<NX, NU>& stage) noexcept {
   const Eigen::Matrix<double, NY, NX> w_jac_x = weight.asDiagonal() * jac_x;
-  stage.Q.noalias() += jac_x.transpose() * w_jac_x;
+  stage.Q.noalias() += jac_x.transpose().lazyProduct(w_jac_x);
   stage.q.noalias() += w_jac_x.transpose() * residual;
 }
 

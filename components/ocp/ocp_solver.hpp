@@ -6,7 +6,9 @@
 // Real-time iteration, one sample:
 //   prepare(budget)         shift the last solution by one interval (warm start), linearize
 //                           along it, solve the QP for the predicted initial state x_0 of the
-//                           shifted plan and factorize at the final IPM iterate
+//                           shifted plan (after a successful feedback, the IPM starts from its
+//                           final iterate shifted alike: RiccatiIpmSolver::solve_shifted) and
+//                           factorize at the final IPM iterate
 //   feedback(x0, budget)    embed the measured x0 (dx_0 = x0 - predicted x_0), re-solve from
 //                           the kept iterate, take the full Gauss-Newton step, return u_0
 // Everything is sized in the constructor: prepare, feedback and solve_sqp never allocate,
@@ -97,6 +99,8 @@ class OcpSolver {
   double max_shooting_gap() const noexcept;
   // The QP of the last linearization (for inspection and tests).
   const OcpQp<NX, NU>& last_qp() const noexcept { return qp_; }
+  // The solution of the last QP solved (its iterations and status included).
+  const QpSolution<NX, NU>& last_qp_solution() const noexcept { return step_; }
 
  private:
   bool data_finite() const noexcept;
@@ -119,6 +123,7 @@ class OcpSolver {
   RiccatiIpmSolver<NX, NU> qp_solver_;
   bool prepared_ = false;      // a QP is prepared for the next feedback
   bool needs_shift_ = false;   // a feedback was applied since the last preparation
+  bool shifted_start_ready_ = false;  // ...and it converged: the next QP may start from its iterate
   SolveStatus prepare_status_ = SolveStatus::kSuccess;
 };
 

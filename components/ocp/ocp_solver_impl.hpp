@@ -78,6 +78,7 @@ SolveStatus OcpSolver<Problem>::initialize(const State& x0, const Input& u) noex
   u_.back().setZero();
   prepared_ = false;
   needs_shift_ = false;
+  shifted_start_ready_ = false;
   return SolveStatus::kSuccess;
 }
 
@@ -160,12 +161,15 @@ template <class Problem>
 SolveStatus OcpSolver<Problem>::prepare(const SolveBudget& budget) noexcept {
   prepared_ = false;
   if (!data_finite()) return SolveStatus::kNonFiniteInput;
+  const bool shifted_start = needs_shift_ && shifted_start_ready_ && settings_.initial_state_fixed;
+  shifted_start_ready_ = false;
   if (needs_shift_) {
     shift();
     needs_shift_ = false;
   }
   linearize();
-  const SolveStatus status = qp_solver_.solve(qp_, step_, budget);
+  const SolveStatus status =
+      shifted_start ? qp_solver_.solve_shifted(qp_, step_, budget) : qp_solver_.solve(qp_, step_, budget);
   if (status == SolveStatus::kNonFiniteInput || status == SolveStatus::kInfeasible) return status;
   if (settings_.initial_state_fixed && !qp_solver_.prepare_resolve()) return SolveStatus::kNonFiniteResult;
   prepared_ = true;
@@ -201,6 +205,7 @@ auto OcpSolver<Problem>::feedback(const State& x0, const SolveBudget& budget) no
     out.status = SolveStatus::kNonFiniteResult;
     return out;
   }
+  shifted_start_ready_ = out.status == SolveStatus::kSuccess;
   out.input = u_[0];
   return out;
 }
@@ -210,6 +215,7 @@ auto OcpSolver<Problem>::iterate_sqp(const SqpSettings& sqp) noexcept -> SqpResu
   SqpResult<NU> result;
   prepared_ = false;
   needs_shift_ = false;
+  shifted_start_ready_ = false;
   result.status = SolveStatus::kMaxIterations;
   for (int iteration = 1; iteration <= sqp.max_iterations; ++iteration) {
     linearize();

@@ -8,6 +8,9 @@ namespace {
 constexpr double kRegularization = 1e-10;
 }  // namespace
 
+// Matrix products are lazy (coefficient-based): Eigen's default switches to its packing GEMM
+// kernel once rows + columns + depth reach 20 (9 x 9 blocks of the estimator), slower here.
+
 template <int NX, int NU>
 RiccatiRecursion<NX, NU>::RiccatiRecursion(int horizon)
     : horizon_(horizon),
@@ -31,34 +34,36 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
     const auto& stage = qp.stages[kk];
     const MatXX& next = cost_to_go_hessian_[kk + 1];
     Eigen::Matrix<double, NU, NX> bt_p;
-    bt_p.noalias() = stage.B.transpose() * next;
+    bt_p.noalias() = stage.B.transpose().lazyProduct(next);
     MatUU input_hessian = stage.R;
-    input_hessian.noalias() += bt_p * stage.B;
+    input_hessian.noalias() += bt_p.lazyProduct(stage.B);
     input_hessian.diagonal() += hess_u_diag[kk];
     input_hessian.diagonal().array() += kRegularization;
     auto& llt = input_hessian_llt_[kk];
-    llt.compute(input_hessian);
-    if (llt.info() != Eigen::Success) return false;
+    if (!llt.compute(input_hessian)) return false;
     if (k == 0 && !x0_free) break;  // x_0 is data: neither K_0 nor P_0 is ever used
 
-    MatUX cross = stage.S;
-    cross.noalias() += bt_p * stage.A;
+    // With Rbar = L L' and Y = L^{-1} (S + B'P A): K = -L^{-T} Y and
+    // P_k = Q + A'P A - Y'Y (the Schur complement, symmetric by construction).
+    MatUX scaled_cross = stage.S;
+    scaled_cross.noalias() += bt_p.lazyProduct(stage.A);
+    llt.solve_lower_in_place(scaled_cross);
     MatUX& gain = feedback_gain_[kk];
-    gain = -llt.solve(cross);
+    gain = -scaled_cross;
+    llt.solve_upper_in_place(gain);
     MatXX at_p;
-    at_p.noalias() = stage.A.transpose() * next;
+    at_p.noalias() = stage.A.transpose().lazyProduct(next);
     MatXX& hessian = cost_to_go_hessian_[kk];
     hessian = stage.Q;
     hessian.diagonal() += hess_x_diag[kk];
-    hessian.noalias() += at_p * stage.A;
-    hessian.noalias() += cross.transpose() * gain;
+    hessian.noalias() += at_p.lazyProduct(stage.A);
+    hessian.noalias() -= scaled_cross.transpose().lazyProduct(scaled_cross);
     hessian = 0.5 * (hessian + hessian.transpose()).eval();
   }
   if (x0_free) {
     MatXX initial = cost_to_go_hessian_[0];
     initial.diagonal().array() += kRegularization;
-    initial_hessian_llt_.compute(initial);
-    if (initial_hessian_llt_.info() != Eigen::Success) return false;
+    if (!initial_hessian_llt_.compute(initial)) return false;
   }
   return true;
 }
@@ -78,7 +83,9 @@ void RiccatiRecursion<NX, NU>::solve(const OcpQp<NX, NU>& qp, std::span<const Ve
     propagated.noalias() += cost_to_go_hessian_[kk + 1] * dyn_residual[kk];
     VecU input_gradient = grad_u[kk];
     input_gradient.noalias() += stage.B.transpose() * propagated;
-    feedforward_[kk] = -input_hessian_llt_[kk].solve(input_gradient);
+    VecU& feedforward = feedforward_[kk];
+    feedforward = -input_gradient;
+    input_hessian_llt_[kk].solve_in_place(feedforward);
     if (k == 0 && !x0_free) break;
     VecX& gradient = cost_to_go_gradient_[kk];
     gradient = grad_x[kk];
@@ -87,7 +94,8 @@ void RiccatiRecursion<NX, NU>::solve(const OcpQp<NX, NU>& qp, std::span<const Ve
   }
 
   if (x0_free) {
-    dx[0] = -initial_hessian_llt_.solve(cost_to_go_gradient_[0]);
+    dx[0] = -cost_to_go_gradient_[0];
+    initial_hessian_llt_.solve_in_place(dx[0]);
   } else {
     dx[0].setZero();
   }

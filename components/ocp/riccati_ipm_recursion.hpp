@@ -2,12 +2,12 @@
 // The Riccati recursion that solves the IPM's Newton system (ipm_newton_solver.hpp).
 // factorize(): backward sweep of the cost-to-go Hessians P_k and feedback gains K_k;
 // solve(): backward sweep of the cost-to-go gradients p_k, then forward sweep of the step.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <vector>
 
 #include "components/ocp/ipm_newton_solver.hpp"
+#include "components/ocp/small_cholesky.hpp"
 
 namespace hitch::ocp {
 
@@ -32,10 +32,10 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
   int horizon_;
   std::vector<MatXX> cost_to_go_hessian_;   // P_k, k = 0..N
   std::vector<MatUX> feedback_gain_;        // K_k = -Rbar_k^{-1} Sbar_k
-  std::vector<Eigen::LLT<MatUU>> input_hessian_llt_;  // Rbar_k = R_k + B_k' P_{k+1} B_k
+  std::vector<SmallCholesky<NU>> input_hessian_llt_;  // Rbar_k = R_k + B_k' P_{k+1} B_k
   std::vector<VecX> cost_to_go_gradient_;   // p_k
   std::vector<VecU> feedforward_;           // -Rbar_k^{-1} rbar_k
-  Eigen::LLT<MatXX> initial_hessian_llt_;   // P_0, only for a free initial state
+  SmallCholesky<NX> initial_hessian_llt_;   // P_0, only for a free initial state
 };
 
 extern template class RiccatiRecursion<6, 2>;

@@ -3,9 +3,64 @@
 // the exact derivative of the discrete map x+ = F(x, u, p) (not of the continuous flow), so a
 // Gauss-Newton step sees the same function it linearizes. Generic over a model view with the
 // interface of components/model/tractor_trailer_model.hpp; fixed-size, never allocates.
+// u and p are constant over the interval: a view that offers freeze(u, p) (its input-only
+// terms, trig calls mostly) has them evaluated once per interval instead of once per stage.
 #include <Eigen/Core>
 
 namespace hitch::ocp {
+
+template <class Model>
+concept FreezesInputs = requires(const Model& m, const typename Model::State& x, const typename Model::Input& u,
+                                 const typename Model::Parameters& p) {
+  m.flow(x, m.freeze(u, p));
+};
+
+// A model view at fixed (u, p), as the RK4 stages of one interval see it.
+template <class Model>
+class FixedInputModel {
+ public:
+  using State = typename Model::State;
+  using Input = typename Model::Input;
+  using Parameters = typename Model::Parameters;
+
+  FixedInputModel(const Model& model, const Input& u, const Parameters& p) noexcept
+      : model_(model), u_(u), p_(p) {
+    if constexpr (FreezesInputs<Model>) frozen_ = model.freeze(u, p);
+  }
+
+  State flow(const State& x) const noexcept {
+    if constexpr (FreezesInputs<Model>) {
+      return model_.flow(x, frozen_);
+    } else {
+      return model_.flow(x, u_, p_);
+    }
+  }
+
+  void linearize(const State& x, State& f, typename Model::StateJacobian& f_x, typename Model::InputJacobian& f_u,
+                 typename Model::ParameterJacobian& f_p) const noexcept {
+    if constexpr (FreezesInputs<Model>) {
+      model_.linearize(x, frozen_, f, f_x, f_u, f_p);
+    } else {
+      model_.linearize(x, u_, p_, f, f_x, f_u, f_p);
+    }
+  }
+
+ private:
+  template <class M>
+  struct FrozenOf {
+    struct type {};
+  };
+  template <FreezesInputs M>
+  struct FrozenOf<M> {
+    using type = typename M::Frozen;
+  };
+  using Frozen = typename FrozenOf<Model>::type;
+
+  const Model& model_;
+  const Input& u_;
+  const Parameters& p_;
+  Frozen frozen_{};
+};
 
 template <class Model>
 class Rk4Integrator {
@@ -30,12 +85,13 @@ class Rk4Integrator {
 
   State step(const State& x, const Input& u, const Parameters& p) const noexcept {
     const double h = interval_s_ / substeps_;
+    const FixedInputModel<Model> model(model_, u, p);
     State xs = x;
     for (int s = 0; s < substeps_; ++s) {
-      const State k1 = model_.flow(xs, u, p);
-      const State k2 = model_.flow(xs + 0.5 * h * k1, u, p);
-      const State k3 = model_.flow(xs + 0.5 * h * k2, u, p);
-      const State k4 = model_.flow(xs + h * k3, u, p);
+      const State k1 = model.flow(xs);
+      const State k2 = model.flow(xs + 0.5 * h * k1);
+      const State k3 = model.flow(xs + 0.5 * h * k2);
+      const State k4 = model.flow(xs + h * k3);
       xs += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
     return xs;
@@ -65,15 +121,15 @@ class Rk4Integrator {
   };
 
   template <bool kParameters>
-  void stage(const State& x, const Input& u, const Parameters& p, const Stage* previous, double weight,
-             Stage& out) const noexcept {
+  static void stage(const FixedInputModel<Model>& model, const State& x, const Stage* previous, double weight,
+                    Stage& out) noexcept {
     State x_stage = x;
     if (previous != nullptr) x_stage += weight * previous->k;
     typename Model::State f;
     typename Model::StateJacobian f_x;
     typename Model::InputJacobian f_u;
     typename Model::ParameterJacobian f_p;
-    model_.linearize(x_stage, u, p, f, f_x, f_u, f_p);
+    model.linearize(x_stage, f, f_x, f_u, f_p);
     out.k = f;
     if (previous == nullptr) {
       out.k_x = f_x;
@@ -81,12 +137,12 @@ class Rk4Integrator {
       if constexpr (kParameters) out.k_p = f_p;
     } else {
       out.k_x = f_x;
-      out.k_x.noalias() += (weight * f_x) * previous->k_x;
+      out.k_x.noalias() += (weight * f_x).lazyProduct(previous->k_x);
       out.k_u = f_u;
-      out.k_u.noalias() += (weight * f_x) * previous->k_u;
+      out.k_u.noalias() += (weight * f_x).lazyProduct(previous->k_u);
       if constexpr (kParameters) {
         out.k_p = f_p;
-        out.k_p.noalias() += (weight * f_x) * previous->k_p;
+        out.k_p.noalias() += (weight * f_x).lazyProduct(previous->k_p);
       }
     }
   }
@@ -99,12 +155,13 @@ class Rk4Integrator {
     a.setIdentity();
     b.setZero();
     if constexpr (kParameters) c.setZero();
+    const FixedInputModel<Model> model(model_, u, p);
     Stage k1, k2, k3, k4;
     for (int s = 0; s < substeps_; ++s) {
-      stage<kParameters>(x_next, u, p, nullptr, 0.0, k1);
-      stage<kParameters>(x_next, u, p, &k1, 0.5 * h, k2);
-      stage<kParameters>(x_next, u, p, &k2, 0.5 * h, k3);
-      stage<kParameters>(x_next, u, p, &k3, h, k4);
+      stage<kParameters>(model, x_next, nullptr, 0.0, k1);
+      stage<kParameters>(model, x_next, &k1, 0.5 * h, k2);
+      stage<kParameters>(model, x_next, &k2, 0.5 * h, k3);
+      stage<kParameters>(model, x_next, &k3, h, k4);
       // Local sensitivities of this substep, then the chain rule across substeps.
       const StateJacobian a_step =
           StateJacobian::Identity() + (h / 6.0) * (k1.k_x + 2.0 * k2.k_x + 2.0 * k3.k_x + k4.k_x);
@@ -114,12 +171,12 @@ class Rk4Integrator {
         a = a_step;
         b = b_step;
       } else {
-        b = (a_step * b + b_step).eval();
-        a = (a_step * a).eval();
+        b = (a_step.lazyProduct(b) + b_step).eval();
+        a = a_step.lazyProduct(a).eval();
       }
       if constexpr (kParameters) {
         const ParameterJacobian c_step = (h / 6.0) * (k1.k_p + 2.0 * k2.k_p + 2.0 * k3.k_p + k4.k_p);
-        c = (s == 0) ? c_step : (a_step * c + c_step).eval();
+        c = (s == 0) ? c_step : (a_step.lazyProduct(c) + c_step).eval();
       }
     }
   }

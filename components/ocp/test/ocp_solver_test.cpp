@@ -241,6 +241,35 @@ TEST(OcpRtiTest, PreparationAndFeedbackNeverAllocate) {
   EXPECT_EQ(allocations, 0u);
 }
 
+TEST(OcpRtiTest, ShiftedPreparationMatchesAColdSolveOfTheSameQpInFewerIterations) {
+  // After a feedback, prepare() starts the IPM from the last iterate shifted by one stage;
+  // it must land on the same QP solution as a cold start, in fewer iterations.
+  Solver solver = make_solver();
+  Rk4Integrator<model::TractorTrailerModel> plant(model::TractorTrailerModel(), 0.2, 4);
+  Solver::State x = offset_state();
+  ASSERT_EQ(solver.prepare(SolveBudget{}), SolveStatus::kSuccess);
+  auto feedback = solver.feedback(x, SolveBudget{});
+  int shifted_iterations = 0;
+  int cold_iterations = 0;
+  for (int sample = 0; sample < 8; ++sample) {
+    x = plant.step(x, feedback.input, reference_parameters());
+    ASSERT_EQ(solver.prepare(SolveBudget{}), SolveStatus::kSuccess);
+    const QpSolution<6, 2> shifted = solver.last_qp_solution();
+    RiccatiIpmSolver<6, 2> cold_solver(solver.horizon());
+    QpSolution<6, 2> cold(solver.horizon());
+    ASSERT_EQ(cold_solver.solve(solver.last_qp(), cold, SolveBudget{}), SolveStatus::kSuccess);
+    for (std::size_t k = 0; k < cold.x.size(); ++k) {
+      EXPECT_LT((shifted.x[k] - cold.x[k]).cwiseAbs().maxCoeff(), 1e-6) << "sample " << sample << " k " << k;
+      EXPECT_LT((shifted.u[k] - cold.u[k]).cwiseAbs().maxCoeff(), 1e-6) << "sample " << sample << " k " << k;
+    }
+    shifted_iterations += shifted.iterations;
+    cold_iterations += cold.iterations;
+    feedback = solver.feedback(x, SolveBudget{});
+    ASSERT_EQ(feedback.status, SolveStatus::kSuccess);
+  }
+  EXPECT_LT(shifted_iterations, cold_iterations);
+}
+
 class FrozenClock final : public SolverClock {
  public:
   std::int64_t now_ns() const noexcept override { return 1000; }

@@ -16,6 +16,7 @@ namespace {
 
 using test::kkt_violation;
 using test::max_difference;
+using test::max_primal_difference;
 using test::objective_at;
 using test::random_qp;
 
@@ -144,7 +145,49 @@ TYPED_TEST(IpmKktTest, RandomQpsSatisfyKktConditions) {
   }
 }
 
-TYPED_TEST(IpmKktTest, SolveAndWarmResolveDoNotAllocate) {
+TYPED_TEST(IpmKktTest, ShiftedStartSolvesTheNextQpToTheKktConditions) {
+  // solve_shifted starts from the kept iterate of another QP; whatever that guess is worth,
+  // the result must be the new QP's solution, with and without soft state bounds.
+  constexpr int kNx = TypeParam::kNx;
+  constexpr int kNu = TypeParam::kNu;
+  for (const bool state_bounds : {false, true}) {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const auto first = random_qp<kNx, kNu>(12, seed, state_bounds);
+      const auto next = random_qp<kNx, kNu>(12, seed + 10, state_bounds);
+      typename TypeParam::SolverType solver(12);
+      QpSolution<kNx, kNu> sol(12);
+      ASSERT_EQ(solver.solve(first, sol, tight_budget()), SolveStatus::kSuccess);
+      ASSERT_EQ(solver.solve_shifted(next, sol, tight_budget()), SolveStatus::kSuccess)
+          << "seed=" << seed << " state bounds=" << state_bounds;
+      const auto v = kkt_violation(next, sol);
+      EXPECT_LT(v.stationarity, 1e-8);
+      EXPECT_LT(v.dynamics, 1e-8);
+      EXPECT_LT(v.primal, 1e-8);
+      EXPECT_LT(v.complementarity, 1e-8);
+      EXPECT_LT(v.dual_sign, 1e-8);
+      typename TypeParam::SolverType cold_solver(12);
+      QpSolution<kNx, kNu> cold(12);
+      ASSERT_EQ(cold_solver.solve(next, cold, tight_budget()), SolveStatus::kSuccess);
+      EXPECT_LT(max_primal_difference(sol, cold), 1e-7);
+    }
+  }
+}
+
+TYPED_TEST(IpmKktTest, ShiftedStartWithoutAKeptIterateIsAColdStart) {
+  constexpr int kNx = TypeParam::kNx;
+  constexpr int kNu = TypeParam::kNu;
+  const auto qp = random_qp<kNx, kNu>(8, 5, true);
+  typename TypeParam::SolverType shifted_solver(8);
+  typename TypeParam::SolverType cold_solver(8);
+  QpSolution<kNx, kNu> shifted(8);
+  QpSolution<kNx, kNu> cold(8);
+  ASSERT_EQ(shifted_solver.solve_shifted(qp, shifted, tight_budget()), SolveStatus::kSuccess);
+  ASSERT_EQ(cold_solver.solve(qp, cold, tight_budget()), SolveStatus::kSuccess);
+  EXPECT_EQ(shifted.iterations, cold.iterations);
+  EXPECT_EQ(max_difference(shifted, cold), 0.0);
+}
+
+TYPED_TEST(IpmKktTest, SolveWarmResolveAndShiftedStartDoNotAllocate) {
   constexpr int kNx = TypeParam::kNx;
   constexpr int kNu = TypeParam::kNu;
   const auto qp = random_qp<kNx, kNu>(15, 3, true);
@@ -154,15 +197,18 @@ TYPED_TEST(IpmKktTest, SolveAndWarmResolveDoNotAllocate) {
   std::size_t allocations = 0;
   SolveStatus cold = SolveStatus::kMaxIterations;
   SolveStatus warm = SolveStatus::kMaxIterations;
+  SolveStatus shifted = SolveStatus::kMaxIterations;
   {
     testing::AllocationCounter counter;
     cold = solver.solve(qp, sol, SolveBudget{});
     solver.prepare_resolve();
     warm = solver.resolve_with_initial_state(measured, sol, SolveBudget{});
+    shifted = solver.solve_shifted(qp, sol, SolveBudget{});
     allocations = counter.allocations();
   }
   EXPECT_EQ(cold, SolveStatus::kSuccess);
   EXPECT_EQ(warm, SolveStatus::kSuccess);
+  EXPECT_EQ(shifted, SolveStatus::kSuccess);
   EXPECT_EQ(allocations, 0u);
 }
 
