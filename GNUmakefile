@@ -23,10 +23,10 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
-# The nominal-model closed loop, then the paper's scenario in the HIL (outputs in out/demo/).
+# The paper's scenario in the HIL with the cooperative, centralized and decentralized sets,
+# printed beside the paper's figures; summaries, traces and plots in out/demo/<controller>/.
 demo: build
-	$(BUILD_DIR)/bin/hitch demo
-	$(BUILD_DIR)/bin/hitch hil run --scenario hil/scenarios/paper-default.yaml --out out/demo
+	$(BUILD_DIR)/bin/hitch demo --out out/demo
 
 bench: build
 	$(BUILD_DIR)/bin/hitch_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
