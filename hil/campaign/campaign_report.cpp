@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "hil/campaign/json_access.hpp"
@@ -62,6 +63,13 @@ json yaml_to_json(const YAML::Node& node) {
   }
   if (node.IsScalar()) return scalar_to_json(node);
   return nullptr;
+}
+
+// "gps_jump at 25.857 s not detected within its budget" -> "gps_jump not detected within its
+// budget": the aggregate counts runs per kind of reason; each run's own list keeps the times.
+std::string reason_category(const std::string& reason) {
+  static const std::regex fault_time(" at [-+0-9.eE]+ s");
+  return std::regex_replace(reason, fault_time, "");
 }
 
 bool run_unsafe(const RunResult& r) { return !r.summary || flag_at(*r.summary, {"safety", "unsafe"}); }
@@ -197,7 +205,7 @@ json campaign_json(const CampaignSpec& spec, const std::vector<RunResult>& resul
     const json* unsafe_reasons = r.summary ? json_at(*r.summary, {"safety", "reasons"}) : nullptr;
     if (r.summary && flag_at(*r.summary, {"safety", "unsafe"}) && unsafe_reasons != nullptr && unsafe_reasons->is_array()) {
       for (const auto& reason : *unsafe_reasons) {
-        ++reasons[reason.is_string() ? reason.get<std::string>() : reason.dump()];
+        ++reasons[reason_category(reason.is_string() ? reason.get<std::string>() : reason.dump())];
       }
     }
     json run = {{"index", r.run->index},

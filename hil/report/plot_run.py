@@ -14,10 +14,7 @@ import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")  # no display: the HIL runs headless and in parallel
-import matplotlib.pyplot as plt  # noqa: E402
+plt = None  # matplotlib.pyplot, imported once the inputs are known to be good (it takes a second)
 
 REQUIRED_COLUMNS = [
     "t_s", "mode",
@@ -26,7 +23,9 @@ REQUIRED_COLUMNS = [
     "est_mu", "est_kappa", "est_eta", "true_mu", "true_kappa", "true_eta",
     "v_mps", "beta_rad", "cmd_delta_t_rad", "cmd_delta_i_rad", "delta_t_rad", "delta_i_rad",
 ]
-TEXT_COLUMNS = {"mode", "segment_tractor", "segment_trailer", "solve_status"}
+TEXT_COLUMNS = {"mode"}
+OPTIONAL_NUMERIC_COLUMNS = ["ref_x_t_m", "ref_y_t_m", "ref_x_i_m", "ref_y_i_m", "ref_delta_t_rad", "ref_delta_i_rad",
+                            "error_tractor_m", "error_trailer_m"]
 # Ordered by severity (the supervisor's modes, specs/hil-interface.md).
 MODE_ORDER = ["IDLE", "COOPERATIVE", "CENTRALIZED", "DECENTRALIZED", "SAFE_STOP", "STOPPED"]
 DEG = 180.0 / math.pi
@@ -48,23 +47,47 @@ def read_trace(path):
         missing = [c for c in REQUIRED_COLUMNS if c not in header]
         if missing:
             raise InputError(f"{path}: missing column(s): {', '.join(missing)}")
-        columns = {name: [] for name in header}
+        raw = {name: [] for name in header}
         for line_no, row in enumerate(reader, start=2):
             if not row:
                 continue
             if len(row) != len(header):
                 raise InputError(f"{path}:{line_no}: {len(row)} fields, the header has {len(header)}")
             for name, text in zip(header, row):
-                if name in TEXT_COLUMNS:
-                    columns[name].append(text)
-                    continue
+                raw[name].append((line_no, text))
+    return Trace(path, raw)
+
+
+class Trace:
+    """Columns by name; a column is converted to numbers when a plot first asks for it, so a
+    column no plot uses (a solve status, a segment kind, anything a later version adds) may hold
+    text, while a bad value in a plotted column is an error naming its line."""
+
+    def __init__(self, path, raw):
+        self.path = path
+        self.raw = raw
+        self.numbers = {}
+        if not raw["t_s"]:
+            raise InputError(f"{path}: no samples after the header")
+
+    def __contains__(self, name):
+        return name in self.raw
+
+    def __iter__(self):
+        return iter(self.raw)
+
+    def __getitem__(self, name):
+        if name in TEXT_COLUMNS:
+            return [text for _, text in self.raw[name]]
+        if name not in self.numbers:
+            values = []
+            for line_no, text in self.raw[name]:
                 try:
-                    columns[name].append(float(text))
+                    values.append(float(text))
                 except ValueError:
-                    raise InputError(f"{path}:{line_no}: {name}: '{text}' is not a number") from None
-    if not columns["t_s"]:
-        raise InputError(f"{path}: no samples after the header")
-    return columns
+                    raise InputError(f"{self.path}:{line_no}: {name}: '{text}' is not a number") from None
+            self.numbers[name] = values
+        return self.numbers[name]
 
 
 def read_summary(path):
@@ -214,8 +237,12 @@ def plot_slip(trace, out_dir):
     save(fig, out_dir, "slip.png")
 
 
+def solver_time_columns(trace):
+    return [c for c in trace if c.startswith("solve_us_") or c.endswith("_solve_us")]
+
+
 def plot_solver_times(trace, summary, out_dir):
-    per_sample = [c for c in trace if c.startswith("solve_us_") or c.endswith("_solve_us")]
+    per_sample = solver_time_columns(trace)
     fig, ax = plt.subplots(figsize=(9, 4))
     solver = summary.get("solver", {})
     if per_sample:
@@ -302,6 +329,14 @@ def plot_modes(trace, summary, events, out_dir):
     save(fig, out_dir, "modes.png")
 
 
+def load_pyplot():
+    global plt
+    import matplotlib
+    matplotlib.use("Agg")  # no display: the HIL runs headless and in parallel
+    import matplotlib.pyplot as pyplot
+    plt = pyplot
+
+
 def main(argv):
     if len(argv) != 2:
         print("usage: plot_run.py OUT_DIR", file=sys.stderr)
@@ -310,9 +345,17 @@ def main(argv):
     trace_path = os.path.join(out_dir, "trace.csv")
     try:
         trace = read_trace(trace_path)
+        # Every column a plot reads is converted now, so bad input stops before any PNG is written.
+        for column in REQUIRED_COLUMNS + OPTIONAL_NUMERIC_COLUMNS + solver_time_columns(trace):
+            if column in trace:
+                trace[column]
         summary = read_summary(os.path.join(out_dir, "summary.json"))
         events = read_events(os.path.join(out_dir, "events.jsonl"))
         path_xy = read_path(os.path.join(out_dir, "path.csv"))
+        if path_xy is None and not ("error_tractor_m" in trace and "error_trailer_m" in trace):
+            raise InputError(f"{trace_path}: missing columns error_tractor_m, error_trailer_m "
+                             "(or a path.csv beside it to compute them)")
+        load_pyplot()
         plot_path(trace, path_xy, summary, out_dir)
         plot_errors(trace, path_xy, summary, out_dir, trace_path)
         plot_steering(trace, out_dir)

@@ -77,18 +77,26 @@ TEST_F(CampaignReportTest, IncompleteRunCountsAsUnsafeAndHasNoSummary) {
   add(summary_with(json::array(), normal_end("COOPERATIVE"), false, 0.02, 0.1));
   add(std::nullopt);
   add(summary_with(json::array(), normal_end("COOPERATIVE"), true, 0.5, 1.5));
+  json late = summary_with(json::array(), normal_end("COOPERATIVE"), true, 0.1, 0.2);
+  late["safety"]["reasons"] = {"gps_jump at 25.857 s not detected within its budget"};
+  add(late);
+  late["safety"]["reasons"] = {"gps_jump at 58.9 s not detected within its budget"};
+  add(late);
   CampaignSpec spec;
   spec.name = "unsafe";
   const json campaign = campaign_json(spec, results_, 2, 1.0);
   const json& a = campaign["aggregates"];
-  EXPECT_EQ(a["runs"], 3);
-  EXPECT_EQ(a["completed"], 2);
+  EXPECT_EQ(a["runs"], 5);
+  EXPECT_EQ(a["completed"], 4);
   EXPECT_EQ(a["incomplete"], 1);
-  EXPECT_EQ(a["unsafe"], 2);
-  EXPECT_EQ(a["unsafe_reasons"], (json{{"corridor", 1}, {"incomplete", 1}}));
+  EXPECT_EQ(a["unsafe"], 4);
+  EXPECT_EQ(a["unsafe_reasons"], (json{{"corridor", 1},
+                                      {"incomplete", 1},
+                                      {"gps_jump not detected within its budget", 2}}));
   EXPECT_TRUE(campaign["runs"][1]["summary"].is_null());
   const std::string md = campaign_markdown(campaign);
-  EXPECT_NE(md.find("| 3 | 2 | 1 | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 5 | 4 | 1 | 4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 4 | 104 | gps_jump at 58.9 s not detected within its budget |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 1 | 101 | hitch hil run: killed by signal 11 | `runs/0001/hitch.log` |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 2 | 102 | corridor | `runs/0002/scenario.yaml` |"), std::string::npos) << md;
 }

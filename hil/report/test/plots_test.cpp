@@ -104,10 +104,48 @@ TEST_F(RunPlotsTest, MissingEventsFileIsNamedInTheError) {
 
 TEST_F(RunPlotsTest, NonNumericValueNamesItsLineAndColumn) {
   write_small_run();
-  std::ofstream(dir_ / "trace.csv", std::ios::app) << "10.2,COOPERATIVE,abc\n";
+  std::ofstream(dir_ / "trace.csv", std::ios::app)
+      << "10.2,COOPERATIVE,abc" << std::string(27, ',') << "\n";
   std::string error;
   EXPECT_FALSE(write_run_plots(dir_.string(), error));
-  EXPECT_NE(error.find("trace.csv:53:"), std::string::npos) << error;
+  EXPECT_NE(error.find("trace.csv:53: true_x_t_m: 'abc' is not a number"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(dir_ / "path.png"));
+}
+
+TEST_F(RunPlotsTest, RowWithTooFewFieldsNamesItsLine) {
+  write_small_run();
+  std::ofstream(dir_ / "trace.csv", std::ios::app) << "10.2,COOPERATIVE\n";
+  std::string error;
+  EXPECT_FALSE(write_run_plots(dir_.string(), error));
+  EXPECT_NE(error.find("trace.csv:53: 2 fields, the header has 30"), std::string::npos) << error;
+}
+
+TEST_F(RunPlotsTest, TextInAColumnNoPlotUsesIsAccepted) {
+  std::string columns = kColumns;
+  columns.replace(columns.find(",ref_delta_t_rad"), 16, ",solve_status");
+  write_small_run(columns);
+  std::string text;
+  {
+    std::ifstream in(dir_ / "trace.csv");
+    std::ostringstream all;
+    all << in.rdbuf();
+    text = all.str();
+  }
+  // solve_status is column 27 (index 26): put a word in it on every row.
+  std::ostringstream rewritten;
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  rewritten << line << '\n';
+  while (std::getline(lines, line)) {
+    std::size_t at = 0;
+    for (int commas = 0; commas < 26; ++commas) at = line.find(',', at) + 1;
+    rewritten << line.substr(0, at) << "success" << line.substr(line.find(',', at)) << '\n';
+  }
+  std::ofstream(dir_ / "trace.csv") << rewritten.str();
+  std::string error;
+  EXPECT_TRUE(write_run_plots(dir_.string(), error)) << error;
+  EXPECT_TRUE(is_png(dir_ / "steering.png"));
 }
 
 TEST_F(RunPlotsTest, ScriptFolderFromEnvironmentThatLacksTheScriptIsAnError) {
