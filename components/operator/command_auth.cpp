@@ -42,12 +42,30 @@ const char* to_string(CommandVerdict verdict) noexcept {
   return "unknown";
 }
 
+std::uint32_t raw_kind(const OperatorCommand& command) noexcept {
+  static_assert(sizeof(command.kind) == sizeof(std::uint32_t));
+  std::uint32_t raw = 0;
+  std::memcpy(&raw, &command.kind, sizeof(raw));
+  return raw;
+}
+
+const char* kind_name(std::uint32_t raw) noexcept {
+  switch (raw) {
+    case hitch_msg_COMMAND_ENGAGE: return "engage";
+    case hitch_msg_COMMAND_RESUME: return "resume";
+    case hitch_msg_COMMAND_ACKNOWLEDGE: return "ack";
+    case hitch_msg_COMMAND_STOP: return "stop";
+    case hitch_msg_COMMAND_REQUEST_MODE: return "mode";
+    default: return "unknown";
+  }
+}
+
 std::array<std::uint8_t, 32> command_tag(const CommandKey& key, const OperatorCommand& command) {
   std::vector<std::uint8_t> content(kVersionTag, kVersionTag + sizeof(kVersionTag));
   append_text(content, command.operator_id);
   append_le(content, command.sequence_number, 8);
   append_le(content, static_cast<std::uint64_t>(command.issued_unix_ns), 8);
-  append_le(content, static_cast<std::uint32_t>(command.kind), 4);
+  append_le(content, raw_kind(command), 4);
   append_text(content, command.mode);
   std::array<std::uint8_t, 32> tag{};
   unsigned int length = 0;
@@ -72,9 +90,9 @@ CommandVerdict CommandVerifier::verify(const OperatorCommand& command, std::int6
   if (!terminated(command.operator_id) || !terminated(command.mode) || command.operator_id[0] == '\0') {
     return CommandVerdict::kOutOfRange;
   }
-  const auto kind = static_cast<int>(command.kind);
-  if (kind < hitch_msg_COMMAND_ENGAGE || kind > hitch_msg_COMMAND_REQUEST_MODE) return CommandVerdict::kOutOfRange;
-  if (command.kind == hitch_msg_COMMAND_REQUEST_MODE ? !is_requestable_mode(command.mode) : command.mode[0] != '\0') {
+  const std::uint32_t kind = raw_kind(command);
+  if (kind > hitch_msg_COMMAND_REQUEST_MODE) return CommandVerdict::kOutOfRange;
+  if (kind == hitch_msg_COMMAND_REQUEST_MODE ? !is_requestable_mode(command.mode) : command.mode[0] != '\0') {
     return CommandVerdict::kOutOfRange;
   }
   const auto expected = command_tag(key_, command);

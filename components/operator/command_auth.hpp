@@ -25,6 +25,12 @@ enum class CommandVerdict : std::uint8_t {
 
 const char* to_string(CommandVerdict verdict) noexcept;
 
+// The kind field as received: any 32-bit value may arrive, and loading an out-of-range value
+// as the enum type is undefined behaviour, so it is read as an integer until checked.
+std::uint32_t raw_kind(const OperatorCommand& command) noexcept;
+// "engage", "resume", "ack", "stop", "mode", or "unknown" for a value out of range.
+const char* kind_name(std::uint32_t raw) noexcept;
+
 // The signed bytes: a version tag, then every field but the tag in a fixed little-endian
 // layout, so sender and receiver agree whatever the compiler's struct padding.
 std::array<std::uint8_t, 32> command_tag(const CommandKey& key, const OperatorCommand& command);

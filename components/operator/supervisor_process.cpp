@@ -52,17 +52,6 @@ class ProcessLog {
   std::ofstream file_;
 };
 
-const char* kind_name(hitch_msg_OperatorCommandKind kind) {
-  switch (kind) {
-    case hitch_msg_COMMAND_ENGAGE: return "engage";
-    case hitch_msg_COMMAND_RESUME: return "resume";
-    case hitch_msg_COMMAND_ACKNOWLEDGE: return "ack";
-    case hitch_msg_COMMAND_STOP: return "stop";
-    case hitch_msg_COMMAND_REQUEST_MODE: return "mode";
-  }
-  return "unknown";
-}
-
 const dds::PortBinding* need(const dds::PortBinding* binding, const char* port, std::string& error) {
   if (binding == nullptr) error = std::string("supervisor: the dds section binds no port ") + port;
   return binding;
@@ -291,11 +280,11 @@ void SupervisorLoop::handle_commands() {
     const std::string refusal = verdict != CommandVerdict::kAccepted ? (verifier_ ? to_string(verdict) : "no key_file configured")
                                                                      : apply(command);
     const bool accepted = refusal.empty();
-    log_.write({{"event", accepted ? "command_accepted" : "command_refused"}, {"command", kind_name(command.kind)},
+    log_.write({{"event", accepted ? "command_accepted" : "command_refused"}, {"command", kind_name(raw_kind(command))},
                 {"mode", command.mode}, {"operator", command.operator_id}, {"sequence", command.sequence_number},
                 {"reason", refusal}});
     publish_event(accepted ? hitch_msg_EVENT_INFO : hitch_msg_EVENT_WARNING, accepted ? 10 : 11,
-                  fmt::format("command {} #{} from {} {}{}", kind_name(command.kind), command.sequence_number,
+                  fmt::format("command {} #{} from {} {}{}", kind_name(raw_kind(command)), command.sequence_number,
                               command.operator_id, accepted ? "accepted" : "refused: ", refusal));
     status_dirty_ = true;
   }

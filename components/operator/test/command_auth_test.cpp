@@ -89,8 +89,12 @@ TEST(CommandAuthTest, RefusesUnknownModeName) {
 
 TEST(CommandAuthTest, RefusesUnknownKind) {
   CommandVerifier verifier(key_of(1), CommandPolicy{});
-  const auto bogus = static_cast<hitch_msg_OperatorCommandKind>(17);
-  EXPECT_EQ(verifier.verify(signed_command(key_of(1), bogus, 5), kNow), CommandVerdict::kOutOfRange);
+  OperatorCommand command = signed_command(key_of(1), hitch_msg_COMMAND_STOP, 5);
+  const std::uint32_t bogus = 17;  // as a hostile sender would put it on the wire
+  std::memcpy(&command.kind, &bogus, sizeof(bogus));
+  sign_command(key_of(1), command);
+  EXPECT_EQ(verifier.verify(command, kNow), CommandVerdict::kOutOfRange);
+  EXPECT_STREQ(kind_name(raw_kind(command)), "unknown");
 }
 
 TEST(CommandAuthTest, RefusesUnterminatedOperatorId) {
