@@ -1,6 +1,8 @@
 // hitch_dds_node: the other processes of the multi-process DDS tests and of the plan-exchange
 // latency measurement. Every mode reads the same deployment file (its `dds` section):
-//   hitch_dds_node controller FILE            publish ControlCommand at 50 Hz until killed
+//   hitch_dds_node controller FILE [SILENT_AFTER_S]
+//                                             publish ControlCommand at 50 Hz until killed, or
+//                                             fall silent (alive, not writing) after SILENT_AFTER_S
 //   hitch_dds_node supervisor FILE SECONDS    run the supervisor process for SECONDS
 //   hitch_dds_node state-echo FILE SECONDS    echo VehicleState samples back, sample + 1000
 //   hitch_dds_node plan-peer FILE SECONDS     answer each tractor plan with a trailer plan
@@ -92,7 +94,7 @@ bool take_one(dds_entity_t waitset, dds_entity_t reader, T& out, dds_duration_t 
   return false;
 }
 
-int run_controller(const char* file) {
+int run_controller(const char* file, double silent_after_s) {
   Node node;
   if (!open_node(file, node)) return 2;
   const dds_entity_t writer = endpoint<hitch_msg_ControlCommand>(node, "controller.command", true);
@@ -101,10 +103,11 @@ int run_controller(const char* file) {
   command.tractor_steer_rad = 0.15;
   command.trailer_steer_rad = -0.05;
   command.speed_mps = 1.0;
+  const std::int64_t silent_at = silent_after_s > 0 ? monotonic_ns() + static_cast<std::int64_t>(silent_after_s * 1e9) : INT64_MAX;
   while (!g_stop.load()) {
     command.stamp_ns = monotonic_ns();
     ++command.sample;
-    dds_write(writer, &command);
+    if (command.stamp_ns < silent_at) dds_write(writer, &command);
     std::this_thread::sleep_for(20ms);
   }
   return 0;
@@ -259,7 +262,7 @@ int main(int argc, char** argv) {
   signal(SIGTERM, on_signal);
   signal(SIGINT, on_signal);
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "controller" && argc == 3) return run_controller(argv[2]);
+  if (mode == "controller" && (argc == 3 || argc == 4)) return run_controller(argv[2], argc == 4 ? std::atof(argv[3]) : 0);
   if (mode == "state-echo" && argc == 4) return run_state_echo(argv[2], std::atof(argv[3]));
   if (mode == "plan-peer" && argc == 4) return run_plan_peer(argv[2], std::atof(argv[3]));
   if (mode == "plan-latency" && argc == 5) {

@@ -110,6 +110,24 @@ TEST_F(SupervisorWatchTest, KillNineOfControllerEndsInStopFramesWithin500ms) {
   EXPECT_NE(log.find("standby stop: speed valve closed, steering held"), std::string::npos) << log;
 }
 
+TEST_F(SupervisorWatchTest, SilentButLiveControllerIsCaughtByTheDeadline) {
+  ChildProcess supervisor({"supervisor", system_.config_path, "8"});
+  // Writes for 1.5 s, then lives on without writing: its liveliness stays, its commands stop.
+  const std::int64_t silent_ns = monotonic_ns() + 1'500'000'000;
+  ChildProcess controller({"controller", system_.config_path, "1.5"});
+  can_frame valve{}, tractor{};
+  std::int64_t seen_ns = 0;
+  ASSERT_FALSE(watch_bus(1'400'000'000, valve, tractor, seen_ns)) << "stop frames while the controller was writing";
+  ASSERT_TRUE(watch_bus(2'000'000'000, valve, tractor, seen_ns)) << "no stop frames after the controller fell silent\n"
+                                                                 << log_text();
+  const double detected_ms = static_cast<double>(seen_ns - silent_ns) * 1e-6;
+  std::printf("silence to first stop frame: %.1f ms\n", detected_ms);
+  EXPECT_LT(detected_ms, 500.0);
+  EXPECT_EQ(signal(valve, "ValveOpeningCmd"), 0.0);
+  supervisor.signal_and_wait(SIGTERM);
+  EXPECT_NE(log_text().find("\"reason\":\"deadline_missed\""), std::string::npos) << log_text();
+}
+
 TEST_F(SupervisorWatchTest, NoStopFramesWhileNoControllerWasEverSeen) {
   ChildProcess supervisor({"supervisor", system_.config_path, "3"});
   can_frame valve{}, tractor{};
