@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -54,7 +55,7 @@ class PaperRunTest : public ::testing::Test {
   static void TearDownTestSuite() {
     delete summary_;
     delete outcome_;
-    std::filesystem::remove_all(*out_);
+    if (!std::getenv("HITCH_KEEP_TEST_OUTPUT")) std::filesystem::remove_all(*out_);
     delete out_;
   }
   void SetUp() override {
@@ -87,11 +88,16 @@ TEST_F(PaperRunTest, RunCompletesAndStopsAtThePathsEnd) {
   const auto& s = *summary_;
   EXPECT_TRUE(s["completed"].get<bool>());
   EXPECT_EQ(s["final_mode"], "STOPPED");
-  ASSERT_EQ(s["modes"].size(), 2u);
+  // The supervisor brakes at the path's end with its safe-stop controller, then holds.
+  ASSERT_EQ(s["modes"].size(), 3u) << s["modes"].dump();
   EXPECT_EQ(s["modes"][0]["mode"], "COOPERATIVE");
   EXPECT_EQ(s["modes"][0]["reason"], "engaged");
+  EXPECT_EQ(s["modes"][0]["t_s"].get<double>(), 0.0);
+  EXPECT_EQ(s["modes"][1]["mode"], "SAFE_STOP");
   EXPECT_EQ(s["modes"][1]["reason"], "path_complete");
   EXPECT_GT(s["modes"][1]["t_s"].get<double>(), 150.0);
+  EXPECT_EQ(s["modes"][2]["mode"], "STOPPED");
+  EXPECT_EQ(s["modes"][2]["reason"], "standstill");
   EXPECT_FALSE(s["safety"]["unsafe"].get<bool>());
   EXPECT_EQ(s["safety"]["input_bound_violations"], 0);
   EXPECT_TRUE(s["faults"].empty());
@@ -101,8 +107,23 @@ TEST_F(PaperRunTest, EstimatorTracksYawAndTheExcitedSlips) {
   const auto& e = (*summary_)["estimation"];
   EXPECT_LT(e["yaw_rms_deg"]["tractor"].get<double>(), 2.0);
   EXPECT_LT(e["yaw_rms_deg"]["trailer"].get<double>(), 2.0);
-  // mu is excited everywhere (the GPS sees the ground speed); the run ends on a straight line.
-  EXPECT_NEAR(e["slip_final"]["mu"].get<double>(), e["slip_true_final"]["mu"].get<double>(), 0.03);
+  // mu is excited wherever the vehicle moves (the GPS sees the ground speed): judged at the last
+  // tracking sample, as at standstill (after the stop) nothing observes it.
+  std::ifstream in(*out_ / "trace.csv");
+  std::string line;
+  std::getline(in, line);
+  double est_mu = 0.0, true_mu = 0.0;
+  for (; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) f.push_back(field);
+    if (f.size() > 19 && f[1] == "COOPERATIVE") {
+      est_mu = std::stod(f[14]);
+      true_mu = std::stod(f[17]);
+    }
+  }
+  EXPECT_NEAR(est_mu, true_mu, 0.03);
+  EXPECT_DOUBLE_EQ(true_mu, e["slip_true_final"]["mu"].get<double>());
 }
 
 TEST_F(PaperRunTest, SummaryValidatesAgainstItsSchema) {
@@ -113,7 +134,9 @@ TEST_F(PaperRunTest, SummaryHasOneSolverEntryPerComponent) {
   const auto& solver = (*summary_)["solver"];
   ASSERT_TRUE(solver.contains("tractor"));
   ASSERT_TRUE(solver.contains("trailer"));
-  EXPECT_EQ(solver.size(), 2u);
+  ASSERT_TRUE(solver.contains("estimator"));
+  EXPECT_EQ(solver.size(), 3u);
+  EXPECT_EQ(solver["tractor"]["overruns"], 0);
   EXPECT_GT(solver["tractor"]["max_us"].get<double>(), 0.0);
   EXPECT_LE(solver["tractor"]["median_us"].get<double>(), solver["tractor"]["p99_us"].get<double>());
 }

@@ -1,12 +1,15 @@
-// `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime]` (specs/hil-interface.md):
-// one HIL run. Exit 0 when the run completed (an unsafe run is data, not an error), 2 with
-// file:line: key: message for an invalid scenario, 1 when hitch itself failed.
+// `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime] [--no-plots]`
+// (specs/hil-interface.md): one HIL run, then its PNG plots (hil/report) unless --no-plots.
+// Exit 0 when the run completed (an unsafe run is data, not an error), 2 with
+// file:line: key: message for an invalid scenario, 1 when hitch itself failed (a plot that
+// cannot be drawn included: the run's files are written before).
 #include <fmt/core.h>
 
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "hil/report/plots.hpp"
 #include "hil/run/hil_run.hpp"
 #include "hil/scenario/scenario.hpp"
 #include "tools/hitch/command_registry.hpp"
@@ -18,6 +21,7 @@ struct HilRunArguments {
   std::string out;
   std::optional<std::uint64_t> seed;
   bool realtime = false;
+  bool no_plots = false;
 };
 
 int run(const HilRunArguments& args) {
@@ -35,6 +39,13 @@ int run(const HilRunArguments& args) {
     fmt::print(stderr, "hitch hil run: {}\n", outcome.error);
     return 1;
   }
+  if (!args.no_plots) {
+    std::string error;
+    if (!hitch::hil::write_run_plots(args.out, error)) {
+      fmt::print(stderr, "hitch hil run: plots: {}\n", error);
+      return 1;
+    }
+  }
   fmt::print("{}\n", outcome.summary_path);
   return 0;
 }
@@ -48,6 +59,7 @@ const bool registered = hitch::cli::register_command(
       run_cmd->add_option("--out", args->out, "Output folder (created if needed)")->required();
       run_cmd->add_option("--seed", args->seed, "Overrides the scenario's seed");
       run_cmd->add_flag("--realtime", args->realtime, "Pace simulated time to the wall clock");
+      run_cmd->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
       run_cmd->callback([args] { hitch::cli::set_exit_code(run(*args)); });
     });
 

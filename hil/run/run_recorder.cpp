@@ -1,0 +1,90 @@
+#include "hil/run/run_recorder.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace hitch::hil {
+namespace {
+
+constexpr double kStandstillMps = 0.05;  // the spec's "moving" threshold
+constexpr double kStopDecelMps2 = 0.5;   // spec: standstill within speed / 0.5 m/s^2 + 2 s
+constexpr double kStopMargin_s = 2.0;
+
+constexpr const char* kChannelNames[control_stack::kSensorChannels] = {"tractor_steering", "trailer_steering",
+                                                                       "hitch_angle", "speed"};
+
+}  // namespace
+
+RunRecorder::RunRecorder(RunRecord& record, std::size_t expected_samples)
+    : record_(record), expected_samples_(expected_samples) {}
+
+SolverTimes& RunRecorder::solver(const char* component) {
+  for (auto& s : record_.solvers) {
+    if (s.component == component) return s;
+  }
+  record_.solvers.push_back({component, {}, 0});
+  record_.solvers.back().solve_us.reserve(expected_samples_ * 4);
+  return record_.solvers.back();
+}
+
+void RunRecorder::estimator_solve(std::chrono::steady_clock::time_point wall_before, bool missed_deadline) {
+  const auto elapsed = std::chrono::steady_clock::now() - wall_before;
+  auto& s = solver("estimator");
+  s.solve_us.push_back(std::chrono::duration<double, std::micro>(elapsed).count());
+  if (missed_deadline) ++s.deadline_misses;
+}
+
+void RunRecorder::solves(const control_stack::ControllerSet& set, const ControlTickResult& control) {
+  for (int i = 0; i < set.component_count(); ++i) {
+    const char* name = set.component_name(i);
+    auto& s = solver(name);
+    s.solve_us.push_back(static_cast<double>(set.last_solve_ns(i)) * 1e-3);
+    const auto c = component_from_string(name);
+    if (c && control.missed_deadline[static_cast<std::size_t>(*c)]) ++s.deadline_misses;
+  }
+}
+
+void RunRecorder::vehicle_notices(const control_stack::ControlStack& stack, double t_s, FaultJudge& judge) {
+  const auto& health = stack.sensor_health();
+  for (int c = 0; c < control_stack::kSensorChannels; ++c) {
+    const auto n = health.rejected_by_channel[static_cast<std::size_t>(c)];
+    if (n > rejected_before_[static_cast<std::size_t>(c)]) judge.notice({t_s, "sensor_window", kChannelNames[c]});
+    rejected_before_[static_cast<std::size_t>(c)] = n;
+  }
+  if (stack.estimator_estimate().gps_outlier_rejected) judge.notice({t_s, "estimator", "gps"});
+}
+
+void RunRecorder::observe_stop(const supervisor::SupervisorOutput& out, double t_s, double ground_speed_mps,
+                               double odometer_m) {
+  auto& stop = record_.stop;
+  if (std::isfinite(out.stop_requested_at_s) && out.stop_requested_at_s != last_request_s_) {
+    last_request_s_ = out.stop_requested_at_s;
+    stop = StopRecord{};
+    stop.requested_at_s = out.stop_requested_at_s;
+    stop.speed_at_request_mps = std::abs(ground_speed_mps);
+    stop.odometer_at_request_m = odometer_m;
+  }
+  if (stop.requested_at_s && !stop.standstill_at_s && std::abs(ground_speed_mps) < kStandstillMps) {
+    stop.standstill_at_s = t_s;
+    stop.distance_m = odometer_m - stop.odometer_at_request_m;
+  }
+}
+
+void RunRecorder::finish_stop(double run_end_s) {
+  auto& stop = record_.stop;
+  if (!stop.requested_at_s) return;
+  const double deadline_s = *stop.requested_at_s + stop.speed_at_request_mps / kStopDecelMps2 + kStopMargin_s;
+  stop.late = stop.standstill_at_s ? *stop.standstill_at_s > deadline_s + 1e-9 : run_end_s >= deadline_s;
+}
+
+void SupervisorLog::drain(supervisor::Supervisor& supervisor, RunRecord& record) {
+  supervisor::SupervisorEvent e;
+  while (supervisor.pop_event(e)) {
+    events_.push_back(e);
+    if (e.kind == supervisor::SupervisorEventKind::kModeChange && e.from != e.to) {
+      record.modes.push_back({e.t_s, supervisor::to_string(e.to), e.reason});
+    }
+  }
+}
+
+}  // namespace hitch::hil

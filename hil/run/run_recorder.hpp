@@ -1,0 +1,47 @@
+#pragma once
+// What the run loop records besides the trace: solver times (wall clock, statistics only) and
+// simulated deadline misses, the vehicle side's rejections (for the faults that are only
+// reported when noticed), the newest safe stop judged on the plant's truth, and the
+// supervisor's events with the mode transitions they carry.
+#include <chrono>
+#include <vector>
+
+#include "components/control_stack/control_stack.hpp"
+#include "hil/run/fault_judge.hpp"
+#include "hil/run/run_summary.hpp"
+#include "hil/run/vehicle_side.hpp"
+#include "supervisor/supervisor.hpp"
+
+namespace hitch::hil {
+
+class RunRecorder {
+ public:
+  RunRecorder(RunRecord& record, std::size_t expected_samples);
+
+  void estimator_solve(std::chrono::steady_clock::time_point wall_before, bool missed_deadline);
+  void solves(const control_stack::ControllerSet& set, const ControlTickResult& control);
+  void vehicle_notices(const control_stack::ControlStack& stack, double t_s, FaultJudge& judge);
+  void observe_stop(const supervisor::SupervisorOutput& out, double t_s, double ground_speed_mps, double odometer_m);
+  void finish_stop(double run_end_s);
+
+ private:
+  SolverTimes& solver(const char* component);
+
+  RunRecord& record_;
+  std::size_t expected_samples_;
+  std::array<std::uint64_t, control_stack::kSensorChannels> rejected_before_{};
+  double last_request_s_ = -1.0;
+};
+
+// Drains the supervisor's events after each step; mode changes become summary.json's `modes`.
+class SupervisorLog {
+ public:
+  SupervisorLog() { events_.reserve(4096); }
+  void drain(supervisor::Supervisor& supervisor, RunRecord& record);
+  const std::vector<supervisor::SupervisorEvent>& events() const noexcept { return events_; }
+
+ private:
+  std::vector<supervisor::SupervisorEvent> events_;
+};
+
+}  // namespace hitch::hil
