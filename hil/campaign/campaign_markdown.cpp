@@ -31,14 +31,17 @@ void fault_kind_table(const json& kinds, std::string& md) {
     md += "No fault was injected.\n\n";
     return;
   }
-  md += "| fault kind | injected | detected | latency p50 [s] | p99 [s] | max [s] | led to |\n";
-  md += "| --- | ---: | ---: | ---: | ---: | ---: | --- |\n";
+  md += "| fault kind | injected | not injected (run over) | detected | missed (budget) | latency p50 [s] | p99 [s] | "
+        "max [s] | led to |\n";
+  md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
   for (const auto& [kind, k] : kinds.items()) {
     const json& latency = k["detection_latency_s"];
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", kind, k["injected"].get<int>(), k["detected"].get<int>(),
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", kind, k["injected"].get<int>(),
+                      k["not_injected"].get<int>(), k["detected"].get<int>(), k["missed"].get<int>(),
                       seconds(latency["p50"]), seconds(latency["p99"]), seconds(latency["max"]), led_to(k["led_to"]));
   }
-  md += "\n";
+  md += "\n`not injected`: the run had stopped before the fault's time. `missed`: the run's summary says detection "
+        "was required and did not come within the fault's budget. `led to`: the fault's `response` mode.\n\n";
 }
 
 void grid_table(const json& grid, std::string& md) {

@@ -77,13 +77,21 @@ bool run_unsafe(const RunResult& r) { return !r.summary || flag_at(*r.summary, {
 json fault_kinds_json(const std::vector<RunResult>& results) {
   std::map<std::string, std::vector<double>> latencies;
   std::map<std::string, int> injected;
+  std::map<std::string, int> not_injected;
+  std::map<std::string, int> missed;
   std::map<std::string, std::map<std::string, int>> responses;
   for (const auto& r : results) {
     const json* faults = r.summary ? json_at(*r.summary, {"faults"}) : nullptr;
     if (faults == nullptr || !faults->is_array()) continue;
     for (const auto& fault : *faults) {
       const std::string kind = string_at(fault, {"kind"}, "unknown");
+      // A fault whose time came after the run had stopped was never injected.
+      if (const json* was = json_at(fault, {"injected"}); was != nullptr && was->is_boolean() && !was->get<bool>()) {
+        ++not_injected[kind];
+        continue;
+      }
       ++injected[kind];
+      if (flag_at(fault, {"missed"})) ++missed[kind];
       const auto at_s = number_at(fault, {"at_s"});
       const auto detected_s = number_at(fault, {"detected_at_s"});
       if (at_s && detected_s) latencies[kind].push_back(*detected_s - *at_s);
@@ -91,11 +99,20 @@ json fault_kinds_json(const std::vector<RunResult>& results) {
     }
   }
   json out = json::object();
+  for (const auto& [kind, count] : not_injected) out[kind]["not_injected"] = count;
   for (const auto& [kind, count] : injected) {
-    out[kind] = {{"injected", count},
+    out[kind].update({{"injected", count},
+                 {"not_injected", not_injected[kind]},
+                 {"missed", missed[kind]},
                  {"detected", latencies[kind].size()},
                  {"detection_latency_s", latency_json(latencies[kind])},
-                 {"led_to", responses[kind]}};
+                 {"led_to", responses[kind]}});
+  }
+  for (auto& [kind, k] : out.items()) {
+    if (!k.contains("injected")) {
+      k.update({{"injected", 0}, {"missed", 0}, {"detected", 0}, {"detection_latency_s", latency_json({})},
+                {"led_to", json::object()}});
+    }
   }
   return out;
 }

@@ -58,19 +58,28 @@ TEST_F(CampaignReportTest, DetectionLatencyPerKindIsNearestRankOverDetectedFault
   // Latencies 0.1, 0.2, 0.3, 0.4 s and one fault nothing noticed.
   add(summary_with(json::array({dropout(10, 10.1, "DECENTRALIZED"), dropout(20, 20.4, "SAFE_STOP")}),
                    normal_end("COOPERATIVE"), false, 0.02, 0.1));
+  json late = dropout(160, nullptr, nullptr);
+  late["injected"] = false;
+  json unnoticed = dropout(50, nullptr, nullptr);
+  unnoticed["missed"] = true;
   add(summary_with(json::array({dropout(30, 30.2, "DECENTRALIZED"), dropout(40, 40.3, "DECENTRALIZED"),
-                                dropout(50, nullptr, nullptr)}),
+                                unnoticed, late}),
                    normal_end("COOPERATIVE"), false, 0.02, 0.1));
   CampaignSpec spec;
   spec.name = "latency";
   const json campaign = campaign_json(spec, results_, 2, 1.0);
   const json& kind = campaign["aggregates"]["fault_kinds"]["gps_dropout"];
   EXPECT_EQ(kind["injected"], 5);
+  EXPECT_EQ(kind["not_injected"], 1);
+  EXPECT_EQ(kind["missed"], 1);
   EXPECT_EQ(kind["detected"], 4);
   EXPECT_NEAR(kind["detection_latency_s"]["p50"].get<double>(), 0.2, 1e-9);
   EXPECT_NEAR(kind["detection_latency_s"]["p99"].get<double>(), 0.4, 1e-9);
   EXPECT_NEAR(kind["detection_latency_s"]["max"].get<double>(), 0.4, 1e-9);
   EXPECT_EQ(kind["led_to"], (json{{"DECENTRALIZED", 3}, {"SAFE_STOP", 1}, {"none", 1}}));
+  EXPECT_NE(campaign_markdown(campaign).find("| gps_dropout | 5 | 1 | 4 | 1 | 0.200 | 0.400 | 0.400 | "
+                                             "DECENTRALIZED 3, SAFE_STOP 1, none 1 |"),
+            std::string::npos);
 }
 
 TEST_F(CampaignReportTest, IncompleteRunCountsAsUnsafeAndHasNoSummary) {
