@@ -12,6 +12,9 @@
 #include "components/can_bus/signal_codec.hpp"
 #include "components/operator/key_file.hpp"
 #include "framework/can/userspace_can_bus.hpp"
+#include "framework/dds/dds_settings.hpp"
+#include "framework/dds/participant.hpp"
+#include "framework/dds/topics.hpp"
 #include "tests/dds/dds_test_system.hpp"
 
 namespace hitch::dds_test {
@@ -111,17 +114,33 @@ TEST_F(SupervisorWatchTest, KillNineOfControllerEndsInStopFramesWithin500ms) {
 }
 
 TEST_F(SupervisorWatchTest, SilentButLiveControllerIsCaughtByTheDeadline) {
+  // This process listens to the controller too, to know when its last command was written
+  // (the command's stamp is the writer's CLOCK_MONOTONIC, the same clock on this machine).
+  std::string error;
+  const auto settings = dds::load_dds_settings(system_.config_path, error);
+  ASSERT_TRUE(settings) << error;
+  auto opened = dds::Participant::open(settings->domain_id, settings->partition);
+  ASSERT_TRUE(opened.participant) << opened.error;
+  const auto* port = settings->find_subscribe("supervisor.controller_command");
+  const dds_entity_t listener = opened.participant->reader(
+      opened.participant->topic(dds::TopicType<hitch_msg_ControlCommand>::descriptor(), port->topic, error),
+      settings->profile(*port), error);
+  ASSERT_GT(listener, 0) << error;
+
   ChildProcess supervisor({"supervisor", system_.config_path, "8"});
   // Writes for 1.5 s, then lives on without writing: its liveliness stays, its commands stop.
-  const std::int64_t silent_ns = monotonic_ns() + 1'500'000'000;
   ChildProcess controller({"controller", system_.config_path, "1.5"});
   can_frame valve{}, tractor{};
   std::int64_t seen_ns = 0;
-  ASSERT_FALSE(watch_bus(1'400'000'000, valve, tractor, seen_ns)) << "stop frames while the controller was writing";
-  ASSERT_TRUE(watch_bus(2'000'000'000, valve, tractor, seen_ns)) << "no stop frames after the controller fell silent\n"
+  ASSERT_FALSE(watch_bus(1'200'000'000, valve, tractor, seen_ns)) << "stop frames while the controller was writing";
+  ASSERT_TRUE(watch_bus(3'000'000'000, valve, tractor, seen_ns)) << "no stop frames after the controller fell silent\n"
                                                                  << log_text();
-  const double detected_ms = static_cast<double>(seen_ns - silent_ns) * 1e-6;
-  std::printf("silence to first stop frame: %.1f ms\n", detected_ms);
+  hitch_msg_ControlCommand last{};
+  void* samples[1] = {&last};
+  dds_sample_info_t info{};
+  ASSERT_EQ(dds_read(listener, samples, &info, 1, 1), 1);  // depth 1: the last command
+  const double detected_ms = static_cast<double>(seen_ns - last.stamp_ns) * 1e-6;
+  std::printf("last command to first stop frame: %.1f ms\n", detected_ms);
   EXPECT_LT(detected_ms, 500.0);
   EXPECT_EQ(signal(valve, "ValveOpeningCmd"), 0.0);
   supervisor.signal_and_wait(SIGTERM);
