@@ -7,7 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 QUIET CONFIG)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
-find_package(CycloneDDS QUIET)
+find_package(CycloneDDS REQUIRED)  # framework/dds, the supervisor process, hitch monitor/command
 find_package(OpenSSL REQUIRED)
 
 if(NOT TARGET CLI11::CLI11)
