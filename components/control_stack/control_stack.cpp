@@ -204,11 +204,10 @@ reference::ReferenceStatus ControlStack::load_nodes() noexcept {
   poses.tractor = {x.pose(0), x.pose(1)};
   poses.tractor_heading_rad = x.pose(2);
   poses.trailer = {x.pose(3), x.pose(4)};
-  // The preview plans at the commanded speed, so that a supervisor's speed limit slows the
-  // preview too (nodes planned at 1 m/s for a vehicle held to 0.5 m/s run ahead of it and the
-  // controllers cut the arcs); with a zero setpoint (stopping) the planned speed keeps the
-  // steering looking ahead.
-  const double reference_speed_mps = speed_setpoint_mps_ > 0.0 ? speed_setpoint_mps_ : config_.planned_speed_mps;
+  // The preview plans at the planned speed even when a supervisor's speed limit holds the
+  // vehicle slower: planned at the limit (0.5 m/s in the decentralized fallback) the
+  // decentralized loop oscillated off the path (docs/results.md); an open item.
+  const double reference_speed_mps = config_.planned_speed_mps;
   const auto status = reference_.update(poses, reference_speed_mps, tractor_nodes_, trailer_nodes_);
   if (status != reference::ReferenceStatus::kOk) return status;
   // The NMPC predicts with the estimated slips, the filtered wheel speed and the estimated hitch
