@@ -92,7 +92,7 @@ nlohmann::json summary_json(const RunRecord& r) {
   j["sim_time_s"] = r.sim_time_s;
   j["wall_time_s"] = r.wall_time_s;
   j["tracking"] = {{"tractor", body_json(r.tractor)}, {"trailer", body_json(r.trailer)}};
-  j["estimation"] = {{"estimator", "slip_ekf"},
+  j["estimation"] = {{"estimator", "nmhe"},
                      {"yaw_rms_deg", {{"tractor", r.yaw_rms_deg_tractor}, {"trailer", r.yaw_rms_deg_trailer}}},
                      {"slip_final", slips_json(r.slip_final)},
                      {"slip_true_final", slips_json(r.slip_true_final)}};
