@@ -175,7 +175,10 @@ SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s)
     case Mode::kCooperative:
     case Mode::kCentralized:
     case Mode::kDecentralized: {
-      out.speed_limit_mps = mode == Mode::kDecentralized
+      // The reduced speed is for DECENTRALIZED as a fallback; engaged in it as the nominal
+      // mode (scenario `controller: decentralized`) the vehicle runs at the nominal limit.
+      const bool fallback = mode == Mode::kDecentralized && arbiter.nominal() != Mode::kDecentralized;
+      out.speed_limit_mps = fallback
                                 ? std::min(config.decentralized_speed_limit_mps, config.nominal_speed_limit_mps)
                                 : config.nominal_speed_limit_mps;
       bool clamped = false;

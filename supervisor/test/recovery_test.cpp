@@ -257,6 +257,17 @@ TEST(SupervisorRecoveryTest, EngagingSelectsTheConfiguredNominalMode) {
   EXPECT_STREQ(sim.output.reason, "engaged");
 }
 
+TEST(SupervisorRecoveryTest, DecentralizedAsTheNominalModeRunsAtTheNominalSpeedLimit) {
+  SupervisorConfig config;
+  config.nominal_mode = Mode::kDecentralized;
+  SimVehicle sim(config);
+  sim.engage();
+  sim.run(1.0);
+  ASSERT_EQ(sim.output.mode, Mode::kDecentralized);
+  EXPECT_DOUBLE_EQ(sim.output.speed_limit_mps, config.nominal_speed_limit_mps);
+  // As a fallback the reduced limit applies: ReturnsToNominalOnlyAfterTheCauseClearedForHoldTime.
+}
+
 TEST(SupervisorRecoveryTest, SafeStopReportsRequestStandstillAndDistanceWithinTheSpecsTime) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();
