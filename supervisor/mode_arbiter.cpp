@@ -114,7 +114,10 @@ bool ModeArbiter::step(double t_s, const OperatorInput& op, const FaultTable& fa
 
 bool ModeArbiter::standstill(double t_s, double speed_mps, double threshold_mps, SupervisorEventRing& events) noexcept {
   if (mode_ != Mode::kSafeStop) return false;
-  Cause cause{"standstill", "safe_stop_controller"};
+  // hil-interface.md: the stop at the path's end is STOPPED with reason path_complete; a stop
+  // for a fault or an operator stop ends as standstill.
+  const bool path_end = path_stop_ && !operator_stop_;
+  Cause cause{path_end ? "path_complete" : "standstill", path_end ? "reference" : "safe_stop_controller"};
   cause.value = speed_mps;
   cause.threshold = threshold_mps;
   transition(t_s, Mode::kStopped, cause, events);

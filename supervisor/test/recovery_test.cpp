@@ -303,6 +303,7 @@ TEST(SupervisorRecoveryTest, PathCompleteStopsOnThePath) {
   EXPECT_STREQ(sim.output.reason, "path_complete");
   sim.fault = [](SupervisorInputs& in, double) { in.operator_input.path_complete = true; };
   ASSERT_GE(sim.run(6.0, [](const SupervisorOutput& o) { return o.mode == Mode::kStopped; }), 0.0);
+  EXPECT_STREQ(sim.output.reason, "path_complete") << "hil-interface.md: STOPPED, reason path_complete";
   sim.inputs.operator_input.resume = true;
   sim.step();
   EXPECT_EQ(sim.output.mode, Mode::kStopped) << "the path's end still holds the stop";

@@ -97,7 +97,7 @@ TEST_F(PaperRunTest, RunCompletesAndStopsAtThePathsEnd) {
   EXPECT_EQ(s["modes"][1]["reason"], "path_complete");
   EXPECT_GT(s["modes"][1]["t_s"].get<double>(), 150.0);
   EXPECT_EQ(s["modes"][2]["mode"], "STOPPED");
-  EXPECT_EQ(s["modes"][2]["reason"], "standstill");
+  EXPECT_EQ(s["modes"][2]["reason"], "path_complete");
   EXPECT_FALSE(s["safety"]["unsafe"].get<bool>());
   EXPECT_EQ(s["safety"]["input_bound_violations"], 0);
   EXPECT_TRUE(s["faults"].empty());
