@@ -153,7 +153,14 @@ bool VehicleSide::gps(double t_s, const GpsDelivery& d, double extra_ms, bool cr
   pending_dt_s_ = 0.0;
   (void)status;  // judged by the estimator monitor from the estimate itself
   ++heartbeats_[static_cast<std::size_t>(HealthSlot::kEstimator)];
-  jump_rejected_ = stack_->estimator_estimate().gps_outlier_rejected;
+  // The estimate flags a gated fix per frame, not per antenna: an antenna whose fix was in the
+  // frame and whose accepted-fix age did not restart is the one that jumped.
+  const auto& estimate = stack_->estimator_estimate();
+  const double fix_age_s[2] = {estimate.tractor_fix_age_s, estimate.trailer_fix_age_s};
+  for (std::size_t b = 0; b < 2; ++b) {
+    const bool offered = b == 0 ? frame.tractor.has_value() : frame.trailer.has_value();
+    jump_rejected_[b] = estimate.gps_outlier_rejected && offered && !(fix_age_s[b] < 1e-9);
+  }
   return true;
 }
 
@@ -199,9 +206,9 @@ void VehicleSide::fill_inputs(double t_s, const CanCounters& can) {
     in.gps[b].has_fix = last_fix_s_[b] >= 0.0;
     in.gps[b].fix_age_s = in.gps[b].has_fix ? t_s - last_fix_s_[b] : supervisor::kNever;
     in.gps[b].quality = last_quality_[b];
-    in.gps[b].jump_rejected = jump_rejected_;
+    in.gps[b].jump_rejected = jump_rejected_[b];
   }
-  jump_rejected_ = false;
+  jump_rejected_ = {false, false};
   if (started_) {
     in.estimator = supervisor::to_estimator_input(stack_->estimator_estimate(),
                                                   heartbeats_[static_cast<std::size_t>(HealthSlot::kEstimator)]);

@@ -81,7 +81,7 @@ class VehicleSide {
   std::array<::hitch::gps::FixQuality, 2> last_quality_{::hitch::gps::FixQuality::kInvalid, ::hitch::gps::FixQuality::kInvalid};
   std::array<std::uint64_t, kHealthSlots> heartbeats_{};
   std::array<supervisor::SolverInput, supervisor::kSolverSlots> solvers_{};
-  bool jump_rejected_ = false;
+  std::array<bool, 2> jump_rejected_{false, false};  // per antenna: its fix of the last tick was gated out
   bool started_ = false;
   bool engaged_ = false;
   bool path_complete_ = false;
