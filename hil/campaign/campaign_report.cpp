@@ -7,8 +7,9 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <regex>
 #include <sstream>
+#include <string>
+#include <string_view>
 
 #include "hil/campaign/json_access.hpp"
 
@@ -67,9 +68,24 @@ json yaml_to_json(const YAML::Node& node) {
 
 // "gps_jump at 25.857 s not detected within its budget" -> "gps_jump not detected within its
 // budget": the aggregate counts runs per kind of reason; each run's own list keeps the times.
+// (By hand, not std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized in the sanitizer build.)
 std::string reason_category(const std::string& reason) {
-  static const std::regex fault_time(" at [-+0-9.eE]+ s");
-  return std::regex_replace(reason, fault_time, "");
+  constexpr std::string_view kAt = " at ";
+  constexpr std::string_view kNumber = "-+0123456789.eE";
+  std::string out;
+  std::size_t i = 0;
+  while (i < reason.size()) {
+    if (reason.compare(i, kAt.size(), kAt) == 0) {
+      std::size_t j = i + kAt.size();
+      while (j < reason.size() && kNumber.find(reason[j]) != std::string_view::npos) ++j;
+      if (j > i + kAt.size() && reason.compare(j, 2, " s") == 0) {
+        i = j + 2;
+        continue;
+      }
+    }
+    out += reason[i++];
+  }
+  return out;
 }
 
 bool run_unsafe(const RunResult& r) { return !r.summary || flag_at(*r.summary, {"safety", "unsafe"}); }
