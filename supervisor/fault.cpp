@@ -37,8 +37,9 @@ constexpr std::array<FaultInfo, kFaultCount> kFaults{{
     {"can_bus_off", "can_monitor", "can_bus_off"},
     {"can_message_lost", "can_monitor", "can_loss"},
     {"can_corrupt", "can_monitor", "can_corrupt"},
+    {"actuator_holding", "actuator_monitor", ""},
 }};
-static_assert(index_of(Fault::kCanCorrupt) + 1 == kFaultCount);
+static_assert(index_of(Fault::kActuatorHolding) + 1 == kFaultCount);
 
 constexpr std::array<const char*, kFaultActionCount> kActions{
     "report", "decentralized", "escalate", "safe_stop", "stop"};

@@ -31,8 +31,9 @@ enum class Fault : std::uint8_t {
   kCanBusOff,            // the CAN controller is bus-off
   kCanMessageLost,       // a needed CAN message is older than its maximum age
   kCanCorrupt,           // counter or checksum failures of a needed message in a window
+  kActuatorHolding,      // an actuator's ECU holds and brakes (it got no command for 200 ms)
 };
-inline constexpr int kFaultCount = 23;
+inline constexpr int kFaultCount = 24;
 
 using FaultSet = std::bitset<kFaultCount>;
 

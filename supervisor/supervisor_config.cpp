@@ -61,6 +61,7 @@ std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() 
   set(Fault::kCanBusOff, FaultAction::kSafeStop, false);
   set(Fault::kCanMessageLost, FaultAction::kSafeStop, false);
   set(Fault::kCanCorrupt, FaultAction::kReport, false);
+  set(Fault::kActuatorHolding, FaultAction::kSafeStop, false);
   return p;
 }
 
@@ -102,6 +103,7 @@ std::string SupervisorConfig::validate() const {
   if (!positive(actuator.mismatch_rad)) return "actuator.mismatch_rad must be > 0";
   if (!non_negative(actuator.mismatch_s)) return "actuator.mismatch_s must be >= 0";
   if (!positive(actuator.progress_rad)) return "actuator.progress_rad must be > 0";
+  if (!positive(actuator.feedback_max_age_s)) return "actuator.feedback_max_age_s must be > 0";
   if (!positive(tracking.warning_m)) return "tracking.warning_m must be > 0";
   if (!(tracking.corridor_m > tracking.warning_m) || !std::isfinite(tracking.corridor_m)) {
     return "tracking.corridor_m must be > tracking.warning_m";

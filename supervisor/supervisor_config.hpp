@@ -52,6 +52,9 @@ struct ActuatorMonitorConfig {
   double mismatch_s = 0.5;     // ... for this long while the steering does not move
   double progress_rad = 0.035; // a steering that moved this much is alive: the timer restarts
                                // (a healthy actuator is rate-limited at 40 deg/s, not stuck)
+  // The ECU's own report (SupervisorInputs::actuators, when present): feedback older than this
+  // is lost (the TractorSteerFb / TrailerSteerFb timeout is 0.3 s like every needed message).
+  double feedback_max_age_s = 0.3;
 };
 
 struct TrackingMonitorConfig {

@@ -75,6 +75,7 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "mismatch_rad", c.actuator.mismatch_rad);
     read(n, "mismatch_s", c.actuator.mismatch_s);
     read(n, "progress_rad", c.actuator.progress_rad);
+    read(n, "feedback_max_age_s", c.actuator.feedback_max_age_s);
   }
   if (const YAML::Node n = root["tracking"]) {
     read(n, "warning_m", c.tracking.warning_m);

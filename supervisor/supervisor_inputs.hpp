@@ -93,6 +93,23 @@ struct CanMessageInput {
   std::uint64_t checksum_failures = 0;  // cumulative
 };
 
+// What an actuator's own ECU reports about itself (hitch-can.dbc): ActuatorState in
+// TractorSteerFb / TrailerSteerFb (0 off, 1 ready, 2 active, 3 holding, 4 fault) and NodeState
+// in its heartbeat (3 fault). Filled from vehicle_io::CanSensorLink: measurement(...)'s
+// node_reports_fault and age_s, and the heartbeat's state. present = false (the default) means
+// no ECU report reaches hitch for this actuator (the v1 HIL, or a node without the state
+// signal): the actuator monitor then judges it from the measured response alone.
+enum class ActuatorSlot : std::uint8_t { kTractorSteering = 0, kTrailerSteering, kSpeedValve };
+inline constexpr int kActuators = 3;
+const char* to_string(ActuatorSlot slot) noexcept;  // "tractor_steering", "trailer_steering", "speed_valve"
+
+struct ActuatorNodeInput {
+  bool present = false;
+  bool node_reports_fault = false;  // ActuatorState 4 or 0 (off), or the heartbeat's NodeState 3
+  bool holding = false;             // ActuatorState 3: it holds and brakes (no command for 200 ms)
+  double age_s = kNever;            // since its newest valid feedback frame (kNever before the first)
+};
+
 struct CanInput {
   bool present = false;  // the CAN driver reports at all
   bool bus_off = false;
@@ -118,6 +135,7 @@ struct SupervisorInputs {
   std::array<double, kBodies> tracking_error_m{};  // Euclidean, estimate to path, per body
   std::array<ComponentHealthInput, kMaxComponents> components{};  // config.components order
   CanInput can;
+  std::array<ActuatorNodeInput, kActuators> actuators{};  // indexed by ActuatorSlot
   OperatorInput operator_input;
 };
 

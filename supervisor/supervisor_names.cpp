@@ -12,6 +12,15 @@ const char* to_string(SolverSlot slot) noexcept {
   return "unknown";
 }
 
+const char* to_string(ActuatorSlot slot) noexcept {
+  switch (slot) {
+    case ActuatorSlot::kTractorSteering: return "tractor_steering";
+    case ActuatorSlot::kTrailerSteering: return "trailer_steering";
+    case ActuatorSlot::kSpeedValve: return "speed_valve";
+  }
+  return "unknown";
+}
+
 const char* to_string(EstimatorStatus status) noexcept {
   switch (status) {
     case EstimatorStatus::kOk: return "ok";

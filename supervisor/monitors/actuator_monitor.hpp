@@ -5,6 +5,9 @@
 // timer; a stuck one does not. A stuck steering sensor looks the same from here: both are
 // reported, as actuator_mismatch and as sensor_stuck, and both stop the vehicle. Off while CAN
 // measurements are held (a lost message is the CAN monitor's fault, and must not latch this).
+// Where the actuator's ECU reports itself (SupervisorInputs::actuators): its fault state is an
+// actuator fault at once, its holding state (no command for 200 ms) actuator_holding, and its
+// feedback older than feedback_max_age_s a lost message that also pauses the response test.
 #include <array>
 
 #include "supervisor/monitors/fault_reporter.hpp"
@@ -18,6 +21,10 @@ class ActuatorMonitor {
   void evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept;
 
  private:
+  // The ECUs' own reports; true when one reported a fault this tick.
+  bool node_reports(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out,
+                    std::array<bool, kBodies>& feedback_lost) noexcept;
+
   struct Axle {
     bool holding = false;
     double since_s = 0.0;

@@ -29,7 +29,7 @@ std::string describe(const SupervisorConfig& c) {
     << c.solver.mild_failures_in_window << " | " << c.constraints.steering_bound_rad[0] << ' '
     << c.constraints.steering_bound_rad[1] << ' ' << c.constraints.jackknife_limit_rad << ' '
     << c.constraints.overspeed_margin_mps << ' ' << c.constraints.overspeed_s << " | " << c.actuator.mismatch_rad << ' '
-    << c.actuator.mismatch_s << ' ' << c.actuator.progress_rad << " | " << c.tracking.warning_m << ' '
+    << c.actuator.mismatch_s << ' ' << c.actuator.progress_rad << ' ' << c.actuator.feedback_max_age_s << " | " << c.tracking.warning_m << ' '
     << c.tracking.corridor_m << " | " << c.stuck_sensor.hitch_residual_rad << ' ' << c.stuck_sensor.speed_residual_mps
     << ' ' << c.stuck_sensor.speed_residual_ratio << ' ' << c.stuck_sensor.residual_s << ' '
     << c.stuck_sensor.ground_speed_window_s << ' ' << c.stuck_sensor.frozen_min_s << ' '
@@ -91,7 +91,7 @@ TEST(SupervisorConfigLoaderTest, SchemaDefaultsAreTheCodesDefaultsAndEveryKeyIsR
       check("", name, p.second);
     }
   }
-  EXPECT_EQ(compared, 45);  // 6 top-level, gps 5, estimator 3, solver 3, constraints 5, actuator 3,
+  EXPECT_EQ(compared, 46);  // 6 top-level, gps 5, estimator 3, solver 3, constraints 5, actuator 4,
                             // tracking 2, stuck_sensor 8, health 1, can 3, safe_stop 6
 }
 
