@@ -28,7 +28,7 @@ struct Supervisor::State {
         input(config.health, config.can),
         constraints(config.constraints),
         tracking(config.tracking),
-        actuator(config.actuator),
+        actuator(config.actuator, config.measurement_filter_s),
         stuck(config.stuck_sensor),
         health(config.health),
         can(config.can),
@@ -127,6 +127,7 @@ SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s)
   ctx.estimate_valid = estimator.evaluate(in, ctx, reporter);
   can.evaluate(in, ctx, reporter);
   ctx.measurements_held = reporter[Fault::kCanMessageLost].active || reporter[Fault::kCanBusOff].active;
+  ctx.measurement_age_s = can.oldest_age_s();
   input.evaluate(in, ctx, reporter);
   gps.evaluate(in, ctx, reporter);
   solver.evaluate(in, ctx, reporter);

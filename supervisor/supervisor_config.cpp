@@ -100,9 +100,14 @@ std::string SupervisorConfig::validate() const {
   if (!positive(constraints.jackknife_limit_rad)) return "constraints.jackknife_limit_rad must be > 0";
   if (!non_negative(constraints.overspeed_margin_mps)) return "constraints.overspeed_margin_mps must be >= 0";
   if (!non_negative(constraints.overspeed_s)) return "constraints.overspeed_s must be >= 0";
-  if (!positive(actuator.mismatch_rad)) return "actuator.mismatch_rad must be > 0";
-  if (!non_negative(actuator.mismatch_s)) return "actuator.mismatch_s must be >= 0";
-  if (!positive(actuator.progress_rad)) return "actuator.progress_rad must be > 0";
+  if (!positive(actuator.response_lag_s)) return "actuator.response_lag_s must be > 0";
+  if (!positive(actuator.rate_rad_per_s[0])) return "actuator.tractor_rate_rad_per_s must be > 0";
+  if (!positive(actuator.rate_rad_per_s[1])) return "actuator.trailer_rate_rad_per_s must be > 0";
+  if (!positive(actuator.allowance_rad)) return "actuator.allowance_rad must be > 0";
+  if (!positive(actuator.alarm_rad_s)) return "actuator.alarm_rad_s must be > 0";
+  if (!non_negative(actuator.timing_s)) return "actuator.timing_s must be >= 0";
+  if (!non_negative(actuator.node_fault_s)) return "actuator.node_fault_s must be >= 0";
+  if (!positive(actuator.fresh_age_s)) return "actuator.fresh_age_s must be > 0";
   if (!positive(actuator.feedback_max_age_s)) return "actuator.feedback_max_age_s must be > 0";
   if (!positive(tracking.warning_m)) return "tracking.warning_m must be > 0";
   if (!(tracking.corridor_m > tracking.warning_m) || !std::isfinite(tracking.corridor_m)) {

@@ -48,10 +48,25 @@ struct ConstraintMonitorConfig {
 };
 
 struct ActuatorMonitorConfig {
-  double mismatch_rad = 0.03;  // 1.7 deg: the budget is 1 s after the command differs by 2 deg
-  double mismatch_s = 0.5;     // ... for this long while the steering does not move
-  double progress_rad = 0.035; // a steering that moved this much is alive: the timer restarts
-                               // (a healthy actuator is rate-limited at 40 deg/s, not stuck)
+  // The healthy actuator the response test expects: a lag and a rate limit per axle (the rich
+  // plant's ECU PI loop settles in about 0.125 s plus a 0.08 s valve lag; the hydraulics are
+  // limited at 40 and 30 deg/s; the v1 plant at 0.1 s and 40 deg/s).
+  double response_lag_s = 0.15;
+  std::array<double, kBodies> rate_rad_per_s{0.6981317007977318, 0.5235987755982988};  // 40, 30 deg/s
+  // Residual beyond this is unexplained: the 1-degree sensors quantise by up to 0.5 deg, and
+  // their filtered noise is about 0.2 deg.
+  double allowance_rad = 0.017453292519943295;  // 1 deg
+  // The unexplained residual integrated past this is the fault. The budget is 1 s after the
+  // command differs by 2 deg: a residual of 1.5 deg (2 deg less the quantisation) reaches it in
+  // 0.5 s, after the model's 0.15 s lag and the filter's 0.1 s.
+  double alarm_rad_s = 0.004363323129985824;  // 0.25 deg s
+  // While the model slews, its timing error is explained: allowance + |rate| timing_s (a
+  // 15-degree step slews at 30-40 deg/s; a stuck actuator's commands move at a few deg/s).
+  double timing_s = 0.05;
+  double node_fault_s = 0.1;  // an ECU's fault state this long (off at start-up is not a fault)
+  // The residual is integrated only on fresh readings: the feedback frames come every 20 ms,
+  // and an older reading is the driver's held value (a lost frame, a CAN loss not yet 0.3 s).
+  double fresh_age_s = 0.05;
   // The ECU's own report (SupervisorInputs::actuators, when present): feedback older than this
   // is lost (the TractorSteerFb / TrailerSteerFb timeout is 0.3 s like every needed message).
   double feedback_max_age_s = 0.3;

@@ -72,9 +72,14 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "overspeed_s", c.constraints.overspeed_s);
   }
   if (const YAML::Node n = root["actuator"]) {
-    read(n, "mismatch_rad", c.actuator.mismatch_rad);
-    read(n, "mismatch_s", c.actuator.mismatch_s);
-    read(n, "progress_rad", c.actuator.progress_rad);
+    read(n, "response_lag_s", c.actuator.response_lag_s);
+    read(n, "tractor_rate_rad_per_s", c.actuator.rate_rad_per_s[0]);
+    read(n, "trailer_rate_rad_per_s", c.actuator.rate_rad_per_s[1]);
+    read(n, "allowance_rad", c.actuator.allowance_rad);
+    read(n, "alarm_rad_s", c.actuator.alarm_rad_s);
+    read(n, "timing_s", c.actuator.timing_s);
+    read(n, "node_fault_s", c.actuator.node_fault_s);
+    read(n, "fresh_age_s", c.actuator.fresh_age_s);
     read(n, "feedback_max_age_s", c.actuator.feedback_max_age_s);
   }
   if (const YAML::Node n = root["tracking"]) {

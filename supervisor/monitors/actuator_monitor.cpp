@@ -1,5 +1,6 @@
 #include "supervisor/monitors/actuator_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hitch::supervisor {
@@ -7,56 +8,83 @@ namespace {
 constexpr std::array<const char*, kBodies> kAxle{"tractor_steering", "trailer_steering"};
 }
 
-bool ActuatorMonitor::node_reports(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out,
-                                   std::array<bool, kBodies>& feedback_lost) noexcept {
-  feedback_lost.fill(false);
-  if (!ctx.engaged()) return false;
-  bool any = false;
+void ActuatorMonitor::node_reports(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out,
+                                   std::array<bool, kBodies>& paused) noexcept {
   for (std::size_t a = 0; a < in.actuators.size(); ++a) {
     const ActuatorNodeInput& node = in.actuators[a];
-    if (!node.present) continue;
+    const bool watched = node.present && ctx.engaged() && ctx.mode != Mode::kStopped;
     const char* name = to_string(static_cast<ActuatorSlot>(a));
-    const bool steering = a < kAxle.size();
-    // The ECU says it cannot move: the actuator fault itself, no need to wait for the response.
-    if (node.node_reports_fault) {
-      out.report(Fault::kActuatorMismatch, name, 1.0, 0.0);
-      any = true;
+    // A node that says it cannot move: the actuator fault itself, once it persists past the
+    // start-up states (off until the first enabled command arrives).
+    const bool fault = watched && node.node_reports_fault;
+    if (fault && !node_fault_[a]) node_fault_since_s_[a] = ctx.t_s;
+    node_fault_[a] = fault;
+    if (fault && ctx.t_s - node_fault_since_s_[a] >= config_.node_fault_s) {
+      out.report(Fault::kActuatorMismatch, name, ctx.t_s - node_fault_since_s_[a], config_.node_fault_s);
     }
-    // Holding means it has had no command for 200 ms while hitch is engaged: hitch's commands
-    // do not reach it, and it brakes.
-    if (node.holding && !node.node_reports_fault) out.report(Fault::kActuatorHolding, name, 1.0, 0.0);
+    if (!watched) continue;
+    const bool steering = a < paused.size();
+    // Holding while hitch is engaged: its commands do not reach it, and it brakes.
+    if (node.holding && !node.node_reports_fault) {
+      out.report(Fault::kActuatorHolding, name, 1.0, 0.0);
+      if (steering) paused[a] = true;  // it holds on purpose: no evidence against the actuator
+    }
     const double age_s = node.age_s == kNever ? ctx.t_s - ctx.start_s : node.age_s;
     if (!(age_s <= config_.feedback_max_age_s)) {
       out.report(Fault::kCanMessageLost, name, age_s, config_.feedback_max_age_s);
-      if (steering) feedback_lost[a] = true;
+      if (steering) paused[a] = true;  // the reading is held, not measured
     }
   }
-  return any;
+}
+
+void ActuatorMonitor::response_test(std::size_t a, double measured_rad, double command_rad, bool fresh,
+                                    const MonitorContext& ctx, FaultReporter& out) noexcept {
+  Axle& axle = axles_[a];
+  if (!std::isfinite(measured_rad) || !std::isfinite(command_rad)) return;  // the input monitor's
+  if (!axle.running) {
+    // Start from where the actuator is: the model then only has to follow the commands.
+    axle = Axle{true, measured_rad, measured_rad, 0.0};
+    return;
+  }
+  const double dt_s = ctx.dt_s;
+  const double rate_rad_per_s = config_.rate_rad_per_s[a];
+  // STOPPED disables the nodes: they hold wherever they are, and so does the model.
+  double expected_rate_rad_per_s = 0.0;
+  if (ctx.mode != Mode::kStopped && dt_s > 0.0) {
+    const double lagged = (command_rad - axle.expected_rad) * dt_s / (config_.response_lag_s + dt_s);
+    const double step_rad = std::clamp(lagged, -rate_rad_per_s * dt_s, rate_rad_per_s * dt_s);
+    axle.expected_rad += step_rad;
+    expected_rate_rad_per_s = step_rad / dt_s;
+  }
+  axle.expected_filtered_rad += filter_s_ > 0.0
+                                    ? (axle.expected_rad - axle.expected_filtered_rad) * dt_s / (filter_s_ + dt_s)
+                                    : axle.expected_rad - axle.expected_filtered_rad;
+  const double residual_rad = measured_rad - axle.expected_filtered_rad;
+  if (!fresh) return;
+  // While the actuator slews, its timing is the model's least certain part: a residual of the
+  // rate times timing_s is explained too.
+  const double allowance_rad = config_.allowance_rad + std::abs(expected_rate_rad_per_s) * config_.timing_s;
+  axle.sum_rad_s = std::max(0.0, axle.sum_rad_s + (std::abs(residual_rad) - allowance_rad) * dt_s);
+  if (axle.sum_rad_s > config_.alarm_rad_s) {
+    out.report(Fault::kActuatorMismatch, kAxle[a], residual_rad, config_.allowance_rad);
+    out.report(Fault::kSensorStuck, kAxle[a], residual_rad, config_.allowance_rad);
+  }
 }
 
 void ActuatorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept {
-  std::array<bool, kBodies> feedback_lost{};
-  node_reports(in, ctx, out, feedback_lost);
+  std::array<bool, kBodies> paused{};
+  node_reports(in, ctx, out, paused);
   const std::array<double, kBodies> measured{ctx.filtered.tractor_steering_rad, ctx.filtered.trailer_steering_rad};
   const std::array<double, kBodies> command{ctx.applied.tractor_steering_rad, ctx.applied.trailer_steering_rad};
+  const bool watching = ctx.engaged() && !ctx.measurements_held;
   for (std::size_t a = 0; a < axles_.size(); ++a) {
-    Axle& axle = axles_[a];
-    const double error_rad = measured[a] - command[a];
-    const bool far = ctx.engaged() && !ctx.measurements_held && !feedback_lost[a] &&
-                     std::abs(error_rad) > config_.mismatch_rad;
-    if (!far) {
-      axle.holding = false;
+    if (!watching || paused[a]) {
+      axles_[a].running = false;
       continue;
     }
-    if (!axle.holding || std::abs(measured[a] - axle.reference_rad) >= config_.progress_rad) {
-      axle.holding = true;
-      axle.since_s = ctx.t_s;
-      axle.reference_rad = measured[a];
-    }
-    if (ctx.t_s - axle.since_s >= config_.mismatch_s) {
-      out.report(Fault::kActuatorMismatch, kAxle[a], error_rad, config_.mismatch_rad);
-      out.report(Fault::kSensorStuck, kAxle[a], measured[a], config_.progress_rad);
-    }
+    const ActuatorNodeInput& node = in.actuators[a];
+    const bool fresh = ctx.measurement_age_s <= config_.fresh_age_s && (!node.present || node.age_s <= config_.fresh_age_s);
+    response_test(a, measured[a], command[a], fresh, ctx, out);
   }
 }
 

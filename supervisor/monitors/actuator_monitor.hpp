@@ -1,13 +1,24 @@
 #pragma once
-// Steering actuators: the measured steering (low-passed) far from the command in force, while
-// the steering does not move, is an actuator fault (latching by default). A healthy actuator
-// far from its command moves (rate-limited at 40 deg/s in the HIL plant), which restarts the
-// timer; a stuck one does not. A stuck steering sensor looks the same from here: both are
-// reported, as actuator_mismatch and as sensor_stuck, and both stop the vehicle. Off while CAN
-// measurements are held (a lost message is the CAN monitor's fault, and must not latch this).
-// Where the actuator's ECU reports itself (SupervisorInputs::actuators): its fault state is an
-// actuator fault at once, its holding state (no command for 200 ms) actuator_holding, and its
-// feedback older than feedback_max_age_s a lost message that also pauses the response test.
+// Steering actuators. Two sources of evidence:
+//  - the ECU's own report (SupervisorInputs::actuators, when present): its fault state,
+//    persisting node_fault_s, is an actuator fault; its holding state (no command for 200 ms)
+//    is actuator_holding; its feedback older than feedback_max_age_s is a lost message that
+//    also pauses the response test below for that axle;
+//  - the response test, which needs nothing of the ECU (a cylinder can freeze while its node
+//    still says "active"): the command in force is passed through a model of a healthy
+//    actuator (a first-order lag of response_lag_s, rate-limited at the axle's rate), both the
+//    model and the measurement through the supervisor's measurement low-pass, and the residual
+//    |measured - expected| beyond allowance_rad is integrated (a CUSUM: it never goes below 0);
+//    a sum over alarm_rad_s is the fault. A healthy actuator follows the model to within the
+//    1-degree sensor's quantisation, so the sum stays at 0; a stuck one leaves the model as soon
+//    as the command moves away from it, whatever the noise does (the old "steering does not
+//    move" timer was restarted by the quantisation noise and was too slow for the 1 s budget).
+// A stuck steering sensor looks the same from here: both are reported, as actuator_mismatch
+// and as sensor_stuck, and both stop the vehicle. Off while CAN measurements are held (a lost
+// message is the CAN monitor's fault, and must not latch this), restarted from the measurement
+// after it; the residual is integrated only on fresh readings (fresh_age_s: a frame or two
+// late is a held value). In STOPPED the nodes are disabled and hold wherever they are: the
+// model holds too, and a steering sensor that froze during the stop is still seen.
 #include <array>
 
 #include "supervisor/monitors/fault_reporter.hpp"
@@ -17,21 +28,30 @@ namespace hitch::supervisor {
 
 class ActuatorMonitor {
  public:
-  explicit ActuatorMonitor(const ActuatorMonitorConfig& config) noexcept : config_(config) {}
+  ActuatorMonitor(const ActuatorMonitorConfig& config, double measurement_filter_s) noexcept
+      : config_(config), filter_s_(measurement_filter_s) {}
   void evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept;
 
+  // The response test's integrated residual of an axle (rad s), for tests and telemetry.
+  double residual_sum_rad_s(Body axle) const noexcept { return axles_[static_cast<std::size_t>(axle)].sum_rad_s; }
+
  private:
-  // The ECUs' own reports; true when one reported a fault this tick.
-  bool node_reports(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out,
-                    std::array<bool, kBodies>& feedback_lost) noexcept;
+  void node_reports(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out,
+                    std::array<bool, kBodies>& paused) noexcept;
+  void response_test(std::size_t axle, double measured_rad, double command_rad, bool fresh,
+                     const MonitorContext& ctx, FaultReporter& out) noexcept;
 
   struct Axle {
-    bool holding = false;
-    double since_s = 0.0;
-    double reference_rad = 0.0;  // measured steering when the timer (re)started
+    bool running = false;
+    double expected_rad = 0.0;           // the healthy actuator's angle
+    double expected_filtered_rad = 0.0;  // ... through the measurement low-pass
+    double sum_rad_s = 0.0;
   };
   ActuatorMonitorConfig config_;
+  double filter_s_ = 0.1;
   std::array<Axle, kBodies> axles_{};
+  std::array<double, kActuators> node_fault_since_s_{};
+  std::array<bool, kActuators> node_fault_{};
 };
 
 }  // namespace hitch::supervisor

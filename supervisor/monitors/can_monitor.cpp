@@ -1,11 +1,13 @@
 #include "supervisor/monitors/can_monitor.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace hitch::supervisor {
 
 void CanMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept {
   const CanInput& can = in.can;
+  oldest_age_s_ = 0.0;
   if (!can.present) {
     if (config_.required) out.report(Fault::kHealthMissing, "can", 1.0, 0.0);
     return;
@@ -20,6 +22,7 @@ void CanMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx,
     // Never received: its age counts from the first tick.
     const double age_s = !message.present || message.age_s == kNever ? ctx.t_s - ctx.start_s : message.age_s;
     if (age_s > cfg.max_age_s) out.report(Fault::kCanMessageLost, name, age_s, cfg.max_age_s, cfg.action);
+    oldest_age_s_ = std::isnan(age_s) ? kNever : std::max(oldest_age_s_, age_s);
     if (!message.present) continue;
 
     const std::uint64_t failures = message.counter_failures + message.checksum_failures;

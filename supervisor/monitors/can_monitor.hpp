@@ -17,6 +17,9 @@ class CanMonitor {
  public:
   explicit CanMonitor(const CanMonitorConfig& config) noexcept : config_(config) {}
   void evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept;
+  // The oldest needed message's age at the last evaluate (0 with none configured): a reading
+  // older than a few frame periods is a held one, whatever it shows.
+  double oldest_age_s() const noexcept { return oldest_age_s_; }
 
  private:
   struct Tracked {
@@ -28,6 +31,7 @@ class CanMonitor {
   };
   const CanMonitorConfig& config_;  // the supervisor's copy: outlives the monitor
   std::array<Tracked, kMaxCanMessages> tracked_{};
+  double oldest_age_s_ = 0.0;
 };
 
 }  // namespace hitch::supervisor

@@ -34,6 +34,7 @@ struct MonitorContext {
   // then hold their last values, so a reading that does not move is no evidence of a stuck
   // sensor or actuator.
   bool measurements_held = false;
+  double measurement_age_s = 0.0;  // the oldest needed CAN message's age (CanMonitor)
   bool engaged() const noexcept { return mode != Mode::kIdle; }
 };
 

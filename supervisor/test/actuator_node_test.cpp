@@ -31,7 +31,7 @@ struct Engaged {
   SimVehicle sim;
 };
 
-TEST(ActuatorNodeTest, NodeReportingFaultSafeStopsWithinOneTick) {
+TEST(ActuatorNodeTest, NodeReportingFaultSafeStopsAfterItsDebounce) {
   Engaged e;
   ASSERT_EQ(e.sim.output.mode, Mode::kCooperative);
   const double t0 = e.sim.t_s;
@@ -42,7 +42,7 @@ TEST(ActuatorNodeTest, NodeReportingFaultSafeStopsWithinOneTick) {
   e.sim.run(0.5);
   const SupervisorEvent* raised = e.sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kActuatorMismatch);
   ASSERT_NE(raised, nullptr);
-  EXPECT_LE(raised->t_s - t0, SimVehicle::kDt + 1e-9);
+  EXPECT_LE(raised->t_s - t0, SupervisorConfig{}.actuator.node_fault_s + 2 * SimVehicle::kDt);
   EXPECT_STREQ(raised->subject, "trailer_steering");
   EXPECT_STREQ(raised->injected_kind, "actuator_stuck");
   EXPECT_EQ(e.sim.output.mode, Mode::kSafeStop);
