@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "components/can_bus/can_database.hpp"
@@ -112,7 +113,7 @@ class VehicleLoop {
  private:
   VehicleLoop() = default;
   void begin_tick(std::int64_t now_ns) noexcept;
-  void try_start(const control_stack::GpsFrame& frame) noexcept;
+  void try_start(std::int64_t now_ns) noexcept;
   void fill_inputs(std::int64_t now_ns) noexcept;
   void apply(const supervisor::SupervisorOutput& out) noexcept;
   double extra_ms(LoopComponent c) const noexcept { return hooks_ ? hooks_->extra_solve_ms(c) : 0.0; }
@@ -130,6 +131,7 @@ class VehicleLoop {
   supervisor::SupervisorOutput output_{};
   TickReport report_{};
   std::array<std::uint32_t, vehicle_io::kMeasuredSignalCount> can_ids_{};
+  std::array<std::uint32_t, supervisor::kActuators> heartbeat_ids_{};
   std::array<std::uint64_t, vehicle_io::kMeasuredSignalCount> accepted_seen_{};
   std::array<std::uint64_t, 2> fixes_seen_{};
   std::array<std::uint64_t, 4> heartbeats_{};  // estimator, reference, controller, lowlevel
@@ -138,7 +140,6 @@ class VehicleLoop {
   std::int64_t last_estimator_ns_ = 0;
   std::int64_t pending_dt_ns_ = 0;
   std::uint64_t ticks_ = 0;
-  bool any_estimator_step_ = false;
   bool started_ = false;
   bool engaged_ = false;
   bool path_complete_ = false;
