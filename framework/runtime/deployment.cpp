@@ -46,6 +46,13 @@ DeploymentResult build(const config::LoadedDocument& loaded, const std::string& 
     d.realtime.lock_memory = rt["lock_memory"].as<bool>();
   }
 
+  auto section = [&doc](const char* key) {
+    return doc[key].IsDefined() ? doc[key] : YAML::Node(YAML::NodeType::Undefined);
+  };
+  d.io = section("io");
+  d.dds = section("dds");
+  d.mission = section("mission");
+
   const YAML::Node groups = doc["rate_groups"];
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const YAML::Node g = groups[i];

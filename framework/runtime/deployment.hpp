@@ -53,6 +53,12 @@ struct Deployment {
   std::vector<RateGroupSpec> rate_groups;
   std::vector<ComponentSpec> components;
   std::vector<ConnectionSpec> connections;
+  // Sections the runtime does not interpret, checked against the schema only: the vehicle's
+  // I/O, the DDS bindings and the mission (components/vehicle_graph parses them). Undefined
+  // when absent.
+  YAML::Node io;
+  YAML::Node dds;
+  YAML::Node mission;
 
   const RateGroupSpec* find_group(const std::string& name) const;
   const ComponentSpec* find_component(const std::string& name) const;

@@ -1,0 +1,41 @@
+#pragma once
+// The vehicle loop's state as DDS samples (schemas/*.idl). Plain copies into fixed-size
+// structs: nothing here allocates, so the converters run on the real-time thread.
+#include <cstdint>
+
+#include "components/vehicle/vehicle_loop.hpp"
+#include "framework/dds/topics.hpp"
+#include "framework/runtime/event.hpp"
+#include "framework/runtime/health.hpp"
+#include "supervisor/supervisor_event.hpp"
+
+namespace hitch::vehicle_graph {
+
+// Estimate, slips, their standard deviations and both receivers' status.
+hitch_msg_VehicleState vehicle_state_sample(const vehicle::VehicleLoop& loop, std::int64_t now_ns, std::uint32_t sample);
+
+// What was sent to the actuators this tick, the tracking errors the supervisor judged, and the
+// active set's solve times and status.
+hitch_msg_ControlCommand control_command_sample(const vehicle::VehicleLoop& loop, std::int64_t now_ns,
+                                                std::uint32_t sample);
+
+// Mode, the faults held (active, within their hold time, or latched) with the monitor that
+// raised each, and whether the vehicle is engaged (a tracking mode or a stop it drives).
+hitch_msg_SupervisorStatus supervisor_status_sample(const supervisor::SupervisorOutput& output, std::int64_t now_ns);
+
+// The plan of one body: the steering applied from this sample on and the input it planned for
+// the next sample (ControllerSet::shifted_plan), 0.2 s apart.
+hitch_msg_Plan plan_sample(const vehicle::VehicleLoop& loop, hitch_msg_PlanSource source, std::int64_t now_ns,
+                           std::uint32_t sample, double step_s);
+// The runtime's fallback when the controller misses its deadline: the plan shifted by one step.
+void shift_plan(hitch_msg_Plan& plan) noexcept;
+
+hitch_msg_HealthReport health_report_sample(const char* component, const rt::ComponentHealth& health,
+                                            std::int64_t period_ns, std::int64_t now_ns);
+
+// "deadline_overrun controller 123.4 ms" and the like, with a severity per kind.
+hitch_msg_Event runtime_event_sample(const rt::Event& event, const char* component_name);
+// "mode COOPERATIVE -> SAFE_STOP: gps_dropout (gps_monitor, tractor) value 0.31 threshold 0.25".
+hitch_msg_Event supervisor_event_sample(const supervisor::SupervisorEvent& event, std::int64_t now_ns);
+
+}  // namespace hitch::vehicle_graph
