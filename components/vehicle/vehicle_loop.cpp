@@ -361,10 +361,12 @@ void VehicleLoop::fill_inputs(std::int64_t now_ns) noexcept {
     }
   }
   in.operator_input = {};
-  in.operator_input.engage = started_ && !engaged_;
+  // Engaged from the first tick (hil-interface.md: "engaged at t = 0"); the commands stay
+  // disabled until the stack has started.
+  in.operator_input.engage = !engaged_;
   in.operator_input.nominal_mode = config_.supervisor.nominal_mode;
   in.operator_input.path_complete = path_complete_;
-  engaged_ = engaged_ || started_;
+  engaged_ = true;
 }
 
 void VehicleLoop::apply(const supervisor::SupervisorOutput& out) noexcept {

@@ -14,8 +14,9 @@
 // time or makes it crash (the scenario's solver_overrun and component_crash); on the vehicle
 // the hooks are null. After create() no call allocates, locks or throws.
 //
-// Until the first fixes of both antennas and a valid hitch angle have arrived the stack is not
-// started and the commands go out with Enable = 0 (the actuator nodes hold and brake).
+// The supervisor is engaged in its nominal mode on the first tick. Until the first fixes of
+// both antennas and a valid hitch angle have arrived the stack is not started and the
+// commands go out with Enable = 0 (the actuator nodes hold and brake).
 #include <array>
 #include <cstdint>
 #include <memory>

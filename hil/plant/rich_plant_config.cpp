@@ -30,6 +30,36 @@ RichPlantConfig rich_plant_config_from(const PlantSpec& spec, std::uint64_t seed
   config.slip.patches = spec.slip_patches;
   config.antennas.gps_sigma_m = spec.gps_sigma_m;
   config.seed = seed;
+  const PlantDetail& d = spec.detail;
+  auto& g = config.geometry;
+  g.rj1_behind_rear_axle_m = d.rj1_behind_rear_axle_m.value_or(g.rj1_behind_rear_axle_m);
+  g.drawbar_m = d.drawbar_m.value_or(g.drawbar_m);
+  g.rj2_to_trailer_axle_m = d.rj2_to_trailer_axle_m.value_or(g.rj2_to_trailer_axle_m);
+  g.rear_track_m = d.rear_track_m.value_or(g.rear_track_m);
+  for (HydraulicSteeringConfig* st : {&config.tractor_steering, &config.trailer_steering}) {
+    st->lag_s = d.steering_lag_s.value_or(st->lag_s);
+    st->dead_band_rad_per_s = d.steering_dead_band_rad_per_s.value_or(st->dead_band_rad_per_s);
+  }
+  if (d.tractor_rate_deg_s) config.tractor_steering.max_rate_rad_per_s = *d.tractor_rate_deg_s * kDegToRad;
+  if (d.trailer_rate_deg_s) config.trailer_steering.max_rate_rad_per_s = *d.trailer_rate_deg_s * kDegToRad;
+  auto& dr = config.drive;
+  dr.speed_at_full_valve_mps = d.speed_at_full_valve_mps.value_or(dr.speed_at_full_valve_mps);
+  dr.lag_s = d.drive_lag_s.value_or(dr.lag_s);
+  dr.acceleration_limit_mps2 = d.acceleration_limit_mps2.value_or(dr.acceleration_limit_mps2);
+  dr.brake_deceleration_mps2 = d.brake_deceleration_mps2.value_or(dr.brake_deceleration_mps2);
+  auto& sl = config.slip;
+  sl.ramp_m = d.slip_ramp_m.value_or(sl.ramp_m);
+  sl.undulation_amplitude = d.undulation_amplitude.value_or(sl.undulation_amplitude);
+  sl.undulation_wavelength_m = d.undulation_wavelength_m.value_or(sl.undulation_wavelength_m);
+  sl.mu_loss_per_mps = d.mu_loss_per_mps.value_or(sl.mu_loss_per_mps);
+  sl.side_slip_loss_per_mps = d.side_slip_loss_per_mps.value_or(sl.side_slip_loss_per_mps);
+  auto& se = config.sensors;
+  se.angle_noise_sigma_rad = d.angle_noise_sigma_rad.value_or(se.angle_noise_sigma_rad);
+  if (d.angle_resolution_deg) se.angle_resolution_rad = *d.angle_resolution_deg * kDegToRad;
+  se.wheel_radius_m = d.wheel_radius_m.value_or(se.wheel_radius_m);
+  se.encoder_ticks_per_rev = d.encoder_ticks_per_rev.value_or(se.encoder_ticks_per_rev);
+  config.antennas.latency_s = d.gps_latency_s.value_or(config.antennas.latency_s);
+  config.antennas.rate_hz = d.gps_rate_hz.value_or(config.antennas.rate_hz);
   return config;
 }
 

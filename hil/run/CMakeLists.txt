@@ -1,6 +1,12 @@
-# hitch_hil_run: `hitch hil run` v1, the paper plant in lockstep with the control stack.
+# hitch_hil_run: `hitch hil run`, the rich plant behind the PXI devices with the vehicle loop.
+set(hitch_dbc ${CMAKE_SOURCE_DIR}/schemas/hitch.dbc)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${hitch_dbc})
+file(READ ${hitch_dbc} HITCH_DBC_TEXT)
+configure_file(hitch_dbc.hpp.in ${CMAKE_BINARY_DIR}/generated/hil/run/hitch_dbc.hpp @ONLY)
+
 hitch_add_library(hitch_hil_run
   SOURCES hil_run.cpp run_summary.cpp trace_csv.cpp sha256_file.cpp fault_injector.cpp fault_judge.cpp
           vehicle_side.cpp run_recorder.cpp run_events.cpp
-  DEPS hitch_hil_scenario hitch_hil_plant hitch_control_stack hitch_supervisor hitch_hil_report nlohmann_json::nlohmann_json OpenSSL::Crypto
+  DEPS hitch_hil_scenario hitch_hil_plant hitch_hil_pxi hitch_vehicle hitch_control_stack hitch_supervisor
+       hitch_hil_report nlohmann_json::nlohmann_json OpenSSL::Crypto
   AGGREGATE)

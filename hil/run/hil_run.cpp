@@ -4,11 +4,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <thread>
 
-#include "hil/plant/paper_plant.hpp"
-#include "hil/plant/sensors.hpp"
+#include "components/can_bus/dbc_parser.hpp"
+#include "hil/run/hitch_dbc.hpp"
+#include "hil/plant/tractor_trailer_plant.hpp"
+#include "hil/pxi/pxi_faults.hpp"
+#include "hil/pxi/pxi_hil.hpp"
 #include "hil/report/path_csv.hpp"
 #include "hil/run/fault_injector.hpp"
 #include "hil/run/fault_judge.hpp"
@@ -22,61 +26,99 @@
 namespace hitch::hil {
 namespace {
 
-// Lockstep rates, in 10 ms plant ticks.
 constexpr double kTick_s = 0.01;
+constexpr std::int64_t kTick_ns = 10'000'000;
 constexpr int kGpsTicks = 5;       // 20 Hz
 constexpr int kControlTicks = 20;  // 5 Hz, paper section 4
 constexpr double kMovingMps = 0.05;  // spec: "moved faster than 0.05 m/s"
 constexpr double kAfterStop_s = 5.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The start pose: both bodies on the path (shifted sideways and turned by `initial`), the
-// trailer straight behind the tractor (hitch angle zero): the trailer centre at the path's
-// start and the tractor's rear axle l + L_i = 2.4 m ahead of it, consistent with beta = 0.
-PlantState initial_state(const reference::Path& path, const Scenario& s, const PlantConfig& config) {
-  const double behind_m = config.geometry.drawbar_length_m + config.geometry.trailer_length_m;
+struct StartPose {
+  double x_t_m = 0.0;
+  double y_t_m = 0.0;
+  double theta_rad = 0.0;
+};
+
+// Both bodies on the path (shifted sideways and turned by `initial`), the trailer straight
+// behind the tractor: its axle at the path's start, the tractor's rear axle RJ1 + drawbar +
+// RJ2-to-axle ahead of it (beta = 0).
+StartPose start_pose(const reference::Path& path, const Scenario& s, const RichPlantConfig& plant) {
+  const auto& g = plant.geometry;
+  const double behind_m = g.rj1_behind_rear_axle_m + g.drawbar_m + g.rj2_to_trailer_axle_m;
   const auto start = path.at(behind_m);
-  const double heading = start.heading_rad + s.initial_heading_offset_deg * std::numbers::pi / 180.0;
-  const double x = start.x_m - std::sin(start.heading_rad) * s.initial_lateral_offset_m;
-  const double y = start.y_m + std::cos(start.heading_rad) * s.initial_lateral_offset_m;
-  PlantState state;
-  state.pose << x, y, heading, x - behind_m * std::cos(heading), y - behind_m * std::sin(heading), heading;
-  return state;
+  StartPose pose;
+  pose.theta_rad = start.heading_rad + s.initial_heading_offset_deg * std::numbers::pi / 180.0;
+  pose.x_t_m = start.x_m - std::sin(start.heading_rad) * s.initial_lateral_offset_m;
+  pose.y_t_m = start.y_m + std::cos(start.heading_rad) * s.initial_lateral_offset_m;
+  return pose;
 }
 
 double yaw_error_rad(double estimate, double truth) { return std::remainder(estimate - truth, 2.0 * std::numbers::pi); }
 
-TraceRow trace_row(double t_s, const char* mode, const PlantState& truth, const control_stack::ControlStack& stack,
-                   const AngleAndSpeedReading& measured, const ActuatorCommand& acting, const reference::Path& path) {
+// What the vehicle side reports for the trace; NaN for an external vehicle.
+struct VehicleView {
+  const vehicle::VehicleLoop* loop = nullptr;
+  const char* mode = "IDLE";
+};
+
+TraceRow trace_row(double t_s, const VehicleView& v, const PlantState& truth, const PlantInputs& acting,
+                   const reference::Path& path) {
   TraceRow row;
   row.t_s = t_s;
-  row.mode = mode;
-  const auto& est = stack.estimate();
-  for (int i = 0; i < 6; ++i) {
-    row.true_pose[i] = truth.pose(i);
-    row.est_pose[i] = est.pose(i);
-  }
-  row.est_mu = est.mu;
-  row.est_kappa = est.kappa;
-  row.est_eta = est.eta;
+  row.mode = v.mode;
+  for (int i = 0; i < 6; ++i) row.true_pose[i] = truth.pose(i);
   row.true_mu = truth.mu;
   row.true_kappa = truth.kappa;
   row.true_eta = truth.eta;
-  row.v_mps = measured.speed_mps;
-  row.beta_rad = measured.hitch_angle_rad;
-  row.cmd_delta_t_rad = acting.delta_t_rad;
-  row.cmd_delta_i_rad = acting.delta_i_rad;
-  row.delta_t_rad = measured.delta_t_rad;
-  row.delta_i_rad = measured.delta_i_rad;
-  row.ref_delta_t_rad = stack.steering_references().tractor_rad;
-  row.ref_delta_i_rad = stack.steering_references().trailer_rad;
+  row.cmd_delta_t_rad = acting.tractor_steer_ref_rad;
+  row.cmd_delta_i_rad = acting.trailer_steer_ref_rad;
+  if (v.loop != nullptr) {
+    const auto& stack = v.loop->stack();
+    const auto& est = stack.estimate();
+    for (int i = 0; i < 6; ++i) row.est_pose[i] = est.pose(i);
+    row.est_mu = est.mu;
+    row.est_kappa = est.kappa;
+    row.est_eta = est.eta;
+    const auto& measured = v.loop->supervisor_inputs().measured;
+    row.v_mps = measured.speed_mps;
+    row.beta_rad = measured.hitch_angle_rad;
+    row.delta_t_rad = measured.tractor_steering_rad;
+    row.delta_i_rad = measured.trailer_steering_rad;
+    row.ref_delta_t_rad = stack.steering_references().tractor_rad;
+    row.ref_delta_i_rad = stack.steering_references().trailer_rad;
+    row.solve_status = ocp::to_string(stack.steering_references().status);
+  } else {
+    for (double& e : row.est_pose) e = kNaN;
+    row.est_mu = row.est_kappa = row.est_eta = kNaN;
+    row.v_mps = row.beta_rad = row.delta_t_rad = row.delta_i_rad = kNaN;
+    row.ref_delta_t_rad = row.ref_delta_i_rad = kNaN;
+    row.solve_status = "external";
+  }
   const auto tractor = path.closest(truth.pose(0), truth.pose(1));
   const auto trailer = path.closest(truth.pose(3), truth.pose(4));
   row.error_tractor_m = tractor.distance_m;
   row.error_trailer_m = trailer.distance_m;
   row.segment_tractor = reference::to_string(tractor.point.kind);
   row.segment_trailer = reference::to_string(trailer.point.kind);
-  row.solve_status = ocp::to_string(stack.steering_references().status);
   return row;
+}
+
+// The stable names an external vehicle connects to: OUT/gps-tractor, OUT/gps-trailer.
+bool link_serial_lines(const std::string& out_dir, const pxi::PxiHil& hil, std::string& error) {
+  const std::pair<const char*, pxi::GpsAntenna> links[] = {{"gps-tractor", pxi::GpsAntenna::kTractor},
+                                                            {"gps-trailer", pxi::GpsAntenna::kTrailer}};
+  for (const auto& [name, antenna] : links) {
+    const std::filesystem::path link = std::filesystem::path(out_dir) / name;
+    std::error_code ec;
+    std::filesystem::remove(link, ec);
+    std::filesystem::create_symlink(hil.serial_path(antenna), link, ec);
+    if (ec) {
+      error = "cannot link " + link.string() + " to " + hil.serial_path(antenna) + ": " + ec.message();
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -90,24 +132,59 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     outcome.error = "cannot create " + options.out_dir + ": " + ec.message();
     return outcome;
   }
+  if (options.external_vehicle && !options.realtime) {
+    outcome.error = "an external vehicle needs --realtime";
+    return outcome;
+  }
   const std::uint64_t seed = options.seed.value_or(scenario.seed);
   const reference::Path path(scenario.path_start, scenario.segments);
   std::string error;
-  auto vehicle = VehicleSide::create(path, scenario, error);
-  if (!vehicle) {
-    outcome.error = error;
+  can_bus::CanDatabase database;
+  if (const auto parsed = can_bus::parse_dbc(kHitchDbc, database); !parsed.ok) {
+    outcome.error = "schemas/hitch.dbc:" + std::to_string(parsed.line) + ": " + parsed.message;
+    return outcome;
+  }
+  const RichPlantConfig plant_config = rich_plant_config_from(scenario.plant, seed);
+  if (const char* problem = validate(plant_config); *problem != '\0') {
+    outcome.error = std::string("plant: ") + problem;
     return outcome;
   }
   if (!write_path_csv(options.out_dir, path, error)) {
     outcome.error = error;
     return outcome;
   }
-  PlantConfig plant_config;
-  PaperPlant plant(plant_config, scenario.plant, initial_state(path, scenario, plant_config));
-  SensorConfig sensor_config;
-  sensor_config.gps_sigma_m = scenario.plant.gps_sigma_m;
-  Sensors sensors(sensor_config, seed);
-  FaultInjector faults(scenario.faults, seed);
+  const StartPose pose = start_pose(path, scenario, plant_config);
+  TractorTrailerPlant plant(plant_config, pose.x_t_m, pose.y_t_m, pose.theta_rad);
+  auto pxi_config = pxi::pxi_config_from(
+      plant_config, options.realtime ? pxi::PxiTransport::kRealTime : pxi::PxiTransport::kLockstep, options.out_dir);
+  if (options.realtime) pxi_config.broker_socket_path = options.out_dir + "/can.sock";
+  auto hil = pxi::PxiHil::create(database, pxi_config, error);
+  if (!hil) {
+    outcome.error = "pxi: " + error;
+    return outcome;
+  }
+  pxi::PxiFaults io_faults;
+  if (error = io_faults.configure(scenario.faults, database); !error.empty()) {
+    outcome.error = scenario.file + ": " + error;
+    return outcome;
+  }
+  FaultInjector faults(scenario.faults);
+  FaultHooks hooks(faults);
+  std::unique_ptr<vehicle::VehicleLoop> vehicle;
+  if (!options.external_vehicle) {
+    vehicle::VehicleLoopConfig loop_config;
+    if (vehicle_loop_config_for(scenario, plant_config, *hil, pxi_config, loop_config, error)) {
+      vehicle = vehicle::VehicleLoop::create(path, loop_config, database, hil->vehicle_transport(), error);
+    }
+    if (!vehicle) {
+      outcome.error = error;
+      return outcome;
+    }
+    vehicle->set_hooks(&hooks);
+  } else if (!link_serial_lines(options.out_dir, *hil, error)) {
+    outcome.error = error;
+    return outcome;
+  }
   FaultJudge judge(scenario.faults, JudgeTiming{kControlTicks * kTick_s, kGpsTicks * kTick_s, kTick_s,
                                                 kSolverDeadlineMs, kEstimatorDeadlineMs});
 
@@ -130,58 +207,82 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   double sum_sq_yaw_t = 0.0;
   double sum_sq_yaw_i = 0.0;
   std::size_t yaw_samples = 0;
-  std::optional<long> stopped_tick;
-  long tick = 0;
-  for (; tick <= limit_ticks; ++tick) {
+  long stopped_tick = -1;  // the control tick the end condition began at
+  std::array<bool, kGraphComponents> missed{};
+  const supervisor::SupervisorOutput idle_output{};
+  if (options.on_ready) options.on_ready(options.out_dir);
+  const auto clock_start = std::chrono::steady_clock::now();
+  for (long tick = 0; tick <= limit_ticks; ++tick) {
     const double t_s = static_cast<double>(tick) * kTick_s;
-    if (options.realtime) std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t_s));
+    const std::int64_t now_ns = tick * kTick_ns;
+    if (options.realtime) std::this_thread::sleep_until(clock_start + std::chrono::nanoseconds(now_ns));
     faults.begin_tick(t_s);
-    const auto measured = sensors.angles_and_speed(plant.state());
-    vehicle->sense(faults.sensors(measured), faults.crashed(GraphComponent::kLowlevel));
-    if (tick % kGpsTicks == 0) {
-      const auto delivery = faults.gps(sensors.gps(plant.state()), plant.state());
-      const auto wall_before = std::chrono::steady_clock::now();
-      const bool updated = vehicle->gps(t_s, delivery, faults.solve_extra_ms(GraphComponent::kEstimator),
-                                        faults.crashed(GraphComponent::kEstimator), kGpsTicks * kTick_s);
-      if (updated) recorder.estimator_solve(wall_before, faults.solve_extra_ms(GraphComponent::kEstimator) > kEstimatorDeadlineMs);
-      recorder.vehicle_notices(vehicle->stack(), t_s, judge);
+    faults.hold_at_onset(plant.paper_view());
+    io_faults.apply(t_s, now_ns, *hil, plant);
+    hil->sense(now_ns, plant);
+    if (vehicle) {
+      if (options.realtime) {
+        vehicle->tick(now_ns);
+      } else {
+        vehicle->tick_lockstep(now_ns, hil->gps_lines_written(pxi::GpsAntenna::kTractor),
+                               hil->gps_lines_written(pxi::GpsAntenna::kTrailer));
+      }
+      const auto& r = vehicle->report();
+      if (r.estimator_updated || r.estimator_missed_deadline) {
+        recorder.estimator_solve(r.estimator_wall_ns, r.estimator_updated, r.estimator_missed_deadline);
+      }
+      if (r.estimator_updated || tick % kGpsTicks == 0) recorder.vehicle_notices(vehicle->stack(), t_s, judge);
+      for (int c = 0; c < kGraphComponents; ++c) missed[static_cast<std::size_t>(c)] = r.missed_deadline[static_cast<std::size_t>(c)];
+      missed[static_cast<std::size_t>(GraphComponent::kEstimator)] = r.estimator_missed_deadline;
+      if (r.solved) recorder.solves(vehicle->stack().controllers(), missed);
+      supervisor_log.drain(vehicle->supervisor(), record);
     }
-    ControlTickResult control;
-    const bool control_tick = tick % kControlTicks == 0;
-    if (control_tick) {
-      control = vehicle->control(faults);  // with held references (safe stop) no solve runs
-      if (control.solved) recorder.solves(vehicle->stack().controllers(), control);
+    const PlantInputs acting = hil->actuate(now_ns, plant);
+    const PlantState truth = plant.paper_view();
+    ActuatorCommand sent;
+    if (vehicle) {
+      sent.delta_t_rad = vehicle->report().sent.tractor_steer_rad;
+      sent.delta_i_rad = vehicle->report().sent.trailer_steer_rad;
+    } else {
+      sent.delta_t_rad = acting.tractor_steer_ref_rad;
+      sent.delta_i_rad = acting.trailer_steer_ref_rad;
     }
-    const ActuatorCommand sent = vehicle->supervise(t_s, faults.can());
-    supervisor_log.drain(vehicle->supervisor(), record);
-    const ActuatorCommand acting = faults.actuators(sent, plant.state());
-    judge.observe_tick(t_s, faults, plant.state(), sent, control.missed_deadline);
-    const auto& truth = plant.state();
+    judge.observe_tick(t_s, faults, truth, sent, missed);
     const double ground_speed_mps = truth.mu * truth.speed_mps;
-    recorder.observe_stop(vehicle->output(), t_s, ground_speed_mps, truth.odometer_m);
-    record.observe_command(acting.delta_t_rad, acting.delta_i_rad);
+    const auto& output = vehicle ? vehicle->output() : idle_output;
+    recorder.observe_stop(output, t_s, ground_speed_mps, truth.odometer_m);
+    record.observe_command(acting.tractor_steer_ref_rad, acting.trailer_steer_ref_rad);
 
-    if (control_tick) {
-      const char* mode = supervisor::to_string(vehicle->output().mode);
-      const bool tracking = supervisor::is_tracking(vehicle->output().mode);
+    if (tick % kControlTicks == 0) {
+      const VehicleView view{vehicle.get(), supervisor::to_string(output.mode)};
+      const bool tracking = vehicle ? supervisor::is_tracking(output.mode) : ground_speed_mps > kMovingMps;
       const auto tractor_closest = path.closest(truth.pose(0), truth.pose(1));
       const auto trailer_closest = path.closest(truth.pose(3), truth.pose(4));
       if (tracking && t_s >= scenario.settle_s) {
         record.tractor.add(tractor_closest.distance_m, tractor_closest.point.kind);
         record.trailer.add(trailer_closest.distance_m, trailer_closest.point.kind);
-        const auto& est = vehicle->stack().estimate();
-        const double et = yaw_error_rad(est.pose(2), truth.pose(2));
-        const double ei = yaw_error_rad(est.pose(5), truth.pose(5));
-        sum_sq_yaw_t += et * et;
-        sum_sq_yaw_i += ei * ei;
-        ++yaw_samples;
+        record.slip_true_final = {truth.mu, truth.kappa, truth.eta};
+        if (vehicle) {
+          const auto& est = vehicle->stack().estimate();
+          record.slip_final = {est.mu, est.kappa, est.eta};
+          const double et = yaw_error_rad(est.pose(2), truth.pose(2));
+          const double ei = yaw_error_rad(est.pose(5), truth.pose(5));
+          sum_sq_yaw_t += et * et;
+          sum_sq_yaw_i += ei * ei;
+          ++yaw_samples;
+        }
       }
       record.observe_corridor(tractor_closest.distance_m, trailer_closest.distance_m,
                               std::abs(ground_speed_mps) > kMovingMps, scenario.corridor_m);
-      trace.write(trace_row(t_s, mode, truth, vehicle->stack(), measured, acting, path));
+      trace.write(trace_row(t_s, view, truth, acting, path));
       record.sim_time_s = t_s;
-      if (vehicle->output().mode == supervisor::Mode::kStopped && !stopped_tick) stopped_tick = tick;
-      if (!scenario.duration_s && stopped_tick && static_cast<double>(tick - *stopped_tick) * kTick_s >= kAfterStop_s) {
+      // The end: STOPPED (an external vehicle: at rest at the path's end) for 5 s.
+      const bool stopped = vehicle ? output.mode == supervisor::Mode::kStopped
+                                   : std::abs(ground_speed_mps) < kMovingMps &&
+                                         tractor_closest.point.s_m >= path.length_m() - 0.5;
+      if (stopped && stopped_tick < 0) stopped_tick = tick;
+      if (!stopped) stopped_tick = -1;
+      if (!scenario.duration_s && stopped_tick >= 0 && static_cast<double>(tick - stopped_tick) * kTick_s >= kAfterStop_s) {
         break;
       }
     }
@@ -191,15 +292,23 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     outcome.error = "writing " + trace_path + " failed";
     return outcome;
   }
+  if (!hil->close(error)) {
+    outcome.error = "pxi logs: " + error;
+    return outcome;
+  }
 
-  const auto& truth = plant.state();
-  const auto& est = vehicle->stack().estimate();
+  const PlantState truth = plant.paper_view();
   record.completed = true;
-  record.final_mode = supervisor::to_string(vehicle->output().mode);
+  record.final_mode = vehicle ? supervisor::to_string(vehicle->output().mode) : "IDLE";
   record.yaw_rms_deg_tractor = yaw_samples ? std::sqrt(sum_sq_yaw_t / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
   record.yaw_rms_deg_trailer = yaw_samples ? std::sqrt(sum_sq_yaw_i / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
-  record.slip_final = {est.mu, est.kappa, est.eta};
-  record.slip_true_final = {truth.mu, truth.kappa, truth.eta};
+  if (yaw_samples == 0) {  // never tracked: the end of the run
+    if (vehicle) {
+      const auto& est = vehicle->stack().estimate();
+      record.slip_final = {est.mu, est.kappa, est.eta};
+    }
+    record.slip_true_final = {truth.mu, truth.kappa, truth.eta};
+  }
   record.faults = judge.judge(faults, supervisor_log.events(), record.modes, record.sim_time_s);
   recorder.finish_stop(record.sim_time_s);
   const auto digest = sha256_file(trace_path);

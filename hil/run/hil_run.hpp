@@ -1,8 +1,15 @@
 #pragma once
-// `hitch hil run`, v1 (specs/hil-interface.md): the paper plant in lockstep with the control
-// stack, one run from a scenario, writing summary.json, trace.csv and events.jsonl into a folder.
-// Lockstep: the loop advances simulated time in 10 ms ticks; nothing in it reads a wall clock
-// except the solver-time and wall_time_s measurements, which never reach trace.csv.
+// `hitch hil run` (specs/hil-interface.md, docs/hil.md): the rich tractor-drawbar-trailer plant
+// behind the PXI devices (serial RTK receivers on pseudo-terminals, CAN nodes), the vehicle
+// loop (components/vehicle) talking to them through hitch's own drivers, the scenario's faults
+// and the judge; summary.json, trace.csv, events.jsonl, can.log and the two .nmea files.
+// Modes:
+//  - lockstep (default): simulated time in 10 ms ticks, the CAN bus in process, deterministic;
+//    nothing reads a wall clock except the solver-time and wall_time_s statistics;
+//  - realtime: the same loop paced by the wall clock, CAN through a broker on OUT/can.sock;
+//  - realtime with an external vehicle: the HIL alone; the vehicle is another process that
+//    connects to OUT/can.sock and the receivers' lines OUT/gps-tractor, OUT/gps-trailer.
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -13,7 +20,11 @@ namespace hitch::hil {
 struct RunOptions {
   std::string out_dir;
   std::optional<std::uint64_t> seed;  // overrides the scenario's
-  bool realtime = false;              // pace simulated time to the wall clock
+  bool realtime = false;              // wall clock, CAN broker on out_dir/can.sock
+  bool external_vehicle = false;      // realtime only: no vehicle loop in this process
+  // Called once the devices exist (external vehicle: the socket and the symlinks), before the
+  // first tick.
+  std::function<void(const std::string& out_dir)> on_ready;
 };
 
 struct RunOutcome {

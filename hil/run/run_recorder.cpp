@@ -27,20 +27,19 @@ SolverTimes& RunRecorder::solver(const char* component) {
   return record_.solvers.back();
 }
 
-void RunRecorder::estimator_solve(std::chrono::steady_clock::time_point wall_before, bool missed_deadline) {
-  const auto elapsed = std::chrono::steady_clock::now() - wall_before;
+void RunRecorder::estimator_solve(std::int64_t wall_ns, bool updated, bool missed_deadline) {
   auto& s = solver("estimator");
-  s.solve_us.push_back(std::chrono::duration<double, std::micro>(elapsed).count());
+  if (updated) s.solve_us.push_back(static_cast<double>(wall_ns) * 1e-3);
   if (missed_deadline) ++s.deadline_misses;
 }
 
-void RunRecorder::solves(const control_stack::ControllerSet& set, const ControlTickResult& control) {
+void RunRecorder::solves(const control_stack::ControllerSet& set, const std::array<bool, kGraphComponents>& missed_deadline) {
   for (int i = 0; i < set.component_count(); ++i) {
     const char* name = set.component_name(i);
     auto& s = solver(name);
     s.solve_us.push_back(static_cast<double>(set.last_solve_ns(i)) * 1e-3);
     const auto c = component_from_string(name);
-    if (c && control.missed_deadline[static_cast<std::size_t>(*c)]) ++s.deadline_misses;
+    if (c && missed_deadline[static_cast<std::size_t>(*c)]) ++s.deadline_misses;
   }
 }
 

@@ -3,7 +3,8 @@
 // simulated deadline misses, the vehicle side's rejections (for the faults that are only
 // reported when noticed), the newest safe stop judged on the plant's truth, and the
 // supervisor's events with the mode transitions they carry.
-#include <chrono>
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "components/control_stack/control_stack.hpp"
@@ -18,8 +19,10 @@ class RunRecorder {
  public:
   RunRecorder(RunRecord& record, std::size_t expected_samples);
 
-  void estimator_solve(std::chrono::steady_clock::time_point wall_before, bool missed_deadline);
-  void solves(const control_stack::ControllerSet& set, const ControlTickResult& control);
+  // An estimator step: its wall time when it ran (updated), a deadline miss when discarded.
+  void estimator_solve(std::int64_t wall_ns, bool updated, bool missed_deadline);
+  // A control sample's solves; missed_deadline indexed by GraphComponent.
+  void solves(const control_stack::ControllerSet& set, const std::array<bool, kGraphComponents>& missed_deadline);
   void vehicle_notices(const control_stack::ControlStack& stack, double t_s, FaultJudge& judge);
   void observe_stop(const supervisor::SupervisorOutput& out, double t_s, double ground_speed_mps, double odometer_m);
   void finish_stop(double run_end_s);

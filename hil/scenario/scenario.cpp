@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "components/reference/paper_path.hpp"
+#include "supervisor/supervisor_config_loader.hpp"
 #include "framework/config/schema_validator.hpp"
 #include "hil/scenario/fault_reader.hpp"
 #include "hil/scenario/scenario_schema.hpp"
@@ -60,6 +61,14 @@ class ScenarioReader {
     read_plant(s);
     if (const YAML::Node supervisor = root_["supervisor"]; is_map(supervisor)) {
       s.corridor_m = number_or(supervisor, "corridor_m", 1.0);
+      if (const YAML::Node config = supervisor["config"]; config.IsDefined()) {
+        supervisor::SupervisorConfig checked;
+        std::string error;
+        if (!supervisor::load_supervisor_config_node(config, file_, checked, error)) {
+          fail(config, "supervisor.config", error);
+        }
+        s.supervisor_config = config;
+      }
     }
     read_faults(root_["faults"], file_, s.controller, s.faults, errors_);
     if (s.duration_s && s.settle_s >= *s.duration_s) {
@@ -158,6 +167,7 @@ class ScenarioReader {
     s.plant.kappa = number_or(plant, "kappa", 0.9);
     s.plant.eta = number_or(plant, "eta", 0.9);
     s.plant.gps_sigma_m = number_or(plant, "gps_sigma_m", 0.02);
+    read_plant_detail(plant, s.plant.detail);
     const YAML::Node patches = plant["slip_patches"];
     if (!is_sequence(patches)) return;
     for (std::size_t i = 0; i < patches.size(); ++i) {
@@ -177,6 +187,51 @@ class ScenarioReader {
         }
       }
       s.plant.slip_patches.push_back(patch);
+    }
+  }
+
+  // The schema has checked types and ranges; here only what it cannot say.
+  void read_plant_detail(const YAML::Node& plant, PlantDetail& d) {
+    if (const YAML::Node g = plant["geometry"]; is_map(g)) {
+      d.rj1_behind_rear_axle_m = optional_number(g, "rj1_behind_rear_axle_m");
+      d.drawbar_m = optional_number(g, "drawbar_m");
+      d.rj2_to_trailer_axle_m = optional_number(g, "rj2_to_trailer_axle_m");
+      d.rear_track_m = optional_number(g, "rear_track_m");
+    }
+    if (const YAML::Node st = plant["steering"]; is_map(st)) {
+      d.steering_lag_s = optional_number(st, "lag_s");
+      d.steering_dead_band_rad_per_s = optional_number(st, "dead_band_rad_per_s");
+      d.tractor_rate_deg_s = optional_number(st, "tractor_rate_deg_s");
+      d.trailer_rate_deg_s = optional_number(st, "trailer_rate_deg_s");
+    }
+    if (const YAML::Node dr = plant["drive"]; is_map(dr)) {
+      d.speed_at_full_valve_mps = optional_number(dr, "speed_at_full_valve_mps");
+      d.drive_lag_s = optional_number(dr, "lag_s");
+      d.acceleration_limit_mps2 = optional_number(dr, "acceleration_limit_mps2");
+      d.brake_deceleration_mps2 = optional_number(dr, "brake_deceleration_mps2");
+    }
+    d.slip_ramp_m = optional_number(plant, "slip_ramp_m");
+    if (const YAML::Node u = plant["slip_undulation"]; is_map(u)) {
+      d.undulation_amplitude = optional_number(u, "amplitude");
+      d.undulation_wavelength_m = optional_number(u, "wavelength_m");
+    }
+    if (const YAML::Node l = plant["slip_loss_per_mps"]; is_map(l)) {
+      d.mu_loss_per_mps = optional_number(l, "mu");
+      d.side_slip_loss_per_mps = optional_number(l, "side");
+    }
+    if (const YAML::Node se = plant["sensors"]; is_map(se)) {
+      d.angle_noise_sigma_rad = optional_number(se, "angle_noise_sigma_rad");
+      d.angle_resolution_deg = optional_number(se, "angle_resolution_deg");
+      d.wheel_radius_m = optional_number(se, "wheel_radius_m");
+      if (se["encoder_ticks_per_rev"].IsDefined()) d.encoder_ticks_per_rev = se["encoder_ticks_per_rev"].as<std::uint32_t>();
+    }
+    if (const YAML::Node gp = plant["gps"]; is_map(gp)) {
+      d.gps_latency_s = optional_number(gp, "latency_s");
+      d.gps_rate_hz = optional_number(gp, "rate_hz");
+      // The receivers write each epoch's sentences after the latency and before the next epoch.
+      if (d.gps_latency_s && d.gps_rate_hz && *d.gps_latency_s * *d.gps_rate_hz >= 1.0) {
+        fail(gp["latency_s"], "plant.gps.latency_s", "must be shorter than one period of rate_hz");
+      }
     }
   }
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "components/reference/path.hpp"
 #include "components/reference/tracking_reference.hpp"
 #include "hil/scenario/fault_spec.hpp"
@@ -28,12 +30,26 @@ struct SlipPatch {
   std::optional<double> eta;
 };
 
+// The rich plant's parameters a scenario may set (docs/pxi.md, `plant:`); an absent key keeps
+// hil::RichPlantConfig's default.
+struct PlantDetail {
+  std::optional<double> rj1_behind_rear_axle_m, drawbar_m, rj2_to_trailer_axle_m, rear_track_m;  // geometry
+  std::optional<double> steering_lag_s, steering_dead_band_rad_per_s, tractor_rate_deg_s, trailer_rate_deg_s;
+  std::optional<double> speed_at_full_valve_mps, drive_lag_s, acceleration_limit_mps2, brake_deceleration_mps2;
+  std::optional<double> slip_ramp_m, undulation_amplitude, undulation_wavelength_m;
+  std::optional<double> mu_loss_per_mps, side_slip_loss_per_mps;
+  std::optional<double> angle_noise_sigma_rad, angle_resolution_deg, wheel_radius_m;
+  std::optional<std::uint32_t> encoder_ticks_per_rev;
+  std::optional<double> gps_latency_s, gps_rate_hz;
+};
+
 struct PlantSpec {
   double mu = 0.9;
   double kappa = 0.9;
   double eta = 0.9;
   std::vector<SlipPatch> slip_patches;
   double gps_sigma_m = 0.02;
+  PlantDetail detail;
 };
 
 struct Scenario {
@@ -51,6 +67,9 @@ struct Scenario {
   double initial_heading_offset_deg = 0.0;
   PlantSpec plant;
   double corridor_m = 1.0;
+  // supervisor.config: the supervisor's own settings, checked against its schema when loaded
+  // and applied over the HIL's defaults by the run (hil/run/vehicle_side.hpp). Null if absent.
+  YAML::Node supervisor_config;
   std::vector<FaultSpec> faults;  // in the scenario's order
 };
 

@@ -217,15 +217,17 @@ TEST(FaultRunTest, PermanentNanSpeedStillStopsThePlantInTime) {
   EXPECT_LE(safety["standstill_at_s"].get<double>() - safety["stop_requested_at_s"].get<double>(), 1.0 / 0.5 + 2.0);
 }
 
-TEST(FaultRunTest, StuckTrailerSteeringIsDetectedWithinOneSecondOfTheCommandMoving) {
+// The trailer's steering ECU reports its own fault (ActuatorState 4, NodeState 3): the stop
+// comes before the command has moved away from the stuck position, within 0.2 s of the fault.
+TEST(FaultRunTest, StuckTrailerSteeringIsReportedByItsEcuAndStopsBeforeTheCommandMoves) {
   const auto run = run_yaml("stuck-actuator", std::string(kCurve) + "duration_s: 16\nfaults:\n"
                                                "  - {kind: actuator_stuck, at_s: 4, actuator: trailer_steering}\n");
   const auto& f = only_fault(run);
-  ASSERT_TRUE(f["detection_required"].get<bool>()) << f.dump();
   ASSERT_FALSE(f["detected_at_s"].is_null()) << f.dump();
-  EXPECT_LE(f["detected_at_s"].get<double>(), f["budget_from_s"].get<double>() + 1.0);
+  EXPECT_LE(latency_s(f), 0.2);
   EXPECT_EQ(f["detected_by"], "actuator_monitor");
   EXPECT_EQ(f["response"], "SAFE_STOP");
+  EXPECT_FALSE(f["missed"].get<bool>());
 }
 
 TEST(FaultRunTest, EstimatorCrashIsDetectedWithinItsPeriodPlusTwoTenths) {

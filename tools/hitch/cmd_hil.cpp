@@ -1,10 +1,13 @@
-// `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime] [--no-plots]`
-// (specs/hil-interface.md): one HIL run, then its PNG plots (hil/report) unless --no-plots.
+// `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime [--vehicle external]] [--no-plots]`
+// (specs/hil-interface.md, docs/hil.md): one HIL run, then its PNG plots (hil/report) unless
+// --no-plots. With --vehicle external the HIL runs alone on the wall clock and prints
+// `hil ready: OUT` once OUT/can.sock, OUT/gps-tractor and OUT/gps-trailer exist.
 // Exit 0 when the run completed (an unsafe run is data, not an error), 2 with
 // file:line: key: message for an invalid scenario, 1 when hitch itself failed (a plot that
 // cannot be drawn included: the run's files are written before).
 #include <fmt/core.h>
 
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,6 +24,7 @@ struct HilRunArguments {
   std::string out;
   std::optional<std::uint64_t> seed;
   bool realtime = false;
+  std::string vehicle = "internal";
   bool no_plots = false;
 };
 
@@ -34,6 +38,17 @@ int run(const HilRunArguments& args) {
   options.out_dir = args.out;
   options.seed = args.seed;
   options.realtime = args.realtime;
+  options.external_vehicle = args.vehicle == "external";
+  if (options.external_vehicle && !options.realtime) {
+    fmt::print(stderr, "hitch hil run: --vehicle external needs --realtime\n");
+    return 2;
+  }
+  if (options.realtime) {
+    options.on_ready = [](const std::string& out) {
+      fmt::print("hil ready: {}\n", out);
+      std::fflush(stdout);
+    };
+  }
   const auto outcome = hitch::hil::run_scenario(*loaded.scenario, options);
   if (!outcome.completed) {
     fmt::print(stderr, "hitch hil run: {}\n", outcome.error);
@@ -58,7 +73,9 @@ const bool registered = hitch::cli::register_command(
       run_cmd->add_option("--scenario", args->scenario, "Scenario file (YAML)")->required();
       run_cmd->add_option("--out", args->out, "Output folder (created if needed)")->required();
       run_cmd->add_option("--seed", args->seed, "Overrides the scenario's seed");
-      run_cmd->add_flag("--realtime", args->realtime, "Pace simulated time to the wall clock");
+      run_cmd->add_flag("--realtime", args->realtime, "Wall clock; CAN through a broker on OUT/can.sock");
+      run_cmd->add_option("--vehicle", args->vehicle, "internal (the vehicle loop in this process) or external")
+          ->check(CLI::IsMember({"internal", "external"}));
       run_cmd->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
       run_cmd->callback([args] { hitch::cli::set_exit_code(run(*args)); });
     });
