@@ -1,5 +1,6 @@
 #include "components/control_stack/control_stack.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -68,8 +69,9 @@ lowlevel::SpeedCascadeConfig default_speed_cascade(double sample_s) {
 
 std::unique_ptr<ControlStack> ControlStack::create(const reference::Path& path, const ControlStackConfig& config,
                                                    std::string& error) {
-  if (!(config.planned_speed_mps > 0.0) || !(config.lowlevel_sample_s > 0.0) || !(config.speed_filter_s > 0.0)) {
-    error = "planned speed, low-level sample time and speed filter must be positive";
+  if (!(config.planned_speed_mps > 0.0) || !(config.lowlevel_sample_s > 0.0) || !(config.speed_filter_s > 0.0) ||
+      !(config.min_planning_speed_mps >= 0.0) || !std::isfinite(config.min_planning_speed_mps)) {
+    error = "planned speed, low-level sample time and speed filter must be positive, the minimum planning speed finite and not negative";
     return nullptr;
   }
   if (!(config.initial_slip > config.estimator.slip_min && config.initial_slip < config.estimator.slip_max) ||
@@ -116,9 +118,13 @@ nmhe::NmheStatus ControlStack::start(const GpsFrame& fix, const SensorChannels& 
   }
   const auto closest = path_.closest(fix.tractor->x_m, fix.tractor->y_m);
   const double tractor_yaw = closest.point.heading_rad;
+  // The trailer's yaw in the estimator's sense: its body heading for eq. (1), its track heading
+  // chi = tractor yaw - beta + eta delta_i behind a drawbar.
+  const double trailer_yaw = tractor_yaw - *accepted.hitch_angle_rad +
+                             (drawbar() ? config_.initial_slip * accepted.delta_i_rad.value_or(0.0) : 0.0);
   nmhe::NmheVector state;
   state << fix.tractor->x_m, fix.tractor->y_m, tractor_yaw, fix.trailer->x_m, fix.trailer->y_m,
-      tractor_yaw - *accepted.hitch_angle_rad, config_.initial_slip, config_.initial_slip, config_.initial_slip;
+      trailer_yaw, config_.initial_slip, config_.initial_slip, config_.initial_slip;
   nmhe::NmheVector std_dev;
   const double g = config_.estimator.gps_std_m;
   const double y = config_.initial_yaw_std_rad;
@@ -129,7 +135,7 @@ nmhe::NmheStatus ControlStack::start(const GpsFrame& fix, const SensorChannels& 
   at_start.tractor_gps = fix.tractor;
   at_start.trailer_gps = fix.trailer;
   at_start.tractor_steering_rad = accepted.delta_t_rad;
-  at_start.trailer_steering_rad = accepted.delta_i_rad;
+  at_start.trailer_steering_rad = estimator_trailer_steering(accepted.delta_i_rad);
   at_start.hitch_angle_rad = accepted.hitch_angle_rad;
   at_start.speed_mps = accepted.speed_mps;
   if (!estimator_.initialize(state, std_dev, time_s_, at_start)) return nmhe::NmheStatus::kInitializing;
@@ -179,6 +185,7 @@ nmhe::NmheStatus ControlStack::gps_step(const GpsFrame& fix, double dt_s) noexce
   frame.tractor_gps = fix.tractor;
   frame.trailer_gps = fix.trailer;
   window_.drain_into(frame);
+  frame.trailer_steering_rad = estimator_trailer_steering(frame.trailer_steering_rad);
   // A non-finite or non-positive dt gives a time the NMHE rejects (kRejectedFrame); the
   // stack's clock only moves with accepted ticks.
   const double time_s = time_s_ + dt_s;
@@ -204,16 +211,24 @@ reference::ReferenceStatus ControlStack::load_nodes() noexcept {
   poses.tractor = {x.pose(0), x.pose(1)};
   poses.tractor_heading_rad = x.pose(2);
   poses.trailer = {x.pose(3), x.pose(4)};
-  // The preview plans at the planned speed even when a supervisor's speed limit holds the
-  // vehicle slower: planned at the limit (0.5 m/s in the decentralized fallback) the
-  // decentralized loop oscillated off the path (docs/results.md); an open item.
-  const double reference_speed_mps = config_.planned_speed_mps;
+  // The plan is spatial: node k is where the body gets at the ground speed the NMPC predicts
+  // with (mu times the filtered wheel speed), and that speed is held at least at
+  // min_planning_speed_mps. Spaced at the planned speed instead, the nodes ran ahead of a
+  // slipping vehicle (mu 0.9: 2.4 cm per node, 36 cm at the horizon's end) and on the arcs the
+  // NMPC cut towards the chord (3-7 cm inside the curves on the rich plant). Planned at a low
+  // true speed, the horizon shrinks with it (1.3 m at 0.5 m/s, less than the wheelbase and the
+  // trailer) and the loop oscillated. eq. (1) depends on distance, not time (every rate is
+  // proportional to v), so planning at the higher speed gives the same path over a longer
+  // preview, of which the vehicle drives less than one interval before the next sample
+  // (sdd.md, "Where the curve error came from").
+  const double planning_speed_mps = std::max(filtered_speed_mps_, config_.min_planning_speed_mps);
+  const double reference_speed_mps = x.mu * planning_speed_mps;
   const auto status = reference_.update(poses, reference_speed_mps, tractor_nodes_, trailer_nodes_);
   if (status != reference::ReferenceStatus::kOk) return status;
   // The NMPC predicts with the estimated slips, the filtered wheel speed and the estimated hitch
   // angle, held over the horizon (eq. 1 takes v and beta as measured exogenous signals).
   nmpc::NodeSignals signals;
-  signals.speed_mps = std::max(filtered_speed_mps_, 0.0);
+  signals.speed_mps = planning_speed_mps;
   signals.hitch_angle_rad = x.pose(2) - x.pose(5);
   signals.longitudinal_slip = x.mu;
   signals.tractor_side_slip = x.kappa;

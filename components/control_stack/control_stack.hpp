@@ -16,7 +16,9 @@
 // late, hold_references() drives the steering loops from outside (safe stop) without the NMPC.
 // Everything is sized in create(); after start() no call allocates, throws or locks.
 #include <array>
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,8 +45,23 @@ lowlevel::SpeedCascadeConfig default_speed_cascade(double sample_s);
 // 1.3 deg RMS instead of 0.3 (docs/results.md).
 nmhe::NmheSettings loop_estimator_settings();
 
+// Where the hitch-angle sensor and the trailer's steering joint sit, i.e. what the measured
+// beta and delta_i mean for eq. (1) (the evidence is in sdd.md, "Trailer geometry").
+enum class TrailerJoints : std::uint8_t {
+  // eq. (1) read literally: beta is tractor minus trailer heading and delta_i turns the trailer
+  // (psi' grows with eta delta_i). The v1 HIL plant and the nominal-model tests.
+  kPaperModel,
+  // The vehicle (and the rich HIL plant): beta at RJ1 is tractor minus drawbar heading, delta_i
+  // at RJ2 turns the trailer against the drawbar. The trailer axle then runs along the
+  // drawbar heading plus eta delta_i, and that track heading chi obeys eq. (1) with
+  // beta + eta delta_i replaced by beta - eta delta_i: the estimator gets -delta_i as its
+  // trailer input and estimates chi as psi.
+  kDrawbar,
+};
+
 struct ControlStackConfig {
   ControllerSetKind controller = ControllerSetKind::kCooperative;  // the set active after start()
+  TrailerJoints trailer_joints = TrailerJoints::kDrawbar;
   reference::ReferenceMode reference_mode = reference::ReferenceMode::kPreview;
   double planned_speed_mps = 1.0;
   nmpc::NmpcConfig nmpc{};
@@ -56,6 +73,9 @@ struct ControlStackConfig {
   double initial_yaw_std_rad = 0.1;
   double lowlevel_sample_s = 0.01;
   double speed_filter_s = 0.5;  // low-pass of the wheel speed the NMPC predicts with
+  // The NMPC predicts, and the preview spaces its nodes, at least at this wheel speed (see
+  // load_nodes): below about 0.7 m/s the 3 s horizon got too short and the loop oscillated.
+  double min_planning_speed_mps = 0.8;
   std::optional<lowlevel::SpeedCascadeConfig> speed_cascade;  // default_speed_cascade(lowlevel_sample_s)
 };
 
@@ -106,6 +126,9 @@ class ControlStack {
   Heartbeats heartbeats() const noexcept;
   double filtered_speed_mps() const noexcept { return filtered_speed_mps_; }
   const SteeringReferences& steering_references() const noexcept { return references_; }
+  // The tractor's and the trailer's path point per shooting node of the last control sample.
+  std::span<const reference::PathPoint> tractor_nodes() const noexcept { return tractor_nodes_; }
+  std::span<const reference::PathPoint> trailer_nodes() const noexcept { return trailer_nodes_; }
 
  private:
   static std::size_t index(ControllerSetKind kind) noexcept { return static_cast<std::size_t>(kind); }
@@ -113,6 +136,12 @@ class ControlStack {
                std::array<std::unique_ptr<ControllerSet>, 3> sets);
   ControllerSet& active() noexcept { return *sets_[index(active_)]; }
   void publish_view() noexcept;
+  bool drawbar() const noexcept { return config_.trailer_joints == TrailerJoints::kDrawbar; }
+  // The measured trailer steering as the estimator's eq. (1) input (TrailerJoints).
+  std::optional<double> estimator_trailer_steering(std::optional<double> delta_i_rad) const noexcept {
+    if (delta_i_rad && drawbar()) return -*delta_i_rad;
+    return delta_i_rad;
+  }
   reference::ReferenceStatus load_nodes() noexcept;
   ControlSample run_sample(const ocp::SolverClock* timing_clock, bool overrun) noexcept;
 

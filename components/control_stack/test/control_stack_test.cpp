@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -60,6 +61,55 @@ TEST(ControlStackTest, StartTakesThePoseFromTheFixesAndThePathHeading) {
   EXPECT_NEAR(x(2), 0.0, 1e-12);   // the first line heads east
   EXPECT_NEAR(x(5), -0.1, 1e-12);  // psi = theta - beta
   EXPECT_NEAR(stack->estimate().mu, 0.95, 1e-9);
+}
+
+// Behind a drawbar (the vehicle, the rich HIL plant) the measured beta is tractor minus drawbar
+// heading and delta_i turns the trailer against the drawbar: the estimator's trailer yaw is the
+// axle's track heading theta - beta + eta delta_i, its trailer input -delta_i (sdd.md).
+TEST(ControlStackTest, DrawbarJointsGiveTheEstimatorTheTrackHeadingAndTheNegatedTrailerSteering) {
+  const auto path = reference::paper_path();
+  for (auto joints : {TrailerJoints::kDrawbar, TrailerJoints::kPaperModel}) {
+    ControlStackConfig config;
+    config.trailer_joints = joints;
+    std::string error;
+    auto stack = ControlStack::create(path, config, error);
+    ASSERT_NE(stack, nullptr) << error;
+    const SensorSample steered{0.0, 0.1, 0.1, 1.0};
+    ASSERT_EQ(stack->start(right_of_path(), steered), nmhe::NmheStatus::kOk);
+    const bool drawbar = joints == TrailerJoints::kDrawbar;
+    EXPECT_NEAR(stack->estimate().pose(5), drawbar ? -0.1 + 0.95 * 0.1 : -0.1, 1e-12);
+    for (int i = 0; i < 5; ++i) stack->sense_step(steered);
+    stack->gps_step(right_of_path_after(1), 0.05);
+    EXPECT_NEAR(stack->estimator_estimate().trailer_steering_rad, drawbar ? -0.1 : 0.1, 0.02);
+  }
+}
+
+// The preview's nodes advance at the ground speed the NMPC predicts with (mu times the filtered
+// wheel speed), not at the planned speed: ahead of a slipping vehicle they pull it to the chord.
+// Below min_planning_speed_mps both plan at that speed, so the horizon keeps its length.
+TEST(ControlStackTest, PreviewNodesAdvanceAtTheEstimatedGroundSpeedAndNoSlowerThanTheMinimum) {
+  const auto path = reference::paper_path();
+  ControlStackConfig config;
+  config.planned_speed_mps = 1.5;
+  config.min_planning_speed_mps = 0.8;
+  for (double wheel_speed_mps : {1.2, 0.4}) {
+    std::string error;
+    auto stack = ControlStack::create(path, config, error);
+    ASSERT_NE(stack, nullptr) << error;
+    ASSERT_EQ(stack->start(right_of_path(), {0.0, 0.0, 0.0, wheel_speed_mps}), nmhe::NmheStatus::kOk);
+    stack->control_step(nullptr);
+    EXPECT_DOUBLE_EQ(stack->filtered_speed_mps(), wheel_speed_mps);
+    const double node_speed_mps = 0.95 * std::max(wheel_speed_mps, 0.8);  // mu starts at 0.95
+    const auto tractor = stack->tractor_nodes();
+    const auto trailer = stack->trailer_nodes();
+    ASSERT_EQ(tractor.size(), 16u);
+    EXPECT_NEAR(tractor[15].s_m - tractor[0].s_m, 15 * 0.2 * node_speed_mps, 1e-9) << wheel_speed_mps;
+    EXPECT_NEAR(trailer[15].s_m - trailer[0].s_m, 15 * 0.2 * node_speed_mps, 1e-9) << wheel_speed_mps;
+  }
+  config.min_planning_speed_mps = -0.1;
+  std::string error;
+  EXPECT_EQ(ControlStack::create(path, config, error), nullptr);
+  EXPECT_NE(error.find("minimum planning speed"), std::string::npos) << error;
 }
 
 TEST(ControlStackTest, StartWaitsForBothFixes) {

@@ -26,7 +26,10 @@ class NominalLoop {
   NominalLoop(const reference::Path& path, const ControlStackConfig& config, Slips slips = {}, unsigned seed = 7)
       : path_(path), slips_(slips), rng_(seed) {
     std::string error;
-    stack = ControlStack::create(path, config, error);
+    // This plant is eq. (1) itself: its beta is theta - psi and delta_i turns the trailer.
+    ControlStackConfig eq1 = config;
+    eq1.trailer_joints = TrailerJoints::kPaperModel;
+    stack = ControlStack::create(path, eq1, error);
     const auto tractor = path.at(2.4);
     const auto trailer = path.at(0.0);
     pose << tractor.x_m, tractor.y_m, tractor.heading_rad, trailer.x_m, trailer.y_m, trailer.heading_rad;
