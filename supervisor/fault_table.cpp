@@ -15,7 +15,7 @@ Mode requested_mode(FaultAction action, Mode current) noexcept {
 }
 
 void FaultTable::emit(SupervisorEventKind kind, int index, double t_s, Mode mode, const char* reason,
-                      SupervisorEventRing& events) const noexcept {
+                      SupervisorEventRing& events, const char* subject) const noexcept {
   const FaultRecord& r = records_[static_cast<std::size_t>(index)];
   const auto fault = static_cast<Fault>(index);
   SupervisorEvent e;
@@ -28,11 +28,25 @@ void FaultTable::emit(SupervisorEventKind kind, int index, double t_s, Mode mode
   e.reason = reason;
   e.monitor = monitor_name(fault);
   e.injected_kind = injected_kind(fault);
-  e.subject = r.onset.subject;
+  e.subject = subject != nullptr ? subject : r.onset.subject;
   e.action = r.onset.action;
   e.value = r.onset.value;
   e.threshold = r.onset.threshold;
   events.push(e);
+}
+
+void FaultTable::raise_new_subjects(FaultRecord& r, const FaultReport& report, int index, double t_s, Mode mode,
+                                    SupervisorEventRing& events) const noexcept {
+  for (int s = 0; s < report.subject_count; ++s) {
+    const char* subject = report.subjects[static_cast<std::size_t>(s)];
+    bool raised = false;
+    for (int k = 0; k < r.raised_count && !raised; ++k) {
+      raised = FaultReporter::same_subject(r.raised_subjects[static_cast<std::size_t>(k)], subject);
+    }
+    if (raised || r.raised_count >= kMaxFaultSubjects) continue;
+    r.raised_subjects[static_cast<std::size_t>(r.raised_count++)] = subject;
+    emit(SupervisorEventKind::kFaultRaised, index, t_s, mode, to_string(static_cast<Fault>(index)), events, subject);
+  }
 }
 
 void FaultTable::update(const FaultReporter& reports, double t_s, Mode mode, bool acknowledge,
@@ -54,10 +68,11 @@ void FaultTable::update(const FaultReporter& reports, double t_s, Mode mode, boo
         r.onset = report;
         r.active = true;
         if (policy.latching) r.latched = true;
-        emit(SupervisorEventKind::kFaultRaised, i, t_s, mode, to_string(fault), events);
+        r.raised_count = 0;
       } else {
         r.request = most_severe(r.request, wanted);
       }
+      raise_new_subjects(r, report, i, t_s, mode, events);
       r.last_active_s = t_s;
     } else if (r.active) {
       r.active = false;

@@ -19,6 +19,9 @@ struct FaultRecord {
   double last_active_s = 0.0;
   Mode request = Mode::kIdle;  // kIdle: requests nothing (report only)
   FaultReport onset;           // the report that raised it
+  // The subjects raised since this onset (each has had its kFaultRaised event).
+  std::array<const char*, kMaxFaultSubjects> raised_subjects{};
+  int raised_count = 0;
 };
 
 // What an action requests in the current mode.
@@ -44,7 +47,10 @@ class FaultTable {
 
  private:
   void emit(SupervisorEventKind kind, int index, double t_s, Mode mode, const char* reason,
-            SupervisorEventRing& events) const noexcept;
+            SupervisorEventRing& events, const char* subject = nullptr) const noexcept;
+  // A kFaultRaised event for every subject of the report not raised since the onset.
+  void raise_new_subjects(FaultRecord& r, const FaultReport& report, int index, double t_s, Mode mode,
+                          SupervisorEventRing& events) const noexcept;
 
   const SupervisorConfig& config_;
   std::array<FaultRecord, kFaultCount> records_{};

@@ -48,6 +48,10 @@ struct EstimatorInput {
   double tractor_position_drms_m = kNever;
   double trailer_position_drms_m = kNever;
   bool dead_reckoning = false;
+  // Per antenna, since the estimator last accepted a fix of it: a receiver that delivers while
+  // every fix is gated out as a jump gives no position either. kNever: not reported (a source
+  // without it, or no fix accepted yet); then only the receiver's fix age counts.
+  std::array<double, kBodies> accepted_fix_age_s{kNever, kNever};
   // The estimated pose at the newest node (local east-north frame).
   double tractor_x_m = 0.0;
   double tractor_y_m = 0.0;

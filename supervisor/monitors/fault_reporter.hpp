@@ -2,11 +2,14 @@
 // What the monitors report in one tick: for each fault whether its condition holds, the value
 // and threshold that made it hold, and the action it asks for. Reset at every tick.
 #include <array>
+#include <cstring>
 
 #include "supervisor/fault.hpp"
 #include "supervisor/supervisor_config.hpp"
 
 namespace hitch::supervisor {
+
+inline constexpr int kMaxFaultSubjects = 4;
 
 struct FaultReport {
   bool active = false;
@@ -14,6 +17,10 @@ struct FaultReport {
   double value = 0.0;
   double threshold = 0.0;
   FaultAction action = FaultAction::kReport;
+  // Every subject that reported it this tick (the first kMaxFaultSubjects), the first included:
+  // a second source of a fault already active is an event of its own.
+  std::array<const char*, kMaxFaultSubjects> subjects{};
+  int subject_count = 0;
 };
 
 class FaultReporter {
@@ -32,10 +39,11 @@ class FaultReporter {
   void report(Fault fault, const char* subject, double value, double threshold, FaultAction action) noexcept {
     FaultReport& r = reports_[static_cast<std::size_t>(index_of(fault))];
     if (!r.active) {
-      r = FaultReport{true, subject, value, threshold, action};
+      r = FaultReport{true, subject, value, threshold, action, {}, 0};
     } else if (static_cast<int>(action) > static_cast<int>(r.action)) {
       r.action = action;
     }
+    add_subject(r, subject);
   }
 
   const FaultReport& operator[](Fault fault) const noexcept {
@@ -43,7 +51,17 @@ class FaultReporter {
   }
   const FaultReport& at(int index) const noexcept { return reports_[static_cast<std::size_t>(index)]; }
 
+  // Subject names are string literals or configuration strings: equal names, equal subject.
+  static bool same_subject(const char* a, const char* b) noexcept { return std::strcmp(a, b) == 0; }
+
  private:
+  static void add_subject(FaultReport& r, const char* subject) noexcept {
+    for (int i = 0; i < r.subject_count; ++i) {
+      if (same_subject(r.subjects[static_cast<std::size_t>(i)], subject)) return;
+    }
+    if (r.subject_count < kMaxFaultSubjects) r.subjects[static_cast<std::size_t>(r.subject_count++)] = subject;
+  }
+
   const std::array<FaultPolicy, kFaultCount>& policies_;
   std::array<FaultReport, kFaultCount> reports_{};
 };

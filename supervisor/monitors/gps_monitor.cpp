@@ -26,7 +26,18 @@ void GpsMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx,
     if (gps.jump_rejected) out.report(Fault::kGpsJump, kAntenna[a], 1.0, 0.0);
   }
   const EstimatorInput& est = in.estimator;
-  if (est.present && est.status != EstimatorStatus::kInitializing) {
+  const bool estimating = est.present && est.status != EstimatorStatus::kInitializing;
+  for (std::size_t a = 0; estimating && a < in.gps.size(); ++a) {
+    // Fixes arrive, but the estimator has gated every one out for lost_s: its estimate and the
+    // receiver disagree and neither can be trusted (a degraded receiver's noise, or an estimate
+    // that drifted and now rejects the good fixes): the position is as lost as in a dropout.
+    const double accepted_age_s = est.accepted_fix_age_s[a];
+    const bool delivering = in.gps[a].has_fix && in.gps[a].fix_age_s <= config_.dropout_s;
+    if (delivering && accepted_age_s != kNever && accepted_age_s > config_.lost_s) {
+      out.report(Fault::kGpsLost, kAntenna[a], accepted_age_s, config_.lost_s);
+    }
+  }
+  if (estimating) {
     const double drms = std::max(est.tractor_position_drms_m, est.trailer_position_drms_m);
     if (drms > config_.max_position_drms_m) {
       const bool tractor = est.tractor_position_drms_m >= est.trailer_position_drms_m;
