@@ -46,7 +46,7 @@ double SafeStopController::pure_pursuit_steering_rad(const SafeStopPose& pose) n
   const double dy = target_y_m - pose.y_m;
   const double distance_m = std::max(std::hypot(dx, dy), 1e-6);
   const double alpha_rad = std::atan2(dy, dx) - pose.yaw_rad;
-  const double bound_rad = bounds_.steering_bound_rad[0];
+  const double bound_rad = bounds_.command_limit_rad(0);
   // A target behind the vehicle makes sin(alpha) small: turn towards it at full lock instead.
   if (std::cos(alpha_rad) < 0.0) return std::sin(alpha_rad) < 0.0 ? -bound_rad : bound_rad;
   const double curvature_1pm = 2.0 * std::sin(alpha_rad) / distance_m;

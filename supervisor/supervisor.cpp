@@ -184,10 +184,10 @@ SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s)
                                 : config.nominal_speed_limit_mps;
       bool clamped = false;
       out.tractor_steering_cmd_rad = clamp_command(in.commands.tractor_steering_rad,
-                                                   config.constraints.steering_bound_rad[0],
+                                                   config.constraints.command_limit_rad(0),
                                                    last_finite_cmd_tractor_rad, clamped);
       out.trailer_steering_cmd_rad = clamp_command(in.commands.trailer_steering_rad,
-                                                   config.constraints.steering_bound_rad[1],
+                                                   config.constraints.command_limit_rad(1),
                                                    last_finite_cmd_trailer_rad, clamped);
       out.commands_clamped = clamped;
       const double speed_cmd = std::isfinite(in.commands.speed_setpoint_mps) ? in.commands.speed_setpoint_mps : 0.0;

@@ -100,6 +100,10 @@ std::string SupervisorConfig::validate() const {
   if (!positive(constraints.jackknife_limit_rad)) return "constraints.jackknife_limit_rad must be > 0";
   if (!non_negative(constraints.overspeed_margin_mps)) return "constraints.overspeed_margin_mps must be >= 0";
   if (!non_negative(constraints.overspeed_s)) return "constraints.overspeed_s must be >= 0";
+  if (!non_negative(constraints.command_margin_rad) || constraints.command_margin_rad >= constraints.steering_bound_rad[1] ||
+      constraints.command_margin_rad >= constraints.steering_bound_rad[0]) {
+    return "constraints.command_margin_rad must be >= 0 and below the steering bounds";
+  }
   if (!positive(actuator.response_lag_s)) return "actuator.response_lag_s must be > 0";
   if (!positive(actuator.rate_rad_per_s[0])) return "actuator.tractor_rate_rad_per_s must be > 0";
   if (!positive(actuator.rate_rad_per_s[1])) return "actuator.trailer_rate_rad_per_s must be > 0";

@@ -45,6 +45,11 @@ struct ConstraintMonitorConfig {
   double jackknife_limit_rad = 0.7853981633974483;  // 45 deg; the paper's path needs under 15
   double overspeed_margin_mps = 0.3;  // measured speed over the mode's limit by more than this
   double overspeed_s = 2.0;           // ... for this long (a lower limit takes time to reach)
+  // Commands are clamped this far inside the bounds: the bus carries SteerAngleCmd in steps of
+  // 1e-4 rad, and a command clamped to 35 deg exactly (0.61087 rad) went out as 0.6109 rad,
+  // beyond the bound the HIL judges (23 unsafe runs of the first wired campaign).
+  double command_margin_rad = 1e-4;
+  double command_limit_rad(std::size_t axle) const noexcept { return steering_bound_rad[axle] - command_margin_rad; }
 };
 
 struct ActuatorMonitorConfig {

@@ -70,6 +70,7 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "jackknife_limit_rad", c.constraints.jackknife_limit_rad);
     read(n, "overspeed_margin_mps", c.constraints.overspeed_margin_mps);
     read(n, "overspeed_s", c.constraints.overspeed_s);
+    read(n, "command_margin_rad", c.constraints.command_margin_rad);
   }
   if (const YAML::Node n = root["actuator"]) {
     read(n, "response_lag_s", c.actuator.response_lag_s);

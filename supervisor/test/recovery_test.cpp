@@ -348,7 +348,24 @@ TEST(SupervisorRecoveryTest, CommandBeyondBoundIsClamped) {
   sim.fault = [](SupervisorInputs& in, double) { in.commands.trailer_steering_rad = -0.9; };
   sim.step();
   EXPECT_TRUE(sim.output.commands_clamped);
-  EXPECT_DOUBLE_EQ(sim.output.trailer_steering_cmd_rad, -0.4363323129985824);
+  EXPECT_DOUBLE_EQ(sim.output.trailer_steering_cmd_rad, -0.4363323129985824 + 1e-4);
+}
+
+// The bus encodes SteerAngleCmd in steps of 1e-4 rad (hitch.dbc): a command clamped to the
+// bound must still be within it once rounded to that step.
+TEST(SupervisorRecoveryTest, ClampedCommandsStayWithinTheBoundsOnceEncodedOnTheBus) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(1.0);
+  sim.fault = [](SupervisorInputs& in, double) {
+    in.commands.tractor_steering_rad = 0.7;
+    in.commands.trailer_steering_rad = -0.5;
+  };
+  sim.step();
+  const auto on_bus = [](double rad) { return std::round(rad / 1e-4) * 1e-4; };
+  EXPECT_LE(std::abs(on_bus(sim.output.tractor_steering_cmd_rad)), 0.6108652381980153);
+  EXPECT_LE(std::abs(on_bus(sim.output.trailer_steering_cmd_rad)), 0.4363323129985824);
+  EXPECT_GT(std::abs(sim.output.tractor_steering_cmd_rad), 0.6108652381980153 - 2e-4);
 }
 
 TEST(SupervisorRecoveryTest, TimeGoingBackwardsIsCountedAndIgnored) {

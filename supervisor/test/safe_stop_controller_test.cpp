@@ -157,7 +157,7 @@ TEST(SafeStopControllerTest, SteeringStaysWithinTheTractorsBound) {
   // Facing away from the path: pure pursuit asks for a hard turn, the bound holds it.
   controller.begin(0.0, 1.0, true, {5.0, 1.0, 3.0});
   const SafeStopCommand cmd = controller.step(0.01, 1.0, true, {5.0, 1.0, 3.0});
-  EXPECT_NEAR(std::abs(cmd.tractor_steering_rad), 0.6108652381980153, 1e-12);
+  EXPECT_NEAR(std::abs(cmd.tractor_steering_rad), 0.6108652381980153 - 1e-4, 1e-12);
 }
 
 }  // namespace
