@@ -1,12 +1,19 @@
-// Real-time iteration of the paper's four NMPC problems (components/nmpc/) on a tracking
-// problem with active input bounds: the vehicle starts 1 m off a straight line and 20 deg off
-// its heading and the closed loop runs on the nominal model between iterations (a real RTI
-// sequence, restarted every 25 samples = 5 s so that the bounds keep being active).
+// Real-time iteration of the paper's four NMPC problems (components/nmpc/) in a steady closed
+// loop on the nominal model where input bounds keep being active: a straight road whose lane
+// jumps 1.5 m sideways (alternately left and right) each time the tractor has travelled 5 m,
+// about every 5.6 s. Every node's reference, for both bodies, is the lane at the tractor's
+// current position, so each jump reaches the controller at once, as a re-plan or a lateral
+// disturbance would, and the steering saturates while the vehicle crosses over. The loop
+// starts 1 m and 20 deg off the road; its first kWarmupSamples samples (the cold start and the
+// recovery from it) run untimed, after which the loop never restarts.
 //   BM_<Problem>Rti          one complete sample: preparation + feedback
 //   BM_<Problem>RtiFeedback  the feedback phase alone
 // The time is manual (only the controller's calls; the plant and the references are not
-// timed). Counters: p50_us, p99_us and max_us over every iteration of the run, and
-// saturated, the fraction of samples whose first input sits on a bound.
+// timed). Counters: p50_us, p99_us and max_us over every timed sample of the run; saturated,
+// the fraction of samples whose first input sits on a bound; ipm_iterations, the mean number
+// of IPM iterations per sample in the timed part (prepare's QP plus feedback's re-solve).
+// BM_FixedWorkReference times a fixed arithmetic loop of about the length of one sample: its
+// p99 / p50 is what this machine alone does to the tail of a sample of that length.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -27,14 +34,17 @@ using hitch::nmpc::DecentralizedNmpc;
 using hitch::nmpc::IndependentTrailerNmpc;
 using hitch::nmpc::MeasuredSteering;
 using hitch::nmpc::NmpcConfig;
+using hitch::nmpc::NodeReference;
 using hitch::nmpc::testing::FullState;
 using hitch::nmpc::testing::NominalPlant;
+using hitch::nmpc::testing::nominal_signals;
 using hitch::nmpc::testing::offset_start;
-using hitch::nmpc::testing::set_line_references;
 using hitch::ocp::SolveBudget;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kSamplesPerRun = 25;
+constexpr int kWarmupSamples = 50;     // 10 s: the cold start has settled into the lane changes
+constexpr double kLaneLength_m = 5.0;  // travel between two lane shifts
+constexpr double kLaneShift_m = 1.5;
 
 double seconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
@@ -42,69 +52,109 @@ double seconds(Clock::time_point from, Clock::time_point to) {
 
 bool on_bound(double steering_rad, double limit_rad) { return std::abs(steering_rad) >= limit_rad - 1e-6; }
 
-// Per-iteration times, for the percentiles Google Benchmark does not report.
+// The lateral position of the lane at distance x_m along the road.
+double lane_y_m(double x_m) { return std::fmod(std::floor(x_m / kLaneLength_m), 2.0) != 0.0 ? kLaneShift_m : 0.0; }
+
+// Node k's reference: each body's projection on the road, advanced by mu v dt per node, on
+// the lane at the tractor's current position.
+template <class Controller>
+void set_lane_references(Controller& controller, const FullState& x) {
+  const auto signals = nominal_signals();
+  const double interval_s = controller.config().interval_s;
+  const double lane_m = lane_y_m(x(0));
+  for (int k = 0; k <= controller.horizon(); ++k) {
+    const double ahead_m = signals.longitudinal_slip * signals.speed_mps * interval_s * k;
+    NodeReference r;
+    r.tractor_x_m = x(0) + ahead_m;
+    r.tractor_y_m = lane_m;
+    r.trailer_x_m = x(3) + ahead_m;
+    r.trailer_y_m = lane_m;
+    controller.set_node(k, r, signals);
+  }
+}
+
+struct Sample {
+  double time_s = 0.0;
+  bool saturated = false;
+  int ipm_iterations = 0;
+};
+
+// Per-sample times, for the percentiles Google Benchmark does not report.
 class SampleTimes {
  public:
   explicit SampleTimes(benchmark::State& state) : state_(state) { times_.reserve(1 << 20); }
-  void add(double time_s, bool saturated) {
-    state_.SetIterationTime(time_s);
-    if (times_.size() < times_.capacity()) times_.push_back(time_s);
-    saturated_ += saturated ? 1 : 0;
+  void add(const Sample& sample) {
+    state_.SetIterationTime(sample.time_s);
+    if (times_.size() < times_.capacity()) times_.push_back(sample.time_s);
+    saturated_ += sample.saturated ? 1 : 0;
+    iterations_ += sample.ipm_iterations;
+    ++count_;
   }
   ~SampleTimes() {
     if (times_.empty()) return;
     std::sort(times_.begin(), times_.end());
-    const auto at = [&](double q) { return 1e6 * times_[static_cast<std::size_t>(q * (times_.size() - 1))]; };
+    const auto at = [&](double q) { return 1e6 * times_[static_cast<std::size_t>(q * static_cast<double>(times_.size() - 1))]; };
     state_.counters["p50_us"] = at(0.50);
     state_.counters["p99_us"] = at(0.99);
     state_.counters["max_us"] = 1e6 * times_.back();
-    state_.counters["saturated"] = static_cast<double>(saturated_) / static_cast<double>(times_.size());
+    state_.counters["saturated"] = static_cast<double>(saturated_) / static_cast<double>(count_);
+    state_.counters["ipm_iterations"] = static_cast<double>(iterations_) / static_cast<double>(count_);
   }
 
  private:
   benchmark::State& state_;
   std::vector<double> times_;
-  std::size_t saturated_ = 0;
+  long saturated_ = 0;
+  long iterations_ = 0;
+  long count_ = 0;
 };
 
+int prepared_iterations(const CentralizedNmpc& c) { return c.solver().last_qp_solution().iterations; }
+int prepared_iterations(DecentralizedNmpc& c) {
+  return c.tractor().solver().last_qp_solution().iterations + c.trailer().solver().last_qp_solution().iterations;
+}
+int feedback_iterations(const hitch::ocp::RtiFeedback<2>& f) { return f.qp_iterations; }
+int feedback_iterations(const hitch::nmpc::DecentralizedFeedback& f) {
+  return f.tractor.qp_iterations + f.trailer.qp_iterations;
+}
+
 // One controller closing the loop alone (centralized, or the decentralized pair, which has the
-// same calls). Returns the time of the timed part of a sample; advances the plant.
+// same calls). sample() advances the plant and returns the timed part.
 template <class Controller>
 class SingleControllerLoop {
  public:
-  SingleControllerLoop() : controller_(std::move(Controller::create(NmpcConfig{}).controller)), plant_(0.2) {}
+  SingleControllerLoop() : controller_(std::move(Controller::create(NmpcConfig{}).controller)), plant_(0.2) {
+    set_lane_references(*controller_, x_);
+    controller_->set_measured_steering(measured_);
+    controller_->reset(x_);
+    for (int i = 0; i < kWarmupSamples; ++i) sample(false);
+  }
 
-  double sample(bool feedback_only, bool& saturated) {
-    if (count_++ % kSamplesPerRun == 0) restart();
-    set_line_references(*controller_, x_);
+  Sample sample(bool feedback_only) {
+    set_lane_references(*controller_, x_);
     controller_->set_measured_steering(measured_);
     const auto t0 = Clock::now();
     controller_->prepare(SolveBudget{});
     const auto t1 = Clock::now();
+    const int prepare_iterations = prepared_iterations(*controller_);  // feedback overwrites it (a load: timed)
     const auto feedback = controller_->feedback(x_, SolveBudget{});
     const auto t2 = Clock::now();
     const auto& config = controller_->config();
-    saturated = on_bound(feedback.input(0), config.tractor_steer_limit_rad) ||
-                on_bound(feedback.input(1), config.trailer_steer_limit_rad);
+    Sample s;
+    s.saturated = on_bound(feedback.input(0), config.tractor_steer_limit_rad) ||
+                  on_bound(feedback.input(1), config.trailer_steer_limit_rad);
+    s.time_s = feedback_only ? seconds(t1, t2) : seconds(t0, t2);
+    s.ipm_iterations = feedback_iterations(feedback) + (feedback_only ? 0 : prepare_iterations);
     measured_ = {feedback.input(0), feedback.input(1)};
     x_ = plant_.step(x_, feedback.input(0), feedback.input(1));
-    return feedback_only ? seconds(t1, t2) : seconds(t0, t2);
+    return s;
   }
 
  private:
-  void restart() {
-    x_ = offset_start();
-    measured_ = {};
-    set_line_references(*controller_, x_);
-    controller_->set_measured_steering(measured_);
-    controller_->reset(x_);
-  }
-
   std::unique_ptr<Controller> controller_;
   NominalPlant plant_;
   FullState x_ = offset_start();
   MeasuredSteering measured_{};
-  long count_ = 0;
 };
 using CentralizedLoop = SingleControllerLoop<CentralizedNmpc>;
 using DecentralizedLoop = SingleControllerLoop<DecentralizedNmpc>;
@@ -118,12 +168,18 @@ class DistributedLoop {
   DistributedLoop()
       : tractor_(std::move(CooperativeTractorNmpc::create(NmpcConfig{}).controller)),
         trailer_(std::move(IndependentTrailerNmpc::create(NmpcConfig{}).controller)),
-        plant_(0.2) {}
+        plant_(0.2) {
+    set_lane_references(*tractor_, x_);
+    set_lane_references(*trailer_, x_);
+    tractor_->reset(x_);
+    trailer_->set_partner_plan(tractor_->plan());
+    trailer_->reset(x_.tail<3>());
+    for (int i = 0; i < kWarmupSamples; ++i) sample(Timed::kTractor, false);
+  }
 
-  double sample(Timed timed, bool feedback_only, bool& saturated) {
-    if (count_++ % kSamplesPerRun == 0) restart();
-    set_line_references(*tractor_, x_);
-    set_line_references(*trailer_, x_);
+  Sample sample(Timed timed, bool feedback_only) {
+    set_lane_references(*tractor_, x_);
+    set_lane_references(*trailer_, x_);
     tractor_->set_measured_steering(measured_);
     trailer_->set_measured_steering(measured_);
     tractor_->set_partner_plan(trailer_->plan(), 1);
@@ -131,76 +187,85 @@ class DistributedLoop {
     const auto t0 = Clock::now();
     tractor_->prepare(SolveBudget{});
     const auto t1 = Clock::now();
+    const int tractor_prepare_iterations = tractor_->solver().last_qp_solution().iterations;
     const auto u1 = tractor_->feedback(x_, SolveBudget{});
     const auto t2 = Clock::now();
     trailer_->prepare(SolveBudget{});
     const auto t3 = Clock::now();
+    const int trailer_prepare_iterations = trailer_->solver().last_qp_solution().iterations;
     const auto u2 = trailer_->feedback(x_.tail<3>(), SolveBudget{});
     const auto t4 = Clock::now();
     const auto& config = tractor_->config();
     measured_ = {u1.input(0), u2.input(0)};
     x_ = plant_.step(x_, u1.input(0), u2.input(0));
+    Sample s;
     if (timed == Timed::kTractor) {
-      saturated = on_bound(u1.input(0), config.tractor_steer_limit_rad);
-      return feedback_only ? seconds(t1, t2) : seconds(t0, t2);
+      s.saturated = on_bound(u1.input(0), config.tractor_steer_limit_rad);
+      s.time_s = feedback_only ? seconds(t1, t2) : seconds(t0, t2);
+      s.ipm_iterations = u1.qp_iterations + (feedback_only ? 0 : tractor_prepare_iterations);
+    } else {
+      s.saturated = on_bound(u2.input(0), config.trailer_steer_limit_rad);
+      s.time_s = feedback_only ? seconds(t3, t4) : seconds(t2, t4);
+      s.ipm_iterations = u2.qp_iterations + (feedback_only ? 0 : trailer_prepare_iterations);
     }
-    saturated = on_bound(u2.input(0), config.trailer_steer_limit_rad);
-    return feedback_only ? seconds(t3, t4) : seconds(t2, t4);
+    return s;
   }
 
  private:
-  void restart() {
-    x_ = offset_start();
-    measured_ = {};
-    set_line_references(*tractor_, x_);
-    set_line_references(*trailer_, x_);
-    tractor_->reset(x_);
-    trailer_->set_partner_plan(tractor_->plan());
-    trailer_->reset(x_.tail<3>());
-  }
-
   std::unique_ptr<CooperativeTractorNmpc> tractor_;
   std::unique_ptr<IndependentTrailerNmpc> trailer_;
   NominalPlant plant_;
   FullState x_ = offset_start();
   MeasuredSteering measured_{};
-  long count_ = 0;
 };
 
-template <class Loop, class Sample>
-void run(benchmark::State& state, Sample sample) {
+template <class Loop, class SampleFn>
+void run(benchmark::State& state, SampleFn sample) {
   Loop loop;
   SampleTimes times(state);
-  for (auto _ : state) {
-    bool saturated = false;
-    const double time_s = sample(loop, saturated);
-    times.add(time_s, saturated);
-  }
+  for (auto _ : state) times.add(sample(loop));
 }
 
 void BM_CentralizedNmpcRti(benchmark::State& state) {
-  run<CentralizedLoop>(state, [](CentralizedLoop& l, bool& s) { return l.sample(false, s); });
+  run<CentralizedLoop>(state, [](CentralizedLoop& l) { return l.sample(false); });
 }
 void BM_CentralizedNmpcRtiFeedback(benchmark::State& state) {
-  run<CentralizedLoop>(state, [](CentralizedLoop& l, bool& s) { return l.sample(true, s); });
+  run<CentralizedLoop>(state, [](CentralizedLoop& l) { return l.sample(true); });
 }
 void BM_CooperativeTractorRti(benchmark::State& state) {
-  run<DistributedLoop>(state, [](DistributedLoop& l, bool& s) { return l.sample(DistributedLoop::Timed::kTractor, false, s); });
+  run<DistributedLoop>(state, [](DistributedLoop& l) { return l.sample(DistributedLoop::Timed::kTractor, false); });
 }
 void BM_CooperativeTractorRtiFeedback(benchmark::State& state) {
-  run<DistributedLoop>(state, [](DistributedLoop& l, bool& s) { return l.sample(DistributedLoop::Timed::kTractor, true, s); });
+  run<DistributedLoop>(state, [](DistributedLoop& l) { return l.sample(DistributedLoop::Timed::kTractor, true); });
 }
 void BM_IndependentTrailerRti(benchmark::State& state) {
-  run<DistributedLoop>(state, [](DistributedLoop& l, bool& s) { return l.sample(DistributedLoop::Timed::kTrailer, false, s); });
+  run<DistributedLoop>(state, [](DistributedLoop& l) { return l.sample(DistributedLoop::Timed::kTrailer, false); });
 }
 void BM_IndependentTrailerRtiFeedback(benchmark::State& state) {
-  run<DistributedLoop>(state, [](DistributedLoop& l, bool& s) { return l.sample(DistributedLoop::Timed::kTrailer, true, s); });
+  run<DistributedLoop>(state, [](DistributedLoop& l) { return l.sample(DistributedLoop::Timed::kTrailer, true); });
 }
 void BM_DecentralizedRti(benchmark::State& state) {
-  run<DecentralizedLoop>(state, [](DecentralizedLoop& l, bool& s) { return l.sample(false, s); });
+  run<DecentralizedLoop>(state, [](DecentralizedLoop& l) { return l.sample(false); });
 }
 void BM_DecentralizedRtiFeedback(benchmark::State& state) {
-  run<DecentralizedLoop>(state, [](DecentralizedLoop& l, bool& s) { return l.sample(true, s); });
+  run<DecentralizedLoop>(state, [](DecentralizedLoop& l) { return l.sample(true); });
+}
+
+// The same arithmetic every iteration (a dependent multiply-add chain, range(0) links long):
+// any spread of its times is the machine's (interrupts, the hypervisor), not the code's.
+void BM_FixedWorkReference(benchmark::State& state) {
+  const auto links = state.range(0);
+  SampleTimes times(state);
+  double a = 1.0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    double b = 0.0;
+    for (long i = 0; i < links; ++i) b = std::fma(a, b, 1.0) * 0.5;
+    benchmark::DoNotOptimize(b);
+    const auto t1 = Clock::now();
+    a = b > 0.0 ? 1.0 : 0.5;  // stays 1.0; keeps the chain from being hoisted
+    times.add(Sample{seconds(t0, t1), false, 0});
+  }
 }
 
 }  // namespace
@@ -213,3 +278,5 @@ BENCHMARK(BM_IndependentTrailerRti)->UseManualTime()->Unit(benchmark::kMicroseco
 BENCHMARK(BM_IndependentTrailerRtiFeedback)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DecentralizedRti)->UseManualTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DecentralizedRtiFeedback)->UseManualTime()->Unit(benchmark::kMicrosecond);
+// About 2, 8 and 17 us of work on the development VM's EPYC.
+BENCHMARK(BM_FixedWorkReference)->Arg(1000)->Arg(4000)->Arg(8000)->UseManualTime()->Unit(benchmark::kMicrosecond);
