@@ -36,10 +36,13 @@ double StuckSensorMonitor::Frozen::update(double reading_now, double reference, 
 
 void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out) noexcept {
   if (ctx.measurements_held) {
-    // Held values neither move nor follow the estimate: every test starts afresh when the
-    // data flows again.
-    hitch_frozen_.seen = false;
-    speed_frozen_.seen = false;
+    // Held values neither move nor follow the estimate: the residual tests start afresh when
+    // the data flows again. The frozen tests keep the reading and where its reference was when
+    // it froze (a reading that comes back unchanged is still the one that froze: campaign run
+    // 86, a speed sensor stuck through a bus-off and the stop after it), and only restart the
+    // time it must stay away.
+    hitch_frozen_.away = false;
+    speed_frozen_.away = false;
     hitch_residual_.reset();
     speed_residual_.reset();
     anchored_ = false;

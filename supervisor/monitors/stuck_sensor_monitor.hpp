@@ -9,7 +9,8 @@
 //  - frozen: the raw reading has not changed at all while what it measures moved away from it
 //    (the implied hitch angle by frozen_angle_rad, the commanded speed by frozen_speed_mps) and
 //    stayed away for frozen_min_s: a noisy sensor never repeats a value, a stuck one does.
-// Both are off while CAN measurements are held (a lost message is the CAN monitor's fault).
+// Both are off while CAN measurements are held (a lost message is the CAN monitor's fault);
+// the frozen test remembers the frozen reading across the hold.
 #include "supervisor/monitors/fault_reporter.hpp"
 #include "supervisor/monitors/monitor_context.hpp"
 #include "supervisor/monitors/timing.hpp"

@@ -96,6 +96,49 @@ TEST(StuckSensorTest, NoisyStuckSpeedIsDetectedAgainstTheEstimatesGroundSpeed) {
   RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
 }
 
+// Campaign run 86 (session 3): the speed sensor froze at cruise, a bus-off then held every
+// reading while the safe stop braked to standstill; when the bus came back the frozen reading
+// was still there, far from the zero setpoint.
+TEST(StuckSensorTest, FrozenSpeedThroughACanHoldIsCaughtWhenTheDataFlowsAgain) {
+  SupervisorConfig config;
+  config.can.messages.push_back(CanMessageConfig{"WheelEncoders", 0.3, FaultAction::kSafeStop});
+  SimVehicle sim(config);
+  sim.engage();
+  sim.run(3.0);
+  const double stuck = sim.inputs.measured.speed_mps;
+  sim.fault = [stuck](SupervisorInputs& in, double) { in.measured.speed_mps = stuck; };
+  sim.run(2.0);  // frozen at a steady speed: nothing to see yet
+  ASSERT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck), nullptr);
+  const double t0 = sim.t_s;
+  sim.fault = [stuck, t0](SupervisorInputs& in, double t) {
+    in.measured.speed_mps = stuck;
+    in.can.bus_off = t - t0 < 2.5;  // the stop it causes brakes to standstill meanwhile
+  };
+  sim.run(5.0, [](const SupervisorOutput&) { return false; });
+  const SupervisorEvent* stuck_event = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck);
+  ASSERT_NE(stuck_event, nullptr);
+  EXPECT_GT(stuck_event->t_s, t0 + 2.5);
+  EXPECT_LE(stuck_event->t_s, t0 + 2.5 + 1.0);
+  EXPECT_STREQ(stuck_event->subject, "speed");
+}
+
+TEST(StuckSensorTest, ALiveSpeedSensorThroughACanHoldRaisesNothing) {
+  SupervisorConfig config;
+  config.can.messages.push_back(CanMessageConfig{"WheelEncoders", 0.3, FaultAction::kSafeStop});
+  SimVehicle sim(config);
+  sim.engage();
+  sim.run(3.0);
+  const double held = sim.inputs.measured.speed_mps;
+  const double t0 = sim.t_s;
+  sim.fault = [held, t0](SupervisorInputs& in, double t) {
+    const bool off = t - t0 < 1.5;
+    in.can.bus_off = off;
+    if (off) in.measured.speed_mps = held;  // the driver holds its last reading
+  };
+  sim.run(6.0);
+  EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck), nullptr);
+}
+
 TEST(StuckSensorTest, AStuckSensorWhoseSignalDoesNotMoveRaisesNothing) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();
