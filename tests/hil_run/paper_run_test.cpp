@@ -1,5 +1,7 @@
-// The paper's scenario end to end (docs/results.md, issue 3 item 6). One full run is shared by
-// the accuracy, schema and output assertions to keep the suite's cost at one run.
+// The paper's scenario end to end on the rich plant (hil/plant's TractorTrailerPlant through the
+// PXI devices; docs/results.md, issue 7 item 7: straights <= 2 cm, curves <= 10 cm, both bodies;
+// measured 0.79 / 0.57 and 2.28 / 3.15 cm). One full run is shared by the accuracy, schema and
+// output assertions to keep the suite's cost at one run.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -124,6 +126,16 @@ TEST_F(PaperRunTest, EstimatorTracksYawAndTheExcitedSlips) {
   }
   EXPECT_NEAR(est_mu, true_mu, 0.03);
   EXPECT_DOUBLE_EQ(true_mu, e["slip_true_final"]["mu"].get<double>());
+}
+
+// Behind the drawbar, beta and delta_i read as eq. (1)'s angles bent the side slips to fit the
+// trailer's fixes: kappa ran to its bound 1.0 and eta to 0.25 (components/control_stack/sdd.md).
+// Read at the joints (TrailerJoints::kDrawbar) both end near the truth (0.822 / 0.836 and
+// 0.881 / 0.874 when written).
+TEST_F(PaperRunTest, SideSlipsEndNearTheTruthBehindTheDrawbar) {
+  const auto& e = (*summary_)["estimation"];
+  EXPECT_NEAR(e["slip_final"]["kappa"].get<double>(), e["slip_true_final"]["kappa"].get<double>(), 0.05);
+  EXPECT_NEAR(e["slip_final"]["eta"].get<double>(), e["slip_true_final"]["eta"].get<double>(), 0.1);
 }
 
 TEST_F(PaperRunTest, SummaryValidatesAgainstItsSchema) {
