@@ -43,13 +43,19 @@ bool supervisor_config_for(const Scenario& scenario, supervisor::SupervisorConfi
   config = hil;
   const YAML::Node node = scenario.supervisor_config;
   if (!node.IsDefined() || node.IsNull()) return true;
-  if (!supervisor::load_supervisor_config_node(node, scenario.file, config, error)) return false;
-  // The loader starts from the library's defaults; what the scenario leaves out stays the HIL's.
-  if (!node["nominal_mode"]) config.nominal_mode = hil.nominal_mode;
-  if (!node["nominal_speed_limit_mps"]) config.nominal_speed_limit_mps = hil.nominal_speed_limit_mps;
-  if (!node["tracking"]) config.tracking = hil.tracking;
-  if (!node["health"]) config.health = hil.health;
-  if (!node["can"]) config.can = hil.can;
+  // The loader starts from the library's defaults (and its validator may fill the node's
+  // defaults in): what the scenario itself leaves out stays the HIL's.
+  const bool has_mode = node["nominal_mode"].IsDefined();
+  const bool has_speed = node["nominal_speed_limit_mps"].IsDefined();
+  const bool has_tracking = node["tracking"].IsDefined();
+  const bool has_health = node["health"].IsDefined();
+  const bool has_can = node["can"].IsDefined();
+  if (!supervisor::load_supervisor_config_node(YAML::Clone(node), scenario.file, config, error)) return false;
+  if (!has_mode) config.nominal_mode = hil.nominal_mode;
+  if (!has_speed) config.nominal_speed_limit_mps = hil.nominal_speed_limit_mps;
+  if (!has_tracking) config.tracking = hil.tracking;
+  if (!has_health) config.health = hil.health;
+  if (!has_can) config.can = hil.can;
   if (const std::string invalid = config.validate(); !invalid.empty()) {
     error = scenario.file + ": supervisor.config: " + invalid;
     return false;

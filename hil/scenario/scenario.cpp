@@ -62,12 +62,14 @@ class ScenarioReader {
     if (const YAML::Node supervisor = root_["supervisor"]; is_map(supervisor)) {
       s.corridor_m = number_or(supervisor, "corridor_m", 1.0);
       if (const YAML::Node config = supervisor["config"]; config.IsDefined()) {
+        // Kept as written (the validator fills defaults into the node it checks); its lines are
+        // only needed for the errors here.
+        s.supervisor_config = YAML::Clone(config);
         supervisor::SupervisorConfig checked;
         std::string error;
         if (!supervisor::load_supervisor_config_node(config, file_, checked, error)) {
           fail(config, "supervisor.config", error);
         }
-        s.supervisor_config = config;
       }
     }
     read_faults(root_["faults"], file_, s.controller, s.faults, errors_);

@@ -5,6 +5,9 @@
 #include <cstdlib>
 #include <string>
 
+#include "hil/plant/rich_plant_config.hpp"
+#include "hil/run/vehicle_side.hpp"
+
 namespace hitch::hil {
 namespace {
 
@@ -97,6 +100,63 @@ TEST(ScenarioTest, ReportsYamlSyntaxErrorsWithTheirLine) {
   const auto e = first_error("name: x\nplant: {mu: 0.9\n");
   EXPECT_EQ(e.rfind("bad.yaml:", 0), 0u) << e;
   EXPECT_NE(e.find("YAML syntax"), std::string::npos) << e;
+}
+
+TEST(ScenarioTest, PlantKeysReachTheRichPlant) {
+  const auto loaded = load_scenario_text(
+      "name: rich\nplant:\n  geometry: {drawbar_m: 0.25}\n  steering: {lag_s: 0.1, trailer_rate_deg_s: 20}\n"
+      "  drive: {speed_at_full_valve_mps: 3.0}\n  slip_ramp_m: 2\n  slip_undulation: {amplitude: 0, wavelength_m: 8}\n"
+      "  slip_loss_per_mps: {mu: 0.01}\n  sensors: {angle_resolution_deg: 0.5, encoder_ticks_per_rev: 2048}\n"
+      "  gps: {latency_s: 0.02, rate_hz: 10}\n",
+      "rich.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.errors.front().to_string();
+  const RichPlantConfig c = rich_plant_config_from(loaded.scenario->plant, 1);
+  EXPECT_DOUBLE_EQ(c.geometry.drawbar_m, 0.25);
+  EXPECT_DOUBLE_EQ(c.geometry.rj1_behind_rear_axle_m, 1.1);  // absent: the default
+  EXPECT_DOUBLE_EQ(c.tractor_steering.lag_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.trailer_steering.lag_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.trailer_steering.max_rate_rad_per_s, 20.0 * kDegToRad);
+  EXPECT_DOUBLE_EQ(c.tractor_steering.max_rate_rad_per_s, 40.0 * kDegToRad);
+  EXPECT_DOUBLE_EQ(c.drive.speed_at_full_valve_mps, 3.0);
+  EXPECT_DOUBLE_EQ(c.slip.ramp_m, 2.0);
+  EXPECT_DOUBLE_EQ(c.slip.undulation_amplitude, 0.0);
+  EXPECT_DOUBLE_EQ(c.slip.undulation_wavelength_m, 8.0);
+  EXPECT_DOUBLE_EQ(c.slip.mu_loss_per_mps, 0.01);
+  EXPECT_DOUBLE_EQ(c.sensors.angle_resolution_rad, 0.5 * kDegToRad);
+  EXPECT_EQ(c.sensors.encoder_ticks_per_rev, 2048u);
+  EXPECT_DOUBLE_EQ(c.antennas.latency_s, 0.02);
+  EXPECT_DOUBLE_EQ(c.antennas.rate_hz, 10.0);
+  EXPECT_STREQ(validate(c), "");
+}
+
+TEST(ScenarioTest, RejectsAnUnknownPlantKeyWithItsLine) {
+  const auto e = first_error("name: x\nplant:\n  drive:\n    top_speed_mps: 3\n");
+  EXPECT_EQ(e.rfind("bad.yaml:4: plant.drive.top_speed_mps:", 0), 0u) << e;
+}
+
+TEST(ScenarioTest, RejectsAGpsLatencyOfAWholePeriod) {
+  const auto e = first_error("name: x\nplant:\n  gps: {latency_s: 0.1, rate_hz: 10}\n");
+  EXPECT_EQ(e.rfind("bad.yaml:3: plant.gps.latency_s: must be shorter than one period", 0), 0u) << e;
+}
+
+TEST(ScenarioTest, SupervisorConfigTunesThresholdsOverTheHilsDefaults) {
+  const auto loaded =
+      load_scenario_text("name: tuned\nsupervisor:\n  corridor_m: 2\n  config:\n    gps: {dropout_s: 0.3, lost_s: 3}\n",
+                         "tuned.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.errors.front().to_string();
+  supervisor::SupervisorConfig c;
+  std::string error;
+  ASSERT_TRUE(supervisor_config_for(*loaded.scenario, c, error)) << error;
+  EXPECT_DOUBLE_EQ(c.gps.dropout_s, 0.3);
+  EXPECT_DOUBLE_EQ(c.gps.lost_s, 3.0);
+  EXPECT_DOUBLE_EQ(c.tracking.corridor_m, 0.8 * 2.0);  // the HIL's, from corridor_m
+  EXPECT_EQ(c.health.components.size(), 4u);          // the vehicle loop's components
+  EXPECT_EQ(c.can.messages.size(), 4u);
+}
+
+TEST(ScenarioTest, RejectsAnInvalidSupervisorConfigWithFileLineAndKey) {
+  const auto e = first_error("name: x\nsupervisor:\n  config:\n    gps: {dropout_s: -1}\n");
+  EXPECT_EQ(e.rfind("bad.yaml:4: supervisor.config: bad.yaml:4: gps.dropout_s", 0), 0u) << e;
 }
 
 }  // namespace
