@@ -46,7 +46,12 @@ std::unique_ptr<GraphContext> GraphContext::create(const GraphDeployment& deploy
     if (!g->owned_transport_) return nullptr;
     transport = g->owned_transport_.get();
   }
-  g->loop_ = vehicle::VehicleLoop::create(g->path_, loop_config(deployment), g->database_, *transport, error);
+  const vehicle::VehicleLoopConfig config = loop_config(deployment);
+  try {
+    g->loop_ = vehicle::VehicleLoop::create(g->path_, config, g->database_, *transport, error);
+  } catch (const std::exception& failure) {
+    error = failure.what();
+  }
   if (!g->loop_) {
     error = "vehicle loop: " + error;
     return nullptr;

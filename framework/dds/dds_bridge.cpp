@@ -1,6 +1,10 @@
 #include "framework/dds/dds_bridge.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
+
+#include <cstring>
 
 namespace hitch::dds {
 
@@ -44,6 +48,26 @@ bool DdsBridge::start(std::string& error) {
   writer_thread_ = std::thread([this] { run_writer(); });
   reader_thread_ = std::thread([this] { run_reader(); });
   return true;
+}
+
+std::vector<std::string> DdsBridge::set_fifo_priority(int priority) {
+  std::vector<std::string> warnings;
+  if (!started()) {
+    warnings.push_back("DDS bridge: set_fifo_priority before start()");
+    return warnings;
+  }
+  sched_param param{};
+  param.sched_priority = priority;
+  std::thread* threads[] = {&writer_thread_, &reader_thread_};
+  const char* names[] = {"writer", "reader"};
+  for (int i = 0; i < 2; ++i) {
+    const int rc = pthread_setschedparam(threads[i]->native_handle(), SCHED_FIFO, &param);
+    if (rc != 0) {
+      warnings.push_back(std::string("DDS bridge ") + names[i] + " thread: SCHED_FIFO " + std::to_string(priority) +
+                         " refused (" + std::strerror(rc) + "); it runs at normal priority");
+    }
+  }
+  return warnings;
 }
 
 void DdsBridge::stop() noexcept {

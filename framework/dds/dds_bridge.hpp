@@ -145,6 +145,10 @@ class DdsBridge {
 
   bool start(std::string& error);
   void stop() noexcept;
+  // After start(): runs both bridge threads under SCHED_FIFO at `priority` (1..99), meant to be
+  // below the control thread's so a sample waits for the cycle, never the cycle for DDS.
+  // Returns a warning per thread where the system refused (no CAP_SYS_NICE, rtprio limit).
+  std::vector<std::string> set_fifo_priority(int priority);
   bool started() const noexcept { return writer_thread_.joinable(); }
 
   // Real-time side: one completed step. With MANUAL_BY_PARTICIPANT liveliness the bridge

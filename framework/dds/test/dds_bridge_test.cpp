@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -135,6 +138,45 @@ TEST_F(DdsBridgeTest, LivelinessFollowsTheRealTimeHeartbeatNotTheBridgeThread) {
   }
   EXPECT_EQ(status.alive_count, 0u);
   EXPECT_GT(bridge.loops(), 0u);
+}
+
+}  // namespace
+}  // namespace hitch::dds
+
+namespace hitch::dds {
+namespace {
+
+// Threads of this process whose scheduling policy (field 41 of /proc/self/task/*/stat) is FIFO.
+int fifo_threads() {
+  int count = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "stat");
+    std::string stat;
+    std::getline(in, stat);
+    std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // field 3 on
+    std::string field;
+    for (int i = 3; i <= 41 && fields >> field; ++i) {
+      if (i == 41 && field == "1") ++count;
+    }
+  }
+  return count;
+}
+
+TEST_F(DdsBridgeTest, BridgeThreadsRunUnderSchedFifoWhereAllowedOrSayWhy) {
+  DdsBridge bridge(*participant_, 20ms);
+  std::string error;
+  EXPECT_EQ(bridge.set_fifo_priority(5).size(), 1u);  // before start: nothing to set
+  ASSERT_TRUE(bridge.start(error)) << error;
+  const int before = fifo_threads();
+  const auto warnings = bridge.set_fifo_priority(5);
+  if (warnings.empty()) {
+    EXPECT_EQ(fifo_threads(), before + 2);
+  } else {
+    ASSERT_EQ(warnings.size(), 2u);
+    EXPECT_NE(warnings[0].find("refused"), std::string::npos) << warnings[0];
+    EXPECT_EQ(fifo_threads(), before);
+  }
+  bridge.stop();
 }
 
 }  // namespace

@@ -1,0 +1,158 @@
+// `hitch run --deployment FILE`: the vehicle graph in its own process, in real time. The
+// deployment file chooses the I/O (the HIL's broker socket and pseudo-terminals, or SocketCAN and
+// the receivers' serial devices), the graph and what crosses to DDS (components/vehicle_graph).
+#include <fmt/core.h>
+#include <fmt/format.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "components/operator/key_file.hpp"
+#include "components/vehicle_graph/loop_components.hpp"
+#include "components/vehicle_graph/operator_gateway.hpp"
+#include "framework/dds/dds_port_components.hpp"
+#include "framework/runtime/realtime.hpp"
+#include "framework/runtime/runtime.hpp"
+#include "tools/hitch/command_registry.hpp"
+
+namespace {
+
+namespace vg = hitch::vehicle_graph;
+
+std::atomic<hitch::rt::Runtime*> g_running_graph{nullptr};
+void on_run_stop_signal(int) {
+  if (hitch::rt::Runtime* runtime = g_running_graph.load()) runtime->request_stop();
+}
+
+struct RunOptions {
+  std::string deployment;
+  std::string out = "out/run";
+  std::string io_base;
+  std::string dbc = "schemas/hitch.dbc";
+  std::string key_file;
+  double run_for_s = 0;
+  int bridge_priority = 0;  // 0: the control thread's priority minus 10
+};
+
+int fail(const std::string& what) {
+  fmt::print(stderr, "hitch run: {}\n", what);
+  return 2;
+}
+
+int run_graph(const RunOptions& options) {
+  auto load = vg::load_graph_deployment(options.deployment, options.io_base);
+  if (!load.ok()) {
+    for (const auto& e : load.errors) fmt::print(stderr, "{}\n", e.to_string());
+    return 2;
+  }
+  const vg::GraphDeployment& deployment = *load.deployment;
+  if (deployment.runtime.clock != hitch::rt::ClockKind::monotonic) {
+    return fail(options.deployment + ": clock must be monotonic for hitch run (simulated is the HIL's lockstep)");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(options.out, ec);
+  if (ec) return fail(options.out + ": " + ec.message());
+
+  std::optional<hitch::operator_io::CommandKey> key;
+  std::string error;
+  if (!options.key_file.empty()) {
+    hitch::operator_io::CommandKey loaded;
+    if (!hitch::operator_io::load_key_file(options.key_file, loaded, error)) return fail(error);
+    key = std::move(loaded);
+  }
+  auto opened = hitch::dds::Participant::open(deployment.dds.domain_id, deployment.dds.partition);
+  if (!opened.participant) return fail(opened.error);
+  hitch::dds::DdsBridge bridge(*opened.participant, std::chrono::milliseconds(20));
+  auto context = vg::GraphContext::create(deployment, options.dbc, nullptr, &bridge, error);
+  if (!context) return fail(error);
+  auto gateway = vg::OperatorGateway::open(*opened.participant, deployment.dds, std::move(key), {}, error);
+  if (!gateway) return fail(error);
+
+  hitch::rt::ComponentRegistry registry;
+  vg::register_vehicle_graph_components(registry, *context);
+  hitch::dds::register_dds_components(registry, bridge, deployment.dds);
+  vg::register_operator_component(registry, *gateway);
+  hitch::rt::RuntimeOptions runtime_options;
+  runtime_options.event_sink = hitch::rt::EventLog::file_sink(options.out + "/runtime-events.log");
+  auto built = hitch::rt::Runtime::build(deployment.runtime, registry, runtime_options);
+  if (!built.runtime) {
+    for (const auto& e : built.errors) fmt::print(stderr, "{}\n", e.to_string());
+    return 2;
+  }
+  hitch::rt::Runtime& runtime = *built.runtime;
+  context->set_component_names(runtime.component_names());
+
+  // The bridge and the gateway first, at their own priority; then the cyclic thread takes
+  // SCHED_FIFO and the locked memory, so the worker threads activate() creates inherit it.
+  if (!bridge.start(error)) return fail(error);
+  gateway->start();
+  const int fifo = deployment.runtime.realtime.fifo_priority;
+  const int bridge_priority = options.bridge_priority > 0 ? options.bridge_priority : std::max(1, fifo - 10);
+  if (fifo > 0) {
+    for (const auto& w : bridge.set_fifo_priority(bridge_priority)) fmt::print(stderr, "hitch run: warning: {}\n", w);
+  }
+  for (const auto& w : hitch::rt::apply_realtime_settings(deployment.runtime.realtime)) {
+    fmt::print(stderr, "hitch run: warning: {}\n", w);
+  }
+  if (!runtime.activate()) {
+    for (const auto& w : runtime.warnings()) fmt::print(stderr, "hitch run: {}\n", w);
+    return 2;
+  }
+  fmt::print("hitch run: {} running, {} components, CAN {}, GPS {} / {}, DDS domain {} partition {}\n",
+             options.deployment, runtime.component_names().size(),
+             deployment.io.can.backend == hitch::vehicle_io::CanBackend::kUserspace ? deployment.io.can.socket_path
+                                                                                    : deployment.io.can.interface_name,
+             deployment.io.gps.tractor.device_path, deployment.io.gps.trailer.device_path, deployment.dds.domain_id,
+             deployment.dds.partition);
+  std::fflush(stdout);
+  g_running_graph.store(&runtime);
+  std::signal(SIGINT, on_run_stop_signal);
+  std::signal(SIGTERM, on_run_stop_signal);
+  hitch::rt::LatenessStats lateness(static_cast<std::size_t>(std::min(options.run_for_s > 0 ? options.run_for_s : 3600.0, 3600.0) * 100.0) + 16);
+  // Applied again by run_realtime (already in place): its warnings were printed above.
+  (void)runtime.run_realtime(options.run_for_s > 0 ? options.run_for_s : 1e9, &lateness);
+  g_running_graph.store(nullptr);
+  runtime.deactivate();
+  gateway->stop();
+  bridge.stop();
+  const auto stats = runtime.stats();
+  const auto& loop = context->loop();
+  const std::string summary = fmt::format(
+      "{{\"ticks\":{},\"late_ticks\":{},\"max_tick_us\":{:.1f},\"wake_p50_us\":{:.1f},\"wake_p99_us\":{:.1f},"
+      "\"deferred_ticks\":{},\"control_samples\":{},\"started\":{},\"mode\":\"{}\",\"operator_accepted\":{},"
+      "\"operator_refused\":{},\"supervisor_events_dropped\":{}}}",
+      stats.ticks, stats.late_ticks, static_cast<double>(stats.max_tick_ns) * 1e-3,
+      static_cast<double>(lateness.percentile_ns(50)) * 1e-3, static_cast<double>(lateness.percentile_ns(99)) * 1e-3,
+      context->deferred_ticks(), context->control_sample(), loop.started(), hitch::supervisor::to_string(loop.output().mode),
+      gateway->counts().accepted.load(), gateway->counts().refused.load(), context->supervisor_events_dropped());
+  fmt::print("hitch run: stopped {}\n", summary);
+  std::ofstream(options.out + "/run-summary.json") << summary << "\n";
+  return 0;
+}
+
+const bool registered = hitch::cli::register_command(
+    "run", "Run the vehicle graph of a deployment file in real time (the HIL's I/O or the vehicle's)",
+    [](CLI::App& sub) {
+      auto options = std::make_shared<RunOptions>();
+      sub.add_option("--deployment", options->deployment, "deployment file: graph, io, dds and mission sections")
+          ->required()
+          ->check(CLI::ExistingFile);
+      sub.add_option("--out", options->out, "where runtime-events.log and run-summary.json go");
+      sub.add_option("--io-base", options->io_base,
+                     "directory the deployment's relative io paths are resolved against (the HIL's out directory)");
+      sub.add_option("--dbc", options->dbc, "the CAN database")->check(CLI::ExistingFile);
+      sub.add_option("--key", options->key_file, "operator key file (owner-only); without it every command is refused");
+      sub.add_option("--run-for-s", options->run_for_s, "stop after this many seconds (0: until SIGINT/SIGTERM)")
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--bridge-priority", options->bridge_priority,
+                     "SCHED_FIFO priority of the DDS bridge threads (default: the control thread's minus 10)")
+          ->check(CLI::Range(0, 99));
+      sub.callback([options] { hitch::cli::set_exit_code(run_graph(*options)); });
+    });
+
+}  // namespace
