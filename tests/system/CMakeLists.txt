@@ -8,7 +8,7 @@ endif()
 hitch_add_test(system_test
   SOURCES system_processes.cpp graph_kill_test.cpp graph_operator_test.cpp
   DEPS nlohmann_json::nlohmann_json
-  LABELS "dds;system"
+  LABELS dds
   TIMEOUT 90)
 target_compile_definitions(system_test PRIVATE
   HITCH_CLI="$<TARGET_FILE:hitch>"

@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -90,6 +91,7 @@ TEST(GraphKillTest, KillNineOfTheGraphDuringAHilRunIsDetectedWithin500msAndEndsI
   EXPECT_GT(standstill_t_s, kill_t_s);
   std::printf("kill -9 to controller_lost in the supervisor's log: %.1f ms (%s); kill to standstill: %.2f s\n",
               detection_ms, lost.value("reason", "").c_str(), standstill_t_s - kill_t_s);
+  if (!HasFailure()) std::filesystem::remove_all(run.dir);  // kept for diagnosis when the test failed
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -29,6 +30,12 @@ class GraphAloneTest : public ::testing::Test {
                                                               "--out", run_.dir + "/run", "--dbc", HITCH_DBC_PATH, "--key",
                                                               run_.key_path, "--run-for-s", "8"},
                                      run_.dir + "/graph.log");
+  }
+
+  void TearDown() override {
+    graph_.reset();
+    hil_.reset();
+    if (!HasFailure()) std::filesystem::remove_all(run_.dir);  // kept for diagnosis when a test failed
   }
 
   SystemRun run_;
