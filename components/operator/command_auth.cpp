@@ -4,6 +4,8 @@
 #include <openssl/evp.h>
 #include <openssl/hmac.h>
 
+#include <time.h>
+
 #include <cstring>
 #include <vector>
 
@@ -30,6 +32,12 @@ bool terminated(const char (&text)[N]) noexcept {
 }
 
 }  // namespace
+
+std::int64_t unix_time_ns() noexcept {
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
+}
 
 const char* to_string(CommandVerdict verdict) noexcept {
   switch (verdict) {

@@ -39,6 +39,9 @@ void sign_command(const CommandKey& key, OperatorCommand& command);
 // A supervisor::Mode name the operator may request ("COOPERATIVE", ...).
 bool is_requestable_mode(const char* name) noexcept;
 
+// CLOCK_REALTIME in ns: the clock command stamps (issued_unix_ns) are written and judged on.
+std::int64_t unix_time_ns() noexcept;
+
 struct CommandPolicy {
   double max_age_s = 10;         // a command older than this is refused
   double max_future_s = 2;       // clocks of operator and vehicle differ by less than this

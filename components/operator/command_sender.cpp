@@ -1,7 +1,5 @@
 #include "components/operator/command_sender.hpp"
 
-#include <time.h>
-
 #include <cstring>
 #include <string_view>
 #include <thread>
@@ -10,18 +8,9 @@
 
 #include "framework/dds/participant.hpp"
 #include "framework/dds/topics.hpp"
+#include "framework/runtime/clock.hpp"
 
 namespace hitch::operator_io {
-
-namespace {
-
-std::int64_t clock_ns(clockid_t clock) {
-  timespec now{};
-  clock_gettime(clock, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
-}
-
-}  // namespace
 
 bool parse_command_kind(const std::string& word, hitch_msg_OperatorCommandKind& kind) noexcept {
   if (word == "engage") kind = hitch_msg_COMMAND_ENGAGE;
@@ -57,11 +46,11 @@ CommandOutcome send_operator_command(const dds::DdsSettings& settings, const Com
     outcome.text = error;
     return outcome;
   }
-  const std::int64_t deadline_ns = clock_ns(CLOCK_MONOTONIC) + static_cast<std::int64_t>(request.timeout_s * 1e9);
+  const std::int64_t deadline_ns = rt::MonotonicClock{}.now_ns() + static_cast<std::int64_t>(request.timeout_s * 1e9);
   dds_set_status_mask(writer, DDS_PUBLICATION_MATCHED_STATUS);
   dds_publication_matched_status_t matched{};
   while (dds_get_publication_matched_status(writer, &matched) == DDS_RETCODE_OK && matched.current_count == 0) {
-    if (clock_ns(CLOCK_MONOTONIC) > deadline_ns) {
+    if (rt::MonotonicClock{}.now_ns() > deadline_ns) {
       outcome.result = CommandOutcome::Result::kNoSupervisor;
       outcome.text = "no supervisor subscribed to " + command_port->topic + " in partition " + settings.partition;
       return outcome;
@@ -72,13 +61,13 @@ CommandOutcome send_operator_command(const dds::DdsSettings& settings, const Com
   dds_set_status_mask(reader, DDS_SUBSCRIPTION_MATCHED_STATUS);
   dds_subscription_matched_status_t subscribed{};
   while (dds_get_subscription_matched_status(reader, &subscribed) == DDS_RETCODE_OK && subscribed.current_count == 0 &&
-         clock_ns(CLOCK_MONOTONIC) < deadline_ns) {
+         rt::MonotonicClock{}.now_ns() < deadline_ns) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 
   hitch_msg_OperatorCommand command{};
   dds::copy_bounded(command.operator_id, request.operator_id.c_str());
-  command.issued_unix_ns = clock_ns(CLOCK_REALTIME);
+  command.issued_unix_ns = unix_time_ns();
   command.sequence_number = static_cast<std::uint64_t>(command.issued_unix_ns);
   command.kind = request.kind;
   dds::copy_bounded(command.mode, request.mode.c_str());
@@ -90,7 +79,7 @@ CommandOutcome send_operator_command(const dds::DdsSettings& settings, const Com
     return outcome;
   }
   const std::string marker = fmt::format("#{} ", command.sequence_number);
-  while (clock_ns(CLOCK_MONOTONIC) < deadline_ns) {
+  while (rt::MonotonicClock{}.now_ns() < deadline_ns) {
     hitch_msg_Event event{};
     void* samples[1] = {&event};
     dds_sample_info_t info{};

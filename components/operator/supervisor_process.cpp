@@ -16,22 +16,13 @@
 #include "components/operator/standby_stop.hpp"
 #include "framework/can/socketcan_transport.hpp"
 #include "framework/can/userspace_can_bus.hpp"
+#include "framework/runtime/clock.hpp"
 
 namespace hitch::operator_io {
 
 namespace {
 
-std::int64_t monotonic_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
-}
-
-std::int64_t unix_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_REALTIME, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
-}
+std::int64_t monotonic_ns() noexcept { return rt::MonotonicClock{}.now_ns(); }
 
 // One JSON object per line, to stderr and the log file, flushed at once: the supervisor's
 // log is evidence after an incident.
@@ -274,7 +265,7 @@ void SupervisorLoop::handle_commands() {
     dds_sample_info_t info{};
     if (dds_take(operator_reader_, samples, &info, 1, 1) != 1) return;
     if (!info.valid_data) continue;
-    const CommandVerdict verdict = verifier_ ? verifier_->verify(command, unix_ns()) : CommandVerdict::kBadTag;
+    const CommandVerdict verdict = verifier_ ? verifier_->verify(command, unix_time_ns()) : CommandVerdict::kBadTag;
     command.operator_id[sizeof(command.operator_id) - 1] = '\0';
     command.mode[sizeof(command.mode) - 1] = '\0';
     const std::string refusal = verdict != CommandVerdict::kAccepted ? (verifier_ ? to_string(verdict) : "no key_file configured")

@@ -1,19 +1,12 @@
 #include "components/vehicle_graph/operator_gateway.hpp"
 
-#include <time.h>
-
 #include <fmt/format.h>
 
 #include "framework/dds/topics.hpp"
+#include "framework/runtime/clock.hpp"
 
 namespace hitch::vehicle_graph {
 namespace {
-
-std::int64_t clock_ns(clockid_t clock) {
-  timespec now{};
-  clock_gettime(clock, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
-}
 
 class OperatorCommands final : public rt::Component {
  public:
@@ -104,7 +97,7 @@ void OperatorGateway::run() noexcept {
 
 void OperatorGateway::handle(hitch_msg_OperatorCommand& command) {
   using operator_io::CommandVerdict;
-  const CommandVerdict verdict = verifier_ ? verifier_->verify(command, clock_ns(CLOCK_REALTIME)) : CommandVerdict::kBadTag;
+  const CommandVerdict verdict = verifier_ ? verifier_->verify(command, operator_io::unix_time_ns()) : CommandVerdict::kBadTag;
   command.operator_id[sizeof(command.operator_id) - 1] = '\0';
   command.mode[sizeof(command.mode) - 1] = '\0';
   std::string refusal = verdict == CommandVerdict::kAccepted ? "" : verifier_ ? to_string(verdict) : "no key_file configured";
@@ -115,7 +108,7 @@ void OperatorGateway::handle(hitch_msg_OperatorCommand& command) {
   const bool accepted = refusal.empty();
   (accepted ? counts_.accepted : counts_.refused).fetch_add(1, std::memory_order_relaxed);
   hitch_msg_Event event{};
-  event.stamp_ns = clock_ns(CLOCK_MONOTONIC);
+  event.stamp_ns = rt::MonotonicClock{}.now_ns();
   dds::copy_bounded(event.source, "graph");
   event.severity = accepted ? hitch_msg_EVENT_INFO : hitch_msg_EVENT_WARNING;
   event.code = accepted ? 10 : 11;
