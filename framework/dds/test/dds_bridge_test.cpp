@@ -21,6 +21,16 @@ using namespace std::chrono_literals;
 std::uint32_t test_domain() { return 1 + static_cast<std::uint32_t>(::getpid()) % 200; }
 std::string test_partition() { return "bridge-test-" + std::to_string(::getpid()); }
 
+bool wait_until_matched(dds_entity_t writer, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  dds_publication_matched_status_t status{};
+  while (std::chrono::steady_clock::now() < until) {
+    if (dds_get_publication_matched_status(writer, &status) == DDS_RETCODE_OK && status.current_count > 0) return true;
+    std::this_thread::sleep_for(1ms);
+  }
+  return false;
+}
+
 class DdsBridgeTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -57,7 +67,9 @@ TEST_F(DdsBridgeTest, SampleCrossesFromRealTimeSideToReaderWithoutRealTimeAlloca
   auto* subscriber = bridge.add_subscriber<hitch_msg_ControlCommand>("bridge_command", profile_, 8, error);
   ASSERT_NE(subscriber, nullptr) << error;
   ASSERT_TRUE(bridge.start(error)) << error;
-  std::this_thread::sleep_for(50ms);  // writer and reader match
+  // A volatile writer drops what it writes before the reader matches: wait for the match
+  // rather than sleep a guessed time (ctest runs other DDS processes beside this one).
+  ASSERT_TRUE(wait_until_matched(publisher->entity(), 5s));
 
   hitch_msg_ControlCommand command{};
   command.sample = 42;
@@ -84,6 +96,9 @@ TEST_F(DdsBridgeTest, SampleCrossesFromRealTimeSideToReaderWithoutRealTimeAlloca
   EXPECT_EQ(received.sample, 42u);
   EXPECT_DOUBLE_EQ(received.tractor_steer_rad, 0.125);
   EXPECT_EQ(allocations, 0u);
+  // Local delivery happens inside dds_write, so the reader can hold the sample before the
+  // writer thread has returned from dds_write and counted it.
+  for (int i = 0; i < 1000 && publisher->counts().transferred.load() == 0; ++i) std::this_thread::sleep_for(1ms);
   EXPECT_EQ(publisher->counts().transferred.load(), 1u);
 }
 
