@@ -1,5 +1,6 @@
 #include "components/control_stack/controller_set.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "components/nmpc/decentralized_nmpc.hpp"
@@ -21,6 +22,14 @@ std::int64_t now_or_zero(const ocp::SolverClock* clock) noexcept { return clock 
 template <class Plan>
 const auto& next_of(const Plan& plan) noexcept {
   return plan[plan.size() > 1 ? 1 : 0];
+}
+
+// Copies input `input_index` of each node of a plan into out.
+template <class Plan>
+int copy_plan(const Plan& plan, int input_index, std::span<double> out) noexcept {
+  const std::size_t n = std::min(plan.size(), out.size());
+  for (std::size_t j = 0; j < n; ++j) out[j] = plan[j](input_index);
+  return static_cast<int>(n);
 }
 
 template <class Controller>
@@ -85,6 +94,9 @@ class CooperativeSet final : public ControllerSet {
   }
   int component_count() const noexcept override { return 2; }
   const char* component_name(int i) const noexcept override { return i == 0 ? "tractor" : "trailer"; }
+  int planned_steering(int body, std::span<double> out) const noexcept override {
+    return body == 0 ? copy_plan(tractor_->plan(), 0, out) : copy_plan(trailer_->plan(), 0, out);
+  }
 
  private:
   std::unique_ptr<nmpc::CooperativeTractorNmpc> tractor_;
@@ -125,6 +137,9 @@ class CentralizedSet final : public ControllerSet {
   }
   int component_count() const noexcept override { return 1; }
   const char* component_name(int) const noexcept override { return "centralized"; }
+  int planned_steering(int body, std::span<double> out) const noexcept override {
+    return copy_plan(controller_->plan(), body == 0 ? 0 : 1, out);
+  }
 
  private:
   std::unique_ptr<nmpc::CentralizedNmpc> controller_;
@@ -161,6 +176,9 @@ class DecentralizedSet final : public ControllerSet {
   }
   int component_count() const noexcept override { return 2; }
   const char* component_name(int i) const noexcept override { return i == 0 ? "tractor" : "trailer"; }
+  int planned_steering(int body, std::span<double> out) const noexcept override {
+    return body == 0 ? copy_plan(controller_->tractor().plan(), 0, out) : copy_plan(controller_->trailer().plan(), 0, out);
+  }
 
  private:
   std::unique_ptr<nmpc::DecentralizedNmpc> controller_;

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "components/nmpc/nmpc_config.hpp"
@@ -63,6 +64,11 @@ class ControllerSet {
   std::int64_t last_solve_ns(int i) const noexcept { return i >= 0 && i < kMaxComponents ? last_solve_ns_[i] : 0; }
   // How many solves component i has run since create(): its heartbeat.
   std::uint64_t solve_count(int i) const noexcept { return i >= 0 && i < kMaxComponents ? solve_count_[i] : 0; }
+
+  // The last planned steering trajectory of one body (0: tractor delta_t, 1: trailer delta_i),
+  // one entry per interval, the first applied now: what a distributed partner or telemetry
+  // receives. Writes min(horizon, out.size()) entries and returns how many.
+  virtual int planned_steering(int body, std::span<double> out_rad) const noexcept = 0;
 
   // The last plan shifted by one sample: its inputs at node 1, which the plan computed at the
   // previous sample intended for this one (the runtime's `shift` fallback when a result came

@@ -51,6 +51,27 @@ TEST(ControlStackTest, EveryControllerSetSteersTowardsThePath) {
   }
 }
 
+TEST(ControlStackTest, PlannedSteeringIsTheWholeHorizonStartingWithTheAppliedInput) {
+  const auto path = reference::paper_path();
+  for (auto kind : kAllSets) {
+    auto stack = make(path, kind);
+    ASSERT_EQ(stack->start(right_of_path(), straight_ahead()), nmhe::NmheStatus::kOk);
+    const auto sample = stack->control_step(nullptr);
+    const auto& set = stack->controllers();
+    double tractor[64];
+    double trailer[64];
+    ASSERT_EQ(set.planned_steering(0, tractor), set.horizon()) << static_cast<int>(kind);
+    ASSERT_EQ(set.planned_steering(1, trailer), set.horizon());
+    EXPECT_DOUBLE_EQ(tractor[0], sample.steering.tractor_rad);
+    EXPECT_DOUBLE_EQ(trailer[0], sample.steering.trailer_rad);
+    // Node 1 of the plan is what the set falls back to when the next solve is late.
+    EXPECT_DOUBLE_EQ(tractor[1], set.shifted_plan().tractor_rad);
+    EXPECT_DOUBLE_EQ(trailer[1], set.shifted_plan().trailer_rad);
+    double two[2];
+    EXPECT_EQ(set.planned_steering(0, two), 2);
+  }
+}
+
 TEST(ControlStackTest, StartTakesThePoseFromTheFixesAndThePathHeading) {
   const auto path = reference::paper_path();
   auto stack = make(path, ControllerSetKind::kCooperative);
