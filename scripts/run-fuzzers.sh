@@ -50,25 +50,43 @@ cmake --build "$build_dir" -j "$(nproc)" --target "${names[@]}"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
 
-failed=()
-for i in "${!names[@]}"; do
-  name=${names[$i]}
-  seed=${corpora[$i]}
-  binary="$build_dir/bin/$name"
-  work="$build_dir/fuzz-runs/$name"
-  if [ ! -d "$seed" ] || [ -z "$(ls -A "$seed")" ]; then
-    echo "run-fuzzers: $name: seed corpus $seed is missing or empty" >&2
-    failed+=("$name")
-    continue
-  fi
+# One target: a fresh copy of its seeds, then libFuzzer for SECONDS; the exit status goes to
+# $work/status so the targets can run side by side.
+fuzz_one() {
+  local name=$1 seed=$2 binary="$build_dir/bin/$1" work="$build_dir/fuzz-runs/$1"
   rm -rf "$work"
   mkdir -p "$work/corpus" "$work/artifacts"
   cp -R "$seed"/. "$work/corpus/"
-  echo "== $name (${seconds} s, $(ls "$work/corpus" | wc -l) seeds)"
-  status=0
+  local status=0
   "$binary" -max_total_time="$seconds" -timeout=25 -print_final_stats=1 \
     -artifact_prefix="$work/artifacts/" "$work/corpus" >"$work/log.txt" 2>&1 || status=$?
-  if [ "$status" -ne 0 ] || grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$work/log.txt"; then
+  echo "$status" >"$work/status"
+}
+
+# As many targets at once as there are cores: each still gets SECONDS of its own.
+jobs_max=$(nproc)
+failed=()
+runnable=()
+for i in "${!names[@]}"; do
+  seed=${corpora[$i]}
+  if [ ! -d "$seed" ] || [ -z "$(ls -A "$seed")" ]; then
+    echo "run-fuzzers: ${names[$i]}: seed corpus $seed is missing or empty" >&2
+    failed+=("${names[$i]}")
+    continue
+  fi
+  runnable+=("$i")
+  echo "== ${names[$i]} (${seconds} s, $(ls "$seed" | wc -l) seeds)"
+  fuzz_one "${names[$i]}" "$seed" &
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
+done
+wait
+
+for i in "${runnable[@]}"; do
+  name=${names[$i]}
+  binary="$build_dir/bin/$name"
+  work="$build_dir/fuzz-runs/$name"
+  status=$(cat "$work/status" 2>/dev/null || echo "no status")
+  if [ "$status" != 0 ] || grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:' "$work/log.txt"; then
     echo "run-fuzzers: $name FAILED (exit $status); last lines of $work/log.txt:" >&2
     tail -n 40 "$work/log.txt" >&2
     for artifact in "$work"/artifacts/*; do
@@ -77,8 +95,7 @@ for i in "${!names[@]}"; do
     done
     failed+=("$name")
   else
-    grep -E '^stat::number_of_executed_units|^Done ' "$work/log.txt" | tr '\n' ' '
-    echo
+    echo "$name: $(grep -E '^stat::number_of_executed_units|^Done ' "$work/log.txt" | tr '\n' ' ')"
   fi
 done
 
