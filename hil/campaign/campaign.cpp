@@ -104,7 +104,7 @@ CampaignOutcome run_campaign(const std::string& spec_file, const CampaignOptions
       return outcome;
     }
     jobs.push_back({{options.executable, "hil", "run", "--scenario", (dir / "scenario.yaml").string(), "--out",
-                     dir.string(), "--no-plots"},
+                     dir.string(), "--no-plots", "--keep-logs", spec.keep_logs},
                     (dir / "hitch.log").string()});
   }
 

@@ -50,6 +50,7 @@ class SpecReader {
     spec.file = file_;
     spec.name = root_["name"].as<std::string>();
     spec.seed = static_cast<std::uint64_t>(root_["seed"].as<long long>());
+    spec.keep_logs = root_["keep_logs"].as<std::string>();
     const std::filesystem::path base = root_["base"].as<std::string>();
     spec.base_file = (base.is_absolute() ? base : std::filesystem::path(base_folder_) / base).lexically_normal().string();
     if (!std::filesystem::is_regular_file(spec.base_file)) {

@@ -38,6 +38,9 @@ struct CampaignSpec {
   std::string file;       // where the spec was loaded from
   std::string base_file;  // the base scenario, resolved against the spec's folder
   std::uint64_t seed = 1;
+  // Passed to every run as `hitch hil run --keep-logs`: failed (default) keeps trace.csv,
+  // can.log, the .nmea files and path.csv only for unsafe or incomplete runs; all; none.
+  std::string keep_logs = "failed";
   bool is_grid = false;
   // Random draws.
   int runs = 0;

@@ -17,6 +17,7 @@
 #include "hil/run/fault_injector.hpp"
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/run_events.hpp"
+#include "hil/run/run_logs.hpp"
 #include "hil/run/run_recorder.hpp"
 #include "hil/run/run_summary.hpp"
 #include "hil/run/sha256_file.hpp"
@@ -157,7 +158,16 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   TractorTrailerPlant plant(plant_config, pose.x_t_m, pose.y_t_m, pose.theta_rad);
   auto pxi_config = pxi::pxi_config_from(
       plant_config, options.realtime ? pxi::PxiTransport::kRealTime : pxi::PxiTransport::kLockstep, options.out_dir);
-  if (options.realtime) pxi_config.broker_socket_path = options.out_dir + "/can.sock";
+  // Declared before the devices, so that it runs after they close, on every way out.
+  RunEndCleanup cleanup(options.out_dir);
+  if (options.realtime) {
+    pxi_config.broker_socket_path = options.out_dir + "/can.sock";
+    cleanup.add("can.sock");
+  }
+  if (options.external_vehicle) {
+    cleanup.add("gps-tractor");
+    cleanup.add("gps-trailer");
+  }
   auto hil = pxi::PxiHil::create(database, pxi_config, error);
   if (!hil) {
     outcome.error = "pxi: " + error;
@@ -324,10 +334,22 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     return outcome;
   }
   outcome.summary_path = options.out_dir + "/summary.json";
+  nlohmann::json summary_doc = summary_json(record);
+  outcome.bulky_logs_kept = keeps_bulky_logs(options.keep_logs, summary_doc["safety"]["unsafe"].get<bool>());
+  summary_doc["logs"] = {{"keep", to_string(options.keep_logs)}, {"bulky_kept", outcome.bulky_logs_kept}};
   std::ofstream summary(outcome.summary_path);
-  summary << summary_json(record).dump(2) << '\n';
+  summary << summary_doc.dump(2) << '\n';
+  summary.close();
   if (!summary) {
     outcome.error = "cannot write " + outcome.summary_path;
+    return outcome;
+  }
+  if (options.on_outputs_written && !options.on_outputs_written(options.out_dir, error)) {
+    outcome.error = error;
+    return outcome;
+  }
+  if (!outcome.bulky_logs_kept && !remove_bulky_logs(options.out_dir, error)) {
+    outcome.error = error;
     return outcome;
   }
   outcome.completed = true;

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 
+#include "hil/run/run_logs.hpp"
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
@@ -25,12 +26,17 @@ struct RunOptions {
   // Called once the devices exist (external vehicle: the socket and the symlinks), before the
   // first tick.
   std::function<void(const std::string& out_dir)> on_ready;
+  // Which bulky logs stay (run_logs.hpp); summary.json records the policy and the outcome.
+  KeepLogs keep_logs = KeepLogs::kAll;
+  // Called once every output is written, before bulky logs are removed (the plots read them).
+  std::function<bool(const std::string& out_dir, std::string& error)> on_outputs_written;
 };
 
 struct RunOutcome {
   bool completed = false;      // the run reached its end (summary.json written)
   std::string error;           // why hitch could not run or write its outputs
   std::string summary_path;
+  bool bulky_logs_kept = true;
 };
 
 RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options);

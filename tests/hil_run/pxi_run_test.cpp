@@ -101,6 +101,7 @@ TEST(PxiRunTest, RealtimeRunPacesTheVehicleLoopToTheWallClock) {
   const auto summary = run(s, scratch_root() / "realtime", options);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(ready);
+  EXPECT_FALSE(fs::exists(fs::symlink_status(scratch_root() / "realtime" / "can.sock")));
   ASSERT_TRUE(summary["completed"].get<bool>());
   EXPECT_GE(wall_s, 3.0);
   EXPECT_EQ(summary["modes"][0]["mode"], "COOPERATIVE");
@@ -124,10 +125,74 @@ TEST(PxiRunTest, ExternalVehicleRunAnnouncesTheSocketAndTheSerialLines) {
   EXPECT_TRUE(socket);
   EXPECT_TRUE(tractor);
   EXPECT_TRUE(trailer);
+  // Gone once the run ended: the links would point at pty slaves that no longer exist.
+  for (const char* name : {"can.sock", "gps-tractor", "gps-trailer"}) {
+    EXPECT_FALSE(fs::exists(fs::symlink_status(scratch_root() / "external" / name))) << name;
+  }
   ASSERT_TRUE(summary["completed"].get<bool>());
   // Nobody commanded the nodes: they held and braked, the vehicle stayed where it was.
   EXPECT_EQ(summary["final_mode"], "IDLE");
   EXPECT_EQ(summary["tracking"]["tractor"]["all"]["samples"], 0);
+}
+
+constexpr const char* kBulkyLogs[] = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea", "path.csv"};
+
+TEST(PxiRunTest, KeepLogsFailedRemovesTheBulkyLogsOfASafeRunAfterTheyWereWritten) {
+  const auto s = scenario("keep-failed-safe", std::string(kStraight) + "duration_s: 3\n");
+  RunOptions options;
+  options.keep_logs = KeepLogs::kFailed;
+  int logs_seen = 0;
+  options.on_outputs_written = [&](const std::string& out, std::string&) {
+    for (const char* log : kBulkyLogs) logs_seen += fs::exists(fs::path(out) / log) ? 1 : 0;
+    return true;
+  };
+  const fs::path dir = scratch_root() / "keep-failed-safe";
+  const auto summary = run(s, dir, options);
+  ASSERT_TRUE(summary["completed"].get<bool>());
+  ASSERT_FALSE(summary["safety"]["unsafe"].get<bool>()) << summary["safety"].dump();
+  EXPECT_EQ(logs_seen, 5);  // the plots' hook still sees every log
+  for (const char* log : kBulkyLogs) EXPECT_FALSE(fs::exists(dir / log)) << log;
+  EXPECT_TRUE(fs::exists(dir / "events.jsonl"));
+  EXPECT_EQ(summary["logs"]["keep"], "failed");
+  EXPECT_FALSE(summary["logs"]["bulky_kept"].get<bool>());
+  EXPECT_EQ(summary["trace_sha256"].get<std::string>().size(), 64u);
+}
+
+TEST(PxiRunTest, KeepLogsFailedKeepsEveryLogOfAnUnsafeRunAndNoneKeepsNone) {
+  // Drives off 0.5 m beside the path with a 0.2 m corridor (the supervisor's own corridor
+  // widened so that it does not stop first): unsafe.
+  const auto s = scenario("keep-unsafe", std::string(kStraight) +
+                                             "duration_s: 3\ninitial: {lateral_offset_m: 0.5}\n"
+                                             "supervisor: {corridor_m: 0.2, config: {tracking: {warning_m: 5, corridor_m: 6}}}\n");
+  RunOptions failed;
+  failed.keep_logs = KeepLogs::kFailed;
+  const auto kept = run(s, scratch_root() / "keep-unsafe-failed", failed);
+  ASSERT_TRUE(kept["safety"]["unsafe"].get<bool>()) << kept["safety"].dump();
+  EXPECT_TRUE(kept["logs"]["bulky_kept"].get<bool>());
+  for (const char* log : kBulkyLogs) EXPECT_TRUE(fs::exists(scratch_root() / "keep-unsafe-failed" / log)) << log;
+
+  RunOptions none;
+  none.keep_logs = KeepLogs::kNone;
+  const auto removed = run(s, scratch_root() / "keep-unsafe-none", none);
+  ASSERT_TRUE(removed["safety"]["unsafe"].get<bool>());
+  EXPECT_EQ(removed["logs"]["keep"], "none");
+  for (const char* log : kBulkyLogs) EXPECT_FALSE(fs::exists(scratch_root() / "keep-unsafe-none" / log)) << log;
+  EXPECT_TRUE(fs::exists(scratch_root() / "keep-unsafe-none" / "events.jsonl"));
+}
+
+TEST(PxiRunTest, AFailingOutputHookFailsTheRunAndKeepsItsLogs) {
+  const auto s = scenario("hook-fails", std::string(kStraight) + "duration_s: 3\n");
+  RunOptions options;
+  options.keep_logs = KeepLogs::kNone;
+  options.out_dir = (scratch_root() / "hook-fails").string();
+  options.on_outputs_written = [](const std::string&, std::string& error) {
+    error = "plots: no matplotlib";
+    return false;
+  };
+  const auto outcome = run_scenario(s, options);
+  EXPECT_FALSE(outcome.completed);
+  EXPECT_EQ(outcome.error, "plots: no matplotlib");
+  EXPECT_TRUE(fs::exists(scratch_root() / "hook-fails" / "can.log"));
 }
 
 TEST(PxiRunTest, AnExternalVehicleNeedsTheWallClock) {

@@ -1,7 +1,9 @@
-// `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime [--vehicle external]] [--no-plots]`
-// (specs/hil-interface.md, docs/hil.md): one HIL run, then its PNG plots (hil/report) unless
-// --no-plots. With --vehicle external the HIL runs alone on the wall clock and prints
-// `hil ready: OUT` once OUT/can.sock, OUT/gps-tractor and OUT/gps-trailer exist.
+// `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime [--vehicle external]] [--no-plots]
+// [--keep-logs all|failed|none]` (specs/hil-interface.md, docs/hil.md): one HIL run, then its PNG
+// plots (hil/report) unless --no-plots, then the bulky logs removed as --keep-logs says (default
+// all; a campaign passes its spec's keep_logs, default failed). With --vehicle external the HIL
+// runs alone on the wall clock and prints `hil ready: OUT` once OUT/can.sock, OUT/gps-tractor and
+// OUT/gps-trailer exist; they are removed when the run ends.
 // Exit 0 when the run completed (an unsafe run is data, not an error), 2 with
 // file:line: key: message for an invalid scenario, 1 when hitch itself failed (a plot that
 // cannot be drawn included: the run's files are written before).
@@ -26,6 +28,7 @@ struct HilRunArguments {
   bool realtime = false;
   std::string vehicle = "internal";
   bool no_plots = false;
+  std::string keep_logs = "all";
 };
 
 int run(const HilRunArguments& args) {
@@ -39,6 +42,7 @@ int run(const HilRunArguments& args) {
   options.seed = args.seed;
   options.realtime = args.realtime;
   options.external_vehicle = args.vehicle == "external";
+  options.keep_logs = hitch::hil::keep_logs_from_string(args.keep_logs).value_or(hitch::hil::KeepLogs::kAll);
   if (options.external_vehicle && !options.realtime) {
     fmt::print(stderr, "hitch hil run: --vehicle external needs --realtime\n");
     return 2;
@@ -49,17 +53,17 @@ int run(const HilRunArguments& args) {
       std::fflush(stdout);
     };
   }
+  if (!args.no_plots) {
+    options.on_outputs_written = [](const std::string& out, std::string& error) {
+      if (hitch::hil::write_run_plots(out, error)) return true;
+      error = "plots: " + error;
+      return false;
+    };
+  }
   const auto outcome = hitch::hil::run_scenario(*loaded.scenario, options);
   if (!outcome.completed) {
     fmt::print(stderr, "hitch hil run: {}\n", outcome.error);
     return 1;
-  }
-  if (!args.no_plots) {
-    std::string error;
-    if (!hitch::hil::write_run_plots(args.out, error)) {
-      fmt::print(stderr, "hitch hil run: plots: {}\n", error);
-      return 1;
-    }
   }
   fmt::print("{}\n", outcome.summary_path);
   return 0;
@@ -77,6 +81,10 @@ const bool registered = hitch::cli::register_command(
       run_cmd->add_option("--vehicle", args->vehicle, "internal (the vehicle loop in this process) or external")
           ->check(CLI::IsMember({"internal", "external"}));
       run_cmd->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
+      run_cmd->add_option("--keep-logs", args->keep_logs,
+                          "Keep trace.csv, can.log, the .nmea files and path.csv: all (default), failed "
+                          "(only for an unsafe run) or none; summary.json and events.jsonl always stay")
+          ->check(CLI::IsMember({"all", "failed", "none"}));
       run_cmd->callback([args] { hitch::cli::set_exit_code(run(*args)); });
     });
 

@@ -85,6 +85,28 @@ TEST_F(CampaignRunTest, FourRunCampaignCompletesAndWritesItsAggregates) {
   EXPECT_NE(read_text(dir_ / "out" / "campaign.md").find("| 4 | 4 | 0 | 0 |"), std::string::npos);
 }
 
+constexpr const char* kBulkyLogs[] = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea", "path.csv"};
+
+TEST_F(CampaignRunTest, SafeRunsKeepOnlySummaryAndEventsByDefault) {
+  const std::string spec = write_spec("name: lean\nbase: straight.yaml\nruns: 2\nseed: 3\n");
+  ASSERT_EQ(run_campaign(spec, options(), nullptr).exit_code, 0);
+  const nlohmann::json campaign = read_json(dir_ / "out" / "campaign.json");
+  ASSERT_EQ(campaign["aggregates"]["unsafe"], 0);
+  for (const char* run : {"0000", "0001"}) {
+    const fs::path dir = dir_ / "out" / "runs" / run;
+    EXPECT_TRUE(fs::exists(dir / "summary.json")) << run;
+    EXPECT_TRUE(fs::exists(dir / "events.jsonl")) << run;
+    for (const char* log : kBulkyLogs) EXPECT_FALSE(fs::exists(dir / log)) << run << "/" << log;
+    EXPECT_EQ(read_json(dir / "summary.json")["logs"]["keep"], "failed");
+  }
+}
+
+TEST_F(CampaignRunTest, KeepLogsAllKeepsEveryRunsLogs) {
+  const std::string spec = write_spec("name: full\nbase: straight.yaml\nruns: 1\nseed: 3\nkeep_logs: all\n");
+  ASSERT_EQ(run_campaign(spec, options(), nullptr).exit_code, 0);
+  for (const char* log : kBulkyLogs) EXPECT_TRUE(fs::exists(dir_ / "out" / "runs" / "0000" / log)) << log;
+}
+
 TEST_F(CampaignRunTest, EachRunReproducesAloneFromItsScenarioFile) {
   const std::string spec = write_spec("name: two\nbase: straight.yaml\nruns: 2\nseed: 5\n");
   ASSERT_EQ(run_campaign(spec, options(), nullptr).exit_code, 0);

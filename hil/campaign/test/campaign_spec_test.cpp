@@ -93,6 +93,23 @@ TEST_F(CampaignSpecTest, UnknownKeyNamesFileLineAndKey) {
   EXPECT_NE(first_error(loaded).find("campaign.yaml:4: repeats:"), std::string::npos) << first_error(loaded);
 }
 
+TEST_F(CampaignSpecTest, KeepLogsDefaultsToFailedAndTakesAllOrNone) {
+  const SpecLoad plain = load("name: x\nbase: paper-default.yaml\nruns: 2\n");
+  ASSERT_TRUE(plain.ok()) << first_error(plain);
+  EXPECT_EQ(plain.spec->keep_logs, "failed");
+  for (const char* policy : {"all", "none", "failed"}) {
+    const SpecLoad loaded = load(std::string("name: x\nbase: paper-default.yaml\nruns: 2\nkeep_logs: ") + policy + "\n");
+    ASSERT_TRUE(loaded.ok()) << first_error(loaded);
+    EXPECT_EQ(loaded.spec->keep_logs, policy);
+  }
+}
+
+TEST_F(CampaignSpecTest, UnknownKeepLogsPolicyIsRefused) {
+  const SpecLoad loaded = load("name: x\nbase: paper-default.yaml\nruns: 2\nkeep_logs: unsafe\n");
+  EXPECT_FALSE(loaded.ok());
+  EXPECT_NE(first_error(loaded).find("campaign.yaml:4: keep_logs:"), std::string::npos) << first_error(loaded);
+}
+
 TEST_F(CampaignSpecTest, UnknownFaultKindIsRefused) {
   const SpecLoad loaded =
       load("name: x\nbase: paper-default.yaml\nruns: 2\nfaults:\n  kinds:\n    - {kind: meteor, at_s: 3}\n");
