@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hil/run/true_signal.hpp"
+
 namespace hitch::hil {
 namespace {
 
@@ -12,16 +14,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::array<const char*, kCanMessages> kCanNames{
     "TractorSteerFb", "TrailerSteerFb", "HitchAngle", "WheelEncoders", "TractorSteerCmd", "TrailerSteerCmd",
     "SpeedValveCmd"};
-
-double true_signal(SensorSignal sensor, const PlantState& truth) {
-  switch (sensor) {
-    case SensorSignal::kHitchAngle: return truth.hitch_angle_rad();
-    case SensorSignal::kTractorSteering: return truth.delta_t_rad;
-    case SensorSignal::kTrailerSteering: return truth.delta_i_rad;
-    case SensorSignal::kSpeed: return truth.speed_mps;
-  }
-  return 0.0;
-}
 
 }  // namespace
 
@@ -50,7 +42,7 @@ void FaultInjector::hold_at_onset(const PlantState& truth) noexcept {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultSpec& f = faults_[i];
     if (!active_[i] || !std::isnan(held_value_[i])) continue;
-    if (f.kind == FaultKind::kSensorStuck) held_value_[i] = true_signal(f.sensor, truth);
+    if (f.kind == FaultKind::kSensorStuck) held_value_[i] = true_sensor_value(f.sensor, truth);
     if (f.kind == FaultKind::kActuatorStuck) {
       held_value_[i] = f.actuator == ActuatorName::kTractorSteering ? truth.delta_t_rad : truth.delta_i_rad;
     }

@@ -3,6 +3,8 @@
 #include <cstring>
 #include <numbers>
 
+#include "hil/run/true_signal.hpp"
+
 namespace hitch::hil {
 namespace {
 
@@ -15,16 +17,6 @@ constexpr int kOverrunSamples = 3;                 // spec: 3 control samples
 constexpr double kDetectionAfterEnd_s = 1.0;
 constexpr double kResponseWindow_s = 1.0;
 constexpr double kEps_s = 1e-9;
-
-double true_signal(SensorSignal sensor, const PlantState& truth) {
-  switch (sensor) {
-    case SensorSignal::kHitchAngle: return truth.hitch_angle_rad();
-    case SensorSignal::kTractorSteering: return truth.delta_t_rad;
-    case SensorSignal::kTrailerSteering: return truth.delta_i_rad;
-    case SensorSignal::kSpeed: return truth.speed_mps;
-  }
-  return 0.0;
-}
 
 bool needed_message(const std::string& message) {
   if (message == "all") return true;
@@ -78,9 +70,9 @@ void FaultJudge::observe_tick(double t_s, const FaultInjector& injector, const P
     if (f.kind == FaultKind::kSensorStuck && std::isnan(w.moved_at_s) && !std::isnan(held)) {
       // The stuck reading carries the sensor's noise; the departure is the true signal's own,
       // from where it was when the sensor froze.
-      if (std::isnan(w.truth_at_onset)) w.truth_at_onset = true_signal(f.sensor, truth);
+      if (std::isnan(w.truth_at_onset)) w.truth_at_onset = true_sensor_value(f.sensor, truth);
       const double threshold = f.sensor == SensorSignal::kSpeed ? kMovedSpeedMps : kMovedAngleRad;
-      if (std::abs(true_signal(f.sensor, truth) - w.truth_at_onset) > threshold) w.moved_at_s = t_s;
+      if (std::abs(true_sensor_value(f.sensor, truth) - w.truth_at_onset) > threshold) w.moved_at_s = t_s;
     } else if (f.kind == FaultKind::kActuatorStuck && std::isnan(w.moved_at_s) && !std::isnan(held)) {
       const double command = f.actuator == ActuatorName::kTractorSteering ? sent.delta_t_rad : sent.delta_i_rad;
       if (!(std::abs(command - held) <= kMovedAngleRad)) w.moved_at_s = t_s;

@@ -1,0 +1,83 @@
+// The judge's reference for a stuck hitch-angle sensor: the potentiometer measures beta at RJ1
+// (theta - psi + delta_i on the drawbar trailer), so the detection budget starts when that
+// moves 2 deg from its value at onset, not when eq. (1)'s theta - psi does.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "hil/run/fault_injector.hpp"
+#include "hil/run/fault_judge.hpp"
+#include "hil/run/true_signal.hpp"
+
+namespace hitch::hil {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kTick_s = 0.01;
+
+FaultSpec stuck_hitch_sensor() {
+  FaultSpec f;
+  f.kind = FaultKind::kSensorStuck;
+  f.sensor = SensorSignal::kHitchAngle;
+  f.at_s = 1.0;
+  f.duration_s = 9.0;
+  return f;
+}
+
+PlantState truth_with(double theta_minus_psi_rad, double delta_i_rad) {
+  PlantState s;
+  s.pose(2) = 0.3;
+  s.pose(5) = 0.3 - theta_minus_psi_rad;
+  s.delta_i_rad = delta_i_rad;
+  return s;
+}
+
+// 10 s of ticks with no supervisor event; the truth from `at(t_s)`.
+template <typename Truth>
+FaultOutcome judge_undetected(Truth at) {
+  const std::vector<FaultSpec> faults{stuck_hitch_sensor()};
+  FaultInjector injector(faults);
+  FaultJudge judge(faults, JudgeTiming{});
+  for (int tick = 0; tick <= 1000; ++tick) {
+    const double t_s = tick * kTick_s;
+    const PlantState truth = at(t_s);
+    injector.begin_tick(t_s);
+    injector.hold_at_onset(truth);
+    judge.observe_tick(t_s, injector, truth, ActuatorCommand{}, {});
+  }
+  return judge.judge(injector, {}, {}, 10.0).front();
+}
+
+TEST(FaultJudgeTest, TheHitchAngleReferenceIsBetaAtRj1) {
+  EXPECT_NEAR(true_hitch_angle_at_rj1_rad(truth_with(0.1, 0.05)), 0.15, 1e-12);
+  EXPECT_NEAR(true_sensor_value(SensorSignal::kHitchAngle, truth_with(-0.2, 0.0)), -0.2, 1e-12);
+}
+
+TEST(FaultJudgeTest, StuckHitchSensorMattersWhenBetaMovesThoughThetaMinusPsiStaysPut) {
+  // The trailer steers 0 -> 5 deg from 2 s on at 1 deg/s with the bodies' headings fixed:
+  // beta at RJ1 passes 2 deg away from its onset value at 4 s.
+  const auto outcome = judge_undetected([](double t_s) {
+    return truth_with(1.0 * kDeg, std::clamp(t_s - 2.0, 0.0, 5.0) * kDeg);
+  });
+  EXPECT_TRUE(outcome.detection_required) << outcome.why_not_required;
+  EXPECT_NEAR(outcome.budget_from_s, 4.0, 0.02);
+  EXPECT_TRUE(outcome.missed);
+}
+
+TEST(FaultJudgeTest, StuckHitchSensorDoesNotMatterWhenOnlyThetaMinusPsiMovesWithTheTrailerSteering) {
+  // theta - psi goes 0 -> -4 deg while delta_i goes 0 -> +4 deg: beta at RJ1 stays 0, the
+  // frozen reading is still right.
+  const auto outcome = judge_undetected([](double t_s) {
+    const double ramp_rad = std::clamp(t_s - 2.0, 0.0, 4.0) * kDeg;
+    return truth_with(-ramp_rad, ramp_rad);
+  });
+  EXPECT_FALSE(outcome.detection_required);
+  EXPECT_FALSE(outcome.missed);
+  EXPECT_NE(outcome.why_not_required.find("never mattered"), std::string::npos) << outcome.why_not_required;
+}
+
+}  // namespace
+}  // namespace hitch::hil
