@@ -11,6 +11,7 @@ idlc_generate(TARGET hitch_dds_idl
     ${CMAKE_SOURCE_DIR}/schemas/plan.idl ${CMAKE_SOURCE_DIR}/schemas/supervisor_status.idl
     ${CMAKE_SOURCE_DIR}/schemas/health_report.idl ${CMAKE_SOURCE_DIR}/schemas/event.idl
     ${CMAKE_SOURCE_DIR}/schemas/operator_command.idl
+    ${CMAKE_SOURCE_DIR}/schemas/distributed.idl
   DEFAULT_EXTENSIBILITY final)
 
 # The generated C is compiled once here, without hitch's warning flags (it is not ours to fix).

@@ -5,6 +5,7 @@
 #include <dds/dds.h>
 
 #include "control_command.h"
+#include "distributed.h"
 #include "event.h"
 #include "health_report.h"
 #include "operator_command.h"
@@ -31,6 +32,8 @@ HITCH_DDS_TOPIC(SupervisorStatus, "hitch_supervisor_status")
 HITCH_DDS_TOPIC(HealthReport, "hitch_health_report")
 HITCH_DDS_TOPIC(Event, "hitch_event")
 HITCH_DDS_TOPIC(OperatorCommand, "hitch_operator_command")
+HITCH_DDS_TOPIC(TrailerRequest, "hitch_distributed_request")
+HITCH_DDS_TOPIC(TrailerPlan, "hitch_distributed_trailer_plan")
 
 #undef HITCH_DDS_TOPIC
 
