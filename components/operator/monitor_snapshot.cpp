@@ -43,6 +43,15 @@ nlohmann::json gps_json(const hitch_msg_GpsStatus& gps) {
   return {{"fix_quality", gps.fix_quality}, {"satellites", gps.satellites}, {"fix_age_s", gps.fix_age_s}};
 }
 
+nlohmann::json status_json(const hitch_msg_SupervisorStatus& status) {
+  nlohmann::json faults = nlohmann::json::array();
+  for (std::uint16_t i = 0; i < status.active_fault_count && i < hitch_msg_kMaxActiveFaults; ++i) {
+    faults.push_back({{"fault", text(status.active_faults[i])}, {"reason", text(status.reasons[i])}});
+  }
+  return {{"mode", text(status.mode)}, {"engaged", status.engaged}, {"standby_stop_active", status.standby_stop_active},
+          {"faults", faults}};
+}
+
 }  // namespace
 
 bool MonitorView::open(const dds::DdsSettings& settings, std::string& error) {
@@ -71,7 +80,13 @@ bool MonitorView::open(const dds::DdsSettings& settings, std::string& error) {
 bool MonitorView::poll() {
   bool any = take_all<hitch_msg_VehicleState>(state_reader_, [&](const auto& s) { state_ = s; });
   any |= take_all<hitch_msg_ControlCommand>(command_reader_, [&](const auto& s) { command_ = s; });
-  any |= take_all<hitch_msg_SupervisorStatus>(status_reader_, [&](const auto& s) { status_ = s; });
+  any |= take_all<hitch_msg_SupervisorStatus>(status_reader_, [&](const auto& s) {
+    if (s.source == hitch_msg_SUPERVISOR_STANDBY) {
+      standby_ = s;
+    } else {
+      status_ = s;
+    }
+  });
   any |= take_all<hitch_msg_HealthReport>(health_reader_, [&](const auto& s) { health_[text(s.component)] = s; });
   any |= take_all<hitch_msg_Event>(event_reader_, [&](const auto& s) {
     events_.push_back(s);
@@ -82,15 +97,12 @@ bool MonitorView::poll() {
 
 nlohmann::json MonitorView::snapshot() const {
   nlohmann::json out;
-  if (status_) {
-    nlohmann::json faults = nlohmann::json::array();
-    for (std::uint16_t i = 0; i < status_->active_fault_count && i < 16; ++i) {
-      faults.push_back({{"fault", text(status_->active_faults[i])}, {"reason", text(status_->reasons[i])}});
-    }
-    out["supervisor"] = {{"mode", text(status_->mode)}, {"engaged", status_->engaged},
-                         {"standby_stop_active", status_->standby_stop_active}, {"faults", faults}};
+  out["supervisor"] = status_ ? status_json(*status_) : nlohmann::json(nullptr);
+  if (standby_) {
+    out["standby"] = status_json(*standby_);
+    out["standby"]["state"] = standby_->standby_stop_active ? "stopping" : "watching";
   } else {
-    out["supervisor"] = nullptr;
+    out["standby"] = nullptr;
   }
   if (command_) {
     out["tracking_error_m"] = {{"tractor", command_->tractor_tracking_error_m}, {"trailer", command_->trailer_tracking_error_m}};
@@ -121,13 +133,20 @@ std::string MonitorView::render_text(bool live) const {
   const nlohmann::json s = snapshot();
   std::string page = live ? "\x1b[H\x1b[2J" : "";  // home and clear: a page, not a scrolling log
   if (status_) {
-    page += fmt::format("mode {}  engaged {}  standby stop {}\n", text(status_->mode), status_->engaged ? "yes" : "no",
-                        status_->standby_stop_active ? "ACTIVE" : "off");
+    page += fmt::format("mode {}  engaged {}\n", text(status_->mode), status_->engaged ? "yes" : "no");
     for (const auto& fault : s["supervisor"]["faults"]) {
       page += fmt::format("  fault {}: {}\n", fault["fault"].get<std::string>(), fault["reason"].get<std::string>());
     }
   } else {
-    page += "mode ? (no supervisor status yet)\n";
+    page += "mode ? (no status from the vehicle's supervisor yet)\n";
+  }
+  if (standby_) {
+    page += fmt::format("standby supervisor {}\n", standby_->standby_stop_active ? "STOPPING the vehicle" : "watching");
+    for (const auto& fault : s["standby"]["faults"]) {
+      page += fmt::format("  fault {}: {}\n", fault["fault"].get<std::string>(), fault["reason"].get<std::string>());
+    }
+  } else {
+    page += "standby supervisor ? (no status)\n";
   }
   if (command_) {
     page += fmt::format("tracking error  tractor {:.3f} m  trailer {:.3f} m\n", command_->tractor_tracking_error_m,

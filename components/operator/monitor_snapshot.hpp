@@ -1,6 +1,8 @@
 #pragma once
-// What `hitch monitor` shows: the newest vehicle state, control command, supervisor status and
-// component health seen on DDS, and the last events, as JSON or as a terminal page.
+// What `hitch monitor` shows: the newest vehicle state, control command, supervisor statuses and
+// component health seen on DDS, and the last events, as JSON or as a terminal page. The status
+// topic is keyed by source: the graph's supervisor (the vehicle's mode) is "supervisor", the
+// standby supervisor process is "standby" (watching the controller, or stopping the vehicle).
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -23,8 +25,8 @@ class MonitorView {
   bool open(const dds::DdsSettings& settings, std::string& error);
   // Takes everything received since the last call; true if anything new arrived.
   bool poll();
-  bool has_status() const noexcept { return status_.has_value(); }
-  bool has_any() const noexcept { return state_ || command_ || status_ || !health_.empty(); }
+  bool has_status() const noexcept { return status_.has_value() || standby_.has_value(); }
+  bool has_any() const noexcept { return state_ || command_ || has_status() || !health_.empty(); }
 
   nlohmann::json snapshot() const;
   // The terminal page; live adds the escape codes that redraw it in place.
@@ -35,7 +37,8 @@ class MonitorView {
   dds_entity_t state_reader_ = 0, command_reader_ = 0, status_reader_ = 0, health_reader_ = 0, event_reader_ = 0;
   std::optional<hitch_msg_VehicleState> state_;
   std::optional<hitch_msg_ControlCommand> command_;
-  std::optional<hitch_msg_SupervisorStatus> status_;
+  std::optional<hitch_msg_SupervisorStatus> status_;   // source SUPERVISOR_GRAPH
+  std::optional<hitch_msg_SupervisorStatus> standby_;  // source SUPERVISOR_STANDBY
   std::map<std::string, hitch_msg_HealthReport> health_;
   std::deque<hitch_msg_Event> events_;
 };

@@ -284,6 +284,7 @@ void SupervisorLoop::handle_commands() {
 void SupervisorLoop::publish_status(std::int64_t now_ns) {
   if (!status_dirty_ && now_ns < next_status_ns_) return;
   hitch_msg_SupervisorStatus status{};
+  status.source = hitch_msg_SUPERVISOR_STANDBY;
   status.stamp_ns = now_ns;
   dds::copy_bounded(status.mode, standby_active_ ? "STOPPED" : engaged_ ? requested_mode_.c_str() : "IDLE");
   status.engaged = engaged_;

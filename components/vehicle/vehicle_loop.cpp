@@ -360,13 +360,31 @@ void VehicleLoop::fill_inputs(std::int64_t now_ns) noexcept {
       actuator.age_s = r && r->has_value() ? seconds(r->age_ns(now_ns)) : supervisor::kNever;
     }
   }
-  in.operator_input = {};
   // Engaged from the first tick (hil-interface.md: "engaged at t = 0"); the commands stay
-  // disabled until the stack has started.
-  in.operator_input.engage = !engaged_;
-  in.operator_input.nominal_mode = config_.supervisor.nominal_mode;
+  // disabled until the stack has started. The nominal mode goes with that first engage only:
+  // on later ticks kIdle keeps the supervisor's, so an operator's mode request stands.
+  in.operator_input = pending_request_;
+  pending_request_ = {};
+  if (!engaged_) {
+    in.operator_input.engage = true;
+    if (in.operator_input.nominal_mode == supervisor::Mode::kIdle) {
+      in.operator_input.nominal_mode = config_.supervisor.nominal_mode;
+    }
+  }
   in.operator_input.path_complete = path_complete_;
   engaged_ = true;
+}
+
+void merge_request(supervisor::OperatorInput& pending, const supervisor::OperatorInput& later) noexcept {
+  pending.engage = pending.engage || later.engage;
+  pending.resume = pending.resume || later.resume;
+  pending.acknowledge = pending.acknowledge || later.acknowledge;
+  pending.stop = pending.stop || later.stop;
+  if (later.nominal_mode != supervisor::Mode::kIdle) pending.nominal_mode = later.nominal_mode;
+}
+
+void VehicleLoop::request(const supervisor::OperatorInput& operator_request) noexcept {
+  merge_request(pending_request_, operator_request);
 }
 
 void VehicleLoop::apply(const supervisor::SupervisorOutput& out) noexcept {

@@ -17,6 +17,11 @@
 // The supervisor is engaged in its nominal mode on the first tick. Until the first fixes of
 // both antennas and a valid hitch angle have arrived the stack is not started and the
 // commands go out with Enable = 0 (the actuator nodes hold and brake).
+//
+// Operator requests (engage, resume, acknowledge, stop, a nominal mode) come in through
+// request(): they are kept and handed to the supervisor once, at the next supervise phase.
+// request() is a plain copy, safe on the real-time thread; it must be called from the thread
+// that runs the phases (the vehicle graph crosses from its command gateway by a port).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -81,6 +86,10 @@ struct TickReport {
   vehicle_io::ActuatorCommands sent{};             // what went to the actuator link
 };
 
+// Folds a later request into a pending one: the flags add up, a later nominal mode (not kIdle)
+// replaces an earlier one. path_complete is the loop's own and is not merged.
+void merge_request(supervisor::OperatorInput& pending, const supervisor::OperatorInput& later) noexcept;
+
 class VehicleLoop {
  public:
   // database must outlive the loop, and so must transport and path. Null with error set.
@@ -96,6 +105,10 @@ class VehicleLoop {
   void estimator_step(std::int64_t now_ns) noexcept;
   void control_step(std::int64_t now_ns) noexcept;
   void supervise_and_actuate(std::int64_t now_ns) noexcept;
+
+  // An operator request, applied at the next supervise_and_actuate (docs/supervisor.md says
+  // what the supervisor does with each). Several before one supervise phase are merged.
+  void request(const supervisor::OperatorInput& operator_request) noexcept;
 
   void tick(std::int64_t now_ns) noexcept;
   void tick_lockstep(std::int64_t now_ns, std::uint64_t tractor_lines, std::uint64_t trailer_lines) noexcept;
@@ -129,6 +142,7 @@ class VehicleLoop {
   std::unique_ptr<control_stack::ControlStack> stack_;
   std::unique_ptr<supervisor::Supervisor> supervisor_;
   supervisor::SupervisorInputs inputs_{};
+  supervisor::OperatorInput pending_request_{};
   supervisor::SupervisorOutput output_{};
   TickReport report_{};
   std::array<std::uint32_t, vehicle_io::kMeasuredSignalCount> can_ids_{};

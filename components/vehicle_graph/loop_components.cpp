@@ -64,10 +64,19 @@ class VehicleSupervisor final : public LoopPhase {
   using LoopPhase::LoopPhase;
   rt::OutputPort<hitch_msg_ControlCommand> command{*this, "command"};
   rt::OutputPort<hitch_msg_SupervisorStatus> status{*this, "status"};
+  rt::InputPort<supervisor::OperatorInput> operator_request{*this, "operator_request"};
 
  protected:
   ReturnCode step(const StepContext& ctx) noexcept override {
+    // A request is kept until a phase runs: a tick deferred by the solving controller keeps it.
+    if (operator_request.updated()) {
+      vehicle::merge_request(pending_, operator_request.value());
+      has_pending_ = true;
+    }
     with_loop([&](vehicle::VehicleLoop& loop) {
+      if (has_pending_) loop.request(pending_);
+      pending_ = {};
+      has_pending_ = false;
       loop.supervise_and_actuate(ctx.now_ns);
       command.write(control_command_sample(loop, ctx.now_ns, context_.control_sample()));
       status.write(supervisor_status_sample(loop.output(), ctx.now_ns));
@@ -76,6 +85,10 @@ class VehicleSupervisor final : public LoopPhase {
     });
     return ReturnCode::ok;
   }
+
+ private:
+  supervisor::OperatorInput pending_{};
+  bool has_pending_ = false;
 };
 
 class VehicleController final : public LoopPhase {

@@ -5,7 +5,9 @@
 //                       (output `state`: VehicleState, at each estimator update);
 //   vehicle_supervisor  the supervisor's step, its output applied, the actuator commands sent
 //                       (outputs `command`: ControlCommand, what was sent; `status`:
-//                       SupervisorStatus; its events go to graph_events);
+//                       SupervisorStatus; its events go to graph_events); input
+//                       `operator_request` (supervisor::OperatorInput, from operator_commands)
+//                       is handed to VehicleLoop::request before the step;
 //   vehicle_controller  one NMPC sample; meant to run as a worker (a deadline budget): outputs
 //                       `tractor_plan` / `trailer_plan` (Plan) whose fallback is the previous
 //                       plan shifted by one sample;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "components/vehicle/vehicle_loop.hpp"
+#include "components/vehicle_graph/operator_request.hpp"
 #include "framework/dds/topics.hpp"
 #include "framework/runtime/clock.hpp"
 
@@ -11,19 +13,23 @@ namespace {
 class OperatorCommands final : public rt::Component {
  public:
   explicit OperatorCommands(OperatorGateway& gateway) : gateway_(gateway) {}
-  rt::OutputPort<hitch_msg_OperatorCommand> last{*this, "last"};
+  rt::OutputPort<supervisor::OperatorInput> request{*this, "request"};
 
  protected:
   rt::ReturnCode step(const rt::StepContext&) noexcept override {
+    supervisor::OperatorInput merged{};
     bool any = false;
-    while (gateway_.try_take(scratch_)) any = true;
-    if (any) last.write(scratch_);
+    while (gateway_.try_take(scratch_)) {
+      vehicle::merge_request(merged, scratch_);
+      any = true;
+    }
+    if (any) request.write(merged);
     return rt::ReturnCode::ok;
   }
 
  private:
   OperatorGateway& gateway_;
-  hitch_msg_OperatorCommand scratch_{};
+  supervisor::OperatorInput scratch_{};
 };
 
 }  // namespace
@@ -101,7 +107,9 @@ void OperatorGateway::handle(hitch_msg_OperatorCommand& command) {
   command.operator_id[sizeof(command.operator_id) - 1] = '\0';
   command.mode[sizeof(command.mode) - 1] = '\0';
   std::string refusal = verdict == CommandVerdict::kAccepted ? "" : verifier_ ? to_string(verdict) : "no key_file configured";
-  if (refusal.empty() && !accepted_.try_push(command)) {
+  supervisor::OperatorInput request;
+  if (refusal.empty()) refusal = operator_request(command, request);
+  if (refusal.empty() && !accepted_.try_push(request)) {
     counts_.queue_full.fetch_add(1, std::memory_order_relaxed);
     refusal = "queue full";
   }

@@ -4,7 +4,9 @@
 // the gateway's own thread, never the real-time one: the thread waits on the DDS reader,
 // verifies, answers every command with a verdict Event ("command stop #N from operator
 // accepted" / "refused: bad_tag", as the supervisor process does, so `hitch command` reads it),
-// and queues accepted commands for the operator_commands component (lock-free, bounded).
+// and queues what each accepted command asks of the supervisor (operator_request.hpp) for the
+// operator_commands component (lock-free, bounded). A command that verifies but cannot be
+// applied (a mode the operator may not choose, a full queue) is refused with that reason.
 //
 // Bindings of the deployment's dds section: subscribe `graph.operator_command`, publish
 // `graph.events` (the verdicts go on the events topic, from this thread's own writer).
@@ -16,6 +18,7 @@
 #include <thread>
 
 #include "components/operator/command_auth.hpp"
+#include "supervisor/supervisor_inputs.hpp"
 #include "framework/dds/dds_settings.hpp"
 #include "framework/dds/participant.hpp"
 #include "framework/runtime/component.hpp"
@@ -43,8 +46,8 @@ class OperatorGateway {
   void start();
   void stop() noexcept;
 
-  // Real-time side: the oldest accepted command not yet taken.
-  bool try_take(hitch_msg_OperatorCommand& out) noexcept { return accepted_.try_pop(out); }
+  // Real-time side: the oldest accepted request not yet taken.
+  bool try_take(supervisor::OperatorInput& out) noexcept { return accepted_.try_pop(out); }
   const GatewayCounts& counts() const noexcept { return counts_; }
 
  private:
@@ -58,14 +61,15 @@ class OperatorGateway {
   dds_entity_t waitset_ = 0;
   dds_entity_t wake_ = 0;
   std::optional<operator_io::CommandVerifier> verifier_;
-  rt::SpscQueue<hitch_msg_OperatorCommand> accepted_{32};
+  rt::SpscQueue<supervisor::OperatorInput> accepted_{32};
   GatewayCounts counts_;
   std::atomic<bool> running_{false};
   std::thread thread_;
 };
 
-// operator_commands (every tick): takes the gateway's accepted commands; output `last` is the
-// newest accepted command (the vehicle loop has no operator input yet: docs/runtime.md).
+// operator_commands (every tick): takes the gateway's accepted requests; output `request`
+// (supervisor::OperatorInput) carries those taken in one tick, merged (vehicle::merge_request),
+// to vehicle_supervisor's input `operator_request`, which hands them to VehicleLoop::request.
 void register_operator_component(rt::ComponentRegistry& registry, OperatorGateway& gateway);
 
 }  // namespace hitch::vehicle_graph

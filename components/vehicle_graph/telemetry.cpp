@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <span>
 
 #include "supervisor/fault.hpp"
 #include "supervisor/mode.hpp"
@@ -71,6 +72,7 @@ hitch_msg_ControlCommand control_command_sample(const vehicle::VehicleLoop& loop
 
 hitch_msg_SupervisorStatus supervisor_status_sample(const supervisor::SupervisorOutput& output, std::int64_t now_ns) {
   hitch_msg_SupervisorStatus s{};
+  s.source = hitch_msg_SUPERVISOR_GRAPH;
   s.stamp_ns = now_ns;
   dds::copy_bounded(s.mode, supervisor::to_string(output.mode));
   for (int f = 0; f < supervisor::kFaultCount && s.active_fault_count < hitch_msg_kMaxActiveFaults; ++f) {
@@ -96,13 +98,12 @@ hitch_msg_Plan plan_sample(const vehicle::VehicleLoop& loop, hitch_msg_PlanSourc
   p.sample = sample;
   p.stamp_ns = now_ns;
   p.step_s = step_s;
-  const bool tractor = source == hitch_msg_PLAN_TRACTOR;
-  const auto& now = loop.stack().steering_references();
-  const auto& next = loop.stack().controllers().shifted_plan();
-  p.steps = 2;
-  p.steer_rad[0] = tractor ? now.tractor_rad : now.trailer_rad;
-  p.steer_rad[1] = tractor ? next.tractor_rad : next.trailer_rad;
-  p.solver_status = static_cast<std::uint8_t>(now.status);
+  // The whole planned trajectory of the body (the first input applied now), as the
+  // distributed partner would receive it; a horizon longer than kPlanMaxSteps is cut there.
+  const int body = source == hitch_msg_PLAN_TRACTOR ? 0 : 1;
+  const int steps = loop.stack().controllers().planned_steering(body, std::span<double>(p.steer_rad));
+  p.steps = static_cast<std::uint16_t>(std::max(steps, 0));
+  p.solver_status = static_cast<std::uint8_t>(loop.stack().steering_references().status);
   return p;
 }
 

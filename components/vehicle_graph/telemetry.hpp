@@ -23,8 +23,9 @@ hitch_msg_ControlCommand control_command_sample(const vehicle::VehicleLoop& loop
 // raised each, and whether the vehicle is engaged (a tracking mode or a stop it drives).
 hitch_msg_SupervisorStatus supervisor_status_sample(const supervisor::SupervisorOutput& output, std::int64_t now_ns);
 
-// The plan of one body: the steering applied from this sample on and the input it planned for
-// the next sample (ControllerSet::shifted_plan), 0.2 s apart.
+// The plan of one body: its whole planned steering trajectory (ControllerSet::planned_steering:
+// 15 inputs over the 3 s horizon, the first applied from this sample on), step_s apart (the
+// control period, which is the NMPC's interval, 0.2 s).
 hitch_msg_Plan plan_sample(const vehicle::VehicleLoop& loop, hitch_msg_PlanSource source, std::int64_t now_ns,
                            std::uint32_t sample, double step_s);
 // The runtime's fallback when the controller misses its deadline: the plan shifted by one step.

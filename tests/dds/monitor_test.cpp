@@ -1,12 +1,15 @@
-// hitch monitor's view of a running system: the supervisor and a controller in processes of
-// their own, the monitor here. Its snapshot shows the mode, the controller's figures and,
-// after the controller is killed, the standby stop with its fault.
+// hitch monitor's view of a running system: the standby supervisor and a controller in
+// processes of their own, the monitor here. Its snapshot shows the standby's state, the
+// controller's figures and, after the controller is killed, the standby stop with its fault;
+// the graph's status on the same keyed topic stays apart from the standby's.
 #include <gtest/gtest.h>
 
 #include <thread>
 
 #include "components/operator/key_file.hpp"
 #include "components/operator/monitor_snapshot.hpp"
+#include "framework/dds/participant.hpp"
+#include "framework/dds/topics.hpp"
 #include "framework/can/userspace_can_bus.hpp"
 #include "tests/dds/dds_test_system.hpp"
 
@@ -36,27 +39,51 @@ TEST(DdsMonitorTest, SnapshotShowsModeControllerFiguresAndStandbyStop) {
   ChildProcess controller({"controller", system.config_path});
 
   auto wait_for = [&](auto&& condition) {
-    for (int i = 0; i < 300; ++i) {
+    for (int i = 0; i < 1000; ++i) {  // 10 s at most
       view.poll();
       if (condition(view.snapshot())) return true;
       std::this_thread::sleep_for(10ms);
     }
     return false;
   };
-  EXPECT_TRUE(wait_for([](const nlohmann::json& s) { return s.contains("command") && !s["supervisor"].is_null(); }))
+  EXPECT_TRUE(wait_for([](const nlohmann::json& s) { return s.contains("command") && !s["standby"].is_null(); }))
       << view.snapshot().dump();
   nlohmann::json snapshot = view.snapshot();
-  EXPECT_EQ(snapshot["supervisor"]["mode"], "IDLE");
+  EXPECT_EQ(snapshot["standby"]["mode"], "IDLE");
+  EXPECT_EQ(snapshot["standby"]["state"], "watching");
+  EXPECT_TRUE(snapshot["supervisor"].is_null());  // no graph runs here
   EXPECT_DOUBLE_EQ(snapshot["command"]["tractor_steer_rad"].get<double>(), 0.15);
   EXPECT_TRUE(snapshot.contains("solver"));
 
+  // A graph's status on the same topic: its own instance (key source), shown as "supervisor".
+  auto opened = dds::Participant::open(settings->domain_id, settings->partition);
+  ASSERT_TRUE(opened.participant) << opened.error;
+  const auto* binding = settings->find_publish("supervisor.status");
+  ASSERT_NE(binding, nullptr);
+  const dds_entity_t topic =
+      opened.participant->topic(dds::TopicType<hitch_msg_SupervisorStatus>::descriptor(), binding->topic, error);
+  const dds_entity_t writer = opened.participant->writer(topic, settings->profile(*binding), error);
+  ASSERT_GT(writer, 0) << error;
+  hitch_msg_SupervisorStatus graph{};
+  graph.source = hitch_msg_SUPERVISOR_GRAPH;
+  dds::copy_bounded(graph.mode, "DECENTRALIZED");
+  graph.engaged = true;
+  EXPECT_TRUE(wait_for([&](const nlohmann::json& s) {
+    dds_write(writer, &graph);  // until the monitor's reader has matched and taken it
+    return s["supervisor"].is_object() && s["supervisor"]["mode"] == "DECENTRALIZED";
+  })) << view.snapshot().dump();
+  EXPECT_EQ(view.snapshot()["standby"]["mode"], "IDLE");
+
   controller.signal_and_wait(SIGKILL);
-  EXPECT_TRUE(wait_for([](const nlohmann::json& s) { return s["supervisor"]["mode"] == "STOPPED"; }))
+  EXPECT_TRUE(wait_for([](const nlohmann::json& s) { return s["standby"]["mode"] == "STOPPED"; }))
       << view.snapshot().dump();
   snapshot = view.snapshot();
-  EXPECT_EQ(snapshot["supervisor"]["standby_stop_active"], true);
-  ASSERT_EQ(snapshot["supervisor"]["faults"].size(), 1u);
-  EXPECT_EQ(snapshot["supervisor"]["faults"][0]["fault"], "controller_lost");
+  EXPECT_EQ(snapshot["standby"]["standby_stop_active"], true);
+  EXPECT_EQ(snapshot["standby"]["state"], "stopping");
+  ASSERT_EQ(snapshot["standby"]["faults"].size(), 1u);
+  EXPECT_EQ(snapshot["standby"]["faults"][0]["fault"], "controller_lost");
+  EXPECT_EQ(snapshot["supervisor"]["mode"], "DECENTRALIZED");  // the standby's stop did not overwrite it
+  EXPECT_NE(view.render_text(false).find("standby supervisor STOPPING the vehicle"), std::string::npos);
   EXPECT_FALSE(snapshot["events"].empty());
 
   supervisor.signal_and_wait(SIGTERM);

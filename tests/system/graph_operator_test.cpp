@@ -1,10 +1,13 @@
 // The vehicle graph against the real-time HIL, alone (no standby supervisor): hitch monitor
 // shows its mode and tracking error; an operator command signed with the right key is accepted
-// by the graph, one with another key is refused as bad_tag.
+// by the graph and changes its mode (mode decentralized, stop), one with another key is refused
+// as bad_tag and changes nothing.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -26,10 +29,39 @@ class GraphAloneTest : public ::testing::Test {
       if (why->rfind("unsupported", 0) == 0) GTEST_SKIP() << *why;
       FAIL() << *why;
     }
+  }
+
+  void start_graph(const char* run_for_s) {
     graph_ = std::make_unique<Child>(std::vector<std::string>{"run", "--deployment", run_.graph_yaml, "--io-base", run_.hil_out,
                                                               "--out", run_.dir + "/run", "--dbc", HITCH_DBC_PATH, "--key",
-                                                              run_.key_path, "--run-for-s", "8"},
+                                                              run_.key_path, "--run-for-s", run_for_s},
                                      run_.dir + "/graph.log");
+  }
+
+  // Polls hitch monitor --once --json until the graph's mode is one of `modes` (at most
+  // timeout_s); the last snapshot, or null when none could be read.
+  nlohmann::json wait_for_mode(const std::set<std::string>& modes, double timeout_s) {
+    nlohmann::json last;
+    const std::int64_t end = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+    while (monotonic_ns() < end) {
+      std::string out;
+      const int code =
+          run_cli({"monitor", "--once", "--json", "--config", run_.system_yaml, "--period-s", "0.1"}, out, 10);
+      if (code == 0 && out.find('{') != std::string::npos) {
+        const auto snapshot = nlohmann::json::parse(out.substr(out.find('{')), nullptr, false);
+        if (snapshot.is_object()) last = snapshot;
+        if (snapshot.is_object() && snapshot["supervisor"].is_object() &&
+            modes.count(snapshot["supervisor"].value("mode", "")) > 0) {
+          return snapshot;
+        }
+      }
+      std::this_thread::sleep_for(50ms);
+    }
+    return last;
+  }
+
+  static std::string mode_of(const nlohmann::json& snapshot) {
+    return snapshot.is_object() && snapshot["supervisor"].is_object() ? snapshot["supervisor"].value("mode", "") : "";
   }
 
   void TearDown() override {
@@ -44,6 +76,7 @@ class GraphAloneTest : public ::testing::Test {
 };
 
 TEST_F(GraphAloneTest, MonitorOnceJsonShowsTheGraphsModeAndTrackingError) {
+  start_graph("8");
   nlohmann::json snapshot;
   // Once the stack has started (both fixes and a hitch angle), the mode is the nominal one.
   for (int i = 0; i < 20; ++i) {
@@ -65,6 +98,7 @@ TEST_F(GraphAloneTest, MonitorOnceJsonShowsTheGraphsModeAndTrackingError) {
 }
 
 TEST_F(GraphAloneTest, CommandSignedWithTheKeyIsAcceptedAndOneWithAnotherKeyIsRefusedAsBadTag) {
+  start_graph("8");
   std::string accepted;
   EXPECT_EQ(run_cli({"command", "ack", "--config", run_.system_yaml, "--key", run_.key_path, "--timeout-s", "5"}, accepted, 10), 0)
       << accepted;
@@ -81,6 +115,46 @@ TEST_F(GraphAloneTest, CommandSignedWithTheKeyIsAcceptedAndOneWithAnotherKeyIsRe
   ASSERT_TRUE(summary.is_object()) << read_file(graph_->log_path());
   EXPECT_EQ(summary["operator_accepted"], 1);
   EXPECT_EQ(summary["operator_refused"], 1);
+}
+
+TEST_F(GraphAloneTest, ModeDecentralizedAndStopSignedWithTheKeyChangeTheModeAndABadTagChangesNothing) {
+  start_graph("11");
+  ASSERT_EQ(mode_of(wait_for_mode({"COOPERATIVE"}, 10)), "COOPERATIVE") << read_file(graph_->log_path());
+
+  std::string out;
+  ASSERT_EQ(run_cli({"command", "mode", "centralized", "--config", run_.system_yaml, "--key", run_.wrong_key_path,
+                     "--timeout-s", "5"},
+                    out, 10),
+            1)
+      << out;
+  EXPECT_NE(out.find("bad_tag"), std::string::npos) << out;
+  // The refused command changed nothing: the graph's status still says COOPERATIVE.
+  EXPECT_EQ(mode_of(wait_for_mode({"CENTRALIZED"}, 1.0)), "COOPERATIVE");
+
+  const std::int64_t sent_ns = monotonic_ns();
+  ASSERT_EQ(run_cli({"command", "mode", "decentralized", "--config", run_.system_yaml, "--key", run_.key_path,
+                     "--timeout-s", "5"},
+                    out, 10),
+            0)
+      << out;
+  EXPECT_NE(out.find("accepted"), std::string::npos) << out;
+  const auto decentralized = wait_for_mode({"DECENTRALIZED"}, 5);
+  ASSERT_EQ(mode_of(decentralized), "DECENTRALIZED") << decentralized.dump() << read_file(graph_->log_path());
+  std::printf("hitch command mode decentralized to the mode in hitch monitor --once: %.2f s (polled)\n",
+              static_cast<double>(monotonic_ns() - sent_ns) * 1e-9);
+
+  ASSERT_EQ(run_cli({"command", "stop", "--config", run_.system_yaml, "--key", run_.key_path, "--timeout-s", "5"}, out, 10), 0)
+      << out;
+  const auto stopping = wait_for_mode({"SAFE_STOP", "STOPPED"}, 5);
+  ASSERT_TRUE(mode_of(stopping) == "SAFE_STOP" || mode_of(stopping) == "STOPPED") << stopping.dump();
+  // Until resumed the stop is latched: a mode request does not drive the vehicle again.
+  ASSERT_EQ(run_cli({"command", "mode", "cooperative", "--config", run_.system_yaml, "--key", run_.key_path,
+                     "--timeout-s", "5"},
+                    out, 10),
+            0)
+      << out;
+  const auto still = wait_for_mode({"COOPERATIVE"}, 1.0);
+  EXPECT_TRUE(mode_of(still) == "SAFE_STOP" || mode_of(still) == "STOPPED") << still.dump();
 }
 
 }  // namespace

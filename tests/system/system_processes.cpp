@@ -126,8 +126,8 @@ SystemRun make_system_run(const std::string& name) {
       << "    status: {reliability: reliable, depth: 1, durability: transient_local}\n"
       << "    stream: {reliability: reliable, history: keep_all}\n"
       << "  publish:\n"
-      // The standby supervisor's status on a topic of its own here, so the monitor shows the graph's.
-      << "    - {port: supervisor.status, topic: hitch_standby_status, qos: status}\n"
+      // The standby supervisor's status shares the graph's topic: the key `source` keeps them apart.
+      << "    - {port: supervisor.status, topic: hitch_supervisor_status, qos: status}\n"
       << "    - {port: supervisor.events, topic: hitch_event, qos: stream}\n"
       << "    - {port: operator.command, topic: hitch_operator_command, qos: stream}\n"
       << "  subscribe:\n"

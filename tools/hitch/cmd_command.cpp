@@ -3,6 +3,7 @@
 // Exit code: 0 accepted, 1 refused, 3 no supervisor or no verdict, 2 usage or setup error.
 #include <fmt/core.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -46,7 +47,9 @@ int run_command(const CommandOptions& options) {
     fmt::print(stderr, "hitch command: a mode NAME goes with 'mode' and only with it\n");
     return 2;
   }
+  // Mode names are the supervisor's (COOPERATIVE, ...); the operator may type them in any case.
   request.mode = options.mode;
+  for (char& c : request.mode) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   request.timeout_s = options.timeout_s;
   const char* user = std::getenv("USER");
   request.operator_id = !options.operator_id.empty() ? options.operator_id : user != nullptr ? user : "operator";
@@ -75,7 +78,7 @@ const bool registered = hitch::cli::register_command(
       const char* key = std::getenv("HITCH_OPERATOR_KEY");
       if (key != nullptr) options->key = key;
       sub.add_option("action", options->action, "engage, resume, ack, stop, mode, keygen")->required();
-      sub.add_option("mode", options->mode, "for 'mode': a supervisor mode name (COOPERATIVE, DECENTRALIZED, ...)");
+      sub.add_option("mode", options->mode, "for 'mode': a supervisor mode name (cooperative, centralized, decentralized; any case)");
       sub.add_option("--config", options->config, "deployment file with the dds section")->capture_default_str();
       sub.add_option("--key", options->key, "operator key file, owner-only (default: $HITCH_OPERATOR_KEY)");
       sub.add_option("--operator", options->operator_id, "operator name carried in the command (default: $USER)");

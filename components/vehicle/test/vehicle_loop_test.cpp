@@ -161,5 +161,97 @@ TEST(VehicleLoopTest, ACrashedEstimatorStopsItsHeartbeat) {
   EXPECT_EQ(rig.loop_->supervisor_inputs().components[0].health.steps, before);
 }
 
+supervisor::OperatorInput mode_request(supervisor::Mode mode) {
+  supervisor::OperatorInput r;
+  r.nominal_mode = mode;
+  return r;
+}
+
+TEST(VehicleLoopTest, ARequestedModeTakesEffectAtTheNextSupervisePhaseAndStays) {
+  Rig rig;
+  for (int k = 0; k < 100; ++k) rig.tick();
+  ASSERT_EQ(rig.loop_->output().mode, supervisor::Mode::kCooperative);
+  rig.loop_->request(mode_request(supervisor::Mode::kDecentralized));
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kCooperative);  // nothing before the phase
+  rig.tick();
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kDecentralized);
+  EXPECT_EQ(rig.loop_->output().controllers, supervisor::ControllerSet::kDecentralized);
+  for (int k = 0; k < 100; ++k) rig.tick();  // the loop's own input does not put the old mode back
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kDecentralized);
+  EXPECT_EQ(rig.loop_->stack().active_controller(), control_stack::ControllerSetKind::kDecentralized);
+  rig.loop_->request(mode_request(supervisor::Mode::kCentralized));
+  rig.tick();
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kCentralized);
+}
+
+TEST(VehicleLoopTest, AStopRequestSafeStopsToStandstillAndResumeReturnsToTheNominalMode) {
+  Rig rig;
+  for (int k = 0; k < 100; ++k) rig.tick();
+  supervisor::OperatorInput stop;
+  stop.stop = true;
+  rig.loop_->request(stop);
+  rig.tick();
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kSafeStop);
+  for (int k = 0; k < 600 && rig.loop_->output().mode != supervisor::Mode::kStopped; ++k) rig.tick();
+  ASSERT_EQ(rig.loop_->output().mode, supervisor::Mode::kStopped);  // 1 m/s at 0.5 m/s^2: about 2.5 s
+  EXPECT_FALSE(rig.loop_->report().sent.enable);
+  EXPECT_LT(std::abs(rig.plant_->state().wheel_speed_mps), 0.05);
+  supervisor::OperatorInput resume;
+  resume.resume = true;
+  rig.loop_->request(resume);
+  rig.tick();
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kCooperative);
+  EXPECT_TRUE(rig.loop_->report().sent.enable);
+}
+
+TEST(VehicleLoopTest, ARequestReachesTheSupervisorOnceAndRequestsBeforeOnePhaseAreMerged) {
+  Rig rig;
+  for (int k = 0; k < 100; ++k) rig.tick();
+  supervisor::OperatorInput ack;
+  ack.acknowledge = true;
+  rig.loop_->request(ack);
+  rig.loop_->request(mode_request(supervisor::Mode::kCentralized));
+  rig.tick();
+  const auto& given = rig.loop_->supervisor_inputs().operator_input;
+  EXPECT_TRUE(given.acknowledge);
+  EXPECT_EQ(given.nominal_mode, supervisor::Mode::kCentralized);
+  EXPECT_FALSE(given.stop);
+  EXPECT_FALSE(given.engage);  // engaged on the first tick, not again
+  rig.tick();
+  EXPECT_FALSE(rig.loop_->supervisor_inputs().operator_input.acknowledge);
+  EXPECT_EQ(rig.loop_->supervisor_inputs().operator_input.nominal_mode, supervisor::Mode::kIdle);  // kIdle: keep
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kCentralized);
+}
+
+TEST(VehicleLoopTest, MergeRequestAddsFlagsAndKeepsTheLaterMode) {
+  supervisor::OperatorInput pending = mode_request(supervisor::Mode::kDecentralized);
+  pending.stop = true;
+  supervisor::OperatorInput later;
+  later.resume = true;
+  merge_request(pending, later);
+  EXPECT_TRUE(pending.stop);
+  EXPECT_TRUE(pending.resume);
+  EXPECT_EQ(pending.nominal_mode, supervisor::Mode::kDecentralized);  // kIdle in the later one keeps it
+  merge_request(pending, mode_request(supervisor::Mode::kCooperative));
+  EXPECT_EQ(pending.nominal_mode, supervisor::Mode::kCooperative);
+}
+
+TEST(VehicleLoopTest, RequestsAndTheirTicksDoNotAllocate) {
+  Rig rig;
+  for (int k = 0; k < 100; ++k) rig.tick();
+  std::size_t allocations = 0;
+  {
+    testing::AllocationCounter counter;
+    rig.loop_->request(mode_request(supervisor::Mode::kDecentralized));
+    supervisor::OperatorInput stop;
+    stop.stop = true;
+    rig.loop_->request(stop);
+    allocations = counter.allocations();
+  }
+  for (int k = 0; k < 50; ++k) rig.tick(true);
+  EXPECT_EQ(allocations + rig.allocations_, 0u);
+  EXPECT_EQ(rig.loop_->output().mode, supervisor::Mode::kSafeStop);
+}
+
 }  // namespace
 }  // namespace hitch::vehicle

@@ -16,9 +16,11 @@ components:
   # comes last: while its worker solves it holds the loop.
   - {name: inputs, type: vehicle_inputs, rate_group: every_tick, budget_ms: 2}
   - {name: estimator, type: vehicle_estimator, rate_group: every_tick, budget_ms: 5}
+  # Accepted operator commands, into the supervisor's step of the same tick (declared before
+  # it: the data-flow order breaks ties by declaration, and the controller must stay last).
+  - {name: operator, type: operator_commands, rate_group: every_tick, budget_ms: 1}
   - {name: supervisor, type: vehicle_supervisor, rate_group: every_tick, budget_ms: 2}
   - {name: controller, type: vehicle_controller, rate_group: control_5hz, budget_ms: 100, worker: true}
-  - {name: operator, type: operator_commands, rate_group: every_tick, budget_ms: 1}
   # Health of each phase, as HealthReport samples.
   - {name: inputs_health, type: health_report, rate_group: telemetry_10hz, budget_ms: 1, parameters: {component: inputs, period_ms: 10}}
   - {name: estimator_health, type: health_report, rate_group: telemetry_10hz, budget_ms: 1, parameters: {component: estimator, period_ms: 10}}
@@ -43,6 +45,7 @@ connections:
   - {from: supervisor.command, to: command_out.in}
   - {from: estimator.state, to: state_out.in}
   - {from: supervisor.status, to: status_out.in}
+  - {from: operator.request, to: supervisor.operator_request}   # accepted operator commands
   - {from: controller.tractor_plan, to: tractor_plan_out.in}
   - {from: controller.trailer_plan, to: trailer_plan_out.in}
   - {from: inputs_health.out, to: inputs_health_out.in}

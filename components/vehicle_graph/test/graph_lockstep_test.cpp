@@ -1,9 +1,14 @@
 // The vehicle graph as the shipped deployment lays it out, run by the runtime in lockstep
 // against the HIL's PXI devices and rich plant: it drives along the path, publishes its
-// telemetry through the DDS bridge, and its components' steps do not allocate after start.
+// telemetry through the DDS bridge, its components' steps do not allocate after start, and an
+// operator command accepted by the gateway reaches the supervisor.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <optional>
+#include <thread>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -11,9 +16,12 @@
 #include <string>
 
 #include "components/can_bus/dbc_parser.hpp"
+#include "components/operator/command_auth.hpp"
 #include "components/vehicle_graph/loop_components.hpp"
 #include "components/vehicle_graph/operator_gateway.hpp"
+#include "components/vehicle_graph/telemetry.hpp"
 #include "framework/dds/dds_port_components.hpp"
+#include "framework/dds/topics.hpp"
 #include "framework/runtime/runtime.hpp"
 #include "hil/pxi/pxi_hil.hpp"
 #include "supervisor/mode.hpp"
@@ -43,7 +51,7 @@ std::string lockstep_deployment_text() {
 
 class GraphRig {
  public:
-  GraphRig() {
+  explicit GraphRig(std::optional<operator_io::CommandKey> key = std::nullopt) {
     std::string error;
     EXPECT_TRUE(can_bus::load_dbc_file(source_dir() + "/schemas/hitch.dbc", database_, error)) << error;
     plant_config_ = hil::rich_plant_config_from(hil::PlantSpec{}, 1);
@@ -63,7 +71,7 @@ class GraphRig {
     context_ = GraphContext::create(deployment_, source_dir() + "/schemas/hitch.dbc", &hil_->vehicle_transport(),
                                     bridge_.get(), error);
     EXPECT_NE(context_, nullptr) << error;
-    gateway_ = OperatorGateway::open(*participant_, deployment_.dds, std::nullopt, {}, error);
+    gateway_ = OperatorGateway::open(*participant_, deployment_.dds, std::move(key), {}, error);
     EXPECT_NE(gateway_, nullptr) << error;
     register_vehicle_graph_components(registry_, *context_);
     dds::register_dds_components(registry_, *bridge_, deployment_.dds);
@@ -129,7 +137,18 @@ TEST(VehicleGraphLockstepTest, DrivesAlongThePathStartInATrackingMode) {
 TEST(VehicleGraphLockstepTest, PublishesCommandStatePlanHealthAndEventsThroughTheBridge) {
   GraphRig rig;
   ASSERT_NE(rig.runtime_, nullptr);
-  for (int k = 0; k < 300; ++k) rig.tick();
+  // Lockstep runs far faster than the 10 ms ticks of real time: after each tick the test waits
+  // (at most 1 s) for the bridge thread to write what the command publisher queued, as it has
+  // time to on the vehicle, so a starved bridge thread on a loaded machine is not a lost sample.
+  const auto& command_counts = publisher<hitch_msg_ControlCommand>(*rig.runtime_, "command_out").publisher()->counts();
+  for (int k = 0; k < 300; ++k) {
+    rig.tick();
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    while (command_counts.transferred.load() < command_counts.queued.load() && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+  EXPECT_EQ(command_counts.transferred.load(), command_counts.queued.load());
   auto queued = [&](const auto& component) { return component.publisher()->counts().queued.load(); };
   EXPECT_NEAR(static_cast<double>(queued(publisher<hitch_msg_ControlCommand>(*rig.runtime_, "command_out"))), 150.0, 1.0);
   EXPECT_GE(queued(publisher<hitch_msg_VehicleState>(*rig.runtime_, "state_out")), 50u);   // 20 Hz estimator updates
@@ -146,6 +165,128 @@ TEST(VehicleGraphLockstepTest, ComponentStepsDoNotAllocateAfterStart) {
   ASSERT_TRUE(rig.context_->loop().started());
   for (int k = 0; k < 300; ++k) rig.tick(true);  // 3 s: 15 control samples on the worker, 60 estimator updates
   EXPECT_EQ(rig.allocations_, 0u);
+}
+
+// The worker holds the loop while it solves (graph_context.hpp): released before the supervisor
+// phase, it would defer that phase or be deferred itself, in real time. The operator's
+// connection into the supervisor must not move the controller ahead of it.
+TEST(VehicleGraphLockstepTest, ExecutionOrderRunsOperatorThenSupervisorBeforeTheController) {
+  GraphRig rig;
+  ASSERT_NE(rig.runtime_, nullptr);
+  const auto& order = rig.runtime_->execution_order();
+  auto position = [&](const char* name) {
+    const auto index = rig.runtime_->index_of(name);
+    EXPECT_TRUE(index.has_value()) << name;
+    return std::find(order.begin(), order.end(), index.value_or(0)) - order.begin();
+  };
+  EXPECT_LT(position("inputs"), position("estimator"));
+  EXPECT_LT(position("estimator"), position("supervisor"));
+  EXPECT_LT(position("operator"), position("supervisor"));
+  EXPECT_LT(position("supervisor"), position("controller"));
+}
+
+TEST(VehicleGraphLockstepTest, PlanSamplesCarryTheWholePlannedHorizonOfEachBody) {
+  GraphRig rig;
+  ASSERT_NE(rig.runtime_, nullptr);
+  for (int k = 0; k < 300; ++k) rig.tick();
+  const auto& loop = rig.context_->loop();
+  const int horizon = loop.stack().controllers().horizon();
+  ASSERT_EQ(horizon, 15);  // 3 s in 15 intervals of 0.2 s (paper section 4)
+  const hitch_msg_Plan tractor = plan_sample(loop, hitch_msg_PLAN_TRACTOR, 0, 1, 0.2);
+  const hitch_msg_Plan trailer = plan_sample(loop, hitch_msg_PLAN_TRAILER, 0, 1, 0.2);
+  EXPECT_EQ(tractor.steps, horizon);
+  EXPECT_EQ(trailer.steps, horizon);
+  // The first input is the one applied now; the rest is the plan, not a copy of it.
+  EXPECT_DOUBLE_EQ(tractor.steer_rad[0], loop.stack().steering_references().tractor_rad);
+  EXPECT_DOUBLE_EQ(trailer.steer_rad[0], loop.stack().steering_references().trailer_rad);
+  bool tractor_varies = false;
+  for (int i = 0; i < horizon; ++i) {
+    EXPECT_TRUE(std::isfinite(tractor.steer_rad[i]) && std::isfinite(trailer.steer_rad[i])) << i;
+    EXPECT_LE(std::abs(tractor.steer_rad[i]), 35.0 * M_PI / 180.0 + 1e-9) << i;
+    tractor_varies = tractor_varies || tractor.steer_rad[i] != tractor.steer_rad[0];
+  }
+  EXPECT_TRUE(tractor_varies);
+  EXPECT_EQ(tractor.steer_rad[horizon], 0.0);  // nothing written past the horizon
+}
+
+operator_io::CommandKey test_key(std::uint8_t fill) {
+  return operator_io::CommandKey{std::vector<std::uint8_t>(operator_io::kMinKeyBytes, fill)};
+}
+
+// An operator tool in the test process: signed commands on the graph's command topic.
+class CommandWriter {
+ public:
+  explicit CommandWriter(GraphRig& rig) {
+    std::string error;
+    const auto* binding = rig.deployment_.dds.find_subscribe("graph.operator_command");
+    EXPECT_NE(binding, nullptr);
+    const dds_entity_t topic =
+        rig.participant_->topic(dds::TopicType<hitch_msg_OperatorCommand>::descriptor(), binding->topic, error);
+    writer_ = rig.participant_->writer(topic, rig.deployment_.dds.profile(*binding), error);
+    EXPECT_GT(writer_, 0) << error;
+    dds_set_status_mask(writer_, DDS_PUBLICATION_MATCHED_STATUS);
+    dds_publication_matched_status_t matched{};
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (dds_get_publication_matched_status(writer_, &matched) == DDS_RETCODE_OK && matched.current_count == 0 &&
+           std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    EXPECT_GT(matched.current_count, 0) << "the gateway's reader did not match";
+  }
+  void send(const operator_io::CommandKey& key, hitch_msg_OperatorCommandKind kind, const char* mode = "") {
+    hitch_msg_OperatorCommand c{};
+    dds::copy_bounded(c.operator_id, "test");
+    c.issued_unix_ns = operator_io::unix_time_ns();
+    c.sequence_number = ++sequence_;
+    c.kind = kind;
+    dds::copy_bounded(c.mode, mode);
+    operator_io::sign_command(key, c);
+    EXPECT_EQ(dds_write(writer_, &c), DDS_RETCODE_OK);
+  }
+
+ private:
+  dds_entity_t writer_ = 0;
+  std::uint64_t sequence_ = 0;
+};
+
+// Waits (at most 20 s) until the gateway has given `total` verdicts.
+bool wait_for_verdicts(const OperatorGateway& gateway, std::uint64_t total) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (gateway.counts().accepted.load() + gateway.counts().refused.load() < total) {
+    if (std::chrono::steady_clock::now() > give_up) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+TEST(VehicleGraphLockstepTest, AcceptedOperatorCommandsChangeTheModeAtTheNextTickAndARefusedOneDoesNot) {
+  const auto key = test_key(0x5a);
+  GraphRig rig(key);
+  ASSERT_NE(rig.runtime_, nullptr);
+  rig.gateway_->start();
+  CommandWriter tool(rig);
+  for (int k = 0; k < 100; ++k) rig.tick();
+  ASSERT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kCooperative);
+
+  tool.send(test_key(0x33), hitch_msg_COMMAND_REQUEST_MODE, "DECENTRALIZED");  // another key: bad tag
+  ASSERT_TRUE(wait_for_verdicts(*rig.gateway_, 1));
+  EXPECT_EQ(rig.gateway_->counts().refused.load(), 1u);
+  for (int k = 0; k < 5; ++k) rig.tick();
+  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kCooperative);
+
+  tool.send(key, hitch_msg_COMMAND_REQUEST_MODE, "DECENTRALIZED");
+  ASSERT_TRUE(wait_for_verdicts(*rig.gateway_, 2));
+  EXPECT_EQ(rig.gateway_->counts().accepted.load(), 1u);
+  rig.tick();  // operator_commands and vehicle_supervisor run in the same tick
+  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kDecentralized);
+  for (int k = 0; k < 50; ++k) rig.tick();
+  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kDecentralized);
+
+  tool.send(key, hitch_msg_COMMAND_STOP);
+  ASSERT_TRUE(wait_for_verdicts(*rig.gateway_, 3));
+  rig.tick();
+  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kSafeStop);
+  rig.gateway_->stop();
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ TEST(TelemetryTest, SupervisorStatusListsHeldFaultsWithTheirMonitor) {
   EXPECT_EQ(std::string(s.reasons[0]), std::string(supervisor::monitor_name(supervisor::Fault::kGpsDropout)) + ", latched, clearing");
   EXPECT_TRUE(s.engaged);
   EXPECT_FALSE(s.standby_stop_active);
+  EXPECT_EQ(s.source, hitch_msg_SUPERVISOR_GRAPH);  // the key that keeps it apart from the standby's
 }
 
 TEST(TelemetryTest, HealthReportCarriesTheHeartbeatAndOverruns) {
