@@ -25,6 +25,7 @@ inline EstimatorInput to_estimator_input(const nmhe::Estimate& estimate, std::ui
   in.trailer_x_m = estimate.state(3);
   in.trailer_y_m = estimate.state(4);
   in.trailer_yaw_rad = estimate.state(5);
+  in.trailer_slip_eta = estimate.state(8);
   return in;
 }
 

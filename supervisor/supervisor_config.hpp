@@ -5,6 +5,7 @@
 // hil-interface.md hold with the HIL's rates (control 5 Hz, GPS 20 Hz, low level 100 Hz) when
 // step() runs at 20 Hz or faster (docs/supervisor.md shows the arithmetic).
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -82,9 +83,22 @@ struct TrackingMonitorConfig {
   double corridor_m = 0.8;  // safe stop, before the HIL's unsafe limit (corridor_m 1.0)
 };
 
+// What the hitch-angle sensor reads in the estimate's terms (as control_stack::TrailerJoints).
+enum class HitchGeometry : std::uint8_t {
+  // The vehicle and the rich HIL plant: the potentiometer measures beta at RJ1, tractor minus
+  // drawbar heading; delta_i at RJ2 turns the trailer against the drawbar, and the estimate's
+  // psi is the trailer's track heading chi = drawbar heading + eta delta_i. So the reading
+  // should be theta - psi + eta delta_i: on an arc with the trailer steered, theta - psi alone
+  // is off by degrees (the 0.8 m/s false alarm at 92.1 s: 5.8 deg with delta_i at -6 deg).
+  kDrawbar,
+  // Eq. (1) read literally: beta = theta - psi (the v1 plant, the supervisor's own simulator).
+  kPaperModel,
+};
+
 struct StuckSensorMonitorConfig {
+  HitchGeometry hitch_geometry = HitchGeometry::kDrawbar;
   // Residual test: measurement against what the estimate implies.
-  double hitch_residual_rad = 0.07;  // |beta - (theta - psi)| (4 deg)
+  double hitch_residual_rad = 0.07;  // |beta - implied beta| (4 deg)
   double speed_residual_mps = 0.35;  // |v - ground speed of the estimate| over this ...
   double speed_residual_ratio = 0.35;  // ... plus this fraction of |v| (slip: mu in [0.7, 1])
   double residual_s = 1.0;

@@ -89,6 +89,10 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
   }
   if (const YAML::Node n = root["stuck_sensor"]) {
     StuckSensorMonitorConfig& s = c.stuck_sensor;
+    if (n["hitch_geometry"]) {
+      s.hitch_geometry =
+          n["hitch_geometry"].as<std::string>() == "paper_model" ? HitchGeometry::kPaperModel : HitchGeometry::kDrawbar;
+    }
     read(n, "hitch_residual_rad", s.hitch_residual_rad);
     read(n, "speed_residual_mps", s.speed_residual_mps);
     read(n, "speed_residual_ratio", s.speed_residual_ratio);

@@ -59,6 +59,7 @@ struct EstimatorInput {
   double trailer_x_m = 0.0;
   double trailer_y_m = 0.0;
   double trailer_yaw_rad = 0.0;  // psi
+  double trailer_slip_eta = 1.0;  // eta: the drawbar trailer's track heading is psi + eta delta_i
 };
 
 struct SolverInput {

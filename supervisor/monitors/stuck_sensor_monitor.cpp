@@ -52,15 +52,22 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
   const EstimatorInput& est = in.estimator;
   const bool usable = ctx.estimate_valid && !est.dead_reckoning;
 
-  // Hitch angle: the plant defines beta = theta - psi.
-  const double implied_beta_rad = wrap_angle_rad(est.tractor_yaw_rad - est.trailer_yaw_rad);
+  // Hitch angle: what the estimate says the sensor should read (HitchGeometry). The drawbar's
+  // reading needs the measured trailer steering; without it neither test can judge.
+  double implied_beta_rad = wrap_angle_rad(est.tractor_yaw_rad - est.trailer_yaw_rad);
+  bool hitch_usable = usable;
+  if (config_.hitch_geometry == HitchGeometry::kDrawbar) {
+    const double eta = std::isfinite(est.trailer_slip_eta) ? est.trailer_slip_eta : 1.0;
+    implied_beta_rad = wrap_angle_rad(implied_beta_rad + eta * in.measured.trailer_steering_rad);
+    hitch_usable = hitch_usable && std::isfinite(in.measured.trailer_steering_rad);
+  }
   const double residual_rad = wrap_angle_rad(ctx.filtered.hitch_angle_rad - implied_beta_rad);
-  if (hitch_residual_.update(usable && std::abs(residual_rad) > config_.hitch_residual_rad, ctx.t_s,
+  if (hitch_residual_.update(hitch_usable && std::abs(residual_rad) > config_.hitch_residual_rad, ctx.t_s,
                              config_.residual_s)) {
     out.report(Fault::kSensorStuck, "hitch_angle", residual_rad, config_.hitch_residual_rad);
   }
   const double hitch_moved_rad =
-      hitch_frozen_.update(in.measured.hitch_angle_rad, usable ? implied_beta_rad : std::numeric_limits<double>::quiet_NaN(),
+      hitch_frozen_.update(in.measured.hitch_angle_rad, hitch_usable ? implied_beta_rad : std::numeric_limits<double>::quiet_NaN(),
                            ctx.t_s, config_.frozen_min_s, config_.frozen_angle_rad);
   if (hitch_moved_rad > config_.frozen_angle_rad) {
     out.report(Fault::kSensorStuck, "hitch_angle", hitch_moved_rad, config_.frozen_angle_rad);

@@ -1,8 +1,8 @@
 #pragma once
 // Stuck sensors: a measurement compared with what the estimate (or the command) says it
 // should read. Two tests per signal:
-//  - residual: hitch angle against the yaw difference of the estimate, beta = theta - psi
-//    (the plant's definition); speed against the estimate's ground speed (the finite
+//  - residual: hitch angle against what the estimate implies it reads (HitchGeometry: theta -
+//    psi + eta delta_i at the drawbar's RJ1, theta - psi in eq. 1's model); speed against the estimate's ground speed (the finite
 //    difference of the estimated tractor position over ground_speed_window_s, which comes from
 //    GPS, not from the encoder), allowing for slip. Off while dead-reckoning (the estimate then
 //    integrates the very speed under test) or while the estimate is invalid.

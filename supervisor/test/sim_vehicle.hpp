@@ -4,7 +4,10 @@
 // plant), steering actuators with the HIL plant's rate limit, a first-order speed response,
 // sensors with the HIL's noise and 1-degree resolution, GPS at 20 Hz, an estimate at 5 Hz,
 // solvers at 5 Hz, and a tracking "controller" that holds the straight path y = 0. Tests then
-// break one piece (a stuck actuator, a silent GPS) and watch the supervisor.
+// break one piece (a stuck actuator, a silent GPS) and watch the supervisor. The hitch-angle
+// sensor reads theta - psi (HitchGeometry::kPaperModel, the supervisor told so), or with
+// kDrawbar the drawbar sensor's theta - psi + delta_i, psi then being the trailer's track
+// heading (eta = 1).
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -31,10 +34,13 @@ class SimVehicle {
   static constexpr double kGpsPeriod = 0.05;     // 20 Hz
 
   explicit SimVehicle(const SupervisorConfig& config, const reference::Path* path = nullptr,
-                      double initial_speed_mps = 1.0, unsigned seed = 1)
-      : noise_(seed) {
+                      double initial_speed_mps = 1.0, unsigned seed = 1,
+                      HitchGeometry hitch_sensor = HitchGeometry::kPaperModel)
+      : hitch_sensor_(hitch_sensor), noise_(seed) {
     std::string error;
-    supervisor_ = Supervisor::create(config, path, error);
+    SupervisorConfig told = config;
+    told.stuck_sensor.hitch_geometry = hitch_sensor;
+    supervisor_ = Supervisor::create(told, path, error);
     plant.speed_mps = initial_speed_mps;
     for (auto& gps : inputs.gps) gps.quality = gps::FixQuality::kRtkFixed;
     for (auto& solver : inputs.solvers) solver.present = false;
@@ -140,6 +146,10 @@ class SimVehicle {
     ++ticks_;
   }
 
+  double hitch_reading_rad() const {
+    return hitch_sensor_ == HitchGeometry::kDrawbar ? plant.beta_rad() + plant.delta_i_rad : plant.beta_rad();
+  }
+
   double angle_sensor(double truth) {
     const double noisy = angle_noise ? truth + angle_noise_dist_(noise_) : truth;
     return std::round(noisy / kDeg) * kDeg;  // 1-degree resolution
@@ -148,7 +158,7 @@ class SimVehicle {
   void sense() {
     SupervisorInputs& in = inputs;
     in.measured.speed_mps = plant.speed_mps + (angle_noise ? speed_noise_dist_(noise_) : 0.0);
-    in.measured.hitch_angle_rad = angle_sensor(plant.beta_rad());
+    in.measured.hitch_angle_rad = angle_sensor(hitch_reading_rad());
     in.measured.tractor_steering_rad = angle_sensor(plant.delta_t_rad);
     in.measured.trailer_steering_rad = angle_sensor(plant.delta_i_rad);
     const bool gps_tick = ticks_ % 5 == 0;
@@ -205,6 +215,7 @@ class SimVehicle {
     for (std::size_t i = 0; i < message_count_; ++i) in.can.messages[i].age_s = 0.01;
   }
 
+  HitchGeometry hitch_sensor_;
   std::unique_ptr<Supervisor> supervisor_;
   std::mt19937 noise_;
   std::normal_distribution<double> angle_noise_dist_{0.0, 0.0175};

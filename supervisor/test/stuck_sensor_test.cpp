@@ -150,6 +150,56 @@ TEST(StuckSensorTest, AStuckSensorWhoseSignalDoesNotMoveRaisesNothing) {
   EXPECT_EQ(sim.output.mode, Mode::kCooperative);
 }
 
+// The drawbar sensor (HitchGeometry::kDrawbar, the supervisor's default): on a steady arc with
+// the trailer steered, the reading is beta at RJ1 = theta - psi + delta_i, constant at the
+// 1-degree resolution, while theta - psi is delta_i away (the 0.8 m/s HIL false alarm).
+SimVehicle drawbar_sim() {
+  SimVehicle sim(SupervisorConfig{}, nullptr, 0.8, 1, HitchGeometry::kDrawbar);
+  sim.speed_setpoint_mps = 0.8;
+  return sim;
+}
+
+void steer_an_arc(SimVehicle& sim, double tractor_rad, double trailer_rad) {
+  const auto previous = sim.fault;
+  sim.fault = [=](SupervisorInputs& in, double t_s) {
+    if (previous) previous(in, t_s);
+    in.commands.tractor_steering_rad = tractor_rad;
+    in.commands.trailer_steering_rad = trailer_rad;
+    in.tracking_error_m = {0.05, 0.05};  // on its (curved) path
+  };
+}
+
+TEST(StuckSensorTest, ASteadyArcWithTheTrailerSteeredRaisesNothingAtTheDrawbar) {
+  SimVehicle sim = drawbar_sim();
+  sim.angle_noise = false;  // the reading is exactly constant once the arc is steady
+  sim.engage();
+  steer_an_arc(sim, 8.0 * kDeg, -6.0 * kDeg);
+  sim.run(10.0);
+  const double settled = sim.inputs.measured.hitch_angle_rad;
+  sim.run(30.0);
+  EXPECT_EQ(sim.inputs.measured.hitch_angle_rad, settled);  // constant for the last 30 s
+  EXPECT_GT(std::abs(sim.plant.delta_i_rad), 5.0 * kDeg);
+  const SupervisorEvent* e = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck);
+  EXPECT_EQ(e, nullptr) << e->subject << " " << e->value << " " << e->threshold << " at " << e->t_s;
+  EXPECT_EQ(sim.output.mode, Mode::kCooperative);
+}
+
+TEST(StuckSensorTest, AFrozenDrawbarSensorIsCaughtDuringASteeringChange) {
+  SimVehicle sim = drawbar_sim();
+  sim.engage();
+  sim.run(3.0);
+  const double stuck = sim.inputs.measured.hitch_angle_rad;
+  sim.fault = [stuck](SupervisorInputs& in, double) { in.measured.hitch_angle_rad = stuck; };
+  steer_an_arc(sim, 10.0 * kDeg, -5.0 * kDeg);
+  const StuckRun run = run_until_stuck(
+      sim, [](const Plant& p) { return p.beta_rad() + p.delta_i_rad; }, stuck, 2 * kDeg, 10.0);
+  ASSERT_GE(run.moved_s, 0.0);
+  ASSERT_GE(run.raised_s, 0.0);
+  EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
+  EXPECT_STREQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck)->subject, "hitch_angle");
+}
+
 TEST(StuckSensorTest, SpeedResidualIsOffWhileDeadReckoning) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();

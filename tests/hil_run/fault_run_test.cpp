@@ -177,6 +177,27 @@ TEST(FaultRunTest, StuckHitchAngleIsDetectedWithinThreeSecondsOfTheCurve) {
 
 // A steering sensor stuck in the loop makes its PI loop drive the actuator away (it matters);
 // the speed at a constant setpoint does not move.
+// Session 3's false alarm: no fault, 0.8 m/s, the first 100 s of the paper path. Leaving the
+// first arc the trailer steers to -6 deg; the hitch sensor at RJ1 reads theta - psi + eta
+// delta_i, so judged against theta - psi alone (paper_model) the residual passes 4 deg for 1 s
+// at 92.1 s and the run safe-stops. Against the drawbar's reading (the default) it is clean.
+constexpr const char* kFirstArcAt0_8Mps =
+    "seed: 1\nspeed_mps: 0.8\nsettle_s: 5\nduration_s: 100\npath: {preset: paper}\n"
+    "plant:\n  mu: 0.9\n  kappa: 0.85\n  eta: 0.9\n  gps_sigma_m: 0.02\n"
+    "  slip_patches:\n    - {from_m: 40, to_m: 60, mu: 0.8, kappa: 0.75, eta: 0.8}\n";
+
+TEST(FaultRunTest, NoFaultAt0_8MpsRaisesNoStuckHitchSensorLeavingTheFirstArc) {
+  const auto run = run_yaml("no-fault-0.8", kFirstArcAt0_8Mps);
+  EXPECT_FALSE(run.summary["safety"]["unsafe"].get<bool>()) << run.summary["safety"].dump();
+  ASSERT_EQ(run.summary["modes"].size(), 1u) << run.summary["modes"].dump();
+  EXPECT_EQ(run.summary["final_mode"], "COOPERATIVE");
+  EXPECT_EQ(read_lines(run.dir / "events.jsonl").find("sensor_stuck"), std::string::npos);
+  // The same drive judged with eq. (1)'s theta - psi reaches the case the test is about.
+  const auto literal = run_yaml("no-fault-0.8-paper-model", std::string(kFirstArcAt0_8Mps) +
+                                                               "supervisor: {config: {stuck_sensor: {hitch_geometry: paper_model}}}\n");
+  EXPECT_NE(read_lines(literal.dir / "events.jsonl").find("\"subject\":\"hitch_angle\""), std::string::npos);
+}
+
 TEST(FaultRunTest, StuckSensorWhoseSignalNeverMovesNeedNotBeDetected) {
   const auto run = run_yaml("stuck-straight", std::string(kStraight) + "duration_s: 8\nfaults:\n"
                                                "  - {kind: sensor_stuck, at_s: 4, sensor: speed}\n");
