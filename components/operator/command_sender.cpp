@@ -57,6 +57,21 @@ CommandOutcome send_operator_command(const dds::DdsSettings& settings, const Com
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // Several processes may take commands (the vehicle graph and the standby supervisor), and DDS
+  // matches them one by one; a reader matched after the write never gets the command (volatile
+  // durability, so that a late-starting process does not act on old commands). DDS has no "end
+  // of discovery": wait until no new reader has matched for kSettleNs (on loopback both are
+  // matched within a few ms of each other) before writing.
+  constexpr std::int64_t kSettleNs = 200'000'000;
+  std::uint32_t readers = matched.current_count;
+  std::int64_t settled_from_ns = rt::MonotonicClock{}.now_ns();
+  while (rt::MonotonicClock{}.now_ns() - settled_from_ns < kSettleNs && rt::MonotonicClock{}.now_ns() < deadline_ns) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (dds_get_publication_matched_status(writer, &matched) == DDS_RETCODE_OK && matched.current_count != readers) {
+      readers = matched.current_count;
+      settled_from_ns = rt::MonotonicClock{}.now_ns();
+    }
+  }
   // The event reader must be matched too, or the verdict could pass before it listens.
   dds_set_status_mask(reader, DDS_SUBSCRIPTION_MATCHED_STATUS);
   dds_subscription_matched_status_t subscribed{};
