@@ -5,7 +5,7 @@ namespace {
 // Added to the diagonals that are Cholesky-factorized. It only perturbs the Newton matrix:
 // the IPM's residuals are exact, so the iterates still converge to the exact solution. It
 // keeps P_0 factorizable when the prior of a free x_0 has a zero weight (yaw, in hitch).
-constexpr double kRegularization = 1e-10;
+constexpr double kRiccatiRegularization = 1e-10;
 }  // namespace
 
 // Matrix products are lazy (coefficient-based): Eigen's default switches to its packing GEMM
@@ -38,7 +38,7 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
     MatUU input_hessian = stage.R;
     input_hessian.noalias() += bt_p.lazyProduct(stage.B);
     input_hessian.diagonal() += hess_u_diag[kk];
-    input_hessian.diagonal().array() += kRegularization;
+    input_hessian.diagonal().array() += kRiccatiRegularization;
     auto& llt = input_hessian_llt_[kk];
     if (!llt.compute(input_hessian)) return false;
     if (k == 0 && !x0_free) break;  // x_0 is data: neither K_0 nor P_0 is ever used
@@ -62,7 +62,7 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
   }
   if (x0_free) {
     MatXX initial = cost_to_go_hessian_[0];
-    initial.diagonal().array() += kRegularization;
+    initial.diagonal().array() += kRiccatiRegularization;
     if (!initial_hessian_llt_.compute(initial)) return false;
   }
   return true;

@@ -14,7 +14,7 @@ namespace hitch::ocp {
 namespace {
 // Primal +delta, dual -delta: small enough that one refinement step removes its effect on the
 // Newton step, large enough that the zero-weight (yaw) diagonals of Q never give a zero pivot.
-constexpr double kRegularization = 1e-9;
+constexpr double kKktRegularization = 1e-9;
 }  // namespace
 
 template <int NX, int NU>
@@ -37,7 +37,7 @@ void SparseLdlKkt<NX, NU>::visit_entries(const OcpQp<NX, NU>* qp, std::span<cons
         if (data_x0) {
           v = i == j ? 1.0 : 0.0;
         } else if (qp != nullptr) {
-          v = qp->stages[kk].Q(i, j) + (i == j ? hess_x_diag[kk][i] + kRegularization : 0.0);
+          v = qp->stages[kk].Q(i, j) + (i == j ? hess_x_diag[kk][i] + kKktRegularization : 0.0);
         }
         emit(xi + i, xi + j, v);
       }
@@ -50,7 +50,7 @@ void SparseLdlKkt<NX, NU>::visit_entries(const OcpQp<NX, NU>* qp, std::span<cons
     for (int j = 0; j < NU; ++j) {
       for (int i = 0; i < NU; ++i) {
         const double v = stage != nullptr
-                             ? stage->R(i, j) + (i == j ? hess_u_diag[kk][i] + kRegularization : 0.0)
+                             ? stage->R(i, j) + (i == j ? hess_u_diag[kk][i] + kKktRegularization : 0.0)
                              : 0.0;
         emit(ui + i, ui + j, v);
       }
@@ -68,7 +68,7 @@ void SparseLdlKkt<NX, NU>::visit_entries(const OcpQp<NX, NU>* qp, std::span<cons
     }
     for (int i = 0; i < NX; ++i) {
       emit_pair(pk + i, next_xi + i, -1.0);
-      emit(pk + i, pk + i, -kRegularization);
+      emit(pk + i, pk + i, -kKktRegularization);
     }
   }
 }
@@ -129,11 +129,11 @@ bool SparseLdlKkt<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<const Ve
     ax_[static_cast<std::size_t>(entry_position_[entry++])] = value;
   });
   for (int k = 0; k <= horizon_; ++k) {
-    const double primal = (k == 0 && qp.initial_state_fixed) ? 0.0 : kRegularization;
+    const double primal = (k == 0 && qp.initial_state_fixed) ? 0.0 : kKktRegularization;
     for (int i = 0; i < NX; ++i) regularization_[static_cast<std::size_t>(x_index(k) + i)] = primal;
     if (k == horizon_) break;
-    for (int i = 0; i < NU; ++i) regularization_[static_cast<std::size_t>(u_index(k) + i)] = kRegularization;
-    for (int i = 0; i < NX; ++i) regularization_[static_cast<std::size_t>(pi_index(k) + i)] = -kRegularization;
+    for (int i = 0; i < NU; ++i) regularization_[static_cast<std::size_t>(u_index(k) + i)] = kKktRegularization;
+    for (int i = 0; i < NX; ++i) regularization_[static_cast<std::size_t>(pi_index(k) + i)] = -kKktRegularization;
   }
   const int rank = ldl_numeric(dimension_, ap_.data(), ai_.data(), ax_.data(), lp_.data(),
                                parent_.data(), lnz_.data(), li_.data(), lx_.data(), d_.data(),

@@ -12,13 +12,13 @@
 namespace hitch::lowlevel {
 namespace {
 
-constexpr double kDt_s = 0.01;
+constexpr double kCascadeDt_s = 0.01;
 
 // Test plant: valve voltage moves the pedal (0.1 travel per volt, lag 0.1 s); the pedal sets
 // the hydrostat's speed (3 m/s at full travel, lag 1 s).
 struct Drivetrain {
-  test::FirstOrderLag pedal{0.1, 0.1, kDt_s};
-  test::FirstOrderLag speed{3.0, 1.0, kDt_s};
+  test::FirstOrderLag pedal{0.1, 0.1, kCascadeDt_s};
+  test::FirstOrderLag speed{3.0, 1.0, kCascadeDt_s};
   void step(double valve_voltage_v) {
     pedal.step(valve_voltage_v);
     speed.step(pedal.y);
@@ -33,13 +33,13 @@ SpeedCascadeConfig cascade_config(double valve_max_v = 10.0) {
   config.speed.derivative_filter_s = 0.05;
   config.speed.output_min = 0.0;
   config.speed.output_max = 1.0;
-  config.speed.sample_time_s = kDt_s;
+  config.speed.sample_time_s = kCascadeDt_s;
   config.pedal.kp = 20.0;
   config.pedal.ki_per_s = 200.0;  // cancels the 0.1 s pedal lag
   config.pedal.output_min = -10.0;
   config.pedal.output_max = valve_max_v;
   config.pedal.output_rate_per_s = 200.0;
-  config.pedal.sample_time_s = kDt_s;
+  config.pedal.sample_time_s = kCascadeDt_s;
   return config;
 }
 
@@ -53,7 +53,7 @@ Response run(SpeedCascade& cascade, Drivetrain& plant, double reference_mps, dou
   Response response;
   const double start = plant.speed.y;
   const double band = 0.02 * std::abs(reference_mps - start);
-  const int steps = static_cast<int>(duration_s / kDt_s);
+  const int steps = static_cast<int>(duration_s / kCascadeDt_s);
   for (int k = 0; k < steps; ++k) {
     const SpeedCascadeOutput out = cascade.step(reference_mps, plant.speed.y, plant.pedal.y);
     plant.step(out.valve_voltage_v);
@@ -63,7 +63,7 @@ Response run(SpeedCascade& cascade, Drivetrain& plant, double reference_mps, dou
     response.voltage_max = std::max(response.voltage_max, out.valve_voltage_v);
     const double beyond = reference_mps > start ? plant.speed.y - reference_mps : reference_mps - plant.speed.y;
     response.overshoot_mps = std::max(response.overshoot_mps, beyond);
-    if (std::abs(plant.speed.y - reference_mps) > band) response.settling_time_s = (k + 1) * kDt_s;
+    if (std::abs(plant.speed.y - reference_mps) > band) response.settling_time_s = (k + 1) * kCascadeDt_s;
   }
   return response;
 }

@@ -17,19 +17,19 @@ using testing::kDeg;
 using testing::Lockstep;
 using testing::TrueSlips;
 
-constexpr Drive kStraight{0.0, 0.0, 1.0};
+constexpr Drive kStraightDrive{0.0, 0.0, 1.0};
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void converge(Lockstep& run) {
   run.start_with_errors(0.0, 0.0, 0.9);
-  for (int i = 0; i < 60; ++i) run.tick(kStraight);
+  for (int i = 0; i < 60; ++i) run.tick(kStraightDrive);
 }
 
 TEST(NmheBadInputTest, NonFiniteMeasurementOfEveryChannelIsRejectedAndCounted) {
   Lockstep run(TrueSlips{}, 21);
   converge(run);
-  const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) {
+  const Estimate& e = run.tick(kStraightDrive, [](MeasurementFrame& f) {
     f.tractor_gps->x_m = kNan;
     f.trailer_gps->y_m = kInf;
     f.speed_mps = kNan;
@@ -50,7 +50,7 @@ TEST(NmheBadInputTest, NonFiniteMeasurementOfEveryChannelIsRejectedAndCounted) {
 TEST(NmheBadInputTest, OutOfRangeMeasurementsAreRejectedAndCounted) {
   Lockstep run(TrueSlips{}, 22);
   converge(run);
-  const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) {
+  const Estimate& e = run.tick(kStraightDrive, [](MeasurementFrame& f) {
     f.tractor_gps->x_m = 1e7;
     f.speed_mps = 50.0;
     f.tractor_steering_rad = 60.0 * kDeg;
@@ -91,7 +91,7 @@ TEST(NmheBadInputTest, FrameWithTimeNotAfterTheLastIsRejected) {
   const Estimate& nan_time = run.nmhe.update(run.sim.measure(), kNan);
   EXPECT_EQ(nan_time.status, NmheStatus::kRejectedFrame);
   EXPECT_EQ(nan_time.rejected_total.bad_time, 2u);
-  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kOk);
+  EXPECT_EQ(run.tick(kStraightDrive).status, NmheStatus::kOk);
 }
 
 TEST(NmheBadInputTest, WaitsForValidFixesOfBothBodiesBeforeEstimating) {
@@ -142,7 +142,7 @@ TEST(NmheBadInputTest, EstimateOutsideItsBoundsIsReported) {
   NmheVector std_dev = NmheVector::Constant(0.05);
   ASSERT_TRUE(run.nmhe.initialize(x, std_dev, 0.0));
   EXPECT_EQ(run.nmhe.estimate().status, NmheStatus::kBoundViolation);
-  const Estimate& e = run.tick(kStraight, [](MeasurementFrame& f) { f.trailer_gps.reset(); });
+  const Estimate& e = run.tick(kStraightDrive, [](MeasurementFrame& f) { f.trailer_gps.reset(); });
   EXPECT_EQ(e.status, NmheStatus::kBoundViolation);
 }
 
@@ -152,9 +152,9 @@ TEST(NmheBadInputTest, LargeStepsForSeveralTicksAreReportedAsNotConverging) {
   settings.divergence_ticks = 3;
   Lockstep run(TrueSlips{}, 25, settings);
   run.start_with_errors(0.0, 0.0, 0.9);
-  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kOk);
-  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kOk);
-  EXPECT_EQ(run.tick(kStraight).status, NmheStatus::kNotConverging);
+  EXPECT_EQ(run.tick(kStraightDrive).status, NmheStatus::kOk);
+  EXPECT_EQ(run.tick(kStraightDrive).status, NmheStatus::kOk);
+  EXPECT_EQ(run.tick(kStraightDrive).status, NmheStatus::kNotConverging);
 }
 
 }  // namespace

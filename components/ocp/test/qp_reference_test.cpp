@@ -76,8 +76,8 @@ class ReferenceQpTest : public ::testing::Test {
   QpSolution<6, 2> last_solution_{15};
 };
 
-using Backends = ::testing::Types<RiccatiIpmSolver<6, 2>, SparseLdlIpmSolver<6, 2>>;
-TYPED_TEST_SUITE(ReferenceQpTest, Backends);
+using ReferenceBackends = ::testing::Types<RiccatiIpmSolver<6, 2>, SparseLdlIpmSolver<6, 2>>;
+TYPED_TEST_SUITE(ReferenceQpTest, ReferenceBackends);
 
 TYPED_TEST(ReferenceQpTest, InactiveQpReachesReferenceObjectiveWithNoActiveBound) {
   this->expect_reference(kInactive);

@@ -49,8 +49,8 @@ void expect_untouched(const QpSolution<6, 2>& sol) {
 
 template <typename Solver>
 class QpStatusTest : public ::testing::Test {};
-using Backends = ::testing::Types<RiccatiIpmSolver<6, 2>, SparseLdlIpmSolver<6, 2>>;
-TYPED_TEST_SUITE(QpStatusTest, Backends);
+using StatusBackends = ::testing::Types<RiccatiIpmSolver<6, 2>, SparseLdlIpmSolver<6, 2>>;
+TYPED_TEST_SUITE(QpStatusTest, StatusBackends);
 
 TYPED_TEST(QpStatusTest, NanInDynamicsIsRejectedAndSolutionUntouched) {
   auto qp = random_qp<6, 2>(6, 1, true);

@@ -30,7 +30,7 @@ bool pump_until(CanBroker& broker, Pred pred) {
   return false;
 }
 
-can_frame frame(std::uint32_t id, std::uint8_t value) {
+can_frame data_frame(std::uint32_t id, std::uint8_t value) {
   can_frame f{};
   f.can_id = id;
   f.len = 1;
@@ -56,7 +56,7 @@ TEST(UserspaceCanBusTest, FramesCrossBetweenProcesses) {
     UserspaceCanOpenResult node = UserspaceCanClient::connect(path, "hitch_sensor");
     if (node.client == nullptr) ::_exit(100);
     for (int i = 0; i < 10; ++i) {
-      while (node.client->send(frame(0x120, static_cast<std::uint8_t>(i))) == CanIoStatus::kWouldBlock) {
+      while (node.client->send(data_frame(0x120, static_cast<std::uint8_t>(i))) == CanIoStatus::kWouldBlock) {
       }
     }
     CanReceived command;
@@ -80,7 +80,7 @@ TEST(UserspaceCanBusTest, FramesCrossBetweenProcesses) {
     return next_expected == 10;
   });
   EXPECT_EQ(received, 10);
-  ASSERT_EQ(controller.client->send(frame(0x100, 42)), CanIoStatus::kOk);
+  ASSERT_EQ(controller.client->send(data_frame(0x100, 42)), CanIoStatus::kOk);
   int status = 0;
   pump_until(broker, [&] { return ::waitpid(child, &status, WNOHANG) == child; });
   ASSERT_TRUE(WIFEXITED(status));
@@ -97,7 +97,7 @@ TEST(UserspaceCanBusTest, BrokerStampsFramesWithItsTime) {
   ASSERT_NE(b.client, nullptr);
   opened.broker->service(1);
   ASSERT_TRUE(opened.broker->has_client("a") && opened.broker->has_client("b"));
-  ASSERT_EQ(a.client->send(frame(0x130, 5)), CanIoStatus::kOk);
+  ASSERT_EQ(a.client->send(data_frame(0x130, 5)), CanIoStatus::kOk);
   opened.broker->service(123'456);
   CanReceived got;
   ASSERT_EQ(b.client->receive(got), CanIoStatus::kOk);
@@ -121,12 +121,12 @@ TEST(UserspaceCanBusTest, BusOffReachesTheNodeAsErrorFrame) {
   ASSERT_EQ(steer.client->receive(got), CanIoStatus::kBusError);
   EXPECT_TRUE(got.error.bus_off);
   EXPECT_EQ(steer.client->bus_state(), CanBusState::kBusOff);
-  EXPECT_EQ(steer.client->send(frame(0x110, 1)), CanIoStatus::kBusOff);
+  EXPECT_EQ(steer.client->send(data_frame(0x110, 1)), CanIoStatus::kBusOff);
   broker.service(51'000);
   ASSERT_EQ(steer.client->receive(got), CanIoStatus::kBusError);
   EXPECT_TRUE(got.error.restarted);
   EXPECT_EQ(steer.client->bus_state(), CanBusState::kErrorActive);
-  ASSERT_EQ(steer.client->send(frame(0x110, 2)), CanIoStatus::kOk);
+  ASSERT_EQ(steer.client->send(data_frame(0x110, 2)), CanIoStatus::kOk);
   broker.service(52'000);
   ASSERT_EQ(controller.client->receive(got), CanIoStatus::kOk);
   EXPECT_EQ(got.frame.data[0], 2);
@@ -142,8 +142,8 @@ TEST(UserspaceCanBusTest, DroppedAndDelayedFramesFollowTheRules) {
   UserspaceCanOpenResult a = UserspaceCanClient::connect(path, "a");
   UserspaceCanOpenResult b = UserspaceCanClient::connect(path, "b");
   broker.service(0);
-  ASSERT_EQ(a.client->send(frame(0x120, 1)), CanIoStatus::kOk);
-  ASSERT_EQ(a.client->send(frame(0x130, 2)), CanIoStatus::kOk);
+  ASSERT_EQ(a.client->send(data_frame(0x120, 1)), CanIoStatus::kOk);
+  ASSERT_EQ(a.client->send(data_frame(0x130, 2)), CanIoStatus::kOk);
   broker.service(1'000);
   CanReceived got;
   EXPECT_EQ(b.client->receive(got), CanIoStatus::kWouldBlock);

@@ -18,7 +18,7 @@
 namespace hitch::hil::pxi {
 namespace {
 
-constexpr std::int64_t kTick_ns = 10'000'000;
+constexpr std::int64_t kNodeTick_ns = 10'000'000;
 
 // Vehicle endpoint 0, the nodes on 1..5, a spare (test) endpoint 6.
 class CanNodesTest : public ::testing::Test {
@@ -39,7 +39,7 @@ class CanNodesTest : public ::testing::Test {
 
   // One tick; commands sent when `command` is given.
   PlantInputs tick(const vehicle_io::ActuatorCommands* command) {
-    const std::int64_t now = k_ * kTick_ns;
+    const std::int64_t now = k_ * kNodeTick_ns;
     bus_.set_time_ns(now);
     sensors_.tick(now, *plant_, actuators_);
     link_.poll(now);
@@ -50,7 +50,7 @@ class CanNodesTest : public ::testing::Test {
     return inputs;
   }
 
-  std::int64_t now() const { return (k_ - 1) * kTick_ns; }
+  std::int64_t now() const { return (k_ - 1) * kNodeTick_ns; }
 
   can_bus::CanDatabase db_;
   can::InProcessCanBus bus_{can::InProcessCanBusConfig{8, 256, 1}};

@@ -12,7 +12,7 @@
 namespace hitch::hil::pxi {
 namespace {
 
-constexpr std::int64_t kTick_ns = 10'000'000;
+constexpr std::int64_t kReceiverTick_ns = 10'000'000;
 
 struct Parsed {
   std::vector<gps::GgaData> gga;
@@ -42,7 +42,7 @@ template <typename At>
 std::string run(GpsReceiverEmulator& receiver, test::MemorySink& sink, int ticks, At at) {
   for (int k = 0; k < ticks; ++k) {
     at(k);
-    receiver.tick(k * kTick_ns, 10.0, 20.0);
+    receiver.tick(k * kReceiverTick_ns, 10.0, 20.0);
   }
   return sink.bytes;
 }
@@ -52,12 +52,12 @@ TEST(GpsReceiverEmulatorTest, SendsGgaRmcGstAt20HzAfterItsLatency) {
   GpsReceiverConfig config;
   GpsReceiverEmulator receiver(config, &sink, nullptr);
   receiver.tick(0, 10.0, 20.0);
-  receiver.tick(kTick_ns, 10.0, 20.0);
-  receiver.tick(2 * kTick_ns, 10.0, 20.0);
+  receiver.tick(kReceiverTick_ns, 10.0, 20.0);
+  receiver.tick(2 * kReceiverTick_ns, 10.0, 20.0);
   EXPECT_TRUE(sink.bytes.empty());  // 30 ms of latency
-  receiver.tick(3 * kTick_ns, 10.0, 20.0);
+  receiver.tick(3 * kReceiverTick_ns, 10.0, 20.0);
   EXPECT_FALSE(sink.bytes.empty());
-  for (int k = 4; k <= 102; ++k) receiver.tick(k * kTick_ns, 10.0, 20.0);
+  for (int k = 4; k <= 102; ++k) receiver.tick(k * kReceiverTick_ns, 10.0, 20.0);
   const Parsed p = parse_all(sink.bytes);
   EXPECT_EQ(p.rejected, 0);
   EXPECT_EQ(p.gga.size(), 20u);  // epochs 0 .. 0.95 s, each out 30 ms later, by 1.02 s
