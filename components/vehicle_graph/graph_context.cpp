@@ -46,7 +46,8 @@ std::unique_ptr<GraphContext> GraphContext::create(const GraphDeployment& deploy
     if (!g->owned_transport_) return nullptr;
     transport = g->owned_transport_.get();
   }
-  const vehicle::VehicleLoopConfig config = loop_config(deployment);
+  vehicle::VehicleLoopConfig config = loop_config(deployment);
+  config.timing_clock = &g->timing_clock_;
   try {
     g->loop_ = vehicle::VehicleLoop::create(g->path_, config, g->database_, *transport, error);
   } catch (const std::exception& failure) {

@@ -19,11 +19,23 @@
 #include "components/can_bus/can_database.hpp"
 #include "components/vehicle/vehicle_loop.hpp"
 #include "components/vehicle_graph/graph_deployment.hpp"
+#include "components/ocp/solve_status.hpp"
 #include "framework/dds/dds_bridge.hpp"
+#include "framework/runtime/clock.hpp"
 #include "framework/runtime/spsc_queue.hpp"
 #include "supervisor/supervisor_event.hpp"
 
 namespace hitch::vehicle_graph {
+
+// CLOCK_MONOTONIC for the stack's solve-time statistics (ControlCommand's solve times, the
+// monitor's "solver" line); never a deadline: the runtime's worker budget is that.
+class MonotonicSolverClock final : public ocp::SolverClock {
+ public:
+  std::int64_t now_ns() const noexcept override { return clock_.now_ns(); }
+
+ private:
+  rt::MonotonicClock clock_;
+};
 
 class GraphContext {
  public:
@@ -71,6 +83,7 @@ class GraphContext {
   GraphDeployment deployment_;
   reference::Path path_;
   can_bus::CanDatabase database_;
+  MonotonicSolverClock timing_clock_;
   std::unique_ptr<can::CanTransport> owned_transport_;
   std::unique_ptr<vehicle::VehicleLoop> loop_;
   dds::DdsBridge* bridge_ = nullptr;

@@ -119,7 +119,8 @@ TEST_F(GraphAloneTest, CommandSignedWithTheKeyIsAcceptedAndOneWithAnotherKeyIsRe
 
 TEST_F(GraphAloneTest, ModeDecentralizedAndStopSignedWithTheKeyChangeTheModeAndABadTagChangesNothing) {
   start_graph("11");
-  ASSERT_EQ(mode_of(wait_for_mode({"COOPERATIVE"}, 10)), "COOPERATIVE") << read_file(graph_->log_path());
+  const auto cooperative = wait_for_mode({"COOPERATIVE"}, 10);
+  ASSERT_EQ(mode_of(cooperative), "COOPERATIVE") << cooperative.dump() << "\n" << read_file(graph_->log_path());
 
   std::string out;
   ASSERT_EQ(run_cli({"command", "mode", "centralized", "--config", run_.system_yaml, "--key", run_.wrong_key_path,

@@ -185,6 +185,17 @@ TEST(VehicleGraphLockstepTest, ExecutionOrderRunsOperatorThenSupervisorBeforeThe
   EXPECT_LT(position("supervisor"), position("controller"));
 }
 
+TEST(VehicleGraphLockstepTest, ControlCommandCarriesTheMeasuredSolveTimes) {
+  GraphRig rig;
+  ASSERT_NE(rig.runtime_, nullptr);
+  for (int k = 0; k < 100; ++k) rig.tick();
+  const hitch_msg_ControlCommand command = control_command_sample(rig.context_->loop(), 0, 1);
+  // The cooperative set: the tractor's and the trailer's NMPC each took some microseconds.
+  EXPECT_GT(command.tractor_solve_us, 0u);
+  EXPECT_GT(command.trailer_solve_us, 0u);
+  EXPECT_LT(command.tractor_solve_us, 100'000u);  // inside the worker's 100 ms budget
+}
+
 TEST(VehicleGraphLockstepTest, PlanSamplesCarryTheWholePlannedHorizonOfEachBody) {
   GraphRig rig;
   ASSERT_NE(rig.runtime_, nullptr);
