@@ -19,6 +19,8 @@ dds:
     - {port: controller.health, topic: hitch_health_report, qos: telemetry}
     - {port: tractor.plan, topic: hitch_plan_tractor, qos: plan}
     - {port: trailer.plan, topic: hitch_plan_trailer, qos: plan}
+    # The standby supervisor's status shares the graph's topic (graph.status in the vehicle
+    # graph's deployment): SupervisorStatus is keyed by source, one instance each.
     - {port: supervisor.status, topic: hitch_supervisor_status, qos: status}
     - {port: supervisor.events, topic: hitch_event, qos: stream}
     - {port: operator.command, topic: hitch_operator_command, qos: stream}
