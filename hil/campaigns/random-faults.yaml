@@ -3,6 +3,8 @@
 # (the vehicle runs at mu v = 0.9 m/s). Ranges reach from faults too small to matter (a 0.1 s
 # dropout) to ones that must end in a safe stop (a permanent actuator or estimator failure).
 #   hitch campaign run --spec hil/campaigns/random-faults.yaml --out out/campaign/random-faults
+# Only unsafe runs keep trace.csv, can.log, the .nmea files and path.csv (keep_logs: failed, the
+# default; about 2.7 MB a run with keep_logs: all).
 name: random-faults
 base: ../scenarios/paper-default.yaml
 runs: 500

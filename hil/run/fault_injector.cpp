@@ -9,7 +9,7 @@
 namespace hitch::hil {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNotYet = std::numeric_limits<double>::quiet_NaN();
 
 constexpr std::array<const char*, kCanMessages> kCanNames{
     "TractorSteerFb", "TrailerSteerFb", "HitchAngle", "WheelEncoders", "TractorSteerCmd", "TrailerSteerCmd",
@@ -20,7 +20,7 @@ constexpr std::array<const char*, kCanMessages> kCanNames{
 const char* to_string(CanMessage message) noexcept { return kCanNames[static_cast<std::size_t>(message)]; }
 
 FaultInjector::FaultInjector(const std::vector<FaultSpec>& faults)
-    : faults_(faults), active_(faults.size(), 0), started_at_s_(faults.size(), kNaN), held_value_(faults.size(), kNaN) {
+    : faults_(faults), active_(faults.size(), 0), started_at_s_(faults.size(), kNotYet), held_value_(faults.size(), kNotYet) {
   events_.reserve(2 * faults.size());
 }
 
@@ -29,7 +29,7 @@ void FaultInjector::begin_tick(double t_s) {
     const bool now = faults_[i].active_at(t_s);
     if (now && !active_[i]) {
       started_at_s_[i] = t_s;
-      held_value_[i] = kNaN;
+      held_value_[i] = kNotYet;
       events_.push_back({t_s, i, InjectionEdge::kStart});
     } else if (!now && active_[i]) {
       events_.push_back({t_s, i, InjectionEdge::kEnd});

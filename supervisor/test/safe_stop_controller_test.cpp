@@ -12,17 +12,17 @@
 namespace hitch::supervisor {
 namespace {
 
-constexpr double kDt = 0.01;
+constexpr double kStep_s = 0.01;
 
 struct Tractor {
   double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0, speed_mps = 1.0, steering_rad = 0.0;
   void advance(const SafeStopCommand& cmd) {
     // Speed follows the setpoint with a 0.2 s lag, steering with 0.1 s (the HIL plant's).
-    speed_mps += (cmd.speed_setpoint_mps - speed_mps) * kDt / 0.2;
-    steering_rad += (cmd.tractor_steering_rad - steering_rad) * kDt / 0.1;
-    x_m += speed_mps * std::cos(yaw_rad) * kDt;
-    y_m += speed_mps * std::sin(yaw_rad) * kDt;
-    yaw_rad += speed_mps * std::tan(steering_rad) / 1.4 * kDt;
+    speed_mps += (cmd.speed_setpoint_mps - speed_mps) * kStep_s / 0.2;
+    steering_rad += (cmd.tractor_steering_rad - steering_rad) * kStep_s / 0.1;
+    x_m += speed_mps * std::cos(yaw_rad) * kStep_s;
+    y_m += speed_mps * std::sin(yaw_rad) * kStep_s;
+    yaw_rad += speed_mps * std::tan(steering_rad) / 1.4 * kStep_s;
   }
   SafeStopPose pose() const { return {x_m, y_m, yaw_rad}; }
 };
@@ -37,7 +37,7 @@ StopResult stop_on(const reference::Path& path, Tractor tractor, const SafeStopC
   SafeStopController controller(config, ConstraintMonitorConfig{}, &path);
   controller.begin(0.0, tractor.speed_mps, estimate_valid, tractor.pose());
   StopResult result;
-  for (double t = kDt; t < 20.0; t += kDt) {
+  for (double t = kStep_s; t < 20.0; t += kStep_s) {
     const SafeStopCommand cmd = controller.step(t, tractor.speed_mps, estimate_valid, tractor.pose());
     tractor.advance(cmd);
     const double d = path.closest(tractor.x_m, tractor.y_m).distance_m;

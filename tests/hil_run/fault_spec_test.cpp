@@ -12,7 +12,7 @@
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
-namespace {
+namespace fault_spec_local {  // named, not anonymous: unity builds merge this target's files
 
 std::string source_dir() { return std::getenv("HITCH_SOURCE_DIR") ? std::getenv("HITCH_SOURCE_DIR") : "."; }
 
@@ -165,5 +165,5 @@ TEST(FaultSpecTest, EveryKindNameParsesBackToItsKind) {
   EXPECT_FALSE(fault_kind_from_string("gps").has_value());
 }
 
-}  // namespace
+}  // namespace fault_spec_local
 }  // namespace hitch::hil

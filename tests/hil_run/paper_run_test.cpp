@@ -20,7 +20,7 @@
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
-namespace {
+namespace paper_run_local {  // named, not anonymous: unity builds merge this target's files
 
 std::string source_dir() {
   const char* dir = std::getenv("HITCH_SOURCE_DIR");
@@ -205,5 +205,5 @@ TEST(ScenarioSchemaTest, SchemaRejectsWhatTheLoaderRejects) {
             0);
 }
 
-}  // namespace
+}  // namespace paper_run_local
 }  // namespace hitch::hil

@@ -17,7 +17,7 @@
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
-namespace {
+namespace pxi_run_local {  // named, not anonymous: unity builds merge this target's files
 
 namespace fs = std::filesystem;
 
@@ -205,5 +205,5 @@ TEST(PxiRunTest, AnExternalVehicleNeedsTheWallClock) {
   EXPECT_NE(outcome.error.find("--realtime"), std::string::npos) << outcome.error;
 }
 
-}  // namespace
+}  // namespace pxi_run_local
 }  // namespace hitch::hil
