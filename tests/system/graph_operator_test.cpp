@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -58,6 +59,23 @@ class GraphAloneTest : public ::testing::Test {
       std::this_thread::sleep_for(50ms);
     }
     return last;
+  }
+
+  // The distinct event texts a live monitor logged (for a failure's message: why the mode changed).
+  static std::string events_seen(const std::string& monitor_log) {
+    std::set<std::string> seen;
+    std::string out;
+    std::istringstream lines(read_file(monitor_log));
+    std::string line;
+    while (std::getline(lines, line)) {
+      const auto snapshot = nlohmann::json::parse(line, nullptr, false);
+      if (!snapshot.is_object() || !snapshot["events"].is_array()) continue;
+      for (const auto& event : snapshot["events"]) {
+        const std::string text = event.value("source", "") + ": " + event.value("text", "");
+        if (seen.insert(text).second) out += text + "\n";
+      }
+    }
+    return out;
   }
 
   static std::string mode_of(const nlohmann::json& snapshot) {
@@ -119,8 +137,11 @@ TEST_F(GraphAloneTest, CommandSignedWithTheKeyIsAcceptedAndOneWithAnotherKeyIsRe
 
 TEST_F(GraphAloneTest, ModeDecentralizedAndStopSignedWithTheKeyChangeTheModeAndABadTagChangesNothing) {
   start_graph("11");
+  // A live monitor from the start: its events say why, if the mode is not what a step expects.
+  Child monitor({"monitor", "--json", "--period-s", "0.2", "--config", run_.system_yaml}, run_.dir + "/monitor.jsonl");
   const auto cooperative = wait_for_mode({"COOPERATIVE"}, 10);
-  ASSERT_EQ(mode_of(cooperative), "COOPERATIVE") << cooperative.dump() << "\n" << read_file(graph_->log_path());
+  ASSERT_EQ(mode_of(cooperative), "COOPERATIVE") << cooperative.dump() << "\nevents:\n" << events_seen(monitor.log_path())
+                                                 << read_file(graph_->log_path());
 
   std::string out;
   ASSERT_EQ(run_cli({"command", "mode", "centralized", "--config", run_.system_yaml, "--key", run_.wrong_key_path,
@@ -140,14 +161,15 @@ TEST_F(GraphAloneTest, ModeDecentralizedAndStopSignedWithTheKeyChangeTheModeAndA
       << out;
   EXPECT_NE(out.find("accepted"), std::string::npos) << out;
   const auto decentralized = wait_for_mode({"DECENTRALIZED"}, 5);
-  ASSERT_EQ(mode_of(decentralized), "DECENTRALIZED") << decentralized.dump() << read_file(graph_->log_path());
+  ASSERT_EQ(mode_of(decentralized), "DECENTRALIZED") << decentralized.dump() << "\nevents:\n" << events_seen(monitor.log_path());
   std::printf("hitch command mode decentralized to the mode in hitch monitor --once: %.2f s (polled)\n",
               static_cast<double>(monotonic_ns() - sent_ns) * 1e-9);
 
   ASSERT_EQ(run_cli({"command", "stop", "--config", run_.system_yaml, "--key", run_.key_path, "--timeout-s", "5"}, out, 10), 0)
       << out;
   const auto stopping = wait_for_mode({"SAFE_STOP", "STOPPED"}, 5);
-  ASSERT_TRUE(mode_of(stopping) == "SAFE_STOP" || mode_of(stopping) == "STOPPED") << stopping.dump();
+  ASSERT_TRUE(mode_of(stopping) == "SAFE_STOP" || mode_of(stopping) == "STOPPED")
+      << stopping.dump() << "\nevents:\n" << events_seen(monitor.log_path());
   // Until resumed the stop is latched: a mode request does not drive the vehicle again.
   ASSERT_EQ(run_cli({"command", "mode", "cooperative", "--config", run_.system_yaml, "--key", run_.key_path,
                      "--timeout-s", "5"},
