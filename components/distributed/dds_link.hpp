@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "framework/dds/dds_bridge.hpp"
 #include "framework/dds/qos_profile.hpp"
@@ -61,6 +62,8 @@ class Link {
            dds_get_subscription_matched_status(subscriber_->entity(), &subscription) == DDS_RETCODE_OK &&
            publication.current_count > 0 && subscription.current_count > 0;
   }
+  // After open: the bridge's threads under SCHED_FIFO (below the real-time thread's priority).
+  std::vector<std::string> set_bridge_fifo_priority(int priority) { return bridge_.set_fifo_priority(priority); }
   const dds::EndpointCounts& sent() const noexcept { return publisher_->counts(); }
   const dds::EndpointCounts& received() const noexcept { return subscriber_->counts(); }
 

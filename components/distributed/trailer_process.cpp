@@ -1,5 +1,7 @@
 #include "components/distributed/trailer_process.hpp"
 
+#include <algorithm>
+
 #include "components/distributed/trailer_side.hpp"
 #include "components/distributed/wall_clock.hpp"
 
@@ -12,6 +14,10 @@ TrailerProcessResult run_trailer_process(const TrailerProcessOptions& options, c
   auto link = open_trailer_link(options.link, result.error);
   if (!link) return result;
   use_fine_timer_slack();
+  if (options.fifo_priority > 0) {
+    result.warnings = link->set_bridge_fifo_priority(std::max(1, options.fifo_priority - 10));
+    if (std::string refused = use_fifo_priority(options.fifo_priority); !refused.empty()) result.warnings.push_back(refused);
+  }
   const WallClock clock;
   const std::int64_t end_ns =
       options.run_s > 0.0 ? clock.now_ns() + static_cast<std::int64_t>(options.run_s * 1e9) : INT64_MAX;

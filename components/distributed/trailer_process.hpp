@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "components/distributed/dds_link.hpp"
 #include "components/nmpc/nmpc_config.hpp"
@@ -17,6 +18,7 @@ struct TrailerProcessOptions {
   nmpc::NmpcConfig nmpc{};
   double run_s = 0.0;             // 0: until stop
   std::int64_t poll_ns = 20'000;  // how often the loop looks at the bridge's queue
+  int fifo_priority = 0;          // > 0: this thread under SCHED_FIFO, the bridge's 10 below
 };
 
 struct TrailerProcessResult {
@@ -25,6 +27,7 @@ struct TrailerProcessResult {
   std::uint64_t refused = 0;      // requests the TrailerSide refused (answered with a status)
   std::uint64_t skipped = 0;      // older queued requests superseded by a newer one
   std::uint64_t queue_full = 0;   // answers the bridge's queue refused
+  std::vector<std::string> warnings;  // real-time priorities the system refused
 };
 
 TrailerProcessResult run_trailer_process(const TrailerProcessOptions& options, const std::atomic<bool>& stop);

@@ -1,6 +1,10 @@
 #pragma once
 // The monotonic clock as the solvers' timing clock and for the exchange's deadlines and polls.
+#include <pthread.h>
 #include <sys/prctl.h>
+
+#include <cstring>
+#include <string>
 
 #include "components/ocp/solve_status.hpp"
 #include "framework/runtime/clock.hpp"
@@ -19,5 +23,14 @@ class WallClock final : public ocp::SolverClock {
 // The calling thread's timer slack to 1 us (the default 50 us would add to every short poll of
 // the exchange). Best effort: a refusal only coarsens the polls.
 inline void use_fine_timer_slack() noexcept { prctl(PR_SET_TIMERSLACK, 1000UL, 0UL, 0UL, 0UL); }
+
+// The calling thread under SCHED_FIFO at `priority` (1..99). Empty, or why the system refused
+// (no CAP_SYS_NICE, rtprio limit): the thread then keeps its normal priority.
+inline std::string use_fifo_priority(int priority) {
+  sched_param param{};
+  param.sched_priority = priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  return rc == 0 ? std::string() : "SCHED_FIFO " + std::to_string(priority) + " refused (" + std::strerror(rc) + ")";
+}
 
 }  // namespace hitch::distributed

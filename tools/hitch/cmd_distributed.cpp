@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <memory>
@@ -41,6 +42,7 @@ struct TractorArguments {
   double speed_mps = 0.8;
   double poll_us = 20.0;
   bool external_trailer = false;
+  int fifo_priority = 0;
   std::string report;
 };
 
@@ -62,7 +64,14 @@ std::optional<dist::LinkSettings> link_settings(const LinkArguments& args, std::
   return settings;
 }
 
-int run_trailer(const LinkArguments& args, double poll_us) {
+struct TrailerArguments {
+  LinkArguments link;
+  double poll_us = 20.0;
+  int fifo_priority = 0;
+};
+
+int run_trailer(const TrailerArguments& trailer_args) {
+  const LinkArguments& args = trailer_args.link;
   std::string error;
   const auto settings = link_settings(args, error);
   if (!settings) {
@@ -73,8 +82,10 @@ int run_trailer(const LinkArguments& args, double poll_us) {
   signal(SIGINT, on_signal);
   dist::TrailerProcessOptions options;
   options.link = *settings;
-  options.poll_ns = static_cast<std::int64_t>(poll_us * 1e3);
+  options.poll_ns = static_cast<std::int64_t>(trailer_args.poll_us * 1e3);
+  options.fifo_priority = trailer_args.fifo_priority;
   const auto result = dist::run_trailer_process(options, g_stop);
+  for (const auto& warning : result.warnings) fmt::print(stderr, "hitch distributed trailer: {}\n", warning);
   if (!result.error.empty()) {
     fmt::print(stderr, "hitch distributed trailer: {}\n", result.error);
     return 2;
@@ -107,13 +118,19 @@ int run_tractor(const TractorArguments& args) {
   std::unique_ptr<dist::ChildProcess> trailer;
   if (!args.external_trailer) {
     std::vector<std::string> child_args{"distributed", "trailer", "--domain", std::to_string(settings->domain_id),
-                                        "--partition", settings->partition, "--poll-us", fmt::format("{}", args.poll_us)};
+                                        "--partition", settings->partition, "--poll-us", fmt::format("{}", args.poll_us),
+                                        "--fifo-priority", std::to_string(args.fifo_priority)};
     if (!args.link.dds.empty()) child_args.insert(child_args.begin() + 2, {"--dds", args.link.dds});
     trailer = std::make_unique<dist::ChildProcess>("/proc/self/exe", child_args);
     if (!trailer->started()) {
       fmt::print(stderr, "hitch distributed tractor: could not start the trailer process\n");
       return 2;
     }
+  }
+  if (args.fifo_priority > 0) {
+    auto warnings = link->set_bridge_fifo_priority(std::max(1, args.fifo_priority - 10));
+    if (std::string refused = dist::use_fifo_priority(args.fifo_priority); !refused.empty()) warnings.push_back(refused);
+    for (const auto& warning : warnings) fmt::print(stderr, "hitch distributed tractor: {}\n", warning);
   }
   dist::ComparisonOptions options;
   options.loop.speed_mps = args.speed_mps;
@@ -123,9 +140,11 @@ int run_tractor(const TractorArguments& args) {
   options.exchange.poll_ns = static_cast<std::int64_t>(args.poll_us * 1e3);
   const hitch::reference::Path path = hitch::reference::paper_path();
   fmt::print("hitch distributed tractor: paper path at {:.2f} m/s, up to {} samples, one per {:.3f} s, deadline {:.3f} s, "
-             "domain {} partition {}, trailer {}\n",
+             "domain {} partition {}, trailer {}, {}\n",
              args.speed_mps, args.samples, args.period_s, args.deadline_s, settings->domain_id, settings->partition,
-             args.external_trailer ? "external" : "spawned");
+             args.external_trailer ? "external" : "spawned",
+             args.fifo_priority > 0 ? fmt::format("SCHED_FIFO {} (bridges {})", args.fifo_priority, std::max(1, args.fifo_priority - 10))
+                                    : std::string("normal priority"));
   std::fflush(stdout);
   const dist::ComparisonReport r = dist::run_comparison(path, options, *link);
   if (trailer) trailer->signal_and_wait(SIGTERM);
@@ -173,12 +192,13 @@ const bool registered = hitch::cli::register_command(
     "distributed", "The cooperative tractor and trailer NMPCs as two processes over DDS, and their latency",
     [](CLI::App& sub) {
       sub.require_subcommand(1);
-      auto trailer_link = std::make_shared<LinkArguments>();
-      auto trailer_poll_us = std::make_shared<double>(20.0);
+      auto trailer_args = std::make_shared<TrailerArguments>();
       CLI::App* trailer = sub.add_subcommand("trailer", "Run the trailer process (iDiNMPC) until SIGTERM");
-      add_link_options(*trailer, *trailer_link);
-      trailer->add_option("--poll-us", *trailer_poll_us, "How often the loop looks for a request [us]")->capture_default_str();
-      trailer->callback([trailer_link, trailer_poll_us] { hitch::cli::set_exit_code(run_trailer(*trailer_link, *trailer_poll_us)); });
+      add_link_options(*trailer, trailer_args->link);
+      trailer->add_option("--poll-us", trailer_args->poll_us, "How often the loop looks for a request [us]")->capture_default_str();
+      trailer->add_option("--fifo-priority", trailer_args->fifo_priority, "> 0: SCHED_FIFO for the loop, 10 below for the bridge")
+          ->check(CLI::Range(0, 99));
+      trailer->callback([trailer_args] { hitch::cli::set_exit_code(run_trailer(*trailer_args)); });
 
       auto args = std::make_shared<TractorArguments>();
       CLI::App* tractor = sub.add_subcommand("tractor", "Drive the paper path single- and two-process, report latency");
@@ -188,6 +208,8 @@ const bool registered = hitch::cli::register_command(
       tractor->add_option("--deadline-s", args->deadline_s, "Wait for the trailer's plan this long")->capture_default_str();
       tractor->add_option("--speed-mps", args->speed_mps, "Planned speed [m/s]")->capture_default_str();
       tractor->add_option("--poll-us", args->poll_us, "How often both sides look at their queue [us]")->capture_default_str();
+      tractor->add_option("--fifo-priority", args->fifo_priority, "> 0: SCHED_FIFO for both loops, 10 below for the bridges")
+          ->check(CLI::Range(0, 99));
       tractor->add_flag("--external-trailer", args->external_trailer, "Expect a trailer process instead of spawning one");
       tractor->add_option("--report", args->report, "Write the figures as JSON");
       tractor->callback([args] { hitch::cli::set_exit_code(run_tractor(*args)); });
