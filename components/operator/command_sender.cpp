@@ -1,5 +1,6 @@
 #include "components/operator/command_sender.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <string_view>
 #include <thread>
@@ -93,21 +94,35 @@ CommandOutcome send_operator_command(const dds::DdsSettings& settings, const Com
     outcome.text = dds::dds_error("DDS: write operator command", written);
     return outcome;
   }
+  // Every process that takes commands answers (the graph and the standby supervisor). Collect
+  // the verdicts until each matched reader has answered, or kVerdictGraceNs after the first (a
+  // reader that never answers must not hold the tool for the whole timeout): accepted only when
+  // every verdict is, one line per verdict, "source: text".
+  constexpr std::int64_t kVerdictGraceNs = 300'000'000;
   const std::string marker = fmt::format("#{} ", command.sequence_number);
-  while (rt::MonotonicClock{}.now_ns() < deadline_ns) {
+  std::uint32_t verdicts = 0;
+  bool all_accepted = true;
+  std::int64_t grace_end_ns = deadline_ns;
+  while (rt::MonotonicClock{}.now_ns() < grace_end_ns && (verdicts == 0 || verdicts < readers)) {
     hitch_msg_Event event{};
     void* samples[1] = {&event};
     dds_sample_info_t info{};
     if (dds_take(reader, samples, &info, 1, 1) == 1) {
       event.text[sizeof(event.text) - 1] = '\0';
+      event.source[sizeof(event.source) - 1] = '\0';
       const std::string_view text(event.text);
       if (!info.valid_data || text.find(marker) == std::string_view::npos) continue;
-      outcome.text = event.text;
-      outcome.result = text.find(" accepted") != std::string_view::npos ? CommandOutcome::Result::kAccepted
-                                                                          : CommandOutcome::Result::kRefused;
-      return outcome;
+      if (verdicts++ == 0) grace_end_ns = std::min(deadline_ns, rt::MonotonicClock{}.now_ns() + kVerdictGraceNs);
+      all_accepted = all_accepted && text.find(" accepted") != std::string_view::npos;
+      if (!outcome.text.empty()) outcome.text.push_back('\n');
+      outcome.text.append(event.source).append(": ").append(event.text);
+      continue;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (verdicts > 0) {
+    outcome.result = all_accepted ? CommandOutcome::Result::kAccepted : CommandOutcome::Result::kRefused;
+    return outcome;
   }
   outcome.result = CommandOutcome::Result::kNoVerdict;
   outcome.text = "the supervisor gave no verdict within the timeout";

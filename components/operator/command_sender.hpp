@@ -1,6 +1,7 @@
 #pragma once
-// `hitch command ...`: signs one operator command, publishes it to the supervisor and waits
-// for the supervisor's verdict (its accepted/refused event for that sequence number).
+// `hitch command ...`: signs one operator command, publishes it and waits for the verdicts of
+// the processes that take commands (the vehicle graph, the standby supervisor: each answers
+// with an accepted/refused event for that sequence number). Accepted only if every one is.
 #include <cstdint>
 #include <string>
 
@@ -19,7 +20,7 @@ struct CommandRequest {
 struct CommandOutcome {
   enum class Result : std::uint8_t { kAccepted, kRefused, kNoSupervisor, kNoVerdict, kError };
   Result result = Result::kError;
-  std::string text;  // the supervisor's event text, or what went wrong
+  std::string text;  // each answering process's verdict, "source: text" a line, or what went wrong
   std::uint64_t sequence_number = 0;
 };
 
