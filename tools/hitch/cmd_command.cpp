@@ -1,6 +1,7 @@
-// `hitch command engage|resume|ack|stop|mode NAME`: one signed operator command to the
-// supervisor over DDS; prints the supervisor's verdict. `hitch command keygen` makes a key.
-// Exit code: 0 accepted, 1 refused, 3 no supervisor or no verdict, 2 usage or setup error.
+// `hitch command engage|resume|ack|stop|mode NAME`: one signed operator command over DDS to
+// the processes that take commands (the vehicle graph, the standby supervisor); prints each
+// one's verdict. `hitch command keygen` makes a key.
+// Exit code: 0 all accepted, 1 refused, 3 no supervisor or no verdict, 2 usage or setup error.
 #include <fmt/core.h>
 
 #include <cctype>
