@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace hitch::hil::pxi {
@@ -65,6 +66,10 @@ std::string CanSensorNodes::configure(const can_bus::CanDatabase& database, cons
 
 void CanSensorNodes::set_fault(SensorChannel channel, const SensorFault& fault) noexcept {
   faults_[index(channel)] = fault;
+}
+
+double CanSensorNodes::stuck_reading(SensorChannel channel) const noexcept {
+  return faults_[index(channel)].stuck ? last_sent_[index(channel)] : std::numeric_limits<double>::quiet_NaN();
 }
 
 double CanSensorNodes::measured(SensorChannel channel, double truth, double resolution) noexcept {

@@ -54,6 +54,9 @@ class CanSensorNodes {
 
   void set_fault(SensorChannel channel, const SensorFault& fault) noexcept;
   const SensorFault& fault(SensorChannel channel) const noexcept { return faults_[index(channel)]; }
+  // The value a stuck channel keeps sending (the last reading before the fault); NaN when the
+  // channel is not stuck.
+  double stuck_reading(SensorChannel channel) const noexcept;
 
   std::uint64_t frames_sent() const noexcept;
 

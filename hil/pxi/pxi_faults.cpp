@@ -29,6 +29,14 @@ SensorChannel channel(SensorSignal s) noexcept {
   return SensorChannel::kSpeed;
 }
 
+}  // namespace
+
+double PxiFaults::stuck_reading(PxiHil& hil, SensorSignal signal) noexcept {
+  return hil.sensor_nodes().stuck_reading(channel(signal));
+}
+
+namespace {
+
 // The sensor a nan fault poisons; false for the GPS signals.
 bool sensor_of(MeasuredSignal s, SensorChannel& out) noexcept {
   switch (s) {

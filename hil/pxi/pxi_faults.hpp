@@ -30,6 +30,10 @@ class PxiFaults {
   // Call at the start of each tick, before PxiHil::sense().
   void apply(double t_s, std::int64_t now_ns, PxiHil& hil, const TractorTrailerPlant& plant) noexcept;
 
+  // What a sensor_stuck fault's sensor keeps reporting (NaN while it is not stuck): the spec's
+  // "stuck value", which the judge compares the true signal with.
+  static double stuck_reading(PxiHil& hil, SensorSignal signal) noexcept;
+
   // How many faults have started so far (for the summary's fault list).
   std::size_t started() const noexcept { return started_; }
 

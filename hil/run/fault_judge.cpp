@@ -60,6 +60,11 @@ FaultJudge::FaultJudge(const std::vector<FaultSpec>& faults, const JudgeTiming& 
   notices_.reserve(256);
 }
 
+void FaultJudge::stuck_reading(std::size_t fault_index, double reading) noexcept {
+  if (fault_index >= watch_.size() || !std::isnan(watch_[fault_index].stuck_reading)) return;
+  watch_[fault_index].stuck_reading = reading;
+}
+
 void FaultJudge::observe_tick(double t_s, const FaultInjector& injector, const PlantState& truth,
                               const ActuatorCommand& sent, const std::array<bool, kGraphComponents>& missed_deadline) {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
@@ -68,11 +73,12 @@ void FaultJudge::observe_tick(double t_s, const FaultInjector& injector, const P
     Watch& w = watch_[i];
     const double held = injector.held_value(i);
     if (f.kind == FaultKind::kSensorStuck && std::isnan(w.moved_at_s) && !std::isnan(held)) {
-      // The stuck reading carries the sensor's noise; the departure is the true signal's own,
-      // from where it was when the sensor froze.
+      // The stuck value is what the sensor keeps reporting (quantised, with the noise of its
+      // last reading); a HIL without sensor devices falls back to the truth at onset.
       if (std::isnan(w.truth_at_onset)) w.truth_at_onset = true_sensor_value(f.sensor, truth);
+      const double stuck_value = std::isnan(w.stuck_reading) ? w.truth_at_onset : w.stuck_reading;
       const double threshold = f.sensor == SensorSignal::kSpeed ? kMovedSpeedMps : kMovedAngleRad;
-      if (std::abs(true_sensor_value(f.sensor, truth) - w.truth_at_onset) > threshold) w.moved_at_s = t_s;
+      if (std::abs(true_sensor_value(f.sensor, truth) - stuck_value) > threshold) w.moved_at_s = t_s;
     } else if (f.kind == FaultKind::kActuatorStuck && std::isnan(w.moved_at_s) && !std::isnan(held)) {
       const double command = f.actuator == ActuatorName::kTractorSteering ? sent.delta_t_rad : sent.delta_i_rad;
       if (!(std::abs(command - held) <= kMovedAngleRad)) w.moved_at_s = t_s;

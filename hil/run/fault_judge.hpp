@@ -63,6 +63,10 @@ class FaultJudge {
   void observe_tick(double t_s, const FaultInjector& injector, const PlantState& truth,
                     const ActuatorCommand& sent, const std::array<bool, kGraphComponents>& missed_deadline);
   void notice(const VehicleNotice& notice) { notices_.push_back(notice); }
+  // What the sensor of sensor_stuck fault `fault_index` keeps reporting, each tick before
+  // observe_tick (NaN while not stuck). The spec's budget starts when the true signal moves 2 deg
+  // (0.1 m/s) away from this stuck value; without it (no sensor device), from the truth at onset.
+  void stuck_reading(std::size_t fault_index, double reading) noexcept;
 
   std::vector<FaultOutcome> judge(const FaultInjector& injector, const std::vector<supervisor::SupervisorEvent>& events,
                                   const std::vector<ModeChange>& modes, double run_end_s) const;
@@ -71,6 +75,7 @@ class FaultJudge {
   struct Watch {
     double moved_at_s = std::numeric_limits<double>::quiet_NaN();  // stuck kinds
     double truth_at_onset = std::numeric_limits<double>::quiet_NaN();  // sensor_stuck
+    double stuck_reading = std::numeric_limits<double>::quiet_NaN();   // sensor_stuck
     int deadline_misses = 0;                                        // solver_overrun
   };
   double budget_s(const FaultSpec& f) const noexcept;

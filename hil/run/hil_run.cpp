@@ -257,6 +257,11 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
       sent.delta_t_rad = acting.tractor_steer_ref_rad;
       sent.delta_i_rad = acting.trailer_steer_ref_rad;
     }
+    for (std::size_t i = 0; i < scenario.faults.size(); ++i) {
+      if (scenario.faults[i].kind == FaultKind::kSensorStuck && faults.active(i)) {
+        judge.stuck_reading(i, pxi::PxiFaults::stuck_reading(*hil, scenario.faults[i].sensor));
+      }
+    }
     judge.observe_tick(t_s, faults, truth, sent, missed);
     const double ground_speed_mps = truth.mu * truth.speed_mps;
     const auto& output = vehicle ? vehicle->output() : idle_output;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -35,9 +36,10 @@ PlantState truth_with(double theta_minus_psi_rad, double delta_i_rad) {
   return s;
 }
 
-// 10 s of ticks with no supervisor event; the truth from `at(t_s)`.
+// 10 s of ticks with no supervisor event; the truth from `at(t_s)`; the sensor's stuck
+// reading (NaN: no sensor device, the judge falls back to the truth at onset).
 template <typename Truth>
-FaultOutcome judge_undetected(Truth at) {
+FaultOutcome judge_undetected(Truth at, double stuck_reading = std::numeric_limits<double>::quiet_NaN()) {
   const std::vector<FaultSpec> faults{stuck_hitch_sensor()};
   FaultInjector injector(faults);
   FaultJudge judge(faults, JudgeTiming{});
@@ -46,6 +48,7 @@ FaultOutcome judge_undetected(Truth at) {
     const PlantState truth = at(t_s);
     injector.begin_tick(t_s);
     injector.hold_at_onset(truth);
+    if (injector.active(0)) judge.stuck_reading(0, stuck_reading);
     judge.observe_tick(t_s, injector, truth, ActuatorCommand{}, {});
   }
   return judge.judge(injector, {}, {}, 10.0).front();
@@ -77,6 +80,23 @@ TEST(FaultJudgeTest, StuckHitchSensorDoesNotMatterWhenOnlyThetaMinusPsiMovesWith
   EXPECT_FALSE(outcome.detection_required);
   EXPECT_FALSE(outcome.missed);
   EXPECT_NE(outcome.why_not_required.find("never mattered"), std::string::npos) << outcome.why_not_required;
+}
+
+TEST(FaultJudgeTest, StuckValueIsWhatTheSensorKeepsReportingNotTheTruthAtOnset) {
+  // The frozen reading is 1.5 deg above beta at onset (quantisation and noise). beta rising at
+  // 1 deg/s from 2 s is 2 deg from that reading only at 5.5 s; falling, already at 2.5 s.
+  const double onset_rad = 1.0 * kDeg;
+  const double reading_rad = onset_rad + 1.5 * kDeg;
+  const auto rising = judge_undetected([&](double t_s) {
+    return truth_with(onset_rad + std::clamp(t_s - 2.0, 0.0, 6.0) * kDeg, 0.0);
+  }, reading_rad);
+  EXPECT_TRUE(rising.detection_required);
+  EXPECT_NEAR(rising.budget_from_s, 5.5, 0.02);
+  const auto falling = judge_undetected([&](double t_s) {
+    return truth_with(onset_rad - std::clamp(t_s - 2.0, 0.0, 6.0) * kDeg, 0.0);
+  }, reading_rad);
+  EXPECT_TRUE(falling.detection_required);
+  EXPECT_NEAR(falling.budget_from_s, 2.5, 0.02);
 }
 
 }  // namespace
