@@ -6,7 +6,7 @@
 namespace hitch::distributed {
 namespace {
 
-const ocp::SolveBudget kBudget{};
+const ocp::SolveBudget kTractorBudget{};
 constexpr std::uint16_t kMaxSteps = hitch_msg_kDistributedMaxNodes - 1;
 
 }  // namespace
@@ -74,8 +74,8 @@ TractorSolve TractorSide::solve(std::uint32_t sample, const State& x0, const ocp
   }
   TractorSolve out;
   const std::int64_t t0 = clock ? clock->now_ns() : 0;
-  const ocp::SolveStatus prepared = tractor_->prepare(kBudget);
-  const auto feedback = tractor_->feedback(x0, kBudget);
+  const ocp::SolveStatus prepared = tractor_->prepare(kTractorBudget);
+  const auto feedback = tractor_->feedback(x0, kTractorBudget);
   out.solve_ns = clock ? clock->now_ns() - t0 : 0;
   out.tractor_rad = feedback.input(0);
   out.status = prepared != ocp::SolveStatus::kSuccess ? prepared : feedback.status;

@@ -6,7 +6,7 @@
 namespace hitch::distributed {
 namespace {
 
-const ocp::SolveBudget kBudget{};  // as the single-process set: RTI to the QP's own convergence
+const ocp::SolveBudget kTrailerBudget{};  // as the single-process set: RTI to the QP's own convergence
 
 bool finite_node(const hitch_msg_DistributedNode& n) noexcept {
   for (double v : {n.tractor_x_m, n.tractor_y_m, n.tractor_yaw_rad, n.trailer_x_m, n.trailer_y_m, n.trailer_yaw_rad,
@@ -97,8 +97,8 @@ RequestRefusal TrailerSide::answer(const hitch_msg_TrailerRequest& r, hitch_msg_
                                static_cast<int>(r.sample - r.tractor_plan_sample));
   }
   const std::int64_t t0 = clock ? clock->now_ns() : 0;
-  const ocp::SolveStatus prepared = trailer_->prepare(kBudget);
-  const auto feedback = trailer_->feedback(x0, kBudget);
+  const ocp::SolveStatus prepared = trailer_->prepare(kTrailerBudget);
+  const auto feedback = trailer_->feedback(x0, kTrailerBudget);
   reply.solve_ns = clock ? clock->now_ns() - t0 : 0;
   // The worst of reset, prepare and feedback: the tractor has no other way to see a failed reset.
   const ocp::SolveStatus status = reset_status != ocp::SolveStatus::kSuccess ? reset_status

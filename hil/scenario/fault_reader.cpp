@@ -7,11 +7,6 @@ constexpr const char* kCommonFields[] = {"kind", "at_s", "duration_s"};
 constexpr const char* kKindFields[] = {"antenna", "fix",    "sigma_m", "offset_m", "component", "extra_ms",
                                        "message", "rate",   "sensor",  "sigma",    "signal",    "actuator"};
 
-int line_of(const YAML::Node& node) {
-  if (!node.IsDefined()) return 0;
-  const YAML::Mark mark = node.Mark();
-  return mark.line < 0 ? 0 : mark.line + 1;
-}
 
 bool is_common(const std::string& field) {
   for (const char* c : kCommonFields) {
@@ -106,6 +101,12 @@ class FaultReader {
 };
 
 }  // namespace
+
+int line_of(const YAML::Node& node) {
+  if (!node.IsDefined()) return 0;
+  const YAML::Mark mark = node.Mark();
+  return mark.line < 0 ? 0 : mark.line + 1;
+}
 
 void read_faults(const YAML::Node& faults, const std::string& file, ControllerKind controller,
                  std::vector<FaultSpec>& out, std::vector<ScenarioError>& errors) {

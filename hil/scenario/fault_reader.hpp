@@ -12,6 +12,9 @@
 
 namespace hitch::hil {
 
+// The 1-based line of a node in its file; 0 where yaml-cpp has no mark (an undefined node).
+int line_of(const YAML::Node& node);
+
 void read_faults(const YAML::Node& faults, const std::string& file, ControllerKind controller,
                  std::vector<FaultSpec>& out, std::vector<ScenarioError>& errors);
 

@@ -16,12 +16,6 @@
 namespace hitch::hil {
 namespace {
 
-int line_of(const YAML::Node& node) {
-  if (!node.IsDefined()) return 0;
-  const YAML::Mark mark = node.Mark();
-  return mark.line < 0 ? 0 : mark.line + 1;
-}
-
 // yaml-cpp throws on the type query of a missing key's node; these ask IsDefined first.
 bool is_map(const YAML::Node& node) { return node.IsDefined() && node.IsMap(); }
 bool is_sequence(const YAML::Node& node) { return node.IsDefined() && node.IsSequence(); }

@@ -4,7 +4,7 @@
 
 namespace hitch::supervisor {
 namespace {
-constexpr std::array<const char*, kBodies> kAxle{"tractor_steering", "trailer_steering"};
+constexpr std::array<const char*, kBodies> kCommandAxle{"tractor_steering", "trailer_steering"};
 constexpr std::array<const char*, kBodies> kBody{"tractor", "trailer"};
 }  // namespace
 
@@ -18,7 +18,7 @@ void ConstraintMonitor::evaluate(const SupervisorInputs& in, const MonitorContex
     for (std::size_t a = 0; a < cmd.size(); ++a) {
       // A non-finite command is out of bounds too (and the input monitor's NaN).
       if (!(std::abs(cmd[a]) <= config_.steering_bound_rad[a])) {
-        out.report(Fault::kCommandOutOfBounds, kAxle[a], cmd[a], config_.steering_bound_rad[a]);
+        out.report(Fault::kCommandOutOfBounds, kCommandAxle[a], cmd[a], config_.steering_bound_rad[a]);
       }
     }
   }
