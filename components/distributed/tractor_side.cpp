@@ -3,20 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "components/distributed/message_limits.hpp"
+
 namespace hitch::distributed {
 namespace {
 
 const ocp::SolveBudget kTractorBudget{};
-constexpr std::uint16_t kMaxSteps = hitch_msg_kDistributedMaxNodes - 1;
 
 }  // namespace
 
 std::unique_ptr<TractorSide> TractorSide::create(const nmpc::NmpcConfig& config, std::string& error) {
-  if (config.intervals + 1 > hitch_msg_kDistributedMaxNodes) {
-    error = "distributed: horizon of " + std::to_string(config.intervals) + " intervals exceeds the message's " +
-            std::to_string(kMaxSteps);
-    return nullptr;
-  }
+  if (!horizon_fits_messages(config, error)) return nullptr;
   auto tractor = nmpc::CooperativeTractorNmpc::create(config);
   if (!tractor) {
     error = tractor.error;
@@ -26,7 +23,7 @@ std::unique_ptr<TractorSide> TractorSide::create(const nmpc::NmpcConfig& config,
 }
 
 TractorSide::TractorSide(std::unique_ptr<nmpc::CooperativeTractorNmpc> tractor)
-    : tractor_(std::move(tractor)), trailer_plan_(kMaxSteps) {
+    : tractor_(std::move(tractor)), trailer_plan_(kMaxPlanSteps) {
   request_.nodes = static_cast<std::uint16_t>(tractor_->horizon() + 1);
 }
 
@@ -81,7 +78,7 @@ TractorSolve TractorSide::solve(std::uint32_t sample, const State& x0, const ocp
   out.status = prepared != ocp::SolveStatus::kSuccess ? prepared : feedback.status;
   // The plan goes to the trailer with the next request, for it to use at sample + 1.
   const auto plan = tractor_->plan();
-  request_.tractor_plan_steps = static_cast<std::uint16_t>(std::min<std::size_t>(plan.size(), kMaxSteps));
+  request_.tractor_plan_steps = static_cast<std::uint16_t>(std::min<std::size_t>(plan.size(), kMaxPlanSteps));
   for (std::uint16_t j = 0; j < request_.tractor_plan_steps; ++j) request_.tractor_plan_rad[j] = plan[j](0);
   request_.tractor_plan_sample = sample;
   request_.tractor_plan_valid = true;
@@ -89,7 +86,7 @@ TractorSolve TractorSide::solve(std::uint32_t sample, const State& x0, const ocp
 }
 
 bool TractorSide::accept(const hitch_msg_TrailerPlan& plan) noexcept {
-  if (plan.request_status != 0 || plan.steps == 0 || plan.steps > kMaxSteps) return false;
+  if (plan.request_status != 0 || plan.steps == 0 || plan.steps > kMaxPlanSteps) return false;
   if (plan.solver_status > static_cast<std::uint8_t>(ocp::SolveStatus::kTimeout)) return false;
   if (!requested_any_ || plan.sample > last_requested_ || plan.sample < reset_sample_) return false;
   if (have_trailer_plan_ && plan.sample <= trailer_plan_sample_) return false;

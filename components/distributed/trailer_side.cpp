@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "components/distributed/message_limits.hpp"
+
 namespace hitch::distributed {
 namespace {
 
@@ -30,11 +32,7 @@ const char* to_string(RequestRefusal refusal) noexcept {
 }
 
 std::unique_ptr<TrailerSide> TrailerSide::create(const nmpc::NmpcConfig& config, std::string& error) {
-  if (config.intervals + 1 > hitch_msg_kDistributedMaxNodes) {
-    error = "distributed: horizon of " + std::to_string(config.intervals) + " intervals exceeds the message's " +
-            std::to_string(hitch_msg_kDistributedMaxNodes - 1);
-    return nullptr;
-  }
+  if (!horizon_fits_messages(config, error)) return nullptr;
   auto trailer = nmpc::IndependentTrailerNmpc::create(config);
   if (!trailer) {
     error = trailer.error;
@@ -44,12 +42,12 @@ std::unique_ptr<TrailerSide> TrailerSide::create(const nmpc::NmpcConfig& config,
 }
 
 TrailerSide::TrailerSide(std::unique_ptr<nmpc::IndependentTrailerNmpc> trailer)
-    : trailer_(std::move(trailer)), tractor_plan_(static_cast<std::size_t>(hitch_msg_kDistributedMaxNodes - 1)) {}
+    : trailer_(std::move(trailer)), tractor_plan_(kMaxPlanSteps) {}
 
 RequestRefusal TrailerSide::check(const hitch_msg_TrailerRequest& r) const noexcept {
   if (r.nodes != horizon() + 1) return RequestRefusal::kNodeCount;
   if (r.tractor_plan_valid) {
-    if (r.tractor_plan_steps == 0 || r.tractor_plan_steps > hitch_msg_kDistributedMaxNodes - 1) {
+    if (r.tractor_plan_steps == 0 || r.tractor_plan_steps > kMaxPlanSteps) {
       return RequestRefusal::kPlanSteps;
     }
     if (r.tractor_plan_sample > r.sample) return RequestRefusal::kPlanFromFuture;
@@ -107,7 +105,7 @@ RequestRefusal TrailerSide::answer(const hitch_msg_TrailerRequest& r, hitch_msg_
   reply.solver_status = static_cast<std::uint8_t>(status);
   reply.steer_now_rad = feedback.input(0);
   const auto plan = trailer_->plan();
-  reply.steps = static_cast<std::uint16_t>(std::min<std::size_t>(plan.size(), hitch_msg_kDistributedMaxNodes - 1));
+  reply.steps = static_cast<std::uint16_t>(std::min<std::size_t>(plan.size(), kMaxPlanSteps));
   for (std::uint16_t j = 0; j < reply.steps; ++j) reply.steer_rad[j] = plan[j](0);
   ++answered_;
   return refusal;
