@@ -18,6 +18,14 @@ set(HITCH_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,un
 option(HITCH_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(HITCH_BUILD_BENCH "Build hitch_bench" ON)
 
+# A compiler cache where one is installed: rebuilds of unchanged files in another clone or
+# build folder of the same tree then cost nothing. The build does not depend on it.
+find_program(HITCH_CCACHE ccache)
+if(HITCH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${HITCH_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${HITCH_CCACHE})
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
