@@ -11,7 +11,8 @@ hitch_add_library(hitch_gps_log
   AGGREGATE)
 
 hitch_add_test(gps_nmea_test
-  SOURCES test/nmea_fields_test.cpp test/nmea_parser_test.cpp test/nmea_framer_test.cpp test/receiver_fix_test.cpp
+  SOURCES test/nmea_fields_test.cpp test/nmea_parser_test.cpp test/nmea_receiver_formats_test.cpp test/nmea_framer_test.cpp
+          test/receiver_fix_test.cpp
   DEPS hitch_gps hitch_test_support)
 hitch_add_test(gps_enu_test SOURCES test/enu_test.cpp DEPS hitch_gps)
 hitch_add_test(gps_serial_test SOURCES test/serial_gps_driver_test.cpp DEPS hitch_gps hitch_test_support)

@@ -6,8 +6,9 @@
 
 namespace hitch::gps::detail {
 
-// GSA, the widest sentence decoded, has 18 data fields; the address is field 0.
-inline constexpr std::size_t kMaxFields = 20;
+// GSV, the widest sentence decoded, has 20 data fields (4 satellites and the NMEA 4.10 signal
+// id); the address is field 0.
+inline constexpr std::size_t kMaxFields = 21;
 
 struct FieldList {
   std::array<std::string_view, kMaxFields> fields{};

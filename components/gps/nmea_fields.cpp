@@ -126,9 +126,13 @@ bool optional_date(std::string_view field, std::optional<UtcDate>& out) noexcept
   const unsigned month = two_digits(field, 2);
   const unsigned two_digit_year = two_digits(field, 4);
   const unsigned year = two_digit_year >= 80 ? 1900U + two_digit_year : 2000U + two_digit_year;
-  if (month < 1 || month > 12 || day < 1 || day > days_in_month(month, year)) return false;
+  if (!is_calendar_date(year, month, day)) return false;
   out = UtcDate{static_cast<std::uint16_t>(year), static_cast<std::uint8_t>(month), static_cast<std::uint8_t>(day)};
   return true;
+}
+
+bool is_calendar_date(unsigned year, unsigned month, unsigned day) noexcept {
+  return month >= 1 && month <= 12 && day >= 1 && day <= days_in_month(month, year);
 }
 
 bool optional_coordinate(std::string_view value, std::string_view hemisphere, bool is_latitude,

@@ -21,6 +21,8 @@ bool optional_unsigned(std::string_view field, std::uint32_t max_value, std::opt
 bool optional_time(std::string_view field, std::optional<UtcTime>& out) noexcept;
 // ddmmyy; a real calendar day (leap years counted).
 bool optional_date(std::string_view field, std::optional<UtcDate>& out) noexcept;
+// month 1..12 and day within it, leap years counted.
+bool is_calendar_date(unsigned year, unsigned month, unsigned day) noexcept;
 
 // ddmm.mmmm (latitude, degree_digits 2) or dddmm.mmmm (longitude, 3) and its hemisphere
 // letter, as signed decimal degrees. Integer degrees plus decimal minutes / 60, the minutes

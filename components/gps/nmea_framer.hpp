@@ -1,8 +1,10 @@
 #pragma once
 // Cuts a serial byte stream into NMEA lines. Bytes arrive in chunks of any size; a line starts
-// at '$' and ends at '\n' or '\r' (either alone, so a receiver that omits '\r' is read too).
-// Bytes outside a line are counted as garbage; a '$' inside a line means the previous one was
-// cut short; a line longer than kMaxSentenceChars is dropped whole and reported once.
+// at '$' (or '!', the encapsulation delimiter of AIS and others) and ends at '\n' or '\r'
+// (either alone, so a receiver that omits '\r' is read too). Bytes outside a line are counted
+// as garbage; a start delimiter inside a line means the previous one was cut short, except a
+// second one right after the first ("$$GNRMC", which some receivers send: the parser reads it
+// and warns); a line longer than kMaxSentenceChars is dropped whole and reported once.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -30,7 +32,11 @@ class NmeaFramer {
   template <typename OnLine>
   void feed(std::span<const std::uint8_t> bytes, OnLine&& on_line) noexcept {
     for (const std::uint8_t byte : bytes) {
-      if (byte == '$') {
+      if (byte == '$' || byte == '!') {
+        if (in_line_ && length_ == 1 && static_cast<std::uint8_t>(buffer_[0]) == byte) {
+          append(byte);
+          continue;
+        }
         emit_pending_as(FramedLineKind::kInterrupted, on_line);
         in_line_ = true;
         length_ = 0;

@@ -13,21 +13,28 @@ int hex_value(char c) noexcept {
   return -1;
 }
 
+bool is_upper_letter(char c) noexcept { return c >= 'A' && c <= 'Z'; }
+
+// Any two upper-case letters, except a leading 'P', which NMEA 0183 reserves for proprietary
+// sentences ($PUBX, $PGRME, $PSRF...): their fields follow the manufacturer's layout.
 bool find_talker(std::string_view code, Talker& out) noexcept {
+  if (!is_upper_letter(code[0]) || !is_upper_letter(code[1]) || code[0] == 'P') return false;
   constexpr Talker kTalkers[] = {Talker::kGps,          Talker::kGlonass, Talker::kGalileo,   Talker::kBeidou,
-                                 Talker::kBeidouLegacy, Talker::kQzss,    Talker::kMultiGnss};
+                                 Talker::kBeidouLegacy, Talker::kQzss,    Talker::kMultiGnss, Talker::kNavic};
   for (const Talker talker : kTalkers) {
     if (talker_code(talker) == code) {
       out = talker;
       return true;
     }
   }
-  return false;
+  out = code == "QZ" ? Talker::kQzss : Talker::kOther;
+  return true;
 }
 
 bool find_type(std::string_view code, SentenceType& out) noexcept {
-  constexpr SentenceType kTypes[] = {SentenceType::kGga, SentenceType::kRmc, SentenceType::kVtg,
-                                     SentenceType::kGst, SentenceType::kGsa, SentenceType::kHdt};
+  constexpr SentenceType kTypes[] = {SentenceType::kGga, SentenceType::kRmc, SentenceType::kVtg, SentenceType::kGst,
+                                     SentenceType::kGsa, SentenceType::kHdt, SentenceType::kGns, SentenceType::kGll,
+                                     SentenceType::kZda, SentenceType::kGsv};
   for (const SentenceType type : kTypes) {
     if (sentence_code(type) == code) {
       out = type;
@@ -70,7 +77,14 @@ NmeaParseResult parse_nmea_sentence(std::string_view line, Sentence& out) noexce
   bool non_ascii = false;
   for (const char c : line) non_ascii |= static_cast<unsigned char>(static_cast<unsigned char>(c) - 0x20U) > 0x5EU;
   if (non_ascii) return {NmeaStatus::kNonAscii};
-  if (line.empty() || line.front() != '$') return {NmeaStatus::kNoStartDelimiter};
+  if (line.empty() || (line.front() != '$' && line.front() != '!')) return {NmeaStatus::kNoStartDelimiter};
+  const bool encapsulated = line.front() == '!';
+  out.warnings = {};
+  // Some receivers double the start delimiter; the checksum covers what follows the second.
+  if (line.size() > 1 && line[1] == line.front()) {
+    line.remove_prefix(1);
+    out.warnings.add(NmeaWarning::kDoubledStartDelimiter);
+  }
   const std::size_t star = line.find('*');
   if (star == std::string_view::npos) return {NmeaStatus::kMissingChecksum};
   const std::string_view body = line.substr(1, star - 1);
@@ -81,22 +95,25 @@ NmeaParseResult parse_nmea_sentence(std::string_view line, Sentence& out) noexce
   const int low = hex_value(checksum_text[1]);
   if (checksum_text.size() != 2 || high < 0 || low < 0) return {NmeaStatus::kBadChecksum};
   if (static_cast<std::uint8_t>(high * 16 + low) != nmea_checksum(body)) return {NmeaStatus::kBadChecksum};
+  if (encapsulated) return {NmeaStatus::kEncapsulated};
 
   detail::FieldList fields;
   const bool fields_fit = split_fields(body, fields);
-  // The address decides "unknown" first: a GSV with four satellites has more fields than any
-  // sentence hitch decodes, and is unknown rather than malformed.
+  // The address decides "unknown" first: a proprietary sentence may have more fields than
+  // any sentence hitch decodes, and is unknown rather than malformed.
   const std::string_view address = fields[0];
   if (address.size() != 5) return {NmeaStatus::kUnknownSentence};
   if (!find_talker(address.substr(0, 2), out.talker)) return {NmeaStatus::kUnknownSentence};
   if (!find_type(address.substr(2), out.type)) return {NmeaStatus::kUnknownSentence};
   if (!fields_fit) return {NmeaStatus::kMalformedField, static_cast<std::uint8_t>(detail::kMaxFields)};
+  out.talker_id = {address[0], address[1]};
+  if (out.talker == Talker::kOther) out.warnings.add(NmeaWarning::kNonGnssTalker);
 
   switch (out.type) {
     case SentenceType::kGga:
-      return detail::decode_gga(fields, out.data.emplace<GgaData>());
+      return detail::decode_gga(fields, out.data.emplace<GgaData>(), out.warnings);
     case SentenceType::kRmc:
-      return detail::decode_rmc(fields, out.data.emplace<RmcData>());
+      return detail::decode_rmc(fields, out.data.emplace<RmcData>(), out.warnings);
     case SentenceType::kVtg:
       return detail::decode_vtg(fields, out.data.emplace<VtgData>());
     case SentenceType::kGst:
@@ -105,6 +122,14 @@ NmeaParseResult parse_nmea_sentence(std::string_view line, Sentence& out) noexce
       return detail::decode_gsa(fields, out.data.emplace<GsaData>());
     case SentenceType::kHdt:
       return detail::decode_hdt(fields, out.data.emplace<HdtData>());
+    case SentenceType::kGns:
+      return detail::decode_gns(fields, out.data.emplace<GnsData>(), out.warnings);
+    case SentenceType::kGll:
+      return detail::decode_gll(fields, out.data.emplace<GllData>(), out.warnings);
+    case SentenceType::kZda:
+      return detail::decode_zda(fields, out.data.emplace<ZdaData>(), out.warnings);
+    case SentenceType::kGsv:
+      return detail::decode_gsv(fields, out.data.emplace<GsvData>());
   }
   return {NmeaStatus::kUnknownSentence};
 }
@@ -120,8 +145,21 @@ std::string_view describe(NmeaStatus status) noexcept {
     case NmeaStatus::kNonAscii: return "non-ASCII";
     case NmeaStatus::kTruncated: return "truncated";
     case NmeaStatus::kNoStartDelimiter: return "no start delimiter";
+    case NmeaStatus::kEncapsulated: return "encapsulated, not decoded";
   }
   return "unknown status";
+}
+
+std::string_view describe(NmeaWarning warning) noexcept {
+  switch (warning) {
+    case NmeaWarning::kDoubledStartDelimiter: return "doubled start delimiter";
+    case NmeaWarning::kNonGnssTalker: return "non-GNSS talker";
+    case NmeaWarning::kBadDate: return "bad date";
+    case NmeaWarning::kMissingFixQuality: return "missing fix quality";
+    case NmeaWarning::kMissingTrailingFields: return "missing trailing fields";
+    case NmeaWarning::kMissingUnit: return "missing unit";
+  }
+  return "unknown warning";
 }
 
 std::string_view talker_code(Talker talker) noexcept {
@@ -133,6 +171,8 @@ std::string_view talker_code(Talker talker) noexcept {
     case Talker::kBeidouLegacy: return "BD";
     case Talker::kQzss: return "GQ";
     case Talker::kMultiGnss: return "GN";
+    case Talker::kNavic: return "GI";
+    case Talker::kOther: return "??";
   }
   return "??";
 }
@@ -145,8 +185,40 @@ std::string_view sentence_code(SentenceType type) noexcept {
     case SentenceType::kGst: return "GST";
     case SentenceType::kGsa: return "GSA";
     case SentenceType::kHdt: return "HDT";
+    case SentenceType::kGns: return "GNS";
+    case SentenceType::kGll: return "GLL";
+    case SentenceType::kZda: return "ZDA";
+    case SentenceType::kGsv: return "GSV";
   }
   return "???";
+}
+
+}  // namespace hitch::gps
+
+namespace hitch::gps {
+
+std::optional<LatLon> reported_position(const Sentence& sentence) noexcept {
+  const auto both = [](const std::optional<double>& lat, const std::optional<double>& lon) -> std::optional<LatLon> {
+    if (!lat || !lon) return std::nullopt;
+    return LatLon{*lat, *lon};
+  };
+  if (const auto* gga = std::get_if<GgaData>(&sentence.data)) {
+    // An empty quality is not "no fix": gpsd reports the position, and so does this.
+    const bool fix = gga->fix_quality != FixQuality::kInvalid || sentence.warnings.has(NmeaWarning::kMissingFixQuality);
+    return fix ? both(gga->lat_deg, gga->lon_deg) : std::nullopt;
+  }
+  if (const auto* rmc = std::get_if<RmcData>(&sentence.data)) {
+    return rmc->valid && rmc->mode != ModeIndicator::kNotValid ? both(rmc->lat_deg, rmc->lon_deg) : std::nullopt;
+  }
+  if (const auto* gll = std::get_if<GllData>(&sentence.data)) {
+    return gll->valid && gll->mode != ModeIndicator::kNotValid ? both(gll->lat_deg, gll->lon_deg) : std::nullopt;
+  }
+  if (const auto* gns = std::get_if<GnsData>(&sentence.data)) {
+    const bool fix = gns->mode_count > 0 && gns->modes[0] != ModeIndicator::kNotValid &&
+                     gns->navigational_status != 'U' && gns->navigational_status != 'V';
+    return fix ? both(gns->lat_deg, gns->lon_deg) : std::nullopt;
+  }
+  return std::nullopt;
 }
 
 }  // namespace hitch::gps

@@ -92,11 +92,18 @@ void SerialGpsDriver::on_line(const FramedLine& line, std::chrono::nanoseconds n
       status = parse_nmea_sentence(line.text, sentence_).status;
       break;
   }
+  if (status == NmeaStatus::kEncapsulated) {
+    ++counters_.encapsulated;
+    return;
+  }
   if (status != NmeaStatus::kOk) {
     ++counters_.rejected[static_cast<std::size_t>(status)];
     return;
   }
   ++counters_.accepted;
+  for (std::size_t i = 0; i < kNmeaWarningCount; ++i) {
+    if (sentence_.warnings.has(static_cast<NmeaWarning>(i))) ++counters_.warnings[i];
+  }
   backoff_ = config_.reconnect_initial_backoff;  // the link works again: next outage starts small
   fix_.update(sentence_, now);
   if (sink != nullptr) sink->on_sentence(sentence_, now);

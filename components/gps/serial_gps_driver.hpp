@@ -39,6 +39,8 @@ class NmeaSentenceSink {
 struct SerialGpsCounters {
   std::uint64_t accepted = 0;
   std::array<std::uint64_t, kNmeaStatusCount> rejected{};  // indexed by NmeaStatus
+  std::array<std::uint64_t, kNmeaWarningCount> warnings{};  // accepted in spite of, by NmeaWarning
+  std::uint64_t encapsulated = 0;                           // valid '!' sentences, not decoded
   std::uint64_t garbage_bytes = 0;                          // bytes outside any sentence
   std::uint64_t connects = 0;
   std::uint64_t open_failures = 0;

@@ -36,6 +36,16 @@ void check(const Sentence& sentence) {
     require(!rmc->track_deg || (*rmc->track_deg >= 0.0 && *rmc->track_deg <= 360.0));
   } else if (const auto* gsa = std::get_if<GsaData>(&sentence.data)) {
     require(gsa->satellite_count <= kGsaSatelliteSlots);
+  } else if (const auto* gns = std::get_if<GnsData>(&sentence.data)) {
+    check_position(gns->lat_deg, gns->lon_deg);
+    require(gns->mode_count <= kGnsModeSlots);
+  } else if (const auto* gll = std::get_if<GllData>(&sentence.data)) {
+    check_position(gll->lat_deg, gll->lon_deg);
+  } else if (const auto* gsv = std::get_if<GsvData>(&sentence.data)) {
+    require(gsv->satellite_count <= kGsvSatelliteSlots && gsv->message_number <= gsv->message_count);
+  }
+  if (const auto position = reported_position(sentence)) {
+    require(std::abs(position->lat_deg) <= 90.0 && std::abs(position->lon_deg) <= 180.0);
   }
 }
 

@@ -81,5 +81,19 @@ TEST(NmeaFramerTest, AbandonReportsAPartialLine) {
   EXPECT_TRUE(lines.empty());  // the tail of the abandoned line is garbage, not a sentence
 }
 
+TEST(NmeaFramerTest, KeepsADoubledStartDelimiterInTheLineAndFramesEncapsulatedSentences) {
+  for (std::size_t chunk = 1; chunk <= 8; ++chunk) {
+    NmeaFramer framer;
+    const auto lines = feed_in_chunks(framer, "$$GPHDT,274.07,T*03\r\n!AIVDM,1,1,,A,15RT,0*00\n$GPHDT,2$GPHDT,274.07,T*03\n", chunk);
+    ASSERT_EQ(lines.size(), 4U) << "chunk " << chunk;
+    EXPECT_EQ(lines[0].text, "$$GPHDT,274.07,T*03");
+    EXPECT_EQ(lines[1].text, "!AIVDM,1,1,,A,15RT,0*00");
+    EXPECT_EQ(lines[2].kind, FramedLineKind::kInterrupted);  // a '$' later in a line still cuts it
+    EXPECT_EQ(lines[2].text, "$GPHDT,2");
+    EXPECT_EQ(lines[3].text, "$GPHDT,274.07,T*03");
+    EXPECT_EQ(framer.garbage_bytes(), 0U);
+  }
+}
+
 }  // namespace
 }  // namespace hitch::gps

@@ -65,7 +65,7 @@ TEST(NmeaLogDecoderTest, CountsRejectedLinesByReasonAndCommentsApart) {
       "$GPHDT,274.07,T*03\n"
       "$GPHDT,274.07,T*04\n"
       "$GPHDT,274.07,T\n"
-      "$GPGSV,4,4,13,51,37,160,37,1*55\n"
+      "$GPTXT,01,01,02,ANTSTATUS=OK*3B\n"
       "GPHDT,274.07,T*03\n",
       &summary);
   EXPECT_EQ(records.size(), 1U);
@@ -89,7 +89,10 @@ TEST(NmeaLogDecoderTest, SummaryListsEveryReasonEvenWhenZero) {
   EXPECT_EQ(out.str(),
             "3 lines: 2 accepted, 1 rejected, 0 comment or blank\n"
             "  bad checksum: 0\n  missing checksum: 0\n  unknown sentence: 0\n  malformed field: 0\n"
-            "  too long: 0\n  non-ASCII: 0\n  truncated: 1\n  no start delimiter: 0\n");
+            "  too long: 0\n  non-ASCII: 0\n  truncated: 1\n  no start delimiter: 0\n"
+            "  valid, not decoded (!): 0\n"
+            "  warning doubled start delimiter: 0\n  warning non-GNSS talker: 0\n  warning bad date: 0\n"
+            "  warning missing fix quality: 0\n  warning missing trailing fields: 0\n  warning missing unit: 0\n");
 }
 
 }  // namespace

@@ -173,14 +173,17 @@ TEST(NmeaParserTest, RejectsMissingChecksum) {
   EXPECT_EQ(parse("$GPHDT,274.07,T").status, NmeaStatus::kMissingChecksum);
 }
 
-TEST(NmeaParserTest, RejectsUnknownSentencesAndTalkers) {
-  EXPECT_EQ(parse("$GPGSV,4,4,13,51,37,160,37,1*55").status, NmeaStatus::kUnknownSentence);
-  // Four satellites: more fields than any decoded sentence, still unknown rather than malformed.
-  EXPECT_EQ(parse("$GPGSV,4,1,13,01,25,070,31,07,13,130,23,13,48,243,32,14,66,049,33,1*64").status,
+TEST(NmeaParserTest, RejectsUnknownSentencesAndProprietaryOnes) {
+  EXPECT_EQ(parse("$GPTXT,01,01,02,ANTSTATUS=OK*3B").status, NmeaStatus::kUnknownSentence);
+  // u-blox PUBX,00: more fields than any decoded sentence, still unknown rather than malformed.
+  EXPECT_EQ(parse(with_checksum("PUBX,00,081350.00,4717.113210,N,00833.915187,E,546.589,G3,2.1,2.0,0.007,77.52,0.007,,0.92,"
+                                "1.19,0.77,9,0,0")).status,
             NmeaStatus::kUnknownSentence);
-  EXPECT_EQ(parse(with_checksum("PUBX,00,081350.00")).status, NmeaStatus::kUnknownSentence);
-  EXPECT_EQ(parse(with_checksum("XXHDT,274.07,T")).status, NmeaStatus::kUnknownSentence);
+  // 'P' opens a proprietary address even when a standard formatter follows.
+  EXPECT_EQ(parse(with_checksum("PXHDT,274.07,T")).status, NmeaStatus::kUnknownSentence);
   EXPECT_EQ(parse(with_checksum("GPHD,274.07,T")).status, NmeaStatus::kUnknownSentence);
+  EXPECT_EQ(parse(with_checksum("gpHDT,274.07,T")).status, NmeaStatus::kUnknownSentence);
+  EXPECT_EQ(parse(with_checksum("G1HDT,274.07,T")).status, NmeaStatus::kUnknownSentence);
 }
 
 TEST(NmeaParserTest, RejectsMalformedFieldNamingIt) {

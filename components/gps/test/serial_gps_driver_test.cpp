@@ -123,7 +123,7 @@ TEST(SerialGpsDriverTest, DeliversEveryGoodSentenceOnceAndCountsEveryBadOne) {
   for (int i = 0; i < 400; ++i) {
     for (int g = garbage_length(rng); g > 0; --g) {
       const char byte = static_cast<char>(garbage_byte(rng));
-      if (byte == '$' || byte == '\r' || byte == '\n') continue;  // those would frame a line
+      if (byte == '$' || byte == '!' || byte == '\r' || byte == '\n') continue;  // those would frame a line
       stream += byte;
       if (!line_left_open) ++expected_garbage;
     }
@@ -140,7 +140,7 @@ TEST(SerialGpsDriverTest, DeliversEveryGoodSentenceOnceAndCountsEveryBadOne) {
         ++expected_rejected[static_cast<std::size_t>(NmeaStatus::kMissingChecksum)];
         break;
       case 2:
-        stream += "$GPGSV,4,4,13,51,37,160,37,1*55" + terminator;
+        stream += "$GPTXT,01,01,02,ANTSTATUS=OK*3B" + terminator;
         ++expected_rejected[static_cast<std::size_t>(NmeaStatus::kUnknownSentence)];
         break;
       case 3:
