@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <numbers>
 #include <string>
 
@@ -69,6 +73,72 @@ TEST_F(HitchDbcTest, WheelSpeedsAreMotorola) {
   const MessageDef* encoders = db_.find(std::string_view("WheelEncoders"));
   ASSERT_NE(encoders, nullptr);
   EXPECT_EQ(encoders->signals[static_cast<std::size_t>(encoders->signal_index("VehicleSpeed"))].byte_order, ByteOrder::kMotorola);
+}
+
+// The parser skips VAL_ (hitch decodes states as numbers); DBC tools (cantools, SavvyCAN)
+// show them by name, so each enumerated signal carries its table. Read here from the text:
+// message id and signal -> the raw values named.
+std::map<std::pair<std::uint32_t, std::string>, std::set<long>> value_tables(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::pair<std::uint32_t, std::string>, std::set<long>> tables;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VAL_ ", 0) != 0) continue;
+    std::istringstream fields(line.substr(5));
+    std::uint32_t id = 0;
+    std::string signal;
+    fields >> id >> signal;
+    auto& values = tables[{id, signal}];
+    for (std::string token; fields >> token && token != ";";) {
+      values.insert(std::stol(token));
+      std::string description;
+      std::getline(fields, description, '"');  // up to the opening quote
+      std::getline(fields, description, '"');  // the name
+      EXPECT_FALSE(description.empty()) << line;
+    }
+  }
+  return tables;
+}
+
+// Enumerated: an unsigned integer code without unit or scaling (states, enables), other than
+// the alive counter and the checksum, which are numbers.
+bool is_enumerated(const SignalDef& signal) {
+  return signal.unit.empty() && signal.scale == 1.0 && signal.offset == 0.0 && !signal.is_signed &&
+         signal.name != "AliveCounter" && signal.name != "Checksum";
+}
+
+TEST_F(HitchDbcTest, EveryEnumeratedSignalNamesEachOfItsValues) {
+  const auto tables = value_tables(dbc_path());
+  std::size_t state_signals = 0;
+  for (const MessageDef& message : db_.messages) {
+    for (const SignalDef& signal : message.signals) {
+      const bool is_state = signal.name.size() > 5 && signal.name.ends_with("State");
+      state_signals += is_state ? 1 : 0;
+      if (!is_enumerated(signal)) {
+        EXPECT_FALSE(is_state) << message.name << "." << signal.name << " is a state but not an unsigned code";
+        continue;
+      }
+      const auto table = tables.find({message.id, signal.name});
+      if (table == tables.end()) {
+        ADD_FAILURE() << message.name << "." << signal.name << " has no VAL_ table";
+        continue;
+      }
+      ASSERT_TRUE(signal.has_range()) << message.name << "." << signal.name;
+      for (long value = static_cast<long>(signal.minimum); value <= static_cast<long>(signal.maximum); ++value) {
+        EXPECT_TRUE(table->second.contains(value)) << message.name << "." << signal.name << " leaves " << value << " unnamed";
+      }
+    }
+  }
+  // ActuatorState twice, SensorState, EncoderState, six heartbeats' NodeState.
+  EXPECT_GE(state_signals, 10U);
+  // No table for a signal the database does not have (a typo in an id or a name).
+  for (const auto& [key, values] : tables) {
+    const MessageDef* message = nullptr;
+    for (const MessageDef& m : db_.messages) {
+      if (m.id == key.first) message = &m;
+    }
+    ASSERT_NE(message, nullptr) << "VAL_ " << key.first;
+    EXPECT_GE(message->signal_index(key.second), 0) << "VAL_ " << key.first << " " << key.second;
+  }
 }
 
 }  // namespace
