@@ -17,6 +17,19 @@ std::string centimetres(const json& value) {
 }
 std::string text(const json& value) { return value.is_string() ? value.get<std::string>() : value.dump(); }
 
+std::string hosts(const json& campaign) {
+  const json* names = json_at(campaign, {"execution", "hosts"});
+  if (names == nullptr || !names->is_array() || names->empty()) return "";
+  std::string out;
+  for (const auto& name : *names) {
+    if (!out.empty()) out.append(", ");
+    out.append(text(name));
+  }
+  const json* shards = json_at(campaign, {"execution", "shards"});
+  const std::size_t shard_count = shards != nullptr && shards->is_array() ? shards->size() : 0;
+  return shard_count > 0 ? fmt::format(" in {} shards on {}", shard_count, out) : " on " + out;
+}
+
 std::string led_to(const json& histogram) {
   std::string out;
   for (const auto& [mode, count] : histogram.items()) {
@@ -99,12 +112,19 @@ void run_lists(const json& runs, std::string& md) {
 std::string campaign_markdown(const json& campaign) {
   const json& a = campaign["aggregates"];
   std::string md = fmt::format("# Campaign {}\n\n", campaign["name"].get<std::string>());
-  md += fmt::format("Spec `{}`, base scenario `{}`, campaign seed {}, {} jobs, {:.1f} s wall time.\n"
+  md += fmt::format("Spec `{}`, base scenario `{}`, campaign seed {}.\n"
                     "Run k is in `runs/kkkk/`; `hitch hil run --scenario runs/kkkk/scenario.yaml --out DIR` "
                     "reproduces it alone.\n\n",
                     campaign["spec"].get<std::string>(), campaign["base"].get<std::string>(),
-                    campaign["seed"].get<std::uint64_t>(), campaign["jobs"].get<int>(),
+                    campaign["seed"].get<std::uint64_t>());
+  // Where and when it ran: the one line that differs between a local run and a merge of shards.
+  md += fmt::format("Ran {} jobs at a time{}, {:.1f} s wall time.\n\n", campaign["jobs"].get<int>(), hosts(campaign),
                     campaign["wall_time_s"].get<double>());
+  if (string_at(campaign, {"state"}, "complete") != "complete") {
+    md += fmt::format("**{}: {} of {} runs finished.** `hitch campaign run --resume DIR` runs the others.\n\n",
+                      string_at(campaign, {"state"}, ""), a["runs"].get<int>(),
+                      static_cast<int>(number_at(campaign, {"runs_planned"}).value_or(0)));
+  }
   md += "| runs | completed | incomplete | unsafe |\n| ---: | ---: | ---: | ---: |\n";
   md += fmt::format("| {} | {} | {} | {} |\n\n", a["runs"].get<int>(), a["completed"].get<int>(),
                     a["incomplete"].get<int>(), a["unsafe"].get<int>());

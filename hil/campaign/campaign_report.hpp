@@ -6,6 +6,11 @@
 // the modes each fault kind led to (its `response`); for a grid, per combination of the axes:
 // unsafe runs, mean and max tracking error, the most severe mode reached, detection latency.
 // campaign.md is written from campaign.json, so the two never disagree.
+//
+// campaign.json is built in two steps so that a campaign run on one machine and one merged from
+// shards (campaign_merge.hpp) are the same bytes: each run's record (run_record), then the
+// header (what the spec alone decides) and the aggregates over the records
+// (campaign_from_records). A shard's shard.json is the same document over its own runs.
 #include <nlohmann/json.hpp>
 
 #include <optional>
@@ -31,6 +36,33 @@ struct RunResult {
 // of a run and do not count as reached.
 int mode_severity(const std::string& mode) noexcept;
 std::string most_severe_mode(const nlohmann::json& summary);
+
+// What the spec alone decides: schema, name, spec, base, seed, kind, runs_planned, identity
+// (spec_sha256, base_sha256, draws_sha256: campaign_identity.hpp) and for a grid its fault, axes,
+// repeat and the values of each combination (`points`).
+nlohmann::json campaign_header(const CampaignSpec& spec, const nlohmann::json& identity);
+// The header back from a campaign.json or shard.json.
+nlohmann::json header_of(const nlohmann::json& campaign);
+
+// One run's entry of campaign.json's `runs`.
+nlohmann::json run_record(const RunResult& result, bool is_grid);
+
+// Where and how the runs ran: the only fields that differ between a campaign run on one machine
+// and the same campaign merged from shards (besides each run's wall_time_s).
+struct Execution {
+  int jobs = 1;
+  double wall_time_s = 0.0;
+  nlohmann::json hosts = nlohmann::json::array();   // host names
+  nlohmann::json shards = nlohmann::json::array();  // merged: per shard {shard, host, jobs, wall_time_s}
+};
+
+// state: "complete", "running" (a checkpoint while runs go on) or "interrupted".
+nlohmann::json campaign_from_records(const nlohmann::json& header, nlohmann::json records, const std::string& state,
+                                     const Execution& execution);
+// Every key that depends on where and when the campaign ran removed: jobs, wall_time_s and
+// execution; each run's wall_time_s, and in its summary wall_time_s and the measured solve times
+// (solver.*.*_us). What is left must be equal between a local run and a merge of its shards.
+nlohmann::json without_execution(nlohmann::json campaign);
 
 nlohmann::json campaign_json(const CampaignSpec& spec, const std::vector<RunResult>& results, int jobs,
                              double wall_time_s);

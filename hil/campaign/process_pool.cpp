@@ -50,6 +50,7 @@ ChildResult spawn(const ChildJob& job, pid_t& pid) {
 
 std::string ChildResult::describe() const {
   if (!started) return error;
+  if (interrupted) return "interrupted";
   if (timed_out) return "timed out after " + std::to_string(static_cast<long>(wall_time_s)) + " s";
   if (exited) return "exit " + std::to_string(exit_code);
   return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
@@ -61,8 +62,22 @@ std::vector<ChildResult> run_children(const std::vector<ChildJob>& jobs, const P
   std::vector<Running> running;
   const std::size_t width = static_cast<std::size_t>(options.jobs < 1 ? 1 : options.jobs);
   std::size_t next = 0;
-  while (next < jobs.size() || !running.empty()) {
-    while (next < jobs.size() && running.size() < width) {
+  bool stopping = false;
+  bool killed_after_grace = false;
+  Clock::time_point stop_seen;
+  const auto stop_requested = [&] { return options.stop != nullptr && options.stop->load() != 0; };
+  while ((next < jobs.size() && !stopping) || !running.empty()) {
+    if (!stopping && stop_requested()) {
+      stopping = true;
+      stop_seen = Clock::now();
+      for (const auto& r : running) ::kill(r.pid, SIGTERM);
+    }
+    if (stopping && !killed_after_grace &&
+        std::chrono::duration<double>(Clock::now() - stop_seen).count() > options.stop_grace_s) {
+      for (const auto& r : running) ::kill(r.pid, SIGKILL);
+      killed_after_grace = true;
+    }
+    while (!stopping && next < jobs.size() && running.size() < width) {
       pid_t pid = 0;
       results[next] = spawn(jobs[next], pid);
       if (results[next].started) {
@@ -101,6 +116,7 @@ std::vector<ChildResult> run_children(const std::vector<ChildJob>& jobs, const P
         result.signal = WTERMSIG(status);
         result.timed_out = it->killed_for_time;
       }
+      result.interrupted = (stopping || stop_requested()) && !(result.exited && result.exit_code == 0);
       if (on_done) on_done(it->index, result);
       it = running.erase(it);
       reaped = true;
