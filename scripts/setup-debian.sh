@@ -14,6 +14,7 @@ packages=(
   python3-matplotlib python3-numpy gnuplot-nox
   gpsd gpsd-clients socat can-utils
   libssl-dev valgrind python3-jsonschema
+  slurm-wlm munge
 )
 
 missing=()

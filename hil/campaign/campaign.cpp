@@ -237,6 +237,13 @@ CampaignOutcome run_campaign(const std::string& spec_file, const CampaignOptions
   return execute(*prepared, options, Earlier{}, on_progress);
 }
 
+CampaignOutcome check_campaign(const std::string& spec_file) {
+  CampaignOutcome outcome;
+  const auto prepared = prepare(spec_file, "DIR", outcome);
+  if (prepared) outcome.runs_planned = prepared->spec.run_count();
+  return outcome;
+}
+
 CampaignOutcome resume_campaign(const CampaignOptions& options, const std::function<void(const Progress&)>& on_progress) {
   CampaignOutcome outcome;
   outcome.exit_code = 2;

@@ -60,6 +60,10 @@ struct CampaignOutcome {
 CampaignOutcome run_campaign(const std::string& spec_file, const CampaignOptions& options,
                              const std::function<void(const Progress&)>& on_progress);
 
+// Loads the spec and its base scenario and draws every run, as run_campaign does first, without
+// running anything: exit_code 2 and the errors when it would refuse.
+CampaignOutcome check_campaign(const std::string& spec_file);
+
 // Finishes the campaign or shard in options.out_dir (its campaign.json or shard.json names the
 // spec and shard): the runs it has are kept, the others run. Refused (exit 2) when the spec or
 // its base scenario changed since.

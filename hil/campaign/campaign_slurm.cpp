@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <random>
 
+#include "hil/campaign/campaign.hpp"
 #include "hil/campaign/campaign_files.hpp"
 #include "hil/campaign/campaign_spec.hpp"
 #include "hil/campaign/json_access.hpp"
@@ -127,12 +128,13 @@ SlurmScripts write_slurm_scripts(const SlurmOptions& given) {
     scripts.errors.push_back(fmt::format("--array {}: at least 1 task", o.array));
     return scripts;
   }
-  const SpecLoad load = load_campaign_file(o.spec);
-  if (!load.ok()) {
-    scripts.exit_code = 2;
-    for (const auto& e : load.errors) scripts.errors.push_back(e.to_string());
+  // Refused here, as `hitch campaign run` would refuse it in every task.
+  if (const CampaignOutcome check = check_campaign(o.spec); check.exit_code != 0) {
+    scripts.exit_code = check.exit_code;
+    scripts.errors = check.errors;
     return scripts;
   }
+  const SpecLoad load = load_campaign_file(o.spec);
   if (o.array > load.spec->run_count()) {
     scripts.exit_code = 2;
     scripts.errors.push_back(fmt::format("--array {}: more tasks than the campaign's {} runs", o.array,

@@ -1,4 +1,4 @@
-// `hitch campaign run|merge|status|slurm` (specs/hil-interface.md, Campaigns; docs/campaigns.md):
+// `hitch campaign run|merge|status|slurm|diff` (specs/hil-interface.md, Campaigns; docs/campaigns.md):
 // many HIL runs drawn from a spec, each a child process of this binary, on one machine, as
 // shards, or as a Slurm job array. Exit 0 when the campaign ran (unsafe or incomplete runs are
 // data), 2 for invalid input (file:line: key: message, or the file named), 1 when hitch itself
@@ -11,13 +11,16 @@
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "hil/campaign/campaign.hpp"
+#include "hil/campaign/campaign_files.hpp"
 #include "hil/campaign/campaign_merge.hpp"
+#include "hil/campaign/campaign_report.hpp"
 #include "hil/campaign/campaign_slurm.hpp"
 #include "hil/campaign/campaign_status.hpp"
 #include "tools/hitch/command_registry.hpp"
@@ -137,6 +140,45 @@ int status(const std::string& dir) {
   return 0;
 }
 
+// Two campaign.json files (or the folders holding them) compared apart from where and when
+// they ran; also their campaign.md apart from its "Ran ..." line. Exit 0 equal, 1 not, 2 unreadable.
+std::string markdown_without_execution(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (line.rfind("Ran ", 0) != 0) out += line + "\n";
+  }
+  return out;
+}
+
+int diff(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  const auto file_of = [](const std::string& p) { return fs::is_directory(p) ? (fs::path(p) / "campaign.json") : fs::path(p); };
+  const auto first = campaign::read_json_file(file_of(a).string());
+  const auto second = campaign::read_json_file(file_of(b).string());
+  for (const auto* read : {&first, &second}) {
+    if (!read->json) {
+      fmt::print(stderr, "{}\n", read->error);
+      return 2;
+    }
+  }
+  const auto patch = nlohmann::json::diff(campaign::without_execution(*first.json), campaign::without_execution(*second.json));
+  constexpr std::size_t kShown = 20;
+  for (std::size_t i = 0; i < patch.size() && i < kShown; ++i) {
+    fmt::print("differs: {} ({})\n", patch[i]["path"].get<std::string>(), patch[i]["op"].get<std::string>());
+  }
+  if (patch.size() > kShown) fmt::print("... {} differences in all\n", patch.size());
+  const fs::path md_a = file_of(a).parent_path() / "campaign.md";
+  const fs::path md_b = file_of(b).parent_path() / "campaign.md";
+  const bool md_differs =
+      fs::exists(md_a) && fs::exists(md_b) && markdown_without_execution(md_a) != markdown_without_execution(md_b);
+  if (md_differs) fmt::print("differs: {} and {} (apart from their Ran line)\n", md_a.string(), md_b.string());
+  if (!patch.empty() || md_differs) return 1;
+  fmt::print("{} and {}: the same campaign (apart from jobs, hosts, wall and solve times)\n", file_of(a).string(),
+             file_of(b).string());
+  return 0;
+}
+
 std::string this_executable() {
   std::error_code ec;
   const auto path = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -193,6 +235,15 @@ void add_status(CLI::App& parent) {
   cmd->callback([dir] { hitch::cli::set_exit_code(status(*dir)); });
 }
 
+void add_diff(CLI::App& parent) {
+  CLI::App* cmd = parent.add_subcommand("diff", "Compare two campaigns apart from where and when they ran");
+  auto a = std::make_shared<std::string>();
+  auto b = std::make_shared<std::string>();
+  cmd->add_option("a", *a, "campaign.json or its folder")->required();
+  cmd->add_option("b", *b, "campaign.json or its folder")->required();
+  cmd->callback([a, b] { hitch::cli::set_exit_code(diff(*a, *b)); });
+}
+
 void add_slurm(CLI::App& parent) {
   CLI::App* cmd = parent.add_subcommand("slurm", "Write (and --submit) a Slurm job array of shards and its merge job");
   auto options = std::make_shared<campaign::SlurmOptions>();
@@ -220,6 +271,7 @@ const bool registered = hitch::cli::register_command(
       add_merge(parent);
       add_status(parent);
       add_slurm(parent);
+      add_diff(parent);
     });
 
 }  // namespace
