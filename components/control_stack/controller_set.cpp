@@ -33,10 +33,13 @@ int copy_plan(const Plan& plan, int input_index, std::span<double> out) noexcept
 }
 
 template <class Controller>
-SolveStatus rti(Controller& controller, const typename Controller::State& x0, double& input_rad, int input_index) noexcept {
+SolveStatus rti(Controller& controller, const typename Controller::State& x0, double& input_rad, int input_index,
+                int& qp_iterations) noexcept {
   const auto prepared = controller.prepare(kBudget);
+  const int prepared_iterations = controller.solver().last_qp_solution().iterations;
   const auto feedback = controller.feedback(x0, kBudget);
   input_rad = feedback.input(input_index);
+  qp_iterations = prepared_iterations + feedback.qp_iterations;
   return worse(prepared, feedback.status);
 }
 
@@ -74,9 +77,9 @@ class CooperativeSet final : public ControllerSet {
     }
     SteeringReferences out;
     const auto t0 = now_or_zero(clock);
-    const auto tractor_status = rti(*tractor_, x0, out.tractor_rad, 0);
+    const auto tractor_status = rti(*tractor_, x0, out.tractor_rad, 0, last_qp_iterations_[0]);
     const auto t1 = now_or_zero(clock);
-    const auto trailer_status = rti(*trailer_, x0.tail<3>(), out.trailer_rad, 0);
+    const auto trailer_status = rti(*trailer_, x0.tail<3>(), out.trailer_rad, 0, last_qp_iterations_[1]);
     const auto t2 = now_or_zero(clock);
     last_solve_ns_[0] = t1 - t0;
     last_solve_ns_[1] = t2 - t1;
@@ -125,8 +128,10 @@ class CentralizedSet final : public ControllerSet {
     SteeringReferences out;
     const auto t0 = now_or_zero(clock);
     const auto prepared = controller_->prepare(kBudget);
+    const int prepared_iterations = controller_->solver().last_qp_solution().iterations;
     const auto feedback = controller_->feedback(x0, kBudget);
     last_solve_ns_[0] = now_or_zero(clock) - t0;
+    last_qp_iterations_[0] = prepared_iterations + feedback.qp_iterations;
     out.tractor_rad = feedback.input(0);
     out.trailer_rad = feedback.input(1);
     out.status = worse(prepared, feedback.status);
@@ -162,9 +167,9 @@ class DecentralizedSet final : public ControllerSet {
   SteeringReferences step(const State& x0, const ocp::SolverClock* clock) noexcept override {
     SteeringReferences out;
     const auto t0 = now_or_zero(clock);
-    const auto tractor_status = rti(controller_->tractor(), x0.head<3>(), out.tractor_rad, 0);
+    const auto tractor_status = rti(controller_->tractor(), x0.head<3>(), out.tractor_rad, 0, last_qp_iterations_[0]);
     const auto t1 = now_or_zero(clock);
-    const auto trailer_status = rti(controller_->trailer(), x0.tail<3>(), out.trailer_rad, 0);
+    const auto trailer_status = rti(controller_->trailer(), x0.tail<3>(), out.trailer_rad, 0, last_qp_iterations_[1]);
     const auto t2 = now_or_zero(clock);
     last_solve_ns_[0] = t1 - t0;
     last_solve_ns_[1] = t2 - t1;

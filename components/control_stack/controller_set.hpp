@@ -62,6 +62,9 @@ class ControllerSet {
   virtual int component_count() const noexcept = 0;
   virtual const char* component_name(int i) const noexcept = 0;
   std::int64_t last_solve_ns(int i) const noexcept { return i >= 0 && i < kMaxComponents ? last_solve_ns_[i] : 0; }
+  // The IPM iterations of component i's last solve (the preparation QP plus the feedback
+  // re-solve, tangential steps included).
+  int last_qp_iterations(int i) const noexcept { return i >= 0 && i < kMaxComponents ? last_qp_iterations_[i] : 0; }
   // How many solves component i has run since create(): its heartbeat.
   std::uint64_t solve_count(int i) const noexcept { return i >= 0 && i < kMaxComponents ? solve_count_[i] : 0; }
 
@@ -78,6 +81,7 @@ class ControllerSet {
  protected:
   std::int64_t last_solve_ns_[kMaxComponents] = {0, 0};
   std::uint64_t solve_count_[kMaxComponents] = {0, 0};
+  int last_qp_iterations_[kMaxComponents] = {0, 0};
   SteeringReferences shifted_plan_{};
 };
 

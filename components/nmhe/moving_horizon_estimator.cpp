@@ -199,6 +199,7 @@ bool MovingHorizonEstimator::start_window(const NmheVector& state, const Covaria
   }
   estimate_.qp_status = ocp::SolveStatus::kSuccess;
   estimate_.step_norm = 0.0;
+  estimate_.qp_iterations = 0;
   return true;
 }
 
@@ -286,6 +287,7 @@ const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, do
   const ocp::SqpResult<NmheModel::kInputs> result = solver_.solve_sqp_free(rti_);
   estimate_.qp_status = result.status;
   estimate_.step_norm = result.step_norm;
+  estimate_.qp_iterations = solver_.last_qp_solution().iterations;
   if (result.status != ocp::SolveStatus::kNonFiniteInput) {
     Covariance next_prior;
     window_covariance(solver_.last_qp(), nodes_, prior_covariance_, process_variance_, next_prior,

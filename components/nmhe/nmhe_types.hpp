@@ -88,6 +88,7 @@ struct Estimate {
   RejectionCounts rejected_total;
   ocp::SolveStatus qp_status = ocp::SolveStatus::kSuccess;
   double step_norm = 0.0;                   // max-norm of the last Gauss-Newton step
+  int qp_iterations = 0;                    // IPM iterations of the last update's QP
 };
 
 }  // namespace hitch::nmhe
