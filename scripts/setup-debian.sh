@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy gnuplot-nox
   gpsd gpsd-clients socat can-utils
-  libssl-dev valgrind python3-jsonschema
+  libssl-dev libexpat1-dev openssl valgrind python3-jsonschema
   slurm-wlm munge
 )
 

@@ -9,6 +9,7 @@
 
 #include "framework/dds/participant.hpp"
 #include "framework/dds/topics.hpp"
+#include "framework/dds/writer_identity.hpp"
 #include "framework/runtime/clock.hpp"
 
 namespace hitch::operator_io {
@@ -32,7 +33,8 @@ CommandOutcome send_operator_command(const dds::DdsSettings& settings, const Com
     outcome.text = "the dds section must publish operator.command and subscribe operator.events";
     return outcome;
   }
-  auto opened = dds::Participant::open(settings.domain_id, settings.partition);
+  // An operator is a person: the identity operator-<id> of the vehicle's security directory.
+  auto opened = dds::Participant::open(settings, "operator-" + request.operator_id);
   if (!opened.participant) {
     outcome.text = opened.error;
     return outcome;
@@ -41,7 +43,14 @@ CommandOutcome send_operator_command(const dds::DdsSettings& settings, const Com
   const dds_entity_t command_topic =
       participant.topic(dds::TopicType<hitch_msg_OperatorCommand>::descriptor(), command_port->topic, error);
   const dds_entity_t event_topic = participant.topic(dds::TopicType<hitch_msg_Event>::descriptor(), event_port->topic, error);
-  const dds_entity_t writer = command_topic < 0 ? -1 : participant.writer(command_topic, settings.profile(*command_port), error);
+  // With DDS Security the writer is also in the operator's own partition, which only this
+  // operator's permissions grant: the supervisors learn from it who wrote the command.
+  const dds_entity_t writer =
+      command_topic < 0 ? -1
+      : participant.subject().empty()
+          ? participant.writer(command_topic, settings.profile(*command_port), error)
+          : participant.writer(command_topic, settings.profile(*command_port),
+                               dds::operator_partition(settings.partition, request.operator_id), error);
   const dds_entity_t reader = event_topic < 0 ? -1 : participant.reader(event_topic, settings.profile(*event_port), error);
   if (writer < 0 || reader < 0) {
     outcome.text = error;

@@ -55,7 +55,7 @@ nlohmann::json status_json(const hitch_msg_SupervisorStatus& status) {
 }  // namespace
 
 bool MonitorView::open(const dds::DdsSettings& settings, std::string& error) {
-  auto opened = dds::Participant::open(settings.domain_id, settings.partition);
+  auto opened = dds::Participant::open(settings, "monitor");
   if (!opened.participant) {
     error = opened.error;
     return false;

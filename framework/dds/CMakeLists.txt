@@ -26,12 +26,14 @@ file(READ ${loopback_xml} HITCH_DDS_LOOPBACK_XML)
 set(HITCH_DDS_LOOPBACK_PATH ${loopback_xml})
 configure_file(loopback_config.hpp.in ${CMAKE_BINARY_DIR}/generated/framework/dds/loopback_config.hpp @ONLY)
 
+add_subdirectory(security)
+
 hitch_add_library(hitch_dds
-  SOURCES participant.cpp qos_profile.cpp dds_settings.cpp dds_bridge.cpp dds_port_components.cpp
-  DEPS hitch_dds_types hitch_runtime yaml-cpp Threads::Threads
+  SOURCES participant.cpp qos_profile.cpp dds_settings.cpp dds_bridge.cpp dds_port_components.cpp writer_identity.cpp security_refusals.cpp
+  DEPS hitch_dds_types hitch_dds_security hitch_runtime yaml-cpp Threads::Threads
   AGGREGATE)
 
 hitch_add_test(hitch_dds_test
-  SOURCES test/qos_profile_test.cpp test/dds_settings_test.cpp test/dds_bridge_test.cpp test/dds_port_components_test.cpp
+  SOURCES test/qos_profile_test.cpp test/dds_settings_test.cpp test/dds_bridge_test.cpp test/dds_port_components_test.cpp test/security_refusals_test.cpp
   DEPS hitch_dds hitch_test_support
   LABELS dds)

@@ -60,7 +60,7 @@ std::optional<DdsSettings> parse_dds_settings(const YAML::Node& node, std::strin
       error = "dds: must be a map";
       return std::nullopt;
     }
-    static const std::set<std::string> known = {"domain_id", "partition", "qos", "publish", "subscribe"};
+    static const std::set<std::string> known = {"domain_id", "partition", "security_dir", "qos", "publish", "subscribe"};
     for (const auto& entry : node) {
       if (known.count(entry.first.as<std::string>()) == 0) {
         error = "dds." + entry.first.as<std::string>() + ": unknown key";
@@ -77,6 +77,13 @@ std::optional<DdsSettings> parse_dds_settings(const YAML::Node& node, std::strin
       settings.domain_id = static_cast<std::uint32_t>(domain);
     }
     if (node["partition"]) settings.partition = node["partition"].as<std::string>();
+    if (node["security_dir"]) {
+      settings.security_dir = node["security_dir"].as<std::string>();
+      if (settings.security_dir.empty()) {
+        error = "dds.security_dir: must not be empty (leave the key out to run without DDS Security)";
+        return std::nullopt;
+      }
+    }
     if (node["qos"]) {
       if (!node["qos"].IsMap()) {
         error = "dds.qos: must be a map of profiles";

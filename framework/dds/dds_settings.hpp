@@ -5,6 +5,7 @@
 //   dds:
 //     domain_id: 0
 //     partition: hitch
+//     security_dir: /etc/hitch/security   # optional: DDS Security on (docs/security.md)
 //     qos:
 //       command: {reliability: reliable, depth: 1, deadline_s: 0.3, liveliness: automatic, lease_s: 0.3}
 //     publish:
@@ -32,6 +33,10 @@ struct PortBinding {
 struct DdsSettings {
   std::uint32_t domain_id = 0;
   std::string partition = "hitch";
+  // The vehicle's DDS Security directory (`hitch security init`); each process opens its
+  // participant with the identity of its role in it (DIR/graph, DIR/standby, DIR/operator-NAME).
+  // Empty: HITCH_DDS_SECURITY_DIR if set, otherwise no security.
+  std::string security_dir;
   std::map<std::string, QosProfile> qos;
   std::vector<PortBinding> publish;
   std::vector<PortBinding> subscribe;

@@ -49,7 +49,9 @@ struct Node {
   std::unique_ptr<dds::Participant> participant;
 };
 
-bool open_node(const char* file, Node& node) {
+// `role`: the identity this node takes when the deployment (or HITCH_DDS_SECURITY_DIR) names
+// a security directory: the process it stands in for.
+bool open_node(const char* file, Node& node, const char* role) {
   std::string error;
   auto settings = dds::load_dds_settings(file, error);
   if (!settings) {
@@ -57,7 +59,7 @@ bool open_node(const char* file, Node& node) {
     return false;
   }
   node.settings = *settings;
-  auto opened = dds::Participant::open(node.settings.domain_id, node.settings.partition);
+  auto opened = dds::Participant::open(node.settings, role);
   if (!opened.participant) {
     std::fprintf(stderr, "%s\n", opened.error.c_str());
     return false;
@@ -96,7 +98,7 @@ bool take_one(dds_entity_t waitset, dds_entity_t reader, T& out, dds_duration_t 
 
 int run_controller(const char* file, double silent_after_s) {
   Node node;
-  if (!open_node(file, node)) return 2;
+  if (!open_node(file, node, "graph")) return 2;
   const dds_entity_t writer = endpoint<hitch_msg_ControlCommand>(node, "controller.command", true);
   if (writer < 0) return 2;
   hitch_msg_ControlCommand command{};
@@ -115,7 +117,7 @@ int run_controller(const char* file, double silent_after_s) {
 
 int run_state_echo(const char* file, double seconds) {
   Node node;
-  if (!open_node(file, node)) return 2;
+  if (!open_node(file, node, "graph")) return 2;
   const dds_entity_t reader = endpoint<hitch_msg_VehicleState>(node, "echo.state_in", false);
   const dds_entity_t writer = endpoint<hitch_msg_VehicleState>(node, "echo.state_out", true);
   if (reader < 0 || writer < 0) return 2;
@@ -136,7 +138,7 @@ int run_state_echo(const char* file, double seconds) {
 // sample; its stamp_ns is the time the tractor plan was taken here (same machine clock).
 int run_plan_peer(const char* file, double seconds) {
   Node node;
-  if (!open_node(file, node)) return 2;
+  if (!open_node(file, node, "trailer")) return 2;
   const dds_entity_t reader = endpoint<hitch_msg_Plan>(node, "trailer.tractor_plan", false);
   const dds_entity_t writer = endpoint<hitch_msg_Plan>(node, "trailer.plan", true);
   if (reader < 0 || writer < 0) return 2;
@@ -196,7 +198,7 @@ int run_plan_latency(const char* self, const char* file, int samples, bool throu
   const pid_t peer = spawn_self(self, {"plan-peer", file, "120"});
   if (peer < 0) return 2;
   Node node;
-  if (!open_node(file, node)) return 2;
+  if (!open_node(file, node, "tractor")) return 2;
   const dds::PortBinding* out = node.settings.find_publish("tractor.plan");
   const dds_entity_t reader = endpoint<hitch_msg_Plan>(node, "tractor.trailer_plan", false);
   if (out == nullptr || reader < 0) return 2;

@@ -65,7 +65,7 @@ int run_graph(const RunOptions& options) {
     if (!hitch::operator_io::load_key_file(options.key_file, loaded, error)) return fail(error);
     key = std::move(loaded);
   }
-  auto opened = hitch::dds::Participant::open(deployment.dds.domain_id, deployment.dds.partition);
+  auto opened = hitch::dds::Participant::open(deployment.dds, "graph");
   if (!opened.participant) return fail(opened.error);
   hitch::dds::DdsBridge bridge(*opened.participant, std::chrono::milliseconds(20));
   auto context = vg::GraphContext::create(deployment, options.dbc, nullptr, &bridge, error);

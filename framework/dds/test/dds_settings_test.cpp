@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "framework/dds/participant.hpp"
+
 namespace hitch::dds {
 namespace {
 
@@ -31,6 +33,17 @@ TEST(DdsSettingsTest, ReadsDomainPartitionProfilesAndBindings) {
   ASSERT_NE(state, nullptr);
   EXPECT_EQ(settings->profile(*state).reliability, Reliability::best_effort);
   EXPECT_EQ(settings->find_publish("monitor.state"), nullptr);
+}
+
+TEST(DdsSettingsTest, SecurityDirNamesTheVehiclesIdentitiesAndEachRoleFindsItsOwn) {
+  std::string error;
+  const auto settings = parse_dds_settings(YAML::Load("{security_dir: /etc/hitch/security}"), error);
+  ASSERT_TRUE(settings) << error;
+  EXPECT_EQ(settings->security_dir, "/etc/hitch/security");
+  EXPECT_EQ(identity_directory(*settings, "graph"), "/etc/hitch/security/graph");
+  EXPECT_EQ(identity_directory(*settings, "operator-alice"), "/etc/hitch/security/operator-alice");
+  EXPECT_FALSE(parse_dds_settings(YAML::Load("{security_dir: ''}"), error));
+  EXPECT_EQ(error, "dds.security_dir: must not be empty (leave the key out to run without DDS Security)");
 }
 
 TEST(DdsSettingsTest, RejectsBindingToMissingProfile) {
