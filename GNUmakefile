@@ -25,7 +25,9 @@ test: build
 
 # The paper's scenario in the HIL with the cooperative, centralized and decentralized sets,
 # printed beside the paper's figures; summaries, traces and plots in out/demo/<controller>/.
-demo: build
+# Builds only what the demo runs (the demo_programs target: the hitch CLI), not the tests.
+demo: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target demo_programs
 	$(BUILD_DIR)/bin/hitch demo --out out/demo
 
 bench: build

@@ -6,3 +6,8 @@ target_link_libraries(hitch PRIVATE hitch_warnings hitch_all CLI11::CLI11 fmt::f
 # Every cmd_*.cpp registers itself through a file-local `registered` constant: one object per
 # file, also when the rest of the tree is a unity build (CI's sanitizer stage).
 set_target_properties(hitch PROPERTIES UNITY_BUILD OFF)
+
+# What `make demo` builds, and nothing else (no tests, fuzzers or benchmarks): the CLI, which
+# runs the HIL runs as child processes of itself and draws the plots in-process.
+add_custom_target(demo_programs)
+add_dependencies(demo_programs hitch)
