@@ -13,6 +13,7 @@ hitch_add_test(hil_pxi_lockstep_test
 
 hitch_add_test(hil_pxi_devices_test
   SOURCES test/nmea_sentence_writer_test.cpp test/gps_receiver_emulator_test.cpp test/can_nodes_test.cpp
+          test/receiver_date_test.cpp
   DEPS hitch_hil_pxi hitch_test_support)
 
 hitch_add_test(hil_pxi_realtime_test
@@ -22,3 +23,9 @@ hitch_add_test(hil_pxi_realtime_test
 hitch_add_test(hil_pxi_faults_test
   SOURCES test/pxi_faults_test.cpp
   DEPS hitch_hil_pxi hitch_test_support)
+
+# gpsd reads a HIL run's NMEA log with the scenario's start_utc as its date (gpsfake).
+add_test(NAME hil.gpsd_reads_hil_nmea_with_its_start_utc
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/gpsd_reads_hil_nmea.py $<TARGET_FILE:hitch>
+          ${CMAKE_CURRENT_BINARY_DIR}/gpsd_reads_hil_nmea)
+set_tests_properties(hil.gpsd_reads_hil_nmea_with_its_start_utc PROPERTIES TIMEOUT 240 SKIP_REGULAR_EXPRESSION "SKIP:")

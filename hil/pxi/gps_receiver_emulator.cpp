@@ -40,9 +40,10 @@ void GpsReceiverEmulator::measure(std::int64_t epoch_ns, double east_m, double n
   noise_state_[2] = a * noise_state_[2] + b * noise_.normal(2.0 * sigma);
 
   ReceiverEpoch e;
-  const double t_s = static_cast<double>(epoch_ns) * 1e-9;
-  e.utc_seconds_of_day = config_.utc_start_s + t_s;
-  e.date = config_.date;
+  // Date and time of day from one integer clock: a run across midnight changes the date.
+  const UtcInstant utc = utc_instant_of(config_.unix_time_at_zero_s, epoch_ns);
+  e.utc_seconds_of_day = utc.seconds_of_day;
+  e.date = utc.date;
   const gps::Enu measured{east_m + offset_east_m_ + noise_state_[0], north_m + offset_north_m_ + noise_state_[1],
                           config_.antenna_height_m + noise_state_[2]};
   const gps::Geodetic g = frame_.to_geodetic(measured);

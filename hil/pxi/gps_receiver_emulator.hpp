@@ -14,6 +14,7 @@
 #include "hil/plant/normal_sampler.hpp"
 #include "hil/pxi/byte_sink.hpp"
 #include "hil/pxi/nmea_sentence_writer.hpp"
+#include "hil/scenario/utc_time.hpp"
 
 namespace hitch::hil::pxi {
 
@@ -30,8 +31,7 @@ struct GpsReceiverConfig {
   double hdop = 0.7;
   double correction_age_s = 1.0;
   bool send_gst = true;
-  double utc_start_s = 10.0 * 3600.0;  // UTC time of day at simulated time zero
-  gps::UtcDate date{2014, 6, 12};
+  std::uint64_t unix_time_at_zero_s = kDefaultStartUtcUnixS;  // UTC at simulated time zero
   std::uint64_t seed = 1;
 };
 

@@ -69,12 +69,13 @@ std::unique_ptr<PxiHil> PxiHil::create(const can_bus::CanDatabase& database, con
       return nullptr;
     }
   }
-  const GpsReceiverConfig* gps_configs[2] = {&config.tractor_gps, &config.trailer_gps};
+  GpsReceiverConfig gps_configs[2] = {config.tractor_gps, config.trailer_gps};
+  for (GpsReceiverConfig& g : gps_configs) g.unix_time_at_zero_s = config.unix_time_at_zero_s;
   const char* log_names[2] = {"/gps_tractor.nmea", "/gps_trailer.nmea"};
   for (std::size_t i = 0; i < 2; ++i) {
     if (!hil->ptys_[i].open(error)) return nullptr;
     if (logs && !hil->nmea_logs_[i].open(config.out_dir + log_names[i], error)) return nullptr;
-    hil->receivers_[i] = std::make_unique<GpsReceiverEmulator>(*gps_configs[i], &hil->ptys_[i],
+    hil->receivers_[i] = std::make_unique<GpsReceiverEmulator>(gps_configs[i], &hil->ptys_[i],
                                                                logs ? &hil->nmea_logs_[i] : nullptr);
   }
   if (auto e = hil->actuators_.configure(database, {t[kTractorSteer], t[kTrailerSteer], t[kSpeedValve]}); !e.empty()) {

@@ -35,7 +35,9 @@ struct PxiHilConfig {
   GpsReceiverConfig tractor_gps{};
   GpsReceiverConfig trailer_gps{};
   SensorNodesConfig sensors{};
-  std::uint64_t unix_time_at_zero_s = 1402567200;  // 2014-06-12 10:00:00 UTC, the receivers' UTC start
+  // The UTC second simulated time 0 stands for: can.log's timestamps and both receivers' date
+  // and time (it overrides their own unix_time_at_zero_s).
+  std::uint64_t unix_time_at_zero_s = kDefaultStartUtcUnixS;
   std::uint64_t seed = 1;
 };
 

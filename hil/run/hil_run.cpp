@@ -158,6 +158,7 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   TractorTrailerPlant plant(plant_config, pose.x_t_m, pose.y_t_m, pose.theta_rad);
   auto pxi_config = pxi::pxi_config_from(
       plant_config, options.realtime ? pxi::PxiTransport::kRealTime : pxi::PxiTransport::kLockstep, options.out_dir);
+  pxi_config.unix_time_at_zero_s = scenario.start_utc_unix_s;
   // Declared before the devices, so that it runs after they close, on every way out.
   RunEndCleanup cleanup(options.out_dir);
   if (options.realtime) {

@@ -5,6 +5,6 @@ file(READ ${scenario_schema} HITCH_SCENARIO_SCHEMA_JSON)
 configure_file(scenario_schema.hpp.in ${CMAKE_BINARY_DIR}/generated/hil/scenario/scenario_schema.hpp @ONLY)
 
 hitch_add_library(hitch_hil_scenario
-  SOURCES scenario.cpp fault_spec.cpp fault_reader.cpp
+  SOURCES scenario.cpp fault_spec.cpp fault_reader.cpp utc_time.cpp
   DEPS hitch_config hitch_reference hitch_supervisor yaml-cpp
   AGGREGATE)

@@ -47,6 +47,14 @@ class ScenarioReader {
     s.name = root_["name"].as<std::string>();
     s.seed = static_cast<std::uint64_t>(root_["seed"].IsDefined() ? root_["seed"].as<long long>() : 1);
     s.speed_mps = number_or(root_, "speed_mps", 1.0);
+    if (const YAML::Node start = root_["start_utc"]; start.IsDefined()) {
+      const auto parsed = parse_start_utc(start.as<std::string>());
+      if (parsed) {
+        s.start_utc_unix_s = *parsed;
+      } else {
+        fail(start, "start_utc", "must be a UTC time YYYY-MM-DDTHH:MM:SSZ, a real day in 1980 ... 2079");
+      }
+    }
     s.duration_s = optional_number(root_, "duration_s");
     s.settle_s = number_or(root_, "settle_s", 5.0);
     read_path(s);

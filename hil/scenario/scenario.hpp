@@ -13,6 +13,7 @@
 #include "components/reference/path.hpp"
 #include "components/reference/tracking_reference.hpp"
 #include "hil/scenario/fault_spec.hpp"
+#include "hil/scenario/utc_time.hpp"
 
 namespace hitch::hil {
 
@@ -56,6 +57,9 @@ struct Scenario {
   std::string name;
   std::string file;  // where it was loaded from
   std::uint64_t seed = 1;
+  // start_utc: the UTC instant simulated time 0 stands for (receivers' date and time, can.log's
+  // timestamps). A fixed default keeps runs deterministic.
+  std::uint64_t start_utc_unix_s = kDefaultStartUtcUnixS;
   double speed_mps = 1.0;
   std::optional<double> duration_s;  // absent: until the path's end is reached, plus 5 s
   double settle_s = 5.0;

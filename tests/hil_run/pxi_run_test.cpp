@@ -79,8 +79,8 @@ TEST(PxiRunTest, WritesTheCanLogAndBothReceiversStreams) {
   const auto summary = run(s, scratch_root() / "outputs", {});
   ASSERT_TRUE(summary["completed"].get<bool>());
   const std::string can = bytes_of(scratch_root() / "outputs" / "can.log");
-  // candump -L: "(seconds.micros) interface id#data"; the receivers' UTC start is 2014-06-12 10:00.
-  EXPECT_EQ(can.rfind("(1402567200.", 0), 0u) << can.substr(0, 80);
+  // candump -L: "(seconds.micros) interface id#data"; the default start_utc is 2024-06-12 10:00:00Z.
+  EXPECT_EQ(can.rfind("(1718186400.", 0), 0u) << can.substr(0, 80);
   EXPECT_NE(can.find(" 100#"), std::string::npos);  // TractorSteerCmd, sent by the vehicle loop
   EXPECT_NE(can.find(" 120#"), std::string::npos);  // HitchAngle, sent by the HIL's sensor node
   for (const char* nmea : {"gps_tractor.nmea", "gps_trailer.nmea"}) {
