@@ -36,10 +36,11 @@ dds:
     - {port: monitor.health, topic: hitch_health_report, qos: telemetry}
     - {port: monitor.events, topic: hitch_event, qos: stream}
 
-# The supervisor process's own CAN access: the HIL's userspace broker bus here; on the
-# vehicle {transport: socketcan, interface: can0}.
+# The supervisor process's own CAN access: the HIL's userspace broker bus here (can.sock in
+# the HIL's out directory: `hitch supervisor --io-base OUT`, as `hitch run --io-base OUT`); on
+# the vehicle {transport: socketcan, interface: can0}.
 supervisor:
-  can: {transport: userspace, socket: /tmp/hitch-hil-can.sock, node: supervisor}
+  can: {transport: userspace, socket: can.sock, node: supervisor}
   dbc: schemas/hitch.dbc
   key_file: /etc/hitch/operator.key
   log: out/supervisor.log

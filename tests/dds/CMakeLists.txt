@@ -38,3 +38,11 @@ add_test(NAME dds.plan_exchange_secure
           ${CMAKE_SOURCE_DIR}/framework/dds/hitch-dds.yaml)
 set_tests_properties(dds.plan_exchange_secure PROPERTIES
   TIMEOUT 90 LABELS dds PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:")
+
+# SIGINT/SIGTERM, once and twice, to hitch supervisor, hitch monitor and hitch distributed
+# trailer: exit 130/143, files whole.
+add_test(NAME dds.cli_long_running_commands_exit_cleanly_on_signals
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/signals_end_to_end.sh $<TARGET_FILE:hitch> $<TARGET_FILE:hitch_dds_node>
+          ${CMAKE_SOURCE_DIR}/schemas/hitch.dbc)
+set_tests_properties(dds.cli_long_running_commands_exit_cleanly_on_signals PROPERTIES
+  TIMEOUT 120 LABELS dds PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:")

@@ -20,13 +20,11 @@
 #include "components/distributed/trailer_process.hpp"
 #include "components/reference/paper_path.hpp"
 #include "tools/hitch/command_registry.hpp"
+#include "tools/hitch/stop_signals.hpp"
 
 namespace {
 
 namespace dist = hitch::distributed;
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
 
 struct LinkArguments {
   std::string dds;
@@ -78,13 +76,12 @@ int run_trailer(const TrailerArguments& trailer_args) {
     fmt::print(stderr, "hitch distributed trailer: {}\n", error);
     return 2;
   }
-  signal(SIGTERM, on_signal);
-  signal(SIGINT, on_signal);
+  hitch::cli::install_stop_signals();
   dist::TrailerProcessOptions options;
   options.link = *settings;
   options.poll_ns = static_cast<std::int64_t>(trailer_args.poll_us * 1e3);
   options.fifo_priority = trailer_args.fifo_priority;
-  const auto result = dist::run_trailer_process(options, g_stop);
+  const auto result = dist::run_trailer_process(options, hitch::cli::stop_requested());
   for (const auto& warning : result.warnings) fmt::print(stderr, "hitch distributed trailer: {}\n", warning);
   if (!result.error.empty()) {
     fmt::print(stderr, "hitch distributed trailer: {}\n", result.error);
@@ -92,7 +89,8 @@ int run_trailer(const TrailerArguments& trailer_args) {
   }
   fmt::print("hitch distributed trailer: answered {}, refused {}, superseded {}, queue full {}\n", result.answered,
              result.refused, result.skipped, result.queue_full);
-  return 0;
+  std::fflush(stdout);
+  return hitch::cli::exit_code_after_signals(0);
 }
 
 nlohmann::json to_json(const hitch::demo::TimingSummary& t) {

@@ -3,20 +3,16 @@
 // one snapshot as JSON and exits: 0 when anything was received, 1 when nothing was.
 #include <fmt/core.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "components/operator/monitor_snapshot.hpp"
 #include "tools/hitch/command_registry.hpp"
+#include "tools/hitch/stop_signals.hpp"
 
 namespace {
-
-std::atomic<bool> g_monitor_stop{false};
-void on_monitor_signal(int) { g_monitor_stop.store(true); }
 
 struct MonitorOptions {
   std::string config = "framework/dds/hitch-dds.yaml";
@@ -53,9 +49,8 @@ int run_monitor(const MonitorOptions& options) {
     if (!view.has_any()) fmt::print(stderr, "hitch monitor: nothing received within {} s\n", options.wait_s);
     return view.has_any() ? 0 : 1;
   }
-  std::signal(SIGINT, on_monitor_signal);
-  std::signal(SIGTERM, on_monitor_signal);
-  while (!g_monitor_stop.load()) {
+  hitch::cli::install_stop_signals();
+  while (!hitch::cli::stop_requested().load()) {
     view.poll();
     if (options.json) {
       fmt::print("{}\n", view.snapshot().dump());
@@ -63,9 +58,14 @@ int run_monitor(const MonitorOptions& options) {
       fmt::print("{}", view.render_text(true));
     }
     std::fflush(stdout);
-    std::this_thread::sleep_for(period);
+    // In slices, so a signal ends the view within 50 ms whatever the refresh period.
+    const auto next = std::chrono::steady_clock::now() + period;
+    while (!hitch::cli::stop_requested().load() && std::chrono::steady_clock::now() < next) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   }
-  return 0;
+  std::fflush(stdout);
+  return hitch::cli::exit_code_after_signals(0);
 }
 
 const bool registered = hitch::cli::register_command(

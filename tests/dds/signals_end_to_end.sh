@@ -1,0 +1,81 @@
+#!/bin/sh
+# SIGINT and SIGTERM sent to the long-running processes of the bench, as a terminal or a
+# service manager sends them: hitch supervisor, hitch monitor (live view), hitch distributed
+# trailer. Each stops its loop, closes what it writes and exits 128 + the signal (130, 143);
+# a second signal while it winds down changes nothing. And hitch supervisor --io-base finds the
+# HIL's CAN socket in the HIL's out directory.
+# Usage: signals_end_to_end.sh HITCH HITCH_DDS_NODE DBC
+set -u
+hitch=$1 node=$2 dbc=$3
+dir=$(mktemp -d /tmp/hitch-signals-XXXXXX)
+domain=$(( 1 + ($$ + 97) % 200 ))
+broker=""
+fail() { echo "FAIL: $*"; [ -n "$broker" ] && kill "$broker" 2>/dev/null; rm -rf "$dir"; exit 1; }
+cat > "$dir/deployment.yaml" <<YAML
+dds:
+  domain_id: $domain
+  partition: signals-$$
+  qos:
+    controller: {reliability: reliable, depth: 1, deadline_s: 0.25, liveliness: automatic, lease_s: 0.3}
+    status: {reliability: reliable, depth: 1, durability: transient_local}
+    stream: {reliability: reliable, history: keep_all}
+  publish:
+    - {port: supervisor.status, topic: hitch_supervisor_status, qos: status}
+    - {port: supervisor.events, topic: hitch_event, qos: stream}
+  subscribe:
+    - {port: supervisor.controller_command, topic: hitch_control_command, qos: controller}
+    - {port: supervisor.operator_command, topic: hitch_operator_command, qos: stream}
+    - {port: monitor.status, topic: hitch_supervisor_status, qos: status}
+    - {port: monitor.events, topic: hitch_event, qos: stream}
+supervisor:
+  can: {transport: userspace, socket: $dir/can.sock, node: supervisor}
+  dbc: $dbc
+  key_file: $dir/operator.key
+  log: $dir/supervisor.log
+YAML
+"$hitch" command keygen --key "$dir/operator.key" >/dev/null || fail "keygen"
+"$node" can-broker "$dir/can.sock" 60 & broker=$!
+sleep 0.3
+
+# run_and_signal NAME WANT "SIGNALS" COMMAND...: runs COMMAND in the background,
+# waits until it is up, sends the signals, checks the exit code.
+run_and_signal() {
+  name=$1 want=$2 signals=$3; shift 3
+  "$@" > "$dir/$name.out" 2> "$dir/$name.err" & pid=$!
+  sleep 1.5
+  kill -0 $pid 2>/dev/null || fail "$name exited before the signal: $(cat "$dir/$name.err")"
+  # Back to back: the later ones arrive while the first is being handled or the process winds down.
+  for s in $signals; do kill -s "$s" $pid 2>/dev/null; done
+  i=0
+  while kill -0 $pid 2>/dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+  kill -0 $pid 2>/dev/null && { kill -9 $pid; fail "$name still running 10 s after $signals"; }
+  wait $pid; rc=$?
+  [ $rc -eq "$want" ] || fail "$name after $signals: exit $rc, want $want: $(cat "$dir/$name.err")"
+  echo "$name after $signals: exit $rc"
+}
+
+run_and_signal supervisor_int 130 INT "$hitch" supervisor --config "$dir/deployment.yaml"
+# Its log is whole: every line one JSON object, the last one ended.
+[ -s "$dir/supervisor.log" ] || fail "supervisor wrote no log"
+[ "$(tail -c 1 "$dir/supervisor.log" | od -An -c | tr -d ' ')" = '\n' ] || fail "supervisor log ends mid-line"
+/usr/bin/python3 -c 'import json,sys; [json.loads(l) for l in open(sys.argv[1])]' "$dir/supervisor.log" \
+  || fail "supervisor log is not whole JSON lines"
+run_and_signal supervisor_term_twice 143 "TERM TERM" "$hitch" supervisor --config "$dir/deployment.yaml"
+run_and_signal supervisor_int_thrice 130 "INT INT INT" "$hitch" supervisor --config "$dir/deployment.yaml"
+# A relative CAN socket is the HIL's with --io-base (as hitch run --io-base): from another
+# working directory the supervisor still finds $dir/can.sock, so it is up when signalled.
+sed 's|socket: .*/can.sock|socket: can.sock|' "$dir/deployment.yaml" > "$dir/relative.yaml"
+grep -q "socket: can.sock," "$dir/relative.yaml" || fail "relative.yaml"
+(cd / && run_and_signal supervisor_io_base 143 TERM "$hitch" supervisor --config "$dir/relative.yaml" --io-base "$dir") || exit 1
+
+run_and_signal monitor_term 143 TERM "$hitch" monitor --json --period-s 5 --config "$dir/deployment.yaml"
+run_and_signal monitor_int_twice 130 "INT INT" "$hitch" monitor --period-s 0.2 --config "$dir/deployment.yaml"
+
+run_and_signal trailer_int 130 INT "$hitch" distributed trailer --domain "$domain" --partition "trailer-$$"
+grep -q "hitch distributed trailer: answered 0" "$dir/trailer_int.out" || fail "trailer printed no summary: $(cat "$dir/trailer_int.out")"
+run_and_signal trailer_term_twice 143 "TERM TERM" "$hitch" distributed trailer --domain "$domain" --partition "trailer-$$"
+
+kill $broker 2>/dev/null
+wait $broker 2>/dev/null
+rm -rf "$dir"
+echo "PASS"
