@@ -38,8 +38,11 @@ constexpr std::array<FaultInfo, kFaultCount> kFaults{{
     {"can_message_lost", "can_monitor", "can_loss"},
     {"can_corrupt", "can_monitor", "can_corrupt"},
     {"actuator_holding", "actuator_monitor", ""},
+    {"can_error_passive", "can_monitor", ""},
+    {"can_send_refused", "can_monitor", ""},
+    {"can_link_down", "can_monitor", ""},
 }};
-static_assert(index_of(Fault::kActuatorHolding) + 1 == kFaultCount);
+static_assert(index_of(Fault::kCanLinkDown) + 1 == kFaultCount);
 
 constexpr std::array<const char*, kFaultActionCount> kActions{
     "report", "decentralized", "escalate", "safe_stop", "stop"};

@@ -32,8 +32,11 @@ enum class Fault : std::uint8_t {
   kCanMessageLost,       // a needed CAN message is older than its maximum age
   kCanCorrupt,           // counter or checksum failures of a needed message in a window
   kActuatorHolding,      // an actuator's ECU holds and brakes (it got no command for 200 ms)
+  kCanErrorPassive,      // the CAN controller is error-passive
+  kCanSendRefused,       // command sends refused in a row: the actuators get nothing
+  kCanLinkDown,          // the CAN interface is down or gone
 };
-inline constexpr int kFaultCount = 24;
+inline constexpr int kFaultCount = 27;
 
 using FaultSet = std::bitset<kFaultCount>;
 

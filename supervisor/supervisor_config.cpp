@@ -62,6 +62,9 @@ std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() 
   set(Fault::kCanMessageLost, FaultAction::kSafeStop, false);
   set(Fault::kCanCorrupt, FaultAction::kReport, false);
   set(Fault::kActuatorHolding, FaultAction::kSafeStop, false);
+  set(Fault::kCanErrorPassive, FaultAction::kReport, false);
+  set(Fault::kCanSendRefused, FaultAction::kSafeStop, false);
+  set(Fault::kCanLinkDown, FaultAction::kSafeStop, false);
   return p;
 }
 
@@ -139,6 +142,7 @@ std::string SupervisorConfig::validate() const {
     return "can.corrupt_failures must be in [1, " + std::to_string(kMaxCorruptFailures) + "]";
   }
   if (!positive(can.corrupt_window_s)) return "can.corrupt_window_s must be > 0";
+  if (can.refused_send_streak < 1) return "can.refused_send_streak must be >= 1";
   for (const CanMessageConfig& m : can.messages) {
     if (m.name.empty()) return "can.messages: every message needs a name";
     if (!positive(m.max_age_s)) return "can.messages." + m.name + ".max_age_s must be > 0";

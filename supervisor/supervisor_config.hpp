@@ -131,6 +131,9 @@ struct CanMonitorConfig {
   bool required = false;          // a CAN input must be present (vehicle and HIL: true)
   int corrupt_failures = 3;       // counter + checksum failures within the window
   double corrupt_window_s = 1.0;
+  // Refused command sends in a row that raise can_send_refused: 10 is 50 ms of the three 20 ms
+  // commands, well inside the actuators' 200 ms command timeout.
+  int refused_send_streak = 10;
   std::vector<CanMessageConfig> messages;  // index i is CanInput::messages[i]
 };
 

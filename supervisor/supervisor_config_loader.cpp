@@ -120,6 +120,7 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "required", c.can.required);
     read(n, "corrupt_failures", c.can.corrupt_failures);
     read(n, "corrupt_window_s", c.can.corrupt_window_s);
+    read(n, "refused_send_streak", c.can.refused_send_streak);
     if (const YAML::Node list = n["messages"]) {
       c.can.messages.clear();
       for (const YAML::Node& item : list) {

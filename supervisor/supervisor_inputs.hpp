@@ -118,6 +118,9 @@ struct ActuatorNodeInput {
 struct CanInput {
   bool present = false;  // the CAN driver reports at all
   bool bus_off = false;
+  bool error_passive = false;          // the controller is error-passive (e.g. no ACK: cut cable)
+  bool link_down = false;              // the interface is down or gone (not a bus state)
+  std::uint32_t refused_send_streak = 0;  // command sends refused in a row
   std::array<CanMessageInput, kMaxCanMessages> messages{};  // in config.can.messages order
 };
 

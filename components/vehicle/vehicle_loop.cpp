@@ -333,6 +333,9 @@ void VehicleLoop::fill_inputs(std::int64_t now_ns) noexcept {
   const auto& receivers = sensors_.receivers();
   in.can.present = true;
   in.can.bus_off = sensors_.bus_state() == can::CanBusState::kBusOff;
+  in.can.error_passive = sensors_.bus_state() == can::CanBusState::kErrorPassive;
+  in.can.link_down = !sensors_.link_status().link_up;
+  in.can.refused_send_streak = actuators_.refused_send_streak();
   for (std::size_t s = 0; s < vehicle_io::kMeasuredSignalCount; ++s) {
     const auto* r = receivers.find(can_ids_[s]);
     auto& message = in.can.messages[s];

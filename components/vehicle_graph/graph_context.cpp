@@ -42,7 +42,9 @@ std::unique_ptr<GraphContext> GraphContext::create(const GraphDeployment& deploy
     return nullptr;
   }
   if (transport == nullptr) {
-    g->owned_transport_ = vehicle_io::open_can_transport(deployment.io.can, error);
+    // The kernel filters on what the controller reads: the other nodes' messages.
+    g->owned_transport_ =
+        vehicle_io::open_can_transport(deployment.io.can, vehicle_io::ids_received_by(g->database_, "HITCH_CTRL"), error);
     if (!g->owned_transport_) return nullptr;
     transport = g->owned_transport_.get();
   }

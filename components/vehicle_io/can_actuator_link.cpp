@@ -33,10 +33,19 @@ void CanActuatorLink::step(std::int64_t now_ns, const ActuatorCommands& commands
   valve_.set(valve_opening_, commands.valve_percent);
   valve_.set(valve_enable_, enable);
   heartbeat_.set(node_state_, static_cast<double>(state));
-  tractor_.send_if_due(*transport_, now_ns);
-  trailer_.send_if_due(*transport_, now_ns);
-  valve_.send_if_due(*transport_, now_ns);
-  heartbeat_.send_if_due(*transport_, now_ns);
+  send_due(tractor_, now_ns);
+  send_due(trailer_, now_ns);
+  send_due(valve_, now_ns);
+  send_due(heartbeat_, now_ns);
+}
+
+void CanActuatorLink::send_due(CyclicFrameSender& sender, std::int64_t now_ns) noexcept {
+  const std::uint64_t refused = sender.counts().send_refused;
+  if (sender.send_if_due(*transport_, now_ns)) {
+    refused_streak_ = 0;
+  } else if (sender.counts().send_refused != refused && refused_streak_ < UINT32_MAX) {
+    ++refused_streak_;
+  }
 }
 
 }  // namespace hitch::vehicle_io

@@ -25,7 +25,7 @@ class CanActuatorLink {
  public:
   // database must outlive the link. Empty on success, else why.
   std::string configure(const can_bus::CanDatabase& database, can::CanTransport& transport,
-                        std::int64_t first_due_ns = 0);
+                        std::int64_t first_due_ns = CyclicFrameSender::kAtFirstTick);
 
   // Sends the commands whose cycle is due at now_ns (call at least every 10 ms).
   void step(std::int64_t now_ns, const ActuatorCommands& commands, ControllerNodeState state) noexcept;
@@ -34,6 +34,8 @@ class CanActuatorLink {
   const CyclicFrameSender& trailer() const noexcept { return trailer_; }
   const CyclicFrameSender& valve() const noexcept { return valve_; }
   const CyclicFrameSender& heartbeat() const noexcept { return heartbeat_; }
+  // Sends the transport refused in a row, over all four messages; 0 after one goes out.
+  std::uint32_t refused_send_streak() const noexcept { return refused_streak_; }
 
  private:
   can::CanTransport* transport_ = nullptr;
@@ -42,6 +44,9 @@ class CanActuatorLink {
   int trailer_angle_ = -1, trailer_enable_ = -1;
   int valve_opening_ = -1, valve_enable_ = -1;
   int node_state_ = -1;
+  std::uint32_t refused_streak_ = 0;
+
+  void send_due(CyclicFrameSender& sender, std::int64_t now_ns) noexcept;
 };
 
 }  // namespace hitch::vehicle_io

@@ -54,16 +54,26 @@ std::string CanSensorLink::configure(const can_bus::CanDatabase& database, can::
 void CanSensorLink::poll(std::int64_t now_ns) noexcept {
   if (transport_ == nullptr) return;
   can::CanReceived received;
+  const bool stamps_monotonic = transport_->timestamps_are_monotonic();
   std::size_t n = 0;
   for (; n < max_frames_per_poll_; ++n) {
     const can::CanIoStatus status = transport_->receive(received);
     if (status == can::CanIoStatus::kWouldBlock) break;
     if (status == can::CanIoStatus::kOk) {
       ++counts_.frames;
-      if (!receivers_.on_frame(received.frame, now_ns).accepted()) ++counts_.rejected_frames;
+      // A stamp after now is a frame that arrived during this poll: it is now's.
+      const bool stamped = stamps_monotonic && received.timestamp_ns > 0 && received.timestamp_ns <= now_ns;
+      if (!receivers_.on_frame(received.frame, stamped ? received.timestamp_ns : now_ns).accepted()) {
+        ++counts_.rejected_frames;
+      }
     } else if (status == can::CanIoStatus::kBusError) {
       ++counts_.bus_errors;
       if (received.error.bus_off) ++counts_.bus_off_events;
+      if (received.error.error_passive) ++counts_.error_passive_events;
+      if (received.error.rx_overflow) ++counts_.rx_overflows;
+    } else if (status == can::CanIoStatus::kLinkDown) {
+      ++counts_.link_down_polls;
+      break;
     } else {
       ++counts_.receive_failures;
       break;

@@ -4,7 +4,10 @@
 // CanReceiverSet (DLC, CRC, alive counter, range, age against the DBC's HitchTimeoutMs), and
 // the four measured signals of the paper come out with their validity, age and fault count:
 // delta_t (TractorSteerFb), delta_i (TrailerSteerFb), beta (HitchAngle), v (WheelEncoders).
-// Bus errors and bus-off are tracked from the error frames. No allocation after configure().
+// Bus errors, error-passive and bus-off are tracked from the error frames, the link's own
+// state (down, refused sends, receive-queue drops) from the transport. A frame is aged from
+// its receive stamp when the transport stamps on CLOCK_MONOTONIC (SocketCAN), so time spent
+// in the kernel's queue counts; otherwise from the poll's now. No allocation after configure().
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -34,6 +37,9 @@ struct CanLinkCounts {
   std::uint64_t rejected_frames = 0;  // failed a check (also counted per message)
   std::uint64_t bus_errors = 0;       // error frames received
   std::uint64_t bus_off_events = 0;
+  std::uint64_t error_passive_events = 0;  // error frames that put the controller in passive
+  std::uint64_t rx_overflows = 0;          // rx-overflow reports (frames lost before hitch)
+  std::uint64_t link_down_polls = 0;       // polls that found the interface down or gone
   std::uint64_t receive_failures = 0; // closed or I/O error
   std::uint64_t poll_budget_hits = 0; // a poll stopped at max_frames_per_poll
 };
@@ -49,6 +55,7 @@ class CanSensorLink {
 
   CanMeasurement measurement(MeasuredSignal signal, std::int64_t now_ns) const noexcept;
   can::CanBusState bus_state() const noexcept { return transport_->bus_state(); }
+  can::CanLinkStatus link_status() const noexcept { return transport_->link_status(); }
   const CanLinkCounts& counts() const noexcept { return counts_; }
   const can_bus::CanReceiverSet& receivers() const noexcept { return receivers_; }
 

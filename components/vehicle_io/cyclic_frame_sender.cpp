@@ -31,15 +31,22 @@ void CyclicFrameSender::set(int signal_index, double physical) noexcept {
   values_[static_cast<std::size_t>(signal_index)] = physical;
 }
 
+void CyclicFrameSender::advance_schedule(std::int64_t now_ns) noexcept {
+  if (next_due_ns_ == kAtFirstTick) next_due_ns_ = now_ns;
+  if (next_due_ns_ > now_ns) return;
+  // The next slot on the grid after now, however many were missed.
+  next_due_ns_ += ((now_ns - next_due_ns_) / period_ns_ + 1) * period_ns_;
+}
+
 bool CyclicFrameSender::send_if_due(can::CanTransport& transport, std::int64_t now_ns) noexcept {
   if (!due(now_ns)) return false;
-  while (next_due_ns_ <= now_ns) next_due_ns_ += period_ns_;
+  advance_schedule(now_ns);
   return send(transport);
 }
 
 bool CyclicFrameSender::skip_if_due(std::int64_t now_ns) noexcept {
   if (!due(now_ns)) return false;
-  while (next_due_ns_ <= now_ns) next_due_ns_ += period_ns_;
+  advance_schedule(now_ns);
   return true;
 }
 

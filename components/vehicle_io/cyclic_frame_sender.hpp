@@ -3,7 +3,10 @@
 // counter (+1 mod 16 per frame sent), the cycle time from the DBC's GenMsgCycleTime, and the
 // CRC the codec computes. Values outside the DBC range are clamped (and counted), as a sensor
 // or a command saturates; a non-finite value is not sent at all (and counted). Shared by the
-// vehicle's actuator link and the HIL's emulated nodes. No allocation after configure().
+// vehicle's actuator link and the HIL's emulated nodes. The first frame is due at the first
+// tick unless configure() names a time: on CLOCK_MONOTONIC "0" is the boot, and a late tick
+// skips the missed cycles in one step rather than one per period. No allocation after
+// configure().
 #include <array>
 #include <cstdint>
 #include <string>
@@ -27,15 +30,17 @@ class CyclicFrameSender {
  public:
   static constexpr std::size_t kMaxSignals = 8;
 
+  static constexpr std::int64_t kAtFirstTick = INT64_MIN;
+
   // Empty on success, else why (unknown message, no cycle time, too many signals).
   std::string configure(const can_bus::CanDatabase& database, std::string_view message_name,
-                        std::int64_t first_due_ns = 0);
+                        std::int64_t first_due_ns = kAtFirstTick);
 
   // Index of a signal of this message (for set()); -1 if it has none of that name.
   int signal(std::string_view name) const noexcept;
   void set(int signal_index, double physical) noexcept;
 
-  bool due(std::int64_t now_ns) const noexcept { return now_ns >= next_due_ns_; }
+  bool due(std::int64_t now_ns) const noexcept { return next_due_ns_ == kAtFirstTick || now_ns >= next_due_ns_; }
   // Sends if due (and schedules the next on the cycle grid); true if a frame went out.
   bool send_if_due(can::CanTransport& transport, std::int64_t now_ns) noexcept;
   // A silent cycle: advances the schedule as if sent, sends nothing; true if one was due.
@@ -47,8 +52,12 @@ class CyclicFrameSender {
   std::int64_t period_ns() const noexcept { return period_ns_; }
   const CyclicSendCounts& counts() const noexcept { return counts_; }
   std::uint8_t next_counter() const noexcept { return counter_; }
+  // kAtFirstTick until the first tick.
+  std::int64_t next_due_ns() const noexcept { return next_due_ns_; }
 
  private:
+  void advance_schedule(std::int64_t now_ns) noexcept;
+
   const can_bus::MessageDef* message_ = nullptr;
   std::array<double, kMaxSignals> values_{};
   std::int64_t period_ns_ = 0;

@@ -104,9 +104,22 @@ bool parse_vehicle_io_settings(const YAML::Node& io, VehicleIoSettings& out, std
   return true;
 }
 
+std::vector<std::uint32_t> ids_received_by(const can_bus::CanDatabase& database, std::string_view node) {
+  std::vector<std::uint32_t> ids;
+  for (const auto& message : database.messages) {
+    if (message.sender != node) ids.push_back(message.id);
+  }
+  return ids;
+}
+
 std::unique_ptr<can::CanTransport> open_can_transport(const CanBackendSettings& settings, std::string& error) {
+  return open_can_transport(settings, {}, error);
+}
+
+std::unique_ptr<can::CanTransport> open_can_transport(const CanBackendSettings& settings,
+                                                      const std::vector<std::uint32_t>& receive_ids, std::string& error) {
   if (settings.backend == CanBackend::kSocketCan) {
-    auto opened = can::SocketCanTransport::open(can::SocketCanConfig{settings.interface_name, {}, true});
+    auto opened = can::SocketCanTransport::open(can::SocketCanConfig{settings.interface_name, receive_ids, true});
     if (!opened.transport) error = "SocketCAN " + settings.interface_name + ": " + opened.error;
     return std::move(opened.transport);
   }

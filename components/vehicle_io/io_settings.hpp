@@ -20,6 +20,10 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
+
+#include "components/can_bus/can_database.hpp"
 
 #include "components/vehicle_io/gps_link.hpp"
 #include "framework/can/can_transport.hpp"
@@ -43,7 +47,13 @@ struct VehicleIoSettings {
 // Reads the `io` mapping; false with "io.<key>: what is wrong" (and the line) on an error.
 bool parse_vehicle_io_settings(const YAML::Node& io, VehicleIoSettings& out, std::string& error);
 
-// Opens the configured backend; null with the reason on failure.
+// The 11-bit ids `node` receives: every message of the database that another node sends.
+std::vector<std::uint32_t> ids_received_by(const can_bus::CanDatabase& database, std::string_view node);
+
+// Opens the configured backend; null with the reason on failure. SocketCAN gets kernel filters
+// for receive_ids (empty: every id), so frames nobody reads never fill the receive queue.
+std::unique_ptr<can::CanTransport> open_can_transport(const CanBackendSettings& settings,
+                                                      const std::vector<std::uint32_t>& receive_ids, std::string& error);
 std::unique_ptr<can::CanTransport> open_can_transport(const CanBackendSettings& settings, std::string& error);
 
 }  // namespace hitch::vehicle_io

@@ -1,6 +1,6 @@
 #include "framework/can/can_error_frame.hpp"
 
-#include <linux/can/error.h>
+#include "framework/can/can_frame_compat.hpp"
 
 namespace hitch::can {
 
@@ -52,7 +52,7 @@ namespace {
 can_frame error_frame(canid_t classes) noexcept {
   can_frame frame{};
   frame.can_id = CAN_ERR_FLAG | classes;
-  frame.len = CAN_ERR_DLC;
+  set_frame_length(frame, CAN_ERR_DLC);
   return frame;
 }
 }  // namespace
@@ -68,9 +68,11 @@ can_frame make_rx_overflow_error_frame() noexcept {
 CanBusState next_bus_state(CanBusState current, const CanErrorReport& report) noexcept {
   if (report.bus_off) return CanBusState::kBusOff;
   if (report.restarted || report.back_to_error_active) return CanBusState::kErrorActive;
+  // The kernel's can_change_state() puts the new state of the worse of tx and rx in data[1]:
+  // the bits are the state now, not a rise, so passive -> warning is a real drop.
   if (report.error_passive) return CanBusState::kErrorPassive;
-  if (report.error_warning && current == CanBusState::kErrorActive) return CanBusState::kErrorWarning;
-  return current;
+  if (report.error_warning) return CanBusState::kErrorWarning;
+  return current;  // an overflow-only controller frame, a protocol error...: no state news
 }
 
 }  // namespace hitch::can

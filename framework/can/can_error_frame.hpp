@@ -47,7 +47,8 @@ can_frame make_restarted_error_frame() noexcept;
 can_frame make_rx_overflow_error_frame() noexcept;
 
 // The bus state after a report, starting from `current`: bus-off wins; a restart or
-// "back to error active" clears; otherwise passive and warning raise the state.
+// "back to error active" clears; otherwise the controller's passive or warning bits are the
+// state (absolute, so passive -> warning lowers it); a report without state bits keeps it.
 CanBusState next_bus_state(CanBusState current, const CanErrorReport& report) noexcept;
 
 }  // namespace hitch::can

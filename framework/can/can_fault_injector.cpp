@@ -1,5 +1,7 @@
 #include "framework/can/can_fault_injector.hpp"
 
+#include "framework/can/can_frame_compat.hpp"
+
 namespace hitch::can {
 
 bool CanFaultInjector::add_rule(const CanFaultRule& rule) noexcept {
@@ -41,8 +43,8 @@ CanFaultDecision CanFaultInjector::apply(can_frame& frame) noexcept {
       ++counts_.dropped;
       return decision;
     }
-    if (corrupt_draw < rule.corrupt_probability && frame.len > 0) {
-      const unsigned bit = static_cast<unsigned>(bit_draw % (8u * frame.len));
+    if (corrupt_draw < rule.corrupt_probability && frame_length(frame) > 0) {
+      const unsigned bit = static_cast<unsigned>(bit_draw % (8u * frame_length(frame)));
       frame.data[bit / 8] = static_cast<std::uint8_t>(frame.data[bit / 8] ^ (1u << (bit % 8)));
       decision.corrupted = true;
       ++counts_.corrupted;

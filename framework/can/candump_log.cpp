@@ -1,5 +1,7 @@
 #include "framework/can/candump_log.hpp"
 
+#include "framework/can/can_frame_compat.hpp"
+
 #include <cerrno>
 #include <cstring>
 
@@ -120,7 +122,7 @@ CandumpParseStatus parse_data(Cursor& in, can_frame& frame) noexcept {
     if (is_digit(in.peek())) {
       const int dlc = in.peek() - '0';
       if (dlc > CAN_MAX_DLEN) return CandumpParseStatus::kBadData;
-      frame.len = static_cast<std::uint8_t>(dlc);
+      set_frame_length(frame, static_cast<std::uint8_t>(dlc));
       ++in.at;
     }
     return in.done() ? CandumpParseStatus::kOk : CandumpParseStatus::kTrailingCharacters;
@@ -140,11 +142,11 @@ CandumpParseStatus parse_data(Cursor& in, can_frame& frame) noexcept {
     ++in.at;
     frame.data[length++] = static_cast<std::uint8_t>((high << 4) | low);
   }
-  frame.len = length;
+  set_frame_length(frame, length);
   if (in.take('_')) {
     const int dlc = hex_value(in.peek());
     if (length != CAN_MAX_DLEN || dlc <= CAN_MAX_DLEN) return CandumpParseStatus::kBadData;
-    frame.len8_dlc = static_cast<std::uint8_t>(dlc);
+    set_frame_len8_dlc(frame, static_cast<std::uint8_t>(dlc));
     ++in.at;
   }
   return in.done() ? CandumpParseStatus::kOk : CandumpParseStatus::kTrailingCharacters;
@@ -165,7 +167,7 @@ CandumpParseStatus parse_candump_line(std::string_view line, CandumpRecord& out)
 std::size_t format_candump_line(const CandumpRecord& record, std::span<char> out) noexcept {
   const can_frame& frame = record.frame;
   const bool remote = (frame.can_id & CAN_RTR_FLAG) != 0 && (frame.can_id & CAN_ERR_FLAG) == 0;
-  if (frame.len > CAN_MAX_DLEN || record.timestamp_us > 999'999) return 0;
+  if (frame_length(frame) > CAN_MAX_DLEN || record.timestamp_us > 999'999) return 0;
   const std::size_t name_length = ::strnlen(record.interface_name, IFNAMSIZ);
   if (name_length == 0 || name_length == IFNAMSIZ) return 0;
   char buffer[kCandumpMaxLineLength + 1];
@@ -208,15 +210,15 @@ std::size_t format_candump_line(const CandumpRecord& record, std::span<char> out
   buffer[n++] = '#';
   if (remote) {
     buffer[n++] = 'R';
-    if (frame.len > 0) buffer[n++] = kHexDigits[frame.len];
+    if (frame_length(frame) > 0) buffer[n++] = kHexDigits[frame_length(frame)];
   } else {
-    for (std::size_t i = 0; i < frame.len; ++i) {
+    for (std::size_t i = 0; i < frame_length(frame); ++i) {
       buffer[n++] = kHexDigits[frame.data[i] >> 4];
       buffer[n++] = kHexDigits[frame.data[i] & 0xF];
     }
-    if (frame.len == CAN_MAX_DLEN && frame.len8_dlc > CAN_MAX_DLEN && frame.len8_dlc <= 15) {
+    if (frame_length(frame) == CAN_MAX_DLEN && frame_len8_dlc(frame) > CAN_MAX_DLEN && frame_len8_dlc(frame) <= 15) {
       buffer[n++] = '_';
-      buffer[n++] = kHexDigits[frame.len8_dlc];
+      buffer[n++] = kHexDigits[frame_len8_dlc(frame)];
     }
   }
   if (n > out.size()) return 0;

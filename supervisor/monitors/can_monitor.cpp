@@ -13,6 +13,12 @@ void CanMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx,
     return;
   }
   if (can.bus_off) out.report(Fault::kCanBusOff, "can", 1.0, 0.0);
+  if (can.error_passive) out.report(Fault::kCanErrorPassive, "can", 1.0, 0.0);
+  if (can.link_down) out.report(Fault::kCanLinkDown, "can", 1.0, 0.0);
+  if (static_cast<int>(can.refused_send_streak) >= config_.refused_send_streak) {
+    out.report(Fault::kCanSendRefused, "can", static_cast<double>(can.refused_send_streak),
+               static_cast<double>(config_.refused_send_streak));
+  }
   const int needed = std::min(config_.corrupt_failures, kMaxCorruptFailures);
   for (std::size_t i = 0; i < config_.messages.size() && i < tracked_.size(); ++i) {
     const CanMessageConfig& cfg = config_.messages[i];

@@ -134,6 +134,19 @@ std::vector<TransitionCase> cases() {
       {"CanBusOffSafeStopsWithin0_2s", none,
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.can.bus_off = true; }; },
        Mode::kSafeStop, Fault::kCanBusOff, 0.2},
+      {"CanLinkDownSafeStopsWithin0_2s", none,
+       [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.can.link_down = true; }; },
+       Mode::kSafeStop, Fault::kCanLinkDown, 0.2},
+      // A cut cable at the controller: error-passive, never bus-off; the queue fills and
+      // every command send is refused while the actuators brake on their 200 ms timeout.
+      {"CanRefusedSendStreakSafeStopsWithin0_2s", none,
+       [](SimVehicle& s, double) {
+         s.fault = [](SupervisorInputs& in, double) {
+           in.can.error_passive = true;
+           in.can.refused_send_streak = 10;
+         };
+       },
+       Mode::kSafeStop, Fault::kCanSendRefused, 0.2},
       {"CanMessageLossSafeStopsWithin0_5s",
        [](SupervisorConfig& c) { c.can.messages.push_back(CanMessageConfig{"SteeringReport", 0.3, FaultAction::kSafeStop}); },
        [](SimVehicle& s, double t0) {
@@ -186,6 +199,32 @@ TEST_P(SupervisorTransitionTest, ReachesModeWithinBudget) {
 
 INSTANTIATE_TEST_SUITE_P(Table, SupervisorTransitionTest, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<TransitionCase>& param_info) { return param_info.param.name; });
+
+}  // namespace
+}  // namespace hitch::supervisor::test
+
+namespace hitch::supervisor::test {
+namespace {
+
+TEST(SupervisorCanLinkTest, ErrorPassiveAloneIsReportedAndKeepsTheMode) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(1.0);
+  sim.fault = [](SupervisorInputs& in, double) { in.can.error_passive = true; };
+  sim.run(1.0);
+  EXPECT_EQ(sim.output.mode, Mode::kCooperative);
+  EXPECT_NE(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kCanErrorPassive), nullptr);
+}
+
+TEST(SupervisorCanLinkTest, ShortRefusedStreakRaisesNothing) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(1.0);
+  sim.fault = [](SupervisorInputs& in, double) { in.can.refused_send_streak = 9; };
+  sim.run(1.0);
+  EXPECT_EQ(sim.output.mode, Mode::kCooperative);
+  EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kCanSendRefused), nullptr);
+}
 
 }  // namespace
 }  // namespace hitch::supervisor::test

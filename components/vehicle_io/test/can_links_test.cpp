@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <cstdlib>
 #include <string>
 
@@ -8,6 +10,7 @@
 #include "components/can_bus/signal_codec.hpp"
 #include "components/vehicle_io/can_actuator_link.hpp"
 #include "components/vehicle_io/can_sensor_link.hpp"
+#include "components/vehicle_io/io_settings.hpp"
 #include "framework/can/inprocess_can_bus.hpp"
 #include "tests/support/allocation_counter.hpp"
 
@@ -118,6 +121,101 @@ TEST_F(CanLinksTest, PollAndStepDoNotAllocate) {
     (void)sensors_.measurement(MeasuredSignal::kSpeed, k * 10'000'000LL);
   }
   EXPECT_EQ(counter.allocations(), 0u);
+}
+
+constexpr std::int64_t kThirtyDaysNs = 30LL * 24 * 3600 * 1'000'000'000;
+
+// A transport whose sends are refused and whose frames carry a monotonic receive stamp, as
+// SocketCAN's do.
+class ScriptedTransport final : public can::CanTransport {
+ public:
+  can::CanIoStatus send(const can_frame& frame) noexcept override {
+    if (refuse) return can::CanIoStatus::kWouldBlock;
+    sent.push_back(frame);
+    return can::CanIoStatus::kOk;
+  }
+  can::CanIoStatus receive(can::CanReceived& out) noexcept override {
+    if (inbox.empty()) return can::CanIoStatus::kWouldBlock;
+    out = inbox.front();
+    inbox.erase(inbox.begin());
+    return can::CanIoStatus::kOk;
+  }
+  can::CanBusState bus_state() const noexcept override { return can::CanBusState::kErrorActive; }
+  bool timestamps_are_monotonic() const noexcept override { return true; }
+
+  bool refuse = false;
+  std::vector<can_frame> sent;
+  std::vector<can::CanReceived> inbox;
+};
+
+TEST_F(CanLinksTest, FirstCommandIsDueAtTheFirstTickOfA30DayUptime) {
+  ScriptedTransport transport;
+  CanActuatorLink link;
+  ASSERT_EQ(link.configure(db_, transport), "");
+  const std::int64_t first_tick = kThirtyDaysNs + 7'000'000;
+  link.step(first_tick, ActuatorCommands{}, ControllerNodeState::kOperational);
+  EXPECT_EQ(transport.sent.size(), 4u);
+  // The cycle grid starts at the first tick, not at the boot.
+  EXPECT_EQ(link.tractor().next_due_ns(), first_tick + 20'000'000);
+  EXPECT_EQ(link.heartbeat().next_due_ns(), first_tick + 100'000'000);
+}
+
+TEST_F(CanLinksTest, LateTickSkipsTheMissedCyclesOntoTheGrid) {
+  CyclicFrameSender sender;
+  ASSERT_EQ(sender.configure(db_, "TractorSteerCmd", 0), "");
+  ScriptedTransport transport;
+  EXPECT_TRUE(sender.send_if_due(transport, kThirtyDaysNs + 5'000'000));
+  EXPECT_EQ(sender.next_due_ns(), kThirtyDaysNs + 20'000'000);
+  EXPECT_EQ(transport.sent.size(), 1u);
+}
+
+TEST_F(CanLinksTest, ActuatorLinkCountsRefusedSendsInARowUntilOneGoesOut) {
+  ScriptedTransport transport;
+  CanActuatorLink link;
+  ASSERT_EQ(link.configure(db_, transport), "");
+  transport.refuse = true;
+  for (int k = 0; k < 3; ++k) link.step(k * 20'000'000LL, ActuatorCommands{}, ControllerNodeState::kOperational);
+  EXPECT_EQ(link.refused_send_streak(), 4u + 3u + 3u);  // heartbeat only on the first tick
+  transport.refuse = false;
+  link.step(60'000'000, ActuatorCommands{}, ControllerNodeState::kOperational);
+  EXPECT_EQ(link.refused_send_streak(), 0u);
+}
+
+TEST_F(CanLinksTest, SensorLinkAgesAFrameFromItsMonotonicReceiveStamp) {
+  ScriptedTransport transport;
+  CanSensorLink link;
+  ASSERT_EQ(link.configure(db_, transport), "");
+  const auto* message = db_.find("HitchAngle");
+  const double values[4] = {0, 0, 1, 0.1};
+  can::CanReceived r;
+  ASSERT_EQ(can_bus::encode_message(*message, std::span<const double>(values, 4), 0, r.frame), can_bus::EncodeStatus::kOk);
+  const std::int64_t now = kThirtyDaysNs;
+  r.timestamp_ns = now - 40'000'000;  // waited 40 ms in the kernel's queue
+  transport.inbox.push_back(r);
+  link.poll(now);
+  const auto m = link.measurement(MeasuredSignal::kHitchAngle, now);
+  EXPECT_NEAR(m.age_s, 0.040, 1e-9);
+  EXPECT_TRUE(m.valid);
+}
+
+TEST_F(CanLinksTest, SensorLinkReportsTheLinkStateOfItsTransport) {
+  EXPECT_TRUE(sensors_.link_status().link_up);
+  EXPECT_EQ(sensors_.link_status().refused_send_streak, 0u);
+}
+
+TEST(CanReceiveIdsTest, TheControllerReceivesEveryOtherNodesMessage) {
+  const char* dir = std::getenv("HITCH_SOURCE_DIR");
+  can_bus::CanDatabase db;
+  std::string error;
+  ASSERT_TRUE(can_bus::load_dbc_file(std::string(dir ? dir : ".") + "/schemas/hitch.dbc", db, error)) << error;
+  const auto ids = ids_received_by(db, "HITCH_CTRL");
+  auto has = [&](std::uint32_t id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
+  EXPECT_TRUE(has(0x110));
+  EXPECT_TRUE(has(0x120));
+  EXPECT_TRUE(has(0x130));
+  EXPECT_TRUE(has(0x702));
+  EXPECT_FALSE(has(0x100));  // its own commands
+  EXPECT_FALSE(has(0x701));  // its own heartbeat
 }
 
 }  // namespace

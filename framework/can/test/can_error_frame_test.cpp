@@ -1,6 +1,6 @@
 #include "framework/can/can_error_frame.hpp"
 
-#include <linux/can/error.h>
+#include "framework/can/can_frame_compat.hpp"
 
 #include <gtest/gtest.h>
 
@@ -52,12 +52,38 @@ TEST(CanErrorFrameTest, RestartReturnsToErrorActive) {
   EXPECT_EQ(next_bus_state(CanBusState::kBusOff, report), CanBusState::kErrorActive);
 }
 
-TEST(CanErrorFrameTest, WarningDoesNotLowerPassive) {
+TEST(CanErrorFrameTest, ControllerBitsAreTheAbsoluteState) {
   can_frame frame{};
   frame.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
   frame.data[1] = CAN_ERR_CRTL_RX_WARNING;
-  EXPECT_EQ(next_bus_state(CanBusState::kErrorPassive, decode_error_frame(frame)), CanBusState::kErrorPassive);
+  // Error counters falling back below 128: the kernel reports warning, and warning it is.
+  EXPECT_EQ(next_bus_state(CanBusState::kErrorPassive, decode_error_frame(frame)), CanBusState::kErrorWarning);
   EXPECT_EQ(next_bus_state(CanBusState::kErrorActive, decode_error_frame(frame)), CanBusState::kErrorWarning);
+  frame.data[1] = CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_PASSIVE;
+  EXPECT_EQ(next_bus_state(CanBusState::kErrorWarning, decode_error_frame(frame)), CanBusState::kErrorPassive);
+}
+
+TEST(CanErrorFrameTest, OverflowOnlyControllerFrameKeepsTheState) {
+  const CanErrorReport report = decode_error_frame(make_rx_overflow_error_frame());
+  EXPECT_TRUE(report.rx_overflow);
+  EXPECT_EQ(next_bus_state(CanBusState::kErrorPassive, report), CanBusState::kErrorPassive);
+}
+
+// The kernel's sequence for a node whose counters climb to passive and back: warning,
+// passive, warning, active.
+TEST(CanErrorFrameTest, KernelSequenceUpToPassiveAndBackEndsErrorActive) {
+  const std::uint8_t steps[] = {CAN_ERR_CRTL_TX_WARNING, CAN_ERR_CRTL_TX_PASSIVE, CAN_ERR_CRTL_TX_WARNING,
+                                CAN_ERR_CRTL_ACTIVE};
+  const CanBusState expected[] = {CanBusState::kErrorWarning, CanBusState::kErrorPassive, CanBusState::kErrorWarning,
+                                  CanBusState::kErrorActive};
+  CanBusState state = CanBusState::kErrorActive;
+  for (std::size_t i = 0; i < 4; ++i) {
+    can_frame frame{};
+    frame.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL | CAN_ERR_CNT;
+    frame.data[1] = steps[i];
+    state = next_bus_state(state, decode_error_frame(frame));
+    EXPECT_EQ(state, expected[i]) << "step " << i;
+  }
 }
 
 TEST(CanErrorFrameTest, DataFrameDecodesToNothing) {
