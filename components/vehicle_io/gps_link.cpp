@@ -13,6 +13,7 @@ std::string GpsLink::configure(const GpsLinkConfig& config) {
   for (std::size_t i = 0; i < antennas_.size(); ++i) {
     const auto error = antennas_[i].driver.configure(*configs[i]);
     if (error != gps::SerialGpsConfigError::kNone) return std::string(names[i]) + " receiver: " + std::string(gps::describe(error));
+    antennas_[i].driver.start_reader();  // only with stamp_at_arrival
     antennas_[i].fix = AntennaFix{};
     antennas_[i].frame = &frame_;
   }

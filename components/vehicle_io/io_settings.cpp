@@ -75,6 +75,14 @@ bool parse_vehicle_io_settings(const YAML::Node& io, VehicleIoSettings& out, std
       return false;
     }
   }
+  if (const YAML::Node stamp = gps["stamp"]) {
+    const std::string how = stamp.IsScalar() ? stamp.Scalar() : std::string();
+    if (how != "arrival" && how != "poll") {
+      error = where(stamp, "gps.stamp") + ": '" + how + "' is neither arrival nor poll";
+      return false;
+    }
+    s.gps.tractor.stamp_at_arrival = s.gps.trailer.stamp_at_arrival = how == "arrival";
+  }
   const YAML::Node datum = gps["datum"];
   if (!datum || !datum.IsMap()) {
     error = where(gps, "gps.datum") + ": missing or not a mapping";

@@ -10,6 +10,9 @@
 //         tractor: /dev/gps-tractor
 //         trailer: /dev/gps-trailer
 //         baud: 115200                                   # optional
+//         stamp: arrival                                 # optional: arrival (a reader thread
+//                                                        # stamps sentences on CLOCK_MONOTONIC)
+//                                                        # or poll (the tick's time; default)
 //         datum: {lat_deg: 50.864, lon_deg: 4.679, height_m: 60}
 //       can:
 //         backend: socketcan                             # or userspace

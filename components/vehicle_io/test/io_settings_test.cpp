@@ -37,6 +37,21 @@ TEST(IoSettingsTest, ReadsTheVehiclesSerialLinesAndSocketCan) {
   EXPECT_EQ(s.can.interface_name, "can0");
 }
 
+TEST(IoSettingsTest, StampArrivalGivesBothReceiversAReaderThread) {
+  VehicleIoSettings s;
+  std::string error;
+  std::string text = kVehicle;
+  text.replace(text.find("    baud: 230400"), 16, "    baud: 230400\n    stamp: arrival");
+  ASSERT_TRUE(parse(text, s, error)) << error;
+  EXPECT_TRUE(s.gps.tractor.stamp_at_arrival);
+  EXPECT_TRUE(s.gps.trailer.stamp_at_arrival);
+  ASSERT_TRUE(parse(kVehicle, s, error)) << error;
+  EXPECT_FALSE(s.gps.tractor.stamp_at_arrival);
+  text.replace(text.find("arrival"), 7, "sundial");
+  EXPECT_FALSE(parse(text, s, error));
+  EXPECT_EQ(error, "line 6: io.gps.stamp: 'sundial' is neither arrival nor poll");
+}
+
 TEST(IoSettingsTest, RefusesAnUnknownBackendWithItsLine) {
   std::string text = kVehicle;
   text.replace(text.find("socketcan"), 9, "carrier-pigeon");
