@@ -28,7 +28,7 @@ bool find_speed(int baud, speed_t& speed) noexcept {
   return false;
 }
 
-int result(int r) noexcept { return r < 0 ? -errno : r; }
+int syscall_result(int r) noexcept { return r < 0 ? -errno : r; }
 
 constexpr tcflag_t kNoSoftwareFlowControl = IXON | IXOFF | IXANY;
 
@@ -46,15 +46,15 @@ bool kept(const termios& wanted, const termios& got) noexcept {
 }  // namespace
 
 int KernelSerialCalls::open(const char* path) noexcept {
-  return result(::open(path, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
+  return syscall_result(::open(path, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
 }
 void KernelSerialCalls::close(int fd) noexcept {
   if (fd >= 0) ::close(fd);
 }
-int KernelSerialCalls::set_exclusive(int fd) noexcept { return result(::ioctl(fd, TIOCEXCL)); }
-int KernelSerialCalls::get_attributes(int fd, termios& tio) noexcept { return result(::tcgetattr(fd, &tio)); }
-int KernelSerialCalls::set_attributes(int fd, const termios& tio) noexcept { return result(::tcsetattr(fd, TCSANOW, &tio)); }
-int KernelSerialCalls::flush(int fd) noexcept { return result(::tcflush(fd, TCIOFLUSH)); }
+int KernelSerialCalls::set_exclusive(int fd) noexcept { return syscall_result(::ioctl(fd, TIOCEXCL)); }
+int KernelSerialCalls::get_attributes(int fd, termios& tio) noexcept { return syscall_result(::tcgetattr(fd, &tio)); }
+int KernelSerialCalls::set_attributes(int fd, const termios& tio) noexcept { return syscall_result(::tcsetattr(fd, TCSANOW, &tio)); }
+int KernelSerialCalls::flush(int fd) noexcept { return syscall_result(::tcflush(fd, TCIOFLUSH)); }
 long KernelSerialCalls::read(int fd, std::uint8_t* buffer, std::size_t size) noexcept {
   const ssize_t n = ::read(fd, buffer, size);
   return n < 0 ? -errno : static_cast<long>(n);

@@ -12,7 +12,7 @@
 namespace hitch::can {
 namespace {
 
-int result(int r) noexcept { return r < 0 ? -errno : r; }
+int syscall_result(int r) noexcept { return r < 0 ? -errno : r; }
 
 bool fill_name(ifreq& request, const char* interface_name) noexcept {
   std::memset(&request, 0, sizeof(request));
@@ -31,7 +31,7 @@ std::int64_t clock_ns(clockid_t clock) noexcept {
 }  // namespace
 
 int KernelCanSocketCalls::open_raw_socket() noexcept {
-  return result(::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW));
+  return syscall_result(::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW));
 }
 
 void KernelCanSocketCalls::close(int fd) noexcept {
@@ -57,18 +57,18 @@ int KernelCanSocketCalls::set_interface_flags(int fd, const char* interface_name
   ifreq request;
   if (!fill_name(request, interface_name)) return -EINVAL;
   request.ifr_flags = static_cast<short>(flags);
-  return result(::ioctl(fd, SIOCSIFFLAGS, &request));
+  return syscall_result(::ioctl(fd, SIOCSIFFLAGS, &request));
 }
 
 int KernelCanSocketCalls::set_option(int fd, int level, int name, const void* value, socklen_t size) noexcept {
-  return result(::setsockopt(fd, level, name, value, size));
+  return syscall_result(::setsockopt(fd, level, name, value, size));
 }
 
 int KernelCanSocketCalls::bind(int fd, int interface_index) noexcept {
   sockaddr_can address{};
   address.can_family = AF_CAN;
   address.can_ifindex = interface_index;
-  return result(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)));
+  return syscall_result(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)));
 }
 
 ssize_t KernelCanSocketCalls::send(int fd, const can_frame& frame) noexcept {
