@@ -88,5 +88,14 @@ io:
     tractor: /dev/gps-tractor
     trailer: /dev/gps-trailer
     baud: 115200
+    stamp: arrival      # a reader thread stamps each sentence when its bytes arrive (docs/gps.md)
+    rate_hz: 20         # what the receivers are configured to send (hitch doctor checks it)
+    sentences: [GGA, GST]
     datum: {lat_deg: 50.864, lon_deg: 4.679, height_m: 60}   # the field's local frame origin
-  can: {backend: socketcan, interface: can0}
+  # bitrate, restart_ms and txqueuelen are what deployments/vehicle/80-can0.* set up.
+  can: {backend: socketcan, interface: can0, bitrate: 500000, restart_ms: 100, txqueuelen: 16}
+# What `hitch doctor --deployment` checks beyond io (docs/deployment.md).
+preflight:
+  dbc: /usr/local/share/hitch/hitch.dbc
+  log_dir: /var/log/hitch
+  min_free_disk_mb: 2048
