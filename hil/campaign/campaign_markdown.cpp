@@ -17,17 +17,26 @@ std::string centimetres(const json& value) {
 }
 std::string text(const json& value) { return value.is_string() ? value.get<std::string>() : value.dump(); }
 
-std::string hosts(const json& campaign) {
-  const json* names = json_at(campaign, {"execution", "hosts"});
-  if (names == nullptr || !names->is_array() || names->empty()) return "";
-  std::string out;
-  for (const auto& name : *names) {
-    if (!out.empty()) out.append(", ");
-    out.append(text(name));
+// "Ran 2 jobs at a time on vm, 98.7 s wall time." or, merged from shards, "Ran in 8 shards on
+// a, b (16 jobs in all), the longest shard 120.3 s wall time."
+std::string ran_line(const json& campaign) {
+  std::string hosts;
+  if (const json* names = json_at(campaign, {"execution", "hosts"}); names != nullptr && names->is_array()) {
+    for (const auto& name : *names) {
+      if (!hosts.empty()) hosts.append(", ");
+      hosts.append(text(name));
+    }
   }
+  if (hosts.empty()) hosts = "an unnamed host";
   const json* shards = json_at(campaign, {"execution", "shards"});
   const std::size_t shard_count = shards != nullptr && shards->is_array() ? shards->size() : 0;
-  return shard_count > 0 ? fmt::format(" in {} shards on {}", shard_count, out) : " on " + out;
+  const int jobs = static_cast<int>(number_at(campaign, {"jobs"}).value_or(1));
+  const double wall_s = number_at(campaign, {"wall_time_s"}).value_or(0.0);
+  if (shard_count > 1) {
+    return fmt::format("Ran in {} shards on {} ({} jobs in all), the longest shard {:.1f} s wall time.\n\n", shard_count,
+                       hosts, jobs, wall_s);
+  }
+  return fmt::format("Ran {} jobs at a time on {}, {:.1f} s wall time.\n\n", jobs, hosts, wall_s);
 }
 
 std::string led_to(const json& histogram) {
@@ -118,8 +127,7 @@ std::string campaign_markdown(const json& campaign) {
                     campaign["spec"].get<std::string>(), campaign["base"].get<std::string>(),
                     campaign["seed"].get<std::uint64_t>());
   // Where and when it ran: the one line that differs between a local run and a merge of shards.
-  md += fmt::format("Ran {} jobs at a time{}, {:.1f} s wall time.\n\n", campaign["jobs"].get<int>(), hosts(campaign),
-                    campaign["wall_time_s"].get<double>());
+  md += ran_line(campaign);
   if (string_at(campaign, {"state"}, "complete") != "complete") {
     md += fmt::format("**{}: {} of {} runs finished.** `hitch campaign run --resume DIR` runs the others.\n\n",
                       string_at(campaign, {"state"}, ""), a["runs"].get<int>(),

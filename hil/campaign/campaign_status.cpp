@@ -50,7 +50,9 @@ std::vector<std::string> shard_folders(const fs::path& dir, int& declared_count)
   std::vector<std::pair<int, std::string>> numbered;
   for (const auto& entry : fs::directory_iterator(dir / "shards", ec)) {
     const std::string name = entry.path().filename().string();
-    if (entry.is_directory() && !name.empty() && std::all_of(name.begin(), name.end(), ::isdigit)) {
+    const bool number = !name.empty() && name.size() < 10 &&
+                        std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (entry.is_directory() && number) {
       numbered.emplace_back(std::stoi(name), entry.path().string());
     }
   }
