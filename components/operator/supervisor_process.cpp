@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
@@ -29,7 +30,14 @@ std::int64_t monotonic_ns() noexcept { return rt::MonotonicClock{}.now_ns(); }
 class ProcessLog {
  public:
   explicit ProcessLog(const std::string& path) {
-    if (!path.empty()) file_.open(path, std::ios::app);
+    if (path.empty()) return;
+    // Its directory is made as a log directory is (out/ of a fresh clone); a failure shows as
+    // the open's.
+    std::error_code ignored;
+    if (const auto parent = std::filesystem::path(path).parent_path(); !parent.empty()) {
+      std::filesystem::create_directories(parent, ignored);
+    }
+    file_.open(path, std::ios::app);
   }
   bool ok() const { return !file_.fail(); }
   void write(nlohmann::json entry) {
@@ -168,7 +176,12 @@ bool SupervisorLoop::setup(std::string& error) {
     can_bus_ = std::move(opened.transport);
   }
   if (!can_bus_) return false;
-  if (!config_.key_path.empty()) {
+  // As hitch run without --key: no key file, every operator command refused (and said so). A
+  // key file that exists but is unreadable or shared is still a setup error.
+  std::error_code missing;
+  if (!config_.key_path.empty() && !std::filesystem::exists(config_.key_path, missing)) {
+    log_.write({{"event", "no_operator_key"}, {"key_file", config_.key_path}, {"commands", "all refused"}});
+  } else if (!config_.key_path.empty()) {
     CommandKey key;
     if (!load_key_file(config_.key_path, key, error)) return false;
     verifier_.emplace(std::move(key), config_.command_policy);

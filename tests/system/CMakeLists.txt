@@ -16,3 +16,12 @@ target_compile_definitions(system_test PRIVATE
   HITCH_GRAPH_DEPLOYMENT="${CMAKE_SOURCE_DIR}/components/vehicle_graph/deployments/hil-realtime.yaml"
   HITCH_SYSTEM_SCENARIO="${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml")
 add_dependencies(system_test hitch)
+
+# The README's bench sequence, its lines read from README.md and run as written (HIL alone,
+# hitch run --io-base, hitch supervisor --io-base, hitch monitor --once --json). Serial: it
+# uses the shipped deployment's DDS domain.
+add_test(NAME system.readme_bench_sequence_runs_as_written
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_bench_sequence.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hitch>
+          ${CMAKE_CURRENT_BINARY_DIR}/readme_bench_sequence)
+set_tests_properties(system.readme_bench_sequence_runs_as_written PROPERTIES
+  TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "PASS")
