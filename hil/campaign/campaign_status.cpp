@@ -32,7 +32,18 @@ std::string totals(const json& campaign) {
                                 integer(a, {"incomplete"}), integer(a, {"unsafe"}));
   static const std::set<std::string> kShown = {"runs", "completed", "incomplete", "unsafe", "fault_kinds"};
   for (const auto& [key, value] : a.items()) {
-    if (kShown.count(key) == 0 && !(value.is_object() && value.empty())) out += fmt::format("{}: {}\n", key, value.dump());
+    if (kShown.count(key) != 0 || !value.is_object() || value.empty()) continue;
+    // Its counts: numbers as they are, lists by their length, nested tables left to campaign.md.
+    std::string counts;
+    for (const auto& [name, item] : value.items()) {
+      std::string shown;
+      if (item.is_number() || item.is_string() || item.is_boolean()) shown = item.dump();
+      if (item.is_array()) shown = std::to_string(item.size());
+      if (shown.empty()) continue;
+      if (!counts.empty()) counts.append(", ");
+      counts.append(name + " " + shown);
+    }
+    if (!counts.empty()) out += fmt::format("{}: {}\n", key, counts);
   }
   return out;
 }

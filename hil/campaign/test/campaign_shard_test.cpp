@@ -249,5 +249,32 @@ TEST_F(CampaignShardTest, StatusCountsShardsAndRunsSoFar) {
   EXPECT_EQ(campaign_status((dir_ / "nothing-here").string()).exit_code, 2);
 }
 
+TEST_F(CampaignShardTest, StatusShowsTheOtherCountsOfTheAggregates) {
+  const fs::path dir = dir_ / "status-counts";
+  fs::create_directories(dir);
+  const json campaign = {{"name", "counted"},
+                         {"state", "running"},
+                         {"runs_planned", 10},
+                         {"wall_time_s", 4.0},
+                         {"aggregates",
+                          {{"runs", 3},
+                           {"completed", 3},
+                           {"incomplete", 0},
+                           {"unsafe", 1},
+                           {"unsafe_reasons", {{"corridor", 1}}},
+                           {"fault_kinds", json::object()},
+                           {"availability",
+                            {{"runs", 3}, {"finished", 2}, {"ride_through_defects", json::array({1})},
+                             {"fault_kinds", {{"nan", {{"runs", 1}}}}}}}}}};
+  std::ofstream(dir / "campaign.json") << campaign.dump();
+  const StatusReport report = campaign_status(dir.string());
+  ASSERT_EQ(report.exit_code, 0) << report.error;
+  EXPECT_NE(report.text.find("campaign counted: running, 4.0 s\nruns: 3 of 10 done, 3 completed, 0 incomplete, 1 unsafe\n"),
+            std::string::npos)
+      << report.text;
+  EXPECT_NE(report.text.find("availability: finished 2, ride_through_defects 1, runs 3\n"), std::string::npos) << report.text;
+  EXPECT_NE(report.text.find("unsafe_reasons: corridor 1\n"), std::string::npos) << report.text;
+}
+
 }  // namespace
 }  // namespace hitch::hil::campaign
