@@ -10,6 +10,7 @@ std::optional<LinkSettings> load_link_settings(const std::string& path, std::str
   LinkSettings settings;
   settings.domain_id = dds_settings->domain_id;
   settings.partition = dds_settings->partition;
+  settings.security_dir = dds_settings->security_dir;
   if (const dds::PortBinding* request = dds_settings->find_publish("distributed.request")) {
     settings.request_topic = request->topic;
     settings.request_qos = dds_settings->profile(*request);
@@ -22,11 +23,11 @@ std::optional<LinkSettings> load_link_settings(const std::string& path, std::str
 }
 
 std::unique_ptr<TractorLink> open_tractor_link(const LinkSettings& s, std::string& error) {
-  return TractorLink::open(s, s.request_topic, s.request_qos, s.plan_topic, s.plan_qos, error);
+  return TractorLink::open(s, "tractor", s.request_topic, s.request_qos, s.plan_topic, s.plan_qos, error);
 }
 
 std::unique_ptr<TrailerLink> open_trailer_link(const LinkSettings& s, std::string& error) {
-  return TrailerLink::open(s, s.plan_topic, s.plan_qos, s.request_topic, s.request_qos, error);
+  return TrailerLink::open(s, "trailer", s.plan_topic, s.plan_qos, s.request_topic, s.request_qos, error);
 }
 
 }  // namespace hitch::distributed

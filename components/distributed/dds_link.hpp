@@ -21,6 +21,7 @@ namespace hitch::distributed {
 struct LinkSettings {
   std::uint32_t domain_id = 0;
   std::string partition = "hitch-distributed";
+  std::string security_dir;  // dds.security_dir: the tractor and trailer identities under it
   std::string request_topic = dds::TopicType<hitch_msg_TrailerRequest>::kName;
   std::string plan_topic = dds::TopicType<hitch_msg_TrailerPlan>::kName;
   // Reliable, the newest few: a plan is only worth having for the sample it was made for.
@@ -33,10 +34,15 @@ std::optional<LinkSettings> load_link_settings(const std::string& deployment_pat
 template <class Out, class In>
 class Link {
  public:
-  static std::unique_ptr<Link> open(const LinkSettings& settings, const std::string& out_topic,
+  // `role`: the DDS Security identity ("tractor", "trailer") when a security directory is set.
+  static std::unique_ptr<Link> open(const LinkSettings& settings, const std::string& role, const std::string& out_topic,
                                     const dds::QosProfile& out_qos, const std::string& in_topic,
                                     const dds::QosProfile& in_qos, std::string& error) {
-    auto opened = dds::Participant::open(settings.domain_id, settings.partition);
+    dds::DdsSettings participant_settings;
+    participant_settings.domain_id = settings.domain_id;
+    participant_settings.partition = settings.partition;
+    participant_settings.security_dir = settings.security_dir;
+    auto opened = dds::Participant::open(participant_settings, role);
     if (!opened.participant) {
       error = opened.error;
       return nullptr;

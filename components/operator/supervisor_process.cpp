@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
 #include <memory>
 
@@ -17,6 +18,8 @@
 #include "components/operator/standby_stop.hpp"
 #include "framework/can/socketcan_transport.hpp"
 #include "framework/can/userspace_can_bus.hpp"
+#include "framework/dds/security_refusals.hpp"
+#include "framework/dds/writer_identity.hpp"
 #include "framework/runtime/clock.hpp"
 
 namespace hitch::operator_io {
@@ -128,6 +131,7 @@ class SupervisorLoop {
  private:
   void watch_controller(std::int64_t now_ns);
   void handle_commands();
+  void report_security_refusals();
   std::string apply(const hitch_msg_OperatorCommand& command);
   void publish_status(std::int64_t now_ns);
   void publish_event(hitch_msg_EventSeverity severity, std::uint32_t code, const std::string& text);
@@ -186,7 +190,8 @@ bool SupervisorLoop::setup(std::string& error) {
     if (!load_key_file(config_.key_path, key, error)) return false;
     verifier_.emplace(std::move(key), config_.command_policy);
   }
-  auto opened = dds::Participant::open(config_.dds.domain_id, config_.dds.partition);
+  dds::SecurityRefusals::watch();  // before the participant: no refusal goes unseen
+  auto opened = dds::Participant::open(config_.dds, "standby");
   if (!opened.participant) {
     error = opened.error;
     return false;
@@ -278,19 +283,46 @@ void SupervisorLoop::handle_commands() {
     dds_sample_info_t info{};
     if (dds_take(operator_reader_, samples, &info, 1, 1) != 1) return;
     if (!info.valid_data) continue;
-    const CommandVerdict verdict = verifier_ ? verifier_->verify(command, unix_time_ns()) : CommandVerdict::kBadTag;
+    // With DDS Security, who wrote it comes first: the operator whose certificate's grant
+    // allowed the writer's operator partition (framework/dds/writer_identity.hpp).
+    std::string identity_refusal;
+    std::string subject;
+    if (!participant_->subject().empty()) {
+      const auto writer = dds::writer_operator(operator_reader_, info.publication_handle, config_.dds.partition);
+      const std::string claimed(command.operator_id, strnlen(command.operator_id, sizeof(command.operator_id)));
+      if (!writer) {
+        identity_refusal = "not_an_operator: the writer is in no operator partition";
+      } else {
+        subject = dds::operator_subject(*writer, participant_->subject());
+        if (*writer != claimed) identity_refusal = "operator_mismatch: the certificate is " + subject;
+      }
+    }
+    const CommandVerdict verdict = !identity_refusal.empty() ? CommandVerdict::kAccepted
+                                   : verifier_               ? verifier_->verify(command, unix_time_ns())
+                                                             : CommandVerdict::kBadTag;
     command.operator_id[sizeof(command.operator_id) - 1] = '\0';
     command.mode[sizeof(command.mode) - 1] = '\0';
-    const std::string refusal = verdict != CommandVerdict::kAccepted ? (verifier_ ? to_string(verdict) : "no key_file configured")
-                                                                     : apply(command);
+    const std::string refusal = !identity_refusal.empty() ? identity_refusal
+                                : verdict != CommandVerdict::kAccepted ? (verifier_ ? to_string(verdict) : "no key_file configured")
+                                                                       : apply(command);
     const bool accepted = refusal.empty();
+    const std::string who = subject.empty() ? std::string(command.operator_id) : std::string(command.operator_id) + " (" + subject + ")";
     log_.write({{"event", accepted ? "command_accepted" : "command_refused"}, {"command", kind_name(raw_kind(command))},
-                {"mode", command.mode}, {"operator", command.operator_id}, {"sequence", command.sequence_number},
-                {"reason", refusal}});
+                {"mode", command.mode}, {"operator", command.operator_id}, {"subject", subject},
+                {"sequence", command.sequence_number}, {"reason", refusal}});
     publish_event(accepted ? hitch_msg_EVENT_INFO : hitch_msg_EVENT_WARNING, accepted ? 10 : 11,
-                  fmt::format("command {} #{} from {} {}{}", kind_name(raw_kind(command)), command.sequence_number,
-                              command.operator_id, accepted ? "accepted" : "refused: ", refusal));
+                  fmt::format("command {} #{} from {} {}{}", kind_name(raw_kind(command)), command.sequence_number, who,
+                              accepted ? "accepted" : "refused: ", refusal));
     status_dirty_ = true;
+  }
+}
+
+// A participant refused at the DDS Security handshake (a revoked or expired operator, a
+// certificate of another CA) never reaches the reader: its refusal is reported by subject.
+void SupervisorLoop::report_security_refusals() {
+  for (const dds::SecurityRefusal& refusal : dds::SecurityRefusals::take()) {
+    log_.write({{"event", "participant_refused"}, {"subject", refusal.subject}, {"reason", refusal.reason}});
+    publish_event(hitch_msg_EVENT_WARNING, 12, "participant " + refusal.subject + " refused: " + refusal.reason);
   }
 }
 
@@ -325,6 +357,7 @@ void SupervisorLoop::run(const std::atomic<bool>& stop, double run_for_s) {
     const std::int64_t now = monotonic_ns();
     watch_controller(now);
     handle_commands();
+    report_security_refusals();
     if (standby_active_) standby_.step(now, hold_, *can_bus_);
     can::CanReceived received;
     for (;;) {  // the supervisor only sends, but its receive queue must not fill

@@ -23,6 +23,13 @@ add_test(NAME dds.cli_supervisor_command_monitor
           ${CMAKE_SOURCE_DIR}/schemas/hitch.dbc)
 set_tests_properties(dds.cli_supervisor_command_monitor PROPERTIES
   TIMEOUT 60 LABELS dds PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:")
+# The same with DDS Security on: every process with its own identity.
+add_test(NAME dds.cli_supervisor_command_monitor_secure
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.sh $<TARGET_FILE:hitch> $<TARGET_FILE:hitch_dds_node>
+          ${CMAKE_SOURCE_DIR}/schemas/hitch.dbc secure)
+set_tests_properties(dds.cli_supervisor_command_monitor_secure PROPERTIES
+  TIMEOUT 90 LABELS dds PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:")
+
 # DDS Security between processes: granted and refused endpoints, a foreign CA, bad files.
 add_executable(hitch_secure_node secure_node.cpp)
 target_link_libraries(hitch_secure_node PRIVATE hitch_warnings hitch_dds)
@@ -33,6 +40,8 @@ hitch_add_test(dds_security_test
   TIMEOUT 90)
 target_compile_definitions(dds_security_test PRIVATE HITCH_SECURE_NODE="$<TARGET_FILE:hitch_secure_node>")
 add_dependencies(dds_security_test hitch_secure_node)
+
+# Plan exchange between the tractor and trailer identities with DDS Security on.
 add_test(NAME dds.plan_exchange_secure
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/secure_plan_exchange.sh $<TARGET_FILE:hitch> $<TARGET_FILE:hitch_dds_node>
           ${CMAKE_SOURCE_DIR}/framework/dds/hitch-dds.yaml)

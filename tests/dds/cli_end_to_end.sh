@@ -1,9 +1,10 @@
 #!/bin/sh
 # The operator's CLI against a supervisor process, end to end on loopback:
 # hitch supervisor, hitch command (accepted and refused), hitch monitor --once --json.
-# Usage: cli_end_to_end.sh HITCH HITCH_DDS_NODE DBC
+# With "secure", every process runs with DDS Security (hitch security init, an operator "cli").
+# Usage: cli_end_to_end.sh HITCH HITCH_DDS_NODE DBC [secure]
 set -u
-hitch=$1 node=$2 dbc=$3
+hitch=$1 node=$2 dbc=$3 secure=${4:-}
 dir=$(mktemp -d /tmp/hitch-dds-cli-XXXXXX)
 domain=$(( 1 + $$ % 200 ))
 fail() { echo "FAIL: $*"; cat "$dir/supervisor.log" 2>/dev/null; kill $broker $supervisor 2>/dev/null; rm -rf "$dir"; exit 1; }
@@ -32,13 +33,20 @@ supervisor:
   log: $dir/supervisor.log
 YAML
 "$hitch" command keygen --key "$dir/operator.key" >/dev/null || fail "keygen"
+from="from cli accepted"
+if [ "$secure" = secure ]; then
+  "$hitch" security init "$dir/security" --vehicle cli-test --partition cli-$$ >/dev/null || fail "security init"
+  "$hitch" security add-operator cli --dir "$dir/security" >/dev/null || fail "add-operator"
+  export HITCH_DDS_SECURITY_DIR="$dir/security"
+  from="from cli (CN=cli,OU=operator,O=cli-test) accepted"
+fi
 "$node" can-broker "$dir/can.sock" 20 & broker=$!
 sleep 0.2
 "$hitch" supervisor --config "$dir/deployment.yaml" --run-for-s 15 2>/dev/null & supervisor=$!
 
 out=$("$hitch" command stop --config "$dir/deployment.yaml" --key "$dir/operator.key" --operator cli) || fail "stop not accepted: $out"
-echo "$out" | grep -q "command stop #[0-9]* from cli accepted" || fail "unexpected verdict: $out"
-out=$("$hitch" command mode TURBO --config "$dir/deployment.yaml" --key "$dir/operator.key"); rc=$?
+echo "$out" | grep -qF "$from" || fail "unexpected verdict: $out"
+out=$("$hitch" command mode TURBO --config "$dir/deployment.yaml" --key "$dir/operator.key" --operator cli); rc=$?
 [ $rc -eq 1 ] || fail "mode TURBO: exit $rc, want 1 (refused): $out"
 echo "$out" | grep -q "refused: out_of_range" || fail "mode TURBO: $out"
 cp "$dir/operator.key" "$dir/shared.key" && chmod 644 "$dir/shared.key"

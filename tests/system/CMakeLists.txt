@@ -25,3 +25,18 @@ add_test(NAME system.readme_bench_sequence_runs_as_written
           ${CMAKE_CURRENT_BINARY_DIR}/readme_bench_sequence)
 set_tests_properties(system.readme_bench_sequence_runs_as_written PROPERTIES
   TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "PASS")
+
+# The same processes with DDS Security on: the spoofing attack during a kill, operators named
+# by their certificates, a revoked operator refused.
+hitch_add_test(system_security_test
+  SOURCES system_processes.cpp secure_graph_test.cpp
+  DEPS nlohmann_json::nlohmann_json
+  LABELS dds
+  TIMEOUT 150)
+target_compile_definitions(system_security_test PRIVATE
+  HITCH_CLI="$<TARGET_FILE:hitch>"
+  HITCH_SECURE_NODE="$<TARGET_FILE:hitch_secure_node>"
+  HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc"
+  HITCH_GRAPH_DEPLOYMENT="${CMAKE_SOURCE_DIR}/components/vehicle_graph/deployments/hil-realtime.yaml"
+  HITCH_SYSTEM_SCENARIO="${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml")
+add_dependencies(system_security_test hitch hitch_secure_node)

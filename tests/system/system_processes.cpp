@@ -32,8 +32,11 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-Child::Child(const std::vector<std::string>& args, const std::string& log_path) : log_path_(log_path) {
-  std::vector<std::string> owned{HITCH_CLI};
+Child::Child(const std::vector<std::string>& args, const std::string& log_path) : Child(HITCH_CLI, args, log_path) {}
+
+Child::Child(const std::string& program, const std::vector<std::string>& args, const std::string& log_path)
+    : log_path_(log_path) {
+  std::vector<std::string> owned{program};
   owned.insert(owned.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : owned) argv.push_back(a.data());
@@ -42,7 +45,7 @@ Child::Child(const std::vector<std::string>& args, const std::string& log_path) 
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  if (posix_spawn(&pid_, HITCH_CLI, &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  if (posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
   posix_spawn_file_actions_destroy(&actions);
 }
 

@@ -20,6 +20,8 @@ class Child {
  public:
   // Runs HITCH_CLI with args; stdout and stderr go to log_path.
   Child(const std::vector<std::string>& args, const std::string& log_path);
+  // Runs another program (a test helper) the same way.
+  Child(const std::string& program, const std::vector<std::string>& args, const std::string& log_path);
   ~Child();
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
