@@ -64,17 +64,22 @@ int wait_exit(pid_t pid) {
 
 int run_to_end(const std::vector<std::string>& args, const fs::path& log) { return wait_exit(start(args, log)); }
 
-int finished_runs(const fs::path& out) {
+std::string log_text(const fs::path& log);
+
+// Runs the campaign has recorded: it prints "run NNNN safe (k/n done, ...)" for each, after
+// reaping it. (A run's summary.json alone is not enough: its process may still be exiting,
+// and a run stopped then is not kept.)
+int recorded_runs(const fs::path& log) {
+  const std::string text = log_text(log);
   int n = 0;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(out / "runs", ec)) n += fs::exists(entry.path() / "summary.json") ? 1 : 0;
+  for (auto at = text.find(" done, "); at != std::string::npos; at = text.find(" done, ", at + 1)) ++n;
   return n;
 }
 
-// Waits until `runs` runs have written their summary (and at most 120 s).
-bool wait_for_runs(const fs::path& out, int runs) {
+// Waits until the campaign logging to `log` has recorded `runs` runs (at most 120 s).
+bool wait_for_runs(const fs::path& log, int runs) {
   for (int i = 0; i < 12000; ++i) {
-    if (finished_runs(out) >= runs) return true;
+    if (recorded_runs(log) >= runs) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
@@ -118,7 +123,7 @@ class CampaignSignalTest : public ::testing::Test {
 TEST_F(CampaignSignalTest, SigintKeepsFinishedRunsAndResumeFinishesIt) {
   const fs::path out = dir_ / "out";
   const pid_t pid = start({"campaign", "run", "--spec", spec_, "--out", out.string(), "--jobs", "1"}, dir_ / "run.log");
-  ASSERT_TRUE(wait_for_runs(out, 2));
+  ASSERT_TRUE(wait_for_runs(dir_ / "run.log", 2));
   ::kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 130) << log_text(dir_ / "run.log");
   EXPECT_NE(log_text(dir_ / "run.log").find("hitch campaign run --resume " + out.string()), std::string::npos);
@@ -148,7 +153,7 @@ TEST_F(CampaignSignalTest, SigtermTwiceStopsAShardWhichResumesAndMerges) {
   const fs::path shard0 = dir_ / "shard0";
   const pid_t pid = start({"campaign", "run", "--spec", spec_, "--out", shard0.string(), "--shard", "0/2", "--jobs", "1"},
                           dir_ / "shard0.log");
-  ASSERT_TRUE(wait_for_runs(shard0, 1));
+  ASSERT_TRUE(wait_for_runs(dir_ / "shard0.log", 1));
   ::kill(pid, SIGTERM);
   ::kill(pid, SIGTERM);  // a second signal while it is already stopping changes nothing
   EXPECT_EQ(wait_exit(pid), 143) << log_text(dir_ / "shard0.log");
@@ -183,7 +188,7 @@ TEST_F(CampaignSignalTest, ShardOutsideItsCountExitsTwoAndRunsNothing) {
 TEST_F(CampaignSignalTest, ResumeRefusesACampaignWhoseSpecChanged) {
   const fs::path out = dir_ / "out";
   const pid_t pid = start({"campaign", "run", "--spec", spec_, "--out", out.string(), "--jobs", "1"}, dir_ / "run.log");
-  ASSERT_TRUE(wait_for_runs(out, 1));
+  ASSERT_TRUE(wait_for_runs(dir_ / "run.log", 1));
   ::kill(pid, SIGINT);
   ASSERT_EQ(wait_exit(pid), 130);
   std::ofstream(spec_, std::ios::trunc) << "name: stop\nbase: straight.yaml\nruns: 8\nseed: 5\n";
