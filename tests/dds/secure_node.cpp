@@ -55,7 +55,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 3;
   }
+  // The controller's offer (deadline 250 ms, lease 300 ms): a writer the standby's reader
+  // would match on QoS alone, so only DDS Security keeps a spoofer out.
   dds::QosProfile profile;
+  if (mode == "write") {
+    profile.deadline_s = 0.25;
+    profile.lease_s = 0.3;
+  }
   const std::int64_t end = monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9);
   if (mode == "write") {
     const dds_entity_t writer =
