@@ -162,10 +162,45 @@ void MovingHorizonEstimator::load_window() noexcept {
       solver_.set_terminal_reference(reference.head<kPositionResiduals>());
     }
   }
-  // The solver takes a diagonal prior weight: the inverse marginal variances, which keep the
-  // arrival cost no more confident than the EKF covariance (sdd.md, NMHE-004).
-  const NmheVector weight = prior_covariance_.diagonal().cwiseMax(1e-12).cwiseInverse();
-  solver_.set_prior(prior_mean_, weight);
+  // The arrival cost weighs x_0's deviation from the prior by the inverse marginal variances
+  // of the smoothed EKF covariance, once that covariance is checked usable (sdd.md,
+  // "Arrival cost" and "Open items": the full inverse is what OcpSolver::set_full_prior takes).
+  Covariance weight;
+  if (!prior_mean_.allFinite() || !prior_weight(weight)) {
+    reset_prior();
+    if (!prior_weight(weight)) weight = prior_covariance_.diagonal().cwiseMax(1e-12).cwiseInverse().asDiagonal();
+  }
+  solver_.set_prior(prior_mean_, weight.diagonal());
+}
+
+bool MovingHorizonEstimator::prior_weight(Covariance& weight) const noexcept {
+  if (!prior_covariance_.allFinite()) return false;
+  const double scale = prior_covariance_.diagonal().cwiseAbs().maxCoeff();
+  const double asymmetry = (prior_covariance_ - prior_covariance_.transpose()).cwiseAbs().maxCoeff();
+  if (!(scale > 0.0) || asymmetry > 1e-9 * scale) return false;
+  const Eigen::LLT<Covariance> llt(prior_covariance_);
+  if (llt.info() != Eigen::Success) return false;
+  // Positive definite in floating point, not only in exact arithmetic: every pivot clear of
+  // the round-off of the largest variance (below it the inverse is noise).
+  const auto pivots = llt.matrixLLT().diagonal().array();
+  if (!((pivots * pivots).minCoeff() > 1e-14 * scale)) return false;
+  weight = prior_covariance_.diagonal().cwiseMax(1e-12).cwiseInverse().asDiagonal();
+  return weight.allFinite();
+}
+
+// The start covariance around the last finite estimate: what the window knew at its start.
+void MovingHorizonEstimator::reset_prior() noexcept {
+  if (!prior_mean_.allFinite()) {
+    const NmheVector& first = solver_.states()[0];
+    prior_mean_ = first.allFinite() ? first : to_window(estimate_.state);
+  }
+  NmheVector std_dev;
+  const double g = settings_.gps_std_m;
+  const double yaw = settings_.initial_yaw_std_rad;
+  std_dev << g, g, yaw, g, g, yaw, NmheVector::Constant(settings_.initial_slip_std).tail<3>();
+  prior_covariance_ = to_window_covariance(prior_mean_, std_dev);
+  estimate_.prior_reset = true;
+  ++estimate_.prior_resets;
 }
 
 bool MovingHorizonEstimator::start_window(const NmheVector& state, const Covariance& covariance,
@@ -209,6 +244,7 @@ bool MovingHorizonEstimator::initialize(const NmheVector& state, const NmheVecto
     return false;
   }
   RejectionCounts counts;
+  estimate_.prior_reset = false;
   const MeasurementFrame screened = screen_measurements(at_start, settings_, counts);
   const NmheVector window_state = to_window(state);
   if (!start_window(window_state, to_window_covariance(window_state, std_dev), screened, time_s)) {
@@ -223,6 +259,7 @@ bool MovingHorizonEstimator::initialize(const NmheVector& state, const NmheVecto
 
 const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, double time_s) noexcept {
   estimate_.rejected_this_frame = {};
+  estimate_.prior_reset = false;
   RejectionCounts& counts = estimate_.rejected_this_frame;
   if (!std::isfinite(time_s) || (have_time_ && time_s <= last_time_s_)) {
     ++counts.bad_time;
@@ -288,6 +325,9 @@ const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, do
   estimate_.qp_status = result.status;
   estimate_.step_norm = result.step_norm;
   estimate_.qp_iterations = solver_.last_qp_solution().iterations;
+  const bool qp_failed = result.status == ocp::SolveStatus::kNonFiniteInput ||
+                         result.status == ocp::SolveStatus::kNonFiniteResult ||
+                         result.status == ocp::SolveStatus::kInfeasible;
   if (result.status != ocp::SolveStatus::kNonFiniteInput) {
     Covariance next_prior;
     window_covariance(solver_.last_qp(), nodes_, prior_covariance_, process_variance_, next_prior,
@@ -295,6 +335,11 @@ const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, do
     prior_covariance_ = next_prior;
   }
   prior_mean_ = solver_.states()[1];  // the smoothed estimate of the next window's first node
+  if (qp_failed || !prior_mean_.allFinite() || !prior_covariance_.allFinite()) {
+    // A failed QP (a singular KKT system, non-finite data) leaves nothing to smooth from.
+    if (!prior_mean_.allFinite()) prior_mean_ = to_window(estimate_.state);
+    reset_prior();
+  }
   large_step_ticks_ = result.step_norm > settings_.divergence_step ? large_step_ticks_ + 1 : 0;
   publish(time_s);
   return estimate_;
@@ -313,11 +358,13 @@ void MovingHorizonEstimator::publish(double time_s) noexcept {
 
   const NmheVector& newest = solver_.states()[n];
   NmheVector state = newest;
-  e.std_dev = current_covariance_.diagonal().cwiseMax(0.0).cwiseSqrt();
+  NmheVector to_slip = NmheVector::Ones();  // d state / d window state, diagonal
   for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) {
     state(i) = model_.slip_map().slip(newest(i));
-    e.std_dev(i) *= model_.slip_map().derivative(newest(i));
+    to_slip(i) = model_.slip_map().derivative(newest(i));
   }
+  e.covariance = to_slip.asDiagonal() * current_covariance_ * to_slip.asDiagonal();
+  e.std_dev = e.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   e.state = state;
   // Bounds of the estimate: slips (held by construction, checked all the same), and the
   // bodies' separation and relative yaw that the drawbar allows.

@@ -52,6 +52,10 @@ class MovingHorizonEstimator {
   bool start_window(const NmheVector& state, const Covariance& covariance, const MeasurementFrame& frame,
                     double time_s) noexcept;
   void load_window() noexcept;
+  // The arrival cost's weight, the inverse marginal variances of prior_covariance_ (as a
+  // diagonal matrix); false when that covariance is not finite and symmetric positive definite.
+  bool prior_weight(Covariance& weight) const noexcept;
+  void reset_prior() noexcept;
   void publish(double time_s) noexcept;
   void update_logit_process_variance(const NmheVector& window_state) noexcept;
   NmheVector to_window(const NmheVector& state) const noexcept;

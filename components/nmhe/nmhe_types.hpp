@@ -12,6 +12,7 @@
 namespace hitch::nmhe {
 
 using NmheVector = Eigen::Matrix<double, 9, 1>;  // (x_t, y_t, theta, x_i, y_i, psi, mu, kappa, eta)
+using NmheMatrix = Eigen::Matrix<double, 9, 9>;
 
 struct PlanarFix {
   double x_m = 0.0;  // local east-north frame of the GPS driver
@@ -72,6 +73,9 @@ struct Estimate {
   double time_s = 0.0;
   NmheVector state = NmheVector::Zero();    // at the newest node of the window (the current time)
   NmheVector std_dev = NmheVector::Constant(std::numeric_limits<double>::infinity());
+  // The covariance of `state` (slips as slips: the window's logit covariance mapped through
+  // the logit's derivative); std_dev is the square root of its diagonal. Infinite until started.
+  NmheMatrix covariance = NmheMatrix::Constant(std::numeric_limits<double>::infinity());
   double tractor_position_drms_m = std::numeric_limits<double>::infinity();  // sqrt(var x + var y)
   double trailer_position_drms_m = std::numeric_limits<double>::infinity();
   double speed_mps = 0.0;                   // the measured v in use (held between samples)
@@ -89,6 +93,11 @@ struct Estimate {
   ocp::SolveStatus qp_status = ocp::SolveStatus::kSuccess;
   double step_norm = 0.0;                   // max-norm of the last Gauss-Newton step
   int qp_iterations = 0;                    // IPM iterations of the last update's QP
+  // The arrival cost was reset this tick: its covariance was not finite and symmetric positive
+  // definite, or the QP failed (a singular KKT system, non-finite data). The prior restarts
+  // from the start covariance around the last finite estimate; prior_resets counts them.
+  bool prior_reset = false;
+  std::uint64_t prior_resets = 0;
 };
 
 }  // namespace hitch::nmhe

@@ -76,7 +76,12 @@ class OcpSolver {
   void set_parameters(int k, const Parameters& p) noexcept;              // k = 0..N
   void set_stage_reference(int k, const StageOutput& y_ref) noexcept;    // k = 0..N-1
   void set_terminal_reference(const TerminalOutput& y_ref) noexcept;
-  void set_prior(const State& x_prior, const State& weight) noexcept;    // free x_0 only
+  // Arrival cost 0.5 (x_0 - x_prior)' W (x_0 - x_prior), free x_0 only: W = diag(weight)
+  // (set_prior), or a full symmetric W such as an inverse covariance (set_full_prior). W is
+  // taken as given (the caller keeps it positive semidefinite); a non-finite W makes
+  // prepare/solve_sqp_free reject the data (kNonFiniteInput).
+  void set_prior(const State& x_prior, const State& weight) noexcept;
+  void set_full_prior(const State& x_prior, const Eigen::Matrix<double, NX, NX>& weight) noexcept;
 
   // The initial guess: x_0 and the rollout of a constant input (clamped to the bounds).
   // Returns kNonFiniteInput (and keeps the old guess) on non-finite data.
@@ -117,7 +122,7 @@ class OcpSolver {
   std::vector<StageOutput> y_ref_;
   TerminalOutput y_ref_terminal_ = TerminalOutput::Zero();
   State prior_ = State::Zero();
-  State prior_weight_ = State::Zero();
+  Eigen::Matrix<double, NX, NX> prior_weight_ = Eigen::Matrix<double, NX, NX>::Zero();
   OcpQp<NX, NU> qp_;
   QpSolution<NX, NU> step_;
   RiccatiIpmSolver<NX, NU> qp_solver_;

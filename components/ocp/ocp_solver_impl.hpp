@@ -62,6 +62,12 @@ void OcpSolver<Problem>::set_terminal_reference(const TerminalOutput& y_ref) noe
 template <class Problem>
 void OcpSolver<Problem>::set_prior(const State& x_prior, const State& weight) noexcept {
   prior_ = x_prior;
+  prior_weight_ = weight.asDiagonal();
+}
+
+template <class Problem>
+void OcpSolver<Problem>::set_full_prior(const State& x_prior, const Eigen::Matrix<double, NX, NX>& weight) noexcept {
+  prior_ = x_prior;
   prior_weight_ = weight;
 }
 
@@ -137,9 +143,9 @@ void OcpSolver<Problem>::linearize() noexcept {
   qp_.initial_state_fixed = settings_.initial_state_fixed;
   qp_.initial_state.setZero();
   if (!settings_.initial_state_fixed) {
-    // Arrival cost 0.5 |x_0 - prior|^2_P, exact in the QP (it is quadratic).
-    qp_.stages[0].Q.diagonal() += prior_weight_;
-    qp_.stages[0].q += prior_weight_.cwiseProduct(x_[0] - prior_);
+    // Arrival cost 0.5 |x_0 - prior|^2_W, exact in the QP (it is quadratic).
+    qp_.stages[0].Q += prior_weight_;
+    qp_.stages[0].q.noalias() += prior_weight_ * (x_[0] - prior_);
   }
 }
 
@@ -289,7 +295,10 @@ double OcpSolver<Problem>::objective() const noexcept {
   Eigen::Matrix<double, NYN, NX> y_n_x;
   Problem::terminal_output(x_[n], p_[n], y_n, y_n_x);
   value += nls_value<NYN>(y_n - y_ref_terminal_, settings_.terminal_weight);
-  if (!settings_.initial_state_fixed) value += nls_value<NX>(x_[0] - prior_, prior_weight_);
+  if (!settings_.initial_state_fixed) {
+    const State d = x_[0] - prior_;
+    value += 0.5 * d.dot(prior_weight_ * d);
+  }
   for (std::size_t k = settings_.initial_state_fixed ? 1 : 0; k <= n; ++k) {
     value += soft_bound_penalty<NX>(x_[k], settings_.state_lower, settings_.state_upper, settings_.slack_linear,
                                     settings_.slack_quadratic);

@@ -1,6 +1,9 @@
 // Bad input never reaches the estimate: non-finite and out-of-range measurements, bad frame
-// times, bad settings; and the statuses that report a degraded estimate.
+// times, bad settings, an arrival cost that is not positive definite; and the statuses that
+// report a degraded estimate.
 #include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
 
 #include <cmath>
 #include <limits>
@@ -155,6 +158,42 @@ TEST(NmheBadInputTest, LargeStepsForSeveralTicksAreReportedAsNotConverging) {
   EXPECT_EQ(run.tick(kStraightDrive).status, NmheStatus::kOk);
   EXPECT_EQ(run.tick(kStraightDrive).status, NmheStatus::kOk);
   EXPECT_EQ(run.tick(kStraightDrive).status, NmheStatus::kNotConverging);
+}
+
+TEST(NmheBadInputTest, APriorCovarianceThatIsNotPositiveDefiniteInFloatingPointIsResetWithAnEvent) {
+  // A variance 1e-24 beside ones of 1e-2: positive in exact arithmetic, but below the round-off
+  // of the largest, so its inverse would be noise. The arrival cost restarts instead.
+  Lockstep run(TrueSlips{}, 26);
+  NmheVector x;
+  x << run.sim.state(), 0.9, 0.9, 0.9;
+  NmheVector std_dev = NmheVector::Constant(0.1);
+  std_dev(kTractorYaw) = 1e-12;
+  ASSERT_TRUE(run.nmhe.initialize(x, std_dev, 0.0));  // the window's first arrival cost
+  EXPECT_TRUE(run.nmhe.estimate().prior_reset);
+  EXPECT_EQ(run.nmhe.estimate().prior_resets, 1u);
+  // The reset prior is the start covariance, well conditioned: the next ticks keep theirs.
+  for (int i = 0; i < 5; ++i) {
+    const Estimate& e = run.tick(kStraightDrive);
+    EXPECT_FALSE(e.prior_reset);
+    EXPECT_EQ(e.prior_resets, 1u);
+    EXPECT_EQ(e.status, NmheStatus::kOk);
+    EXPECT_TRUE(e.state.allFinite());
+    EXPECT_TRUE(e.covariance.allFinite());
+  }
+}
+
+TEST(NmheBadInputTest, ReportedCovarianceIsSymmetricPositiveDefiniteAndMatchesTheStandardDeviations) {
+  Lockstep run(TrueSlips{}, 27);
+  converge(run);
+  const Estimate& e = run.nmhe.estimate();
+  ASSERT_EQ(e.status, NmheStatus::kOk);
+  EXPECT_LT((e.covariance - e.covariance.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::LLT<NmheMatrix> llt(e.covariance);
+  EXPECT_EQ(llt.info(), Eigen::Success);
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(e.std_dev(i), std::sqrt(e.covariance(i, i)), 1e-15);
+  // The yaw and the side slip are correlated through the model, and the reported matrix says so.
+  EXPECT_GT(std::abs(e.covariance(kTractorYaw, kTractorSideSlip)), 0.0);
+  EXPECT_EQ(e.prior_resets, 0u);
 }
 
 }  // namespace

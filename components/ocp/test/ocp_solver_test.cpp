@@ -175,6 +175,39 @@ TEST(OcpPriorTest, FreeInitialStateFollowsAStiffPriorAndLeavesAWeakOne) {
   EXPECT_LT(std::abs(weak.states()[0](1)), 0.5);  // the cost pulls the free start towards the line
 }
 
+TEST(OcpPriorTest, FullMatrixPriorIsTheDiagonalPriorForADiagonalWeightAndCouplesTheStatesOtherwise) {
+  auto settings = reference_settings();
+  settings.initial_state_fixed = false;
+  const Solver::State weight = Solver::State::Constant(2.0);
+  Solver diagonal = make_solver(settings);
+  diagonal.set_prior(offset_state(), weight);
+  const auto diagonal_result = diagonal.solve_sqp_free(SqpSettings{});
+  Solver full = make_solver(settings);
+  full.set_full_prior(offset_state(), Eigen::Matrix<double, Solver::NX, Solver::NX>(weight.asDiagonal()));
+  const auto full_result = full.solve_sqp_free(SqpSettings{});
+  ASSERT_EQ(diagonal_result.status, SolveStatus::kSuccess);
+  ASSERT_EQ(full_result.status, SolveStatus::kSuccess);
+  EXPECT_LT((full.states()[0] - diagonal.states()[0]).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(full_result.objective, diagonal_result.objective, 1e-12 * std::abs(diagonal_result.objective));
+
+  // A stiff prior that ties x_0(0) to x_0(1) (a large weight on their difference only): the
+  // solution keeps that difference at the prior's, which no diagonal weight does alone.
+  Eigen::Matrix<double, Solver::NX, Solver::NX> coupled = 1e-3 * Eigen::Matrix<double, Solver::NX, Solver::NX>::Identity();
+  coupled(0, 0) += 1e8;
+  coupled(1, 1) += 1e8;
+  coupled(0, 1) -= 1e8;
+  coupled(1, 0) -= 1e8;
+  Solver tied = make_solver(settings);
+  tied.set_full_prior(offset_state(), coupled);
+  ASSERT_EQ(tied.solve_sqp_free(SqpSettings{}).status, SolveStatus::kSuccess);
+  const Solver::State d = tied.states()[0] - offset_state();
+  EXPECT_LT(std::abs(d(0) - d(1)), 1e-6);
+  const Solver::State nan_prior = Solver::State::Constant(std::numeric_limits<double>::quiet_NaN());
+  Solver rejected = make_solver(settings);
+  rejected.set_full_prior(offset_state(), Eigen::Matrix<double, Solver::NX, Solver::NX>(nan_prior.asDiagonal()));
+  EXPECT_EQ(rejected.solve_sqp_free(SqpSettings{}).status, SolveStatus::kNonFiniteInput);
+}
+
 TEST(OcpSoftBoundTest, ViolatedStateBoundIsPenalisedNotInfeasible) {
   Solver free_solver = make_solver();
   ASSERT_EQ(free_solver.solve_sqp(offset_state(), SqpSettings{}).status, SolveStatus::kSuccess);
