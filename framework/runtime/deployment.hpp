@@ -54,7 +54,7 @@ struct Deployment {
   std::vector<ComponentSpec> components;
   std::vector<ConnectionSpec> connections;
   // Sections the runtime does not interpret, checked against the schema only: the vehicle's
-  // I/O, the DDS bindings and the mission (components/vehicle_graph parses them). Undefined
+  // I/O, the DDS bindings and the mission (app/vehicle_graph parses them). Undefined
   // when absent.
   YAML::Node io;
   YAML::Node dds;

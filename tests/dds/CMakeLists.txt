@@ -5,11 +5,11 @@ if(NOT CycloneDDS_FOUND)
 endif()
 
 add_executable(hitch_dds_node dds_node.cpp)
-target_link_libraries(hitch_dds_node PRIVATE hitch_warnings hitch_operator hitch_dds)
+target_link_libraries(hitch_dds_node PRIVATE hitch_warnings hitch_operator hitch_operator_station hitch_standby_supervisor hitch_dds)
 
 hitch_add_test(dds_process_test
   SOURCES telemetry_round_trip_test.cpp supervisor_watch_test.cpp operator_command_test.cpp plan_exchange_test.cpp monitor_test.cpp
-  DEPS hitch_dds hitch_operator
+  DEPS hitch_dds hitch_operator hitch_operator_station hitch_standby_supervisor
   LABELS dds
   TIMEOUT 60)
 target_compile_definitions(dds_process_test PRIVATE

@@ -23,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-#include "components/operator/supervisor_process.hpp"
+#include "supervisor/standby/supervisor_process.hpp"
 #include "framework/can/userspace_can_bus.hpp"
 #include "framework/dds/dds_bridge.hpp"
 #include "framework/dds/dds_settings.hpp"

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "components/operator/key_file.hpp"
-#include "components/operator/monitor_snapshot.hpp"
+#include "app/operator/monitor_snapshot.hpp"
 #include "framework/dds/participant.hpp"
 #include "framework/dds/topics.hpp"
 #include "framework/can/userspace_can_bus.hpp"

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-#include "components/operator/command_sender.hpp"
+#include "app/operator/command_sender.hpp"
 #include "framework/can/userspace_can_bus.hpp"
 #include "framework/dds/participant.hpp"
 #include "framework/dds/topics.hpp"

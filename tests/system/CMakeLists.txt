@@ -13,7 +13,7 @@ hitch_add_test(system_test
 target_compile_definitions(system_test PRIVATE
   HITCH_CLI="$<TARGET_FILE:hitch>"
   HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc"
-  HITCH_GRAPH_DEPLOYMENT="${CMAKE_SOURCE_DIR}/components/vehicle_graph/deployments/hil-realtime.yaml"
+  HITCH_GRAPH_DEPLOYMENT="${CMAKE_SOURCE_DIR}/deployments/hil-realtime.yaml"
   HITCH_SYSTEM_SCENARIO="${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml")
 add_dependencies(system_test hitch)
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "components/operator/command_sender.hpp"
+#include "app/operator/command_sender.hpp"
 #include "tools/hitch/command_registry.hpp"
 
 namespace {

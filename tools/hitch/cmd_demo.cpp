@@ -2,13 +2,13 @@
 // cooperative, centralized and decentralized controllers, three runs in parallel, printed beside
 // the paper's figures, plots in out/demo/<controller>/ (hil/campaign/controller_comparison.hpp).
 // `hitch demo --nominal`: the paper's path in closed loop on the nominal model instead, tracking
-// errors per body and solver times per controller (components/demo/). docs/demo.md.
+// errors per body and solver times per controller (app/demo/). docs/demo.md.
 #include <fmt/core.h>
 
 #include <chrono>
 #include <string>
 
-#include "components/demo/closed_loop.hpp"
+#include "app/demo/closed_loop.hpp"
 #include "components/reference/paper_path.hpp"
 #include "hil/campaign/controller_comparison.hpp"
 #include "tools/hitch/command_registry.hpp"

@@ -1,6 +1,6 @@
 // `hitch distributed trailer|tractor`: the cooperative tractor (cDiNMPC) and independent
 // trailer (iDiNMPC) controllers as two processes exchanging plans over DDS (issue 8,
-// components/distributed/, docs/distributed.md).
+// app/distributed/, docs/distributed.md).
 //   hitch distributed trailer [--dds FILE]   the trailer process, until SIGTERM/SIGINT
 //   hitch distributed tractor [--dds FILE] [--samples N] [--period-s S] [--report FILE]
 //       the paper path single-process, then two-process (spawning the trailer process unless
@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "components/distributed/child_process.hpp"
-#include "components/distributed/comparison.hpp"
-#include "components/distributed/trailer_process.hpp"
+#include "app/distributed/child_process.hpp"
+#include "app/distributed/comparison.hpp"
+#include "app/distributed/trailer_process.hpp"
 #include "components/reference/paper_path.hpp"
 #include "tools/hitch/command_registry.hpp"
 #include "tools/hitch/stop_signals.hpp"

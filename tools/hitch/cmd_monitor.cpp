@@ -8,7 +8,7 @@
 #include <string>
 #include <thread>
 
-#include "components/operator/monitor_snapshot.hpp"
+#include "app/operator/monitor_snapshot.hpp"
 #include "tools/hitch/command_registry.hpp"
 #include "tools/hitch/stop_signals.hpp"
 

@@ -1,6 +1,6 @@
 // `hitch run --deployment FILE`: the vehicle graph in its own process, in real time. The
 // deployment file chooses the I/O (the HIL's broker socket and pseudo-terminals, or SocketCAN and
-// the receivers' serial devices), the graph and what crosses to DDS (components/vehicle_graph).
+// the receivers' serial devices), the graph and what crosses to DDS (app/vehicle_graph).
 #include <fmt/core.h>
 #include <fmt/format.h>
 
@@ -13,8 +13,8 @@
 #include <string>
 
 #include "components/operator/key_file.hpp"
-#include "components/vehicle_graph/loop_components.hpp"
-#include "components/vehicle_graph/operator_gateway.hpp"
+#include "app/vehicle_graph/loop_components.hpp"
+#include "app/vehicle_graph/operator_gateway.hpp"
 #include "framework/dds/dds_port_components.hpp"
 #include "framework/runtime/realtime.hpp"
 #include "framework/runtime/runtime.hpp"

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "components/operator/supervisor_process.hpp"
+#include "supervisor/standby/supervisor_process.hpp"
 #include "tools/hitch/command_registry.hpp"
 #include "tools/hitch/stop_signals.hpp"
 
