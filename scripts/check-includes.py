@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""Checks the include directions between hitch's parts (docs/architecture.md, "Include rules").
+
+Every `#include "part/..."` in a C++ file of the repository is checked against the table
+RULES below; a forbidden include is reported as `file:line: includes "x": reason` and the
+script exits 1. Includes without a folder (`"operator_command.h"`, generated from
+schemas/*.idl) and angle-bracket includes are not parts of hitch and are not checked.
+
+Usage: scripts/check-includes.py [REPO_ROOT]
+"""
+import os
+import pathlib
+import re
+import sys
+
+# The part a path belongs to: the longest matching prefix wins.
+PARTS = [
+    "contracts/",
+    "framework/",
+    "components/",
+    "supervisor/standby/",
+    "supervisor/",
+    "hil/",
+    "app/",
+    "tools/",
+    "tests/",
+    "bench/",
+]
+
+# What each part's own code may include (prefixes). A part's tests (files under a `test/` or
+# `fuzz/` folder) may also include its TEST_EXTRAS.
+RULES = {
+    "contracts/": ["contracts/"],
+    "framework/": ["framework/"],
+    "supervisor/": ["contracts/", "framework/", "supervisor/"],
+    # The standby process runs beside the graph on its own CAN channel and DDS participant: it
+    # needs the DBC codec and the operator command check as well as the supervisor.
+    "supervisor/standby/": ["contracts/", "framework/", "supervisor/",
+                            "components/can_bus/", "components/operator/"],
+    "components/": ["contracts/", "framework/", "components/", "supervisor/"],
+    "hil/": ["contracts/", "framework/", "hil/"],
+    # The composition layer wires everything but the CLI; it reaches the HIL only in its tests
+    # (the emulated devices are their fixture) and in app/hil_run/, the process that steps the
+    # HIL and the vehicle graph in lockstep.
+    "app/": ["contracts/", "framework/", "components/", "supervisor/", "app/"],
+    "tools/": None,  # anything
+    "tests/": None,  # cross-part tests and their support
+    "bench/": None,
+}
+SUBTREE_RULES = {
+    "app/hil_run/": ["contracts/", "framework/", "components/", "supervisor/", "app/", "hil/"],
+}
+# What a part's tests may include beyond the part's own rule.
+TEST_EXTRAS = {
+    "contracts/": ["tests/support/"],
+    "framework/": ["tests/support/"],
+    "supervisor/": ["tests/support/"],
+    "supervisor/standby/": ["tests/support/"],
+    # The emulated devices stand in for the vehicle's hardware in a driver's tests.
+    "components/": ["tests/support/", "hil/pxi/"],
+    # The emulated devices are cross-checked against the vehicle's drivers.
+    "hil/": ["tests/support/", "components/"],
+    "app/": ["tests/support/", "hil/"],
+}
+
+# Includes the tree cannot satisfy yet, as (including file, included prefix). Each entry says
+# why; the list only shrinks.
+ALLOWED = [
+    # The HIL runner builds the vehicle loop in one process with the HIL: this composition
+    # belongs in app/ and leaves hil/run/ with the vehicle graph's runtime components.
+    ("hil/run/vehicle_side.hpp", "components/vehicle/"),
+    ("hil/run/vehicle_side.cpp", "supervisor/"),
+    ("hil/run/hil_run.cpp", "components/can_bus/"),
+    ("hil/run/run_recorder.hpp", "components/control_stack/"),
+    ("hil/run/run_recorder.hpp", "supervisor/"),
+    # The HIL's judge reads the supervisor's events and modes; they move to contracts/ with
+    # the graph's published outputs.
+    ("hil/run/fault_judge.hpp", "supervisor/"),
+    ("hil/run/run_events.hpp", "supervisor/"),
+    ("hil/run/run_events.cpp", "supervisor/"),
+    # The scenario file carries the supervisor's configuration and the reference's mode.
+    ("hil/scenario/scenario.cpp", "supervisor/"),
+    ("hil/scenario/scenario.cpp", "components/reference/"),
+    ("hil/scenario/scenario.hpp", "components/reference/"),
+    # The scenario's start time is written as the receivers' UTC date.
+    ("hil/scenario/utc_time.hpp", "components/gps/"),
+    # The path geometry the scenario drives and the judge measures against.
+    ("hil/run/tracking_statistics.hpp", "components/reference/"),
+    ("hil/report/path_csv.hpp", "components/reference/"),
+    ("hil/campaign/controller_comparison.cpp", "components/reference/"),
+    # The emulated CAN nodes encode and decode with the vehicle's DBC codec.
+    ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
+    ("hil/pxi/pxi_faults.hpp", "components/can_bus/"),
+    ("hil/pxi/pxi_hil.hpp", "components/can_bus/"),
+    # The emulated devices reuse the vehicle's NMEA, geodetic and cyclic sender code.
+    ("hil/pxi/can_actuator_nodes.hpp", "components/vehicle_io/"),
+    ("hil/pxi/can_sensor_nodes.hpp", "components/vehicle_io/"),
+    ("hil/pxi/gps_receiver_emulator.hpp", "components/gps/"),
+    ("hil/pxi/nmea_sentence_writer.cpp", "components/gps/"),
+    ("hil/pxi/nmea_sentence_writer.hpp", "components/gps/"),
+    # The supervisor's inputs name the solver's status, the GGA quality and the reference
+    # path; the estimator adapter converts the NMHE's status.
+    ("supervisor/supervisor_inputs.hpp", "components/gps/"),
+    ("supervisor/supervisor_inputs.hpp", "components/ocp/"),
+    ("supervisor/estimate_adapter.hpp", "components/nmhe/"),
+    ("supervisor/safe_stop_controller.hpp", "components/reference/"),
+    ("supervisor/supervisor.hpp", "components/reference/"),
+    ("supervisor/test/allocation_test.cpp", "components/reference/"),
+]
+
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
+SOURCES = (".cpp", ".hpp", ".h", ".cc", ".hpp.in", ".inc")
+
+
+def part_of(path, table):
+    best = None
+    for prefix in table:
+        if path.startswith(prefix) and (best is None or len(prefix) > len(best)):
+            best = prefix
+    return best
+
+
+def is_test(path):
+    return "/test/" in path or "/fuzz/" in path
+
+
+def allowed_prefixes(path):
+    part = part_of(path, PARTS)
+    if part is None:
+        return None
+    subtree = part_of(path, SUBTREE_RULES)
+    rule = SUBTREE_RULES[subtree] if subtree else RULES[part]
+    if rule is None:
+        return None
+    return rule + (TEST_EXTRAS[part] if is_test(path) else [])
+
+
+def sources(root):
+    """The C++ files of the tree, leaving out build folders and hidden folders."""
+    for folder, children, files in os.walk(root):
+        children[:] = sorted(c for c in children if not c.startswith((".", "build")))
+        for name in sorted(files):
+            if name.endswith(SOURCES):
+                yield pathlib.Path(folder) / name
+
+
+def check(root):
+    errors = []
+    used = set()
+    for file in sources(root):
+        rel = file.relative_to(root).as_posix()
+        allowed = allowed_prefixes(rel)
+        if allowed is None:
+            continue
+        for number, line in enumerate(file.read_text(errors="replace").splitlines(), 1):
+            match = INCLUDE.match(line)
+            if not match:
+                continue
+            target = match.group(1)
+            target_part = part_of(target, PARTS)
+            if target_part is None or any(target.startswith(p) for p in allowed):
+                continue
+            exception = next((entry for entry in ALLOWED
+                              if entry[0] == rel and target.startswith(entry[1])), None)
+            if exception:
+                used.add(exception)
+                continue
+            errors.append(f'{rel}:{number}: includes "{target}": {part_of(rel, PARTS)} may '
+                          f'include only {", ".join(allowed)}')
+    stale = [entry for entry in ALLOWED if entry not in used]
+    return errors, stale
+
+
+def main():
+    root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else pathlib.Path(__file__).parent.parent)
+    errors, stale = check(root.resolve())
+    for entry in stale:
+        print(f"check-includes: warning: allow-list entry {entry} matches no include: remove it",
+              file=sys.stderr)
+    for error in errors:
+        print(error, file=sys.stderr)
+    if errors:
+        print(f"check-includes: {len(errors)} forbidden include(s)", file=sys.stderr)
+        return 1
+    print("check-includes: every include follows the rules of docs/architecture.md")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
