@@ -1,4 +1,4 @@
-# hitch_supervisor: monitors, mode arbitration and the safe-stop controller (issue 6).
+# hitch_supervisor: monitors, mode arbitration and the safe-stop controller.
 set(supervisor_schema ${CMAKE_SOURCE_DIR}/schemas/supervisor.schema.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${supervisor_schema})
 file(READ ${supervisor_schema} HITCH_SUPERVISOR_SCHEMA_JSON)

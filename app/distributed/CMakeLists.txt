@@ -1,5 +1,5 @@
 # hitch_distributed: the cooperative tractor (cDiNMPC) and independent trailer (iDiNMPC)
-# controllers as two processes exchanging plans over DDS (issue 8), and the paper-path loop
+# controllers as two processes exchanging plans over DDS, and the paper-path loop
 # that compares them with the single-process cooperative set.
 if(NOT CycloneDDS_FOUND)
   return()

@@ -1,4 +1,4 @@
-# HIL run: scenario loading, the paper plant, and `hitch hil run` end to end (issue 3, items 4-6).
+# HIL run: scenario loading, the paper plant, and `hitch hil run` end to end.
 hitch_add_test(hil_run_test
   SOURCES scenario_test.cpp fault_spec_test.cpp paper_run_test.cpp fault_run_test.cpp pxi_run_test.cpp fault_judge_test.cpp
   DEPS hitch_hil_run hitch_can_bus hitch_test_support nlohmann_json::nlohmann_json

@@ -1,4 +1,4 @@
-# The IPOPT cross-check (issue 2 item 5): IPOPT is a test-only reference solver.
+# The IPOPT cross-check: IPOPT is a test-only reference solver.
 if(TARGET PkgConfig::IPOPT)
   add_library(hitch_ipopt_reference STATIC centralized_nlp.cpp)
   target_link_libraries(hitch_ipopt_reference PUBLIC hitch_warnings hitch_ocp PkgConfig::IPOPT)
