@@ -37,6 +37,6 @@ target_compile_definitions(system_security_test PRIVATE
   HITCH_CLI="$<TARGET_FILE:hitch>"
   HITCH_SECURE_NODE="$<TARGET_FILE:hitch_secure_node>"
   HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc"
-  HITCH_GRAPH_DEPLOYMENT="${CMAKE_SOURCE_DIR}/components/vehicle_graph/deployments/hil-realtime.yaml"
+  HITCH_GRAPH_DEPLOYMENT="${CMAKE_SOURCE_DIR}/deployments/hil-realtime.yaml"
   HITCH_SYSTEM_SCENARIO="${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml")
 add_dependencies(system_security_test hitch hitch_secure_node)
