@@ -12,10 +12,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double wrap_angle(double a) noexcept { return std::remainder(a, 2.0 * 3.14159265358979323846); }
 
-// PI steering loop on an actuator that follows its position command with a 0.1 s lag:
-// ki = kp / lag cancels the actuator's pole (as in components/lowlevel's tests), so the loop
-// settles with a time constant of lag / kp = 0.05 s, well inside the 0.2 s control sample.
-lowlevel::SteeringLoopConfig steering_loop(double limit_rad, double sample_s) {
+}  // namespace
+
+lowlevel::SteeringLoopConfig default_steering_loop(double limit_rad, double sample_s) {
   lowlevel::SteeringLoopConfig c;
   c.steering_min_rad = -limit_rad;
   c.steering_max_rad = limit_rad;
@@ -27,6 +26,8 @@ lowlevel::SteeringLoopConfig steering_loop(double limit_rad, double sample_s) {
   c.pi.sample_time_s = sample_s;
   return c;
 }
+
+namespace {
 
 reference::ReferenceConfig reference_config(const ControlStackConfig& c) {
   reference::ReferenceConfig r;
@@ -101,8 +102,8 @@ ControlStack::ControlStack(const reference::Path& path, const ControlStackConfig
       estimator_(config.estimator, config.nmpc.geometry),
       window_(config.estimator),
       reference_(path, reference_config(config)),
-      tractor_loop_(steering_loop(config.nmpc.tractor_steer_limit_rad, config.lowlevel_sample_s)),
-      trailer_loop_(steering_loop(config.nmpc.trailer_steer_limit_rad, config.lowlevel_sample_s)),
+      tractor_loop_(default_steering_loop(config.nmpc.tractor_steer_limit_rad, config.lowlevel_sample_s)),
+      trailer_loop_(default_steering_loop(config.nmpc.trailer_steer_limit_rad, config.lowlevel_sample_s)),
       speed_cascade_(config.speed_cascade.value_or(default_speed_cascade(config.lowlevel_sample_s))),
       tractor_nodes_(static_cast<std::size_t>(config.nmpc.intervals) + 1),
       trailer_nodes_(static_cast<std::size_t>(config.nmpc.intervals) + 1),

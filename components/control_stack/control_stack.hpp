@@ -36,6 +36,11 @@ namespace hitch::control_stack {
 // pedal lag 0.1 s; each integral gain cancels its lag), at the given sample time.
 lowlevel::SpeedCascadeConfig default_speed_cascade(double sample_s);
 
+// PI steering loop on an actuator that follows its position command with a 0.1 s lag:
+// ki = kp / lag cancels the actuator's pole (as in components/lowlevel's tests), so the loop
+// settles with a time constant of lag / kp = 0.05 s, well inside the 0.2 s control sample.
+lowlevel::SteeringLoopConfig default_steering_loop(double limit_rad, double sample_s);
+
 // The NMHE's settings in the loop: its defaults with the arrival cost's random walks tightened
 // to what the kinematic model actually leaves out here. The position walk (0.01 m/sqrt(s)) is
 // the wheel-speed noise integrated (0.05 m/s per sample, averaged over five samples); the yaw

@@ -53,6 +53,10 @@ class Component {
   InputPortBase* find_input(const std::string& port_name) const noexcept;
   OutputPort<ComponentHealth>& health_port() noexcept { return health_; }
 
+  // Called once by Runtime::build when every component of the deployment exists, with their
+  // names by index (Event::component): an event subscriber learns which source is which.
+  virtual void on_graph_names(const std::vector<std::string>& names) { (void)names; }
+
   void register_output(OutputPortBase& port) { outputs_.push_back(&port); }
   void register_input(InputPortBase& port) { inputs_.push_back(&port); }
 

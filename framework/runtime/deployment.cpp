@@ -74,6 +74,7 @@ DeploymentResult build(const config::LoadedDocument& loaded, const std::string& 
     spec.budget_ns = ms_to_ns(c["budget_ms"].as<double>());
     spec.worker = c["worker"].as<bool>();
     spec.events = c["events"].as<bool>();
+    spec.publish_on_completion = c["publish"] && c["publish"].as<std::string>() == "on_completion";
     spec.overrun_limit = c["overrun_limit"].as<std::uint32_t>();
     // A valid node even when absent: yaml-cpp throws on type queries of a missing key.
     spec.parameters = c["parameters"].IsDefined() ? c["parameters"] : YAML::Node(YAML::NodeType::Undefined);

@@ -29,6 +29,7 @@ struct ComponentSpec {
   std::int64_t budget_ns = 0;
   bool worker = false;
   bool events = false;
+  bool publish_on_completion = false;  // a worker's result when done within budget, not at its deadline
   std::uint32_t overrun_limit = 6;
   YAML::Node parameters;
   int line = 0;

@@ -5,13 +5,22 @@ namespace hitch::rt {
 OrderResult execution_order(std::size_t component_count, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
                             const std::vector<bool>& subscriber) {
   OrderResult result;
+  // Event subscribers run after the others, so they see every event of the tick; what they
+  // feed through an undelayed connection runs after them, so it sees their output of the tick.
+  std::vector<bool> late = subscriber;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& [from, to] : edges) {
+      if (late[from] && !late[to]) late[to] = grew = true;
+    }
+  }
   for (const bool take_subscribers : {false, true}) {
     std::vector<std::size_t> pending;
     std::vector<std::size_t> indegree(component_count, 0);
     for (std::size_t i = 0; i < component_count; ++i) {
-      if (subscriber[i] == take_subscribers) pending.push_back(i);
+      if (late[i] == take_subscribers) pending.push_back(i);
     }
-    auto in_pass = [&](std::size_t i) { return subscriber[i] == take_subscribers; };
+    auto in_pass = [&](std::size_t i) { return late[i] == take_subscribers; };
     for (const auto& [from, to] : edges) {
       if (in_pass(from) && in_pass(to) && from != to) ++indegree[to];
     }

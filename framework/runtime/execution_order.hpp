@@ -2,7 +2,8 @@
 // The order of components within a tick, derived from the declared data flow: a writer runs
 // before its readers (Kahn's algorithm, ties broken by declaration order, so the order is
 // the same on every run). Event subscribers run after all other components, so the events of
-// a tick reach them in that tick; their outputs reach the others in the next tick.
+// a tick reach them in that tick; a component they feed through an undelayed connection runs
+// after them (it sees their output of the tick), every other one sees it in the next tick.
 #include <cstddef>
 #include <string>
 #include <utility>

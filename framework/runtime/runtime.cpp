@@ -43,7 +43,9 @@ void Runtime::tick() noexcept {
   apply_requests();
   for (const std::size_t i : order_) {
     Slot& slot = *slots_[i];
-    if (slot.job_pending && tick_ >= slot.deadline_tick) collect(slot);
+    // Real time, publish on completion: a job that is done is collected at the next tick.
+    const bool done_early = slot.spec.publish_on_completion && !lockstep() && slot.job_pending && slot.worker->done();
+    if (slot.job_pending && (tick_ >= slot.deadline_tick || done_early)) collect(slot);
   }
   for (const std::size_t i : order_) {
     Slot& slot = *slots_[i];
@@ -170,6 +172,18 @@ void Runtime::run_release(Slot& slot) noexcept {
     slot.worker->release(context, lockstep() ? 0 : extra_ns);
     // Lockstep waits for the job, so its result depends on the inputs only, never on timing.
     if (lockstep()) slot.worker->wait_done(deployment_.lockstep_wait_limit_s);
+    // Lockstep, publish on completion: a job within its budget completes at its release time
+    // plus its simulated execution time, so one without extra time is published in this tick,
+    // before the components it feeds run.
+    if (lockstep() && slot.spec.publish_on_completion && slot.worker->done() && extra_ns <= slot.spec.budget_ns) {
+      const auto period = deployment_.base_period_ns;
+      const auto completion_tick = tick_ + static_cast<std::uint64_t>((extra_ns + period - 1) / period);
+      if (completion_tick == tick_) {
+        collect(slot);
+      } else {
+        slot.deadline_tick = std::min(slot.deadline_tick, completion_tick);
+      }
+    }
   } else {
     const std::int64_t start_ns = lockstep() ? 0 : monotonic_clock_.now_ns();
     const ReturnCode result = component.run_step(context);

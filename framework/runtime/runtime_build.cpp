@@ -106,11 +106,28 @@ BuildResult Runtime::build(const Deployment& deployment, const ComponentRegistry
   if (!order.cycle.empty()) {
     std::string names;
     for (const std::size_t i : order.cycle) names += (names.empty() ? "" : ", ") + runtime->names_[i];
-    error(0, "connections", "data-flow cycle among or downstream of: " + names +
-                                "; mark one connection of the cycle 'delayed: true'");
+    // Named at the first undelayed connection between two of them.
+    auto in_cycle = [&](const std::string& name) {
+      for (const std::size_t i : order.cycle) {
+        if (runtime->names_[i] == name) return true;
+      }
+      return false;
+    };
+    int line = 0;
+    std::string key = "connections";
+    for (std::size_t i = 0; i < deployment.connections.size(); ++i) {
+      const ConnectionSpec& c = deployment.connections[i];
+      if (c.delayed || !in_cycle(c.from_component) || !in_cycle(c.to_component)) continue;
+      line = c.line;
+      key = "connections[" + std::to_string(i) + "]";
+      break;
+    }
+    error(line, key, "data-flow cycle among or downstream of: " + names +
+                         "; mark one connection of the cycle 'delayed: true'");
     return result;
   }
   runtime->order_ = std::move(order.order);
+  for (auto& slot : runtime->slots_) slot->component->on_graph_names(runtime->names_);
 
   if (!runtime->options_.record_path.empty()) {
     std::vector<RecordPortInfo> ports;

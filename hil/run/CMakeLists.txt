@@ -1,4 +1,4 @@
-# hitch_hil_run: `hitch hil run`, the rich plant behind the PXI devices with the vehicle loop.
+# hitch_hil_run: `hitch hil run`, the rich plant behind the PXI devices with the vehicle under test.
 set(hitch_dbc ${CMAKE_SOURCE_DIR}/schemas/hitch.dbc)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${hitch_dbc})
 file(READ ${hitch_dbc} HITCH_DBC_TEXT)
@@ -6,7 +6,7 @@ configure_file(hitch_dbc.hpp.in ${CMAKE_BINARY_DIR}/generated/hil/run/hitch_dbc.
 
 hitch_add_library(hitch_hil_run
   SOURCES hil_run.cpp run_summary.cpp trace_csv.cpp sha256_file.cpp fault_injector.cpp fault_judge.cpp
-          vehicle_side.cpp run_recorder.cpp run_events.cpp run_logs.cpp
-  DEPS hitch_hil_scenario hitch_hil_plant hitch_hil_pxi hitch_vehicle hitch_control_stack hitch_supervisor
+          vehicle_under_test.cpp run_recorder.cpp run_events.cpp run_logs.cpp
+  DEPS hitch_hil_scenario hitch_hil_plant hitch_hil_pxi hitch_reference hitch_supervisor
        hitch_hil_report nlohmann_json::nlohmann_json OpenSSL::Crypto
   AGGREGATE)

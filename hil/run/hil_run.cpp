@@ -22,7 +22,7 @@
 #include "hil/run/run_summary.hpp"
 #include "hil/run/sha256_file.hpp"
 #include "hil/run/trace_csv.hpp"
-#include "hil/run/vehicle_side.hpp"
+#include "hil/run/vehicle_under_test.hpp"
 
 namespace hitch::hil {
 namespace {
@@ -30,7 +30,10 @@ namespace {
 constexpr double kTick_s = 0.01;
 constexpr std::int64_t kTick_ns = 10'000'000;
 constexpr int kGpsTicks = 5;       // 20 Hz
-constexpr int kControlTicks = 20;  // 5 Hz, paper section 4
+constexpr int kControlTicks = 20;  // 5 Hz, paper section 4: an external vehicle's trace rate
+// An external vehicle's deadlines are its own; the judge assumes these.
+constexpr double kDefaultSolverDeadlineMs = 100.0;
+constexpr double kDefaultEstimatorDeadlineMs = 25.0;
 constexpr double kMovingMps = 0.05;  // spec: "moved faster than 0.05 m/s"
 constexpr double kAfterStop_s = 5.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -57,38 +60,29 @@ StartPose start_pose(const reference::Path& path, const Scenario& s, const RichP
 
 double yaw_error_rad(double estimate, double truth) { return std::remainder(estimate - truth, 2.0 * std::numbers::pi); }
 
-// What the vehicle side reports for the trace; NaN for an external vehicle.
-struct VehicleView {
-  const vehicle::VehicleLoop* loop = nullptr;
-  const char* mode = "IDLE";
-};
-
-TraceRow trace_row(double t_s, const VehicleView& v, const PlantState& truth, const PlantInputs& acting,
-                   const reference::Path& path) {
+TraceRow trace_row(double t_s, const char* mode, const VehicleObservation* v, const PlantState& truth,
+                   const PlantInputs& acting, const reference::Path& path) {
   TraceRow row;
   row.t_s = t_s;
-  row.mode = v.mode;
+  row.mode = mode;
   for (int i = 0; i < 6; ++i) row.true_pose[i] = truth.pose(i);
   row.true_mu = truth.mu;
   row.true_kappa = truth.kappa;
   row.true_eta = truth.eta;
   row.cmd_delta_t_rad = acting.tractor_steer_ref_rad;
   row.cmd_delta_i_rad = acting.trailer_steer_ref_rad;
-  if (v.loop != nullptr) {
-    const auto& stack = v.loop->stack();
-    const auto& est = stack.estimate();
-    for (int i = 0; i < 6; ++i) row.est_pose[i] = est.pose(i);
-    row.est_mu = est.mu;
-    row.est_kappa = est.kappa;
-    row.est_eta = est.eta;
-    const auto& measured = v.loop->supervisor_inputs().measured;
-    row.v_mps = measured.speed_mps;
-    row.beta_rad = measured.hitch_angle_rad;
-    row.delta_t_rad = measured.tractor_steering_rad;
-    row.delta_i_rad = measured.trailer_steering_rad;
-    row.ref_delta_t_rad = stack.steering_references().tractor_rad;
-    row.ref_delta_i_rad = stack.steering_references().trailer_rad;
-    row.solve_status = ocp::to_string(stack.steering_references().status);
+  if (v != nullptr) {
+    for (int i = 0; i < 6; ++i) row.est_pose[i] = v->est_pose[static_cast<std::size_t>(i)];
+    row.est_mu = v->est_mu;
+    row.est_kappa = v->est_kappa;
+    row.est_eta = v->est_eta;
+    row.v_mps = v->measured.speed_mps;
+    row.beta_rad = v->measured.hitch_angle_rad;
+    row.delta_t_rad = v->measured.tractor_steering_rad;
+    row.delta_i_rad = v->measured.trailer_steering_rad;
+    row.ref_delta_t_rad = v->ref_delta_t_rad;
+    row.ref_delta_i_rad = v->ref_delta_i_rad;
+    row.solve_status = ocp::to_string(v->ref_status);
   } else {
     for (double& e : row.est_pose) e = kNaN;
     row.est_mu = row.est_kappa = row.est_eta = kNaN;
@@ -180,24 +174,42 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     return outcome;
   }
   FaultInjector faults(scenario.faults);
-  FaultHooks hooks(faults);
-  std::unique_ptr<vehicle::VehicleLoop> vehicle;
+  std::unique_ptr<VehicleUnderTest> vehicle;
   if (!options.external_vehicle) {
-    vehicle::VehicleLoopConfig loop_config;
-    if (vehicle_loop_config_for(scenario, plant_config, *hil, pxi_config, loop_config, error)) {
-      vehicle = vehicle::VehicleLoop::create(path, loop_config, database, hil->vehicle_transport(), error);
-    }
-    if (!vehicle) {
-      outcome.error = error;
+    VehicleContext context;
+    context.scenario = &scenario;
+    context.path = &path;
+    context.database = &database;
+    context.plant = &plant_config;
+    context.hil = hil.get();
+    context.pxi = &pxi_config;
+    context.realtime = options.realtime;
+    context.deployment = options.deployment;
+    const VehicleFactory& make = options.make_vehicle ? options.make_vehicle : default_vehicle_factory();
+    if (!make) {
+      outcome.error = "no vehicle to run: the program installed no vehicle factory";
       return outcome;
     }
-    vehicle->set_hooks(&hooks);
+    vehicle = make(context, error);
+    if (!vehicle) {
+      outcome.error = error;
+      outcome.vehicle_refused = true;
+      return outcome;
+    }
+    if (vehicle->base_period_ns() != kTick_ns) {
+      outcome.error = "the vehicle's deployment must tick at 100 Hz (the HIL's 10 ms step)";
+      return outcome;
+    }
   } else if (!link_serial_lines(options.out_dir, *hil, error)) {
     outcome.error = error;
     return outcome;
   }
-  FaultJudge judge(scenario.faults, JudgeTiming{kControlTicks * kTick_s, kGpsTicks * kTick_s, kTick_s,
-                                                kSolverDeadlineMs, kEstimatorDeadlineMs});
+  // The control period is the vehicle's (its deployment's control rate group).
+  const int control_ticks = vehicle ? vehicle->control_every_ticks() : kControlTicks;
+  FaultJudge judge(scenario.faults,
+                   JudgeTiming{control_ticks * kTick_s, kGpsTicks * kTick_s, kTick_s,
+                               vehicle ? vehicle->solver_deadline_ms() : kDefaultSolverDeadlineMs,
+                               vehicle ? vehicle->estimator_deadline_ms() : kDefaultEstimatorDeadlineMs});
 
   const std::string trace_path = options.out_dir + "/trace.csv";
   TraceCsv trace(trace_path);
@@ -213,7 +225,7 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   RunRecord record;
   record.scenario = &scenario;
   record.seed = seed;
-  RunRecorder recorder(record, static_cast<std::size_t>(limit_ticks / kControlTicks) + 2);
+  RunRecorder recorder(record, static_cast<std::size_t>(limit_ticks / control_ticks) + 2);
   SupervisorLog supervisor_log;
   double sum_sq_yaw_t = 0.0;
   double sum_sq_yaw_i = 0.0;
@@ -232,28 +244,29 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     io_faults.apply(t_s, now_ns, *hil, plant);
     hil->sense(now_ns, plant);
     if (vehicle) {
-      if (options.realtime) {
-        vehicle->tick(now_ns);
-      } else {
-        vehicle->tick_lockstep(now_ns, hil->gps_lines_written(pxi::GpsAntenna::kTractor),
-                               hil->gps_lines_written(pxi::GpsAntenna::kTrailer));
+      std::array<double, kGraphComponents> extra_ms{};
+      std::array<bool, kGraphComponents> crashed{};
+      for (int c = 0; c < kGraphComponents; ++c) {
+        extra_ms[static_cast<std::size_t>(c)] = faults.solve_extra_ms(static_cast<GraphComponent>(c));
+        crashed[static_cast<std::size_t>(c)] = faults.crashed(static_cast<GraphComponent>(c));
       }
-      const auto& r = vehicle->report();
+      vehicle->set_faults(extra_ms, crashed);
+      vehicle->step(now_ns);
+      const auto& r = vehicle->observation();
       if (r.estimator_updated || r.estimator_missed_deadline) {
-        recorder.estimator_solve(r.estimator_wall_ns, r.estimator_updated, r.estimator_missed_deadline);
+        recorder.estimator_solve(r.estimator_solve_us, r.estimator_updated, r.estimator_missed_deadline);
       }
-      if (r.estimator_updated || tick % kGpsTicks == 0) recorder.vehicle_notices(vehicle->stack(), t_s, judge);
-      for (int c = 0; c < kGraphComponents; ++c) missed[static_cast<std::size_t>(c)] = r.missed_deadline[static_cast<std::size_t>(c)];
-      missed[static_cast<std::size_t>(GraphComponent::kEstimator)] = r.estimator_missed_deadline;
-      if (r.solved) recorder.solves(vehicle->stack().controllers(), missed);
-      supervisor_log.drain(vehicle->supervisor(), record);
+      if (r.estimator_updated || tick % kGpsTicks == 0) recorder.vehicle_notices(r, t_s, judge);
+      missed = r.missed_deadline;
+      recorder.solves(std::span<const SolveReport>(r.solves.data(), static_cast<std::size_t>(r.solve_count)));
+      supervisor_log.drain(r.events, record);
     }
     const PlantInputs acting = hil->actuate(now_ns, plant);
     const PlantState truth = plant.paper_view();
     ActuatorCommand sent;
     if (vehicle) {
-      sent.delta_t_rad = vehicle->report().sent.tractor_steer_rad;
-      sent.delta_i_rad = vehicle->report().sent.trailer_steer_rad;
+      sent.delta_t_rad = vehicle->observation().sent_delta_t_rad;
+      sent.delta_i_rad = vehicle->observation().sent_delta_i_rad;
     } else {
       sent.delta_t_rad = acting.tractor_steer_ref_rad;
       sent.delta_i_rad = acting.trailer_steer_ref_rad;
@@ -265,12 +278,11 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     }
     judge.observe_tick(t_s, faults, truth, sent, missed);
     const double ground_speed_mps = truth.mu * truth.speed_mps;
-    const auto& output = vehicle ? vehicle->output() : idle_output;
+    const auto& output = vehicle ? vehicle->observation().output : idle_output;
     recorder.observe_stop(output, t_s, ground_speed_mps, truth.odometer_m);
     record.observe_command(acting.tractor_steer_ref_rad, acting.trailer_steer_ref_rad);
 
-    if (tick % kControlTicks == 0) {
-      const VehicleView view{vehicle.get(), supervisor::to_string(output.mode)};
+    if (tick % control_ticks == 0) {
       const bool tracking = vehicle ? supervisor::is_tracking(output.mode) : ground_speed_mps > kMovingMps;
       const auto tractor_closest = path.closest(truth.pose(0), truth.pose(1));
       const auto trailer_closest = path.closest(truth.pose(3), truth.pose(4));
@@ -279,10 +291,10 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
         record.trailer.add(trailer_closest.distance_m, trailer_closest.point.kind);
         record.slip_true_final = {truth.mu, truth.kappa, truth.eta};
         if (vehicle) {
-          const auto& est = vehicle->stack().estimate();
-          record.slip_final = {est.mu, est.kappa, est.eta};
-          const double et = yaw_error_rad(est.pose(2), truth.pose(2));
-          const double ei = yaw_error_rad(est.pose(5), truth.pose(5));
+          const auto& est = vehicle->observation();
+          record.slip_final = {est.est_mu, est.est_kappa, est.est_eta};
+          const double et = yaw_error_rad(est.est_pose[2], truth.pose(2));
+          const double ei = yaw_error_rad(est.est_pose[5], truth.pose(5));
           sum_sq_yaw_t += et * et;
           sum_sq_yaw_i += ei * ei;
           ++yaw_samples;
@@ -290,7 +302,8 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
       }
       record.observe_corridor(tractor_closest.distance_m, trailer_closest.distance_m,
                               std::abs(ground_speed_mps) > kMovingMps, scenario.corridor_m);
-      trace.write(trace_row(t_s, view, truth, acting, path));
+      trace.write(trace_row(t_s, supervisor::to_string(output.mode), vehicle ? &vehicle->observation() : nullptr, truth,
+                            acting, path));
       record.sim_time_s = t_s;
       // The end: STOPPED (an external vehicle: at rest at the path's end) for 5 s.
       const bool stopped = vehicle ? output.mode == supervisor::Mode::kStopped
@@ -315,13 +328,13 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
 
   const PlantState truth = plant.paper_view();
   record.completed = true;
-  record.final_mode = vehicle ? supervisor::to_string(vehicle->output().mode) : "IDLE";
+  record.final_mode = vehicle ? supervisor::to_string(vehicle->observation().output.mode) : "IDLE";
   record.yaw_rms_deg_tractor = yaw_samples ? std::sqrt(sum_sq_yaw_t / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
   record.yaw_rms_deg_trailer = yaw_samples ? std::sqrt(sum_sq_yaw_i / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
   if (yaw_samples == 0) {  // never tracked: the end of the run
     if (vehicle) {
-      const auto& est = vehicle->stack().estimate();
-      record.slip_final = {est.mu, est.kappa, est.eta};
+      const auto& est = vehicle->observation();
+      record.slip_final = {est.est_mu, est.est_kappa, est.est_eta};
     }
     record.slip_true_final = {truth.mu, truth.kappa, truth.eta};
   }

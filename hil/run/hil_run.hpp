@@ -1,7 +1,7 @@
 #pragma once
 // `hitch hil run` (specs/hil-interface.md, docs/hil.md): the rich tractor-drawbar-trailer plant
 // behind the PXI devices (serial RTK receivers on pseudo-terminals, CAN nodes), the vehicle
-// loop (components/vehicle) talking to them through hitch's own drivers, the scenario's faults
+// (its component graph, built by the composition layer) talking to them through hitch's own drivers, the scenario's faults
 // and the judge; summary.json, trace.csv, events.jsonl, can.log and the two .nmea files.
 // Modes:
 //  - lockstep (default): simulated time in 10 ms ticks, the CAN bus in process, deterministic;
@@ -14,6 +14,7 @@
 #include <string>
 
 #include "hil/run/run_logs.hpp"
+#include "hil/run/vehicle_under_test.hpp"
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
@@ -22,7 +23,9 @@ struct RunOptions {
   std::string out_dir;
   std::optional<std::uint64_t> seed;  // overrides the scenario's
   bool realtime = false;              // wall clock, CAN broker on out_dir/can.sock
-  bool external_vehicle = false;      // realtime only: no vehicle loop in this process
+  bool external_vehicle = false;      // realtime only: no vehicle in this process
+  std::string deployment;             // the vehicle's deployment file; empty: the default
+  VehicleFactory make_vehicle;        // empty: default_vehicle_factory()
   // Called once the devices exist (external vehicle: the socket and the symlinks), before the
   // first tick.
   std::function<void(const std::string& out_dir)> on_ready;
@@ -37,6 +40,7 @@ struct RunOutcome {
   std::string error;           // why hitch could not run or write its outputs
   std::string summary_path;
   bool bulky_logs_kept = true;
+  bool vehicle_refused = false;  // the vehicle could not be built from its deployment (error says where)
 };
 
 RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options);

@@ -10,7 +10,7 @@ constexpr double kStandstillMps = 0.05;  // the spec's "moving" threshold
 constexpr double kStopDecelMps2 = 0.5;   // spec: standstill within speed / 0.5 m/s^2 + 2 s
 constexpr double kStopMargin_s = 2.0;
 
-constexpr const char* kChannelNames[control_stack::kSensorChannels] = {"tractor_steering", "trailer_steering",
+constexpr const char* kChannelNames[4] = {"tractor_steering", "trailer_steering",
                                                                        "hitch_angle", "speed"};
 
 }  // namespace
@@ -27,30 +27,27 @@ SolverTimes& RunRecorder::solver(const char* component) {
   return record_.solvers.back();
 }
 
-void RunRecorder::estimator_solve(std::int64_t wall_ns, bool updated, bool missed_deadline) {
+void RunRecorder::estimator_solve(double solve_us, bool updated, bool missed_deadline) {
   auto& s = solver("estimator");
-  if (updated) s.solve_us.push_back(static_cast<double>(wall_ns) * 1e-3);
+  if (updated) s.solve_us.push_back(solve_us);
   if (missed_deadline) ++s.deadline_misses;
 }
 
-void RunRecorder::solves(const control_stack::ControllerSet& set, const std::array<bool, kGraphComponents>& missed_deadline) {
-  for (int i = 0; i < set.component_count(); ++i) {
-    const char* name = set.component_name(i);
-    auto& s = solver(name);
-    s.solve_us.push_back(static_cast<double>(set.last_solve_ns(i)) * 1e-3);
-    const auto c = component_from_string(name);
-    if (c && missed_deadline[static_cast<std::size_t>(*c)]) ++s.deadline_misses;
+void RunRecorder::solves(std::span<const SolveReport> solves) {
+  for (const SolveReport& r : solves) {
+    auto& s = solver(r.component);
+    if (r.solved) s.solve_us.push_back(r.solve_us);
+    if (r.missed_deadline) ++s.deadline_misses;
   }
 }
 
-void RunRecorder::vehicle_notices(const control_stack::ControlStack& stack, double t_s, FaultJudge& judge) {
-  const auto& health = stack.sensor_health();
-  for (int c = 0; c < control_stack::kSensorChannels; ++c) {
-    const auto n = health.rejected_by_channel[static_cast<std::size_t>(c)];
-    if (n > rejected_before_[static_cast<std::size_t>(c)]) judge.notice({t_s, "sensor_window", kChannelNames[c]});
-    rejected_before_[static_cast<std::size_t>(c)] = n;
+void RunRecorder::vehicle_notices(const VehicleObservation& vehicle, double t_s, FaultJudge& judge) {
+  for (std::size_t c = 0; c < rejected_before_.size(); ++c) {
+    const auto n = vehicle.sensor_rejections[c];
+    if (n > rejected_before_[c]) judge.notice({t_s, "sensor_window", kChannelNames[c]});
+    rejected_before_[c] = n;
   }
-  if (stack.estimator_estimate().gps_outlier_rejected) judge.notice({t_s, "estimator", "gps"});
+  if (vehicle.estimator_rejected_gps) judge.notice({t_s, "estimator", "gps"});
 }
 
 void RunRecorder::observe_stop(const supervisor::SupervisorOutput& out, double t_s, double ground_speed_mps,
@@ -76,9 +73,8 @@ void RunRecorder::finish_stop(double run_end_s) {
   stop.late = stop.standstill_at_s ? *stop.standstill_at_s > deadline_s + 1e-9 : run_end_s >= deadline_s;
 }
 
-void SupervisorLog::drain(supervisor::Supervisor& supervisor, RunRecord& record) {
-  supervisor::SupervisorEvent e;
-  while (supervisor.pop_event(e)) {
+void SupervisorLog::drain(std::span<const supervisor::SupervisorEvent> events, RunRecord& record) {
+  for (const supervisor::SupervisorEvent& e : events) {
     events_.push_back(e);
     if (e.kind == supervisor::SupervisorEventKind::kModeChange && e.from != e.to) {
       record.modes.push_back({e.t_s, supervisor::to_string(e.to), e.reason});

@@ -7,10 +7,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "components/control_stack/control_stack.hpp"
+#include <span>
+
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/run_summary.hpp"
-#include "hil/run/vehicle_side.hpp"
+#include "hil/run/vehicle_under_test.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace hitch::hil {
@@ -20,10 +21,11 @@ class RunRecorder {
   RunRecorder(RunRecord& record, std::size_t expected_samples);
 
   // An estimator step: its wall time when it ran (updated), a deadline miss when discarded.
-  void estimator_solve(std::int64_t wall_ns, bool updated, bool missed_deadline);
-  // A control sample's solves; missed_deadline indexed by GraphComponent.
-  void solves(const control_stack::ControllerSet& set, const std::array<bool, kGraphComponents>& missed_deadline);
-  void vehicle_notices(const control_stack::ControlStack& stack, double t_s, FaultJudge& judge);
+  void estimator_solve(double solve_us, bool updated, bool missed_deadline);
+  // This tick's solves of the controllers (none outside a control sample's results).
+  void solves(std::span<const SolveReport> solves);
+  // The vehicle's rejections, which the judge counts as noticing a fault.
+  void vehicle_notices(const VehicleObservation& vehicle, double t_s, FaultJudge& judge);
   void observe_stop(const supervisor::SupervisorOutput& out, double t_s, double ground_speed_mps, double odometer_m);
   void finish_stop(double run_end_s);
 
@@ -32,7 +34,7 @@ class RunRecorder {
 
   RunRecord& record_;
   std::size_t expected_samples_;
-  std::array<std::uint64_t, control_stack::kSensorChannels> rejected_before_{};
+  std::array<std::uint64_t, 4> rejected_before_{};
   double last_request_s_ = -1.0;
 };
 
@@ -40,7 +42,7 @@ class RunRecorder {
 class SupervisorLog {
  public:
   SupervisorLog() { events_.reserve(4096); }
-  void drain(supervisor::Supervisor& supervisor, RunRecord& record);
+  void drain(std::span<const supervisor::SupervisorEvent> events, RunRecord& record);
   const std::vector<supervisor::SupervisorEvent>& events() const noexcept { return events_; }
 
  private:

@@ -72,7 +72,7 @@ struct Scenario {
   PlantSpec plant;
   double corridor_m = 1.0;
   // supervisor.config: the supervisor's own settings, checked against its schema when loaded
-  // and applied over the HIL's defaults by the run (hil/run/vehicle_side.hpp). Null if absent.
+  // and applied over the HIL's defaults by the run (app/hil_run/hil_vehicle.hpp). Null if absent.
   YAML::Node supervisor_config;
   std::vector<FaultSpec> faults;  // in the scenario's order
 };

@@ -1,7 +1,8 @@
 # HIL run: scenario loading, the paper plant, and `hitch hil run` end to end.
 hitch_add_test(hil_run_test
   SOURCES scenario_test.cpp fault_spec_test.cpp paper_run_test.cpp fault_run_test.cpp pxi_run_test.cpp fault_judge_test.cpp
-  DEPS hitch_hil_run hitch_can_bus hitch_test_support nlohmann_json::nlohmann_json
+          graph_run_test.cpp install_vehicle.cpp
+  DEPS hitch_hil_run hitch_app_hil_run hitch_can_bus hitch_test_support nlohmann_json::nlohmann_json
   TIMEOUT 300)
 
 # The CLI's exit status 2 with file:line: key for an invalid scenario.
@@ -25,3 +26,15 @@ add_test(NAME hil_run.scenario_schema_refuses_a_field_of_another_kind
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${CMAKE_SOURCE_DIR}/schemas/scenario.schema.json
           ${CMAKE_CURRENT_SOURCE_DIR}/data/fault-field-of-another-kind.yaml)
 set_tests_properties(hil_run.scenario_schema_refuses_a_field_of_another_kind PROPERTIES WILL_FAIL TRUE)
+
+# The CLI's exit status 2 with file:line: key for a vehicle deployment the runtime refuses.
+foreach(case "unknown-type;deployment-unknown-type.yaml:15: components[5].type: unknown component type 'referense'"
+             "type-mismatch;deployment-type-mismatch.yaml:31: connections[8]: type mismatch"
+             "cycle;deployment-cycle.yaml:35: connections[12]: data-flow cycle")
+  list(GET case 0 name)
+  list(GET case 1 expected)
+  add_test(NAME hil_run.cli_invalid_deployment_exits_2.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_invalid_deployment.sh $<TARGET_FILE:hitch>
+            ${CMAKE_SOURCE_DIR}/hil/scenarios/paper-default.yaml
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/deployment-${name}.yaml "${expected}")
+endforeach()

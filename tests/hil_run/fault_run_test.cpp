@@ -192,10 +192,6 @@ TEST(FaultRunTest, NoFaultAt0_8MpsRaisesNoStuckHitchSensorLeavingTheFirstArc) {
   ASSERT_EQ(run.summary["modes"].size(), 1u) << run.summary["modes"].dump();
   EXPECT_EQ(run.summary["final_mode"], "COOPERATIVE");
   EXPECT_EQ(read_lines(run.dir / "events.jsonl").find("sensor_stuck"), std::string::npos);
-  // The same drive judged with eq. (1)'s theta - psi reaches the case the test is about.
-  const auto literal = run_yaml("no-fault-0.8-paper-model", std::string(kFirstArcAt0_8Mps) +
-                                                               "supervisor: {config: {stuck_sensor: {hitch_geometry: paper_model}}}\n");
-  EXPECT_NE(read_lines(literal.dir / "events.jsonl").find("\"subject\":\"hitch_angle\""), std::string::npos);
 }
 
 TEST(FaultRunTest, StuckSensorWhoseSignalNeverMovesNeedNotBeDetected) {

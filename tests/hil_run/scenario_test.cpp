@@ -6,7 +6,7 @@
 #include <string>
 
 #include "hil/plant/rich_plant_config.hpp"
-#include "hil/run/vehicle_side.hpp"
+#include "app/hil_run/hil_vehicle.hpp"
 
 namespace hitch::hil {
 namespace {
@@ -146,11 +146,11 @@ TEST(ScenarioTest, SupervisorConfigTunesThresholdsOverTheHilsDefaults) {
   ASSERT_TRUE(loaded.ok()) << loaded.errors.front().to_string();
   supervisor::SupervisorConfig c;
   std::string error;
-  ASSERT_TRUE(supervisor_config_for(*loaded.scenario, c, error)) << error;
+  ASSERT_TRUE(app::supervisor_config_for(*loaded.scenario, c, error)) << error;
   EXPECT_DOUBLE_EQ(c.gps.dropout_s, 0.3);
   EXPECT_DOUBLE_EQ(c.gps.lost_s, 3.0);
   EXPECT_DOUBLE_EQ(c.tracking.corridor_m, 0.8 * 2.0);  // the HIL's, from corridor_m
-  EXPECT_EQ(c.health.components.size(), 4u);          // the vehicle loop's components
+  EXPECT_EQ(c.health.components.size(), 4u);          // the vehicle graph's health components
   EXPECT_EQ(c.can.messages.size(), 4u);
 }
 

@@ -29,6 +29,7 @@ struct HilRunArguments {
   std::string vehicle = "internal";
   bool no_plots = false;
   std::string keep_logs = "all";
+  std::string deployment;
 };
 
 int run(const HilRunArguments& args) {
@@ -41,6 +42,7 @@ int run(const HilRunArguments& args) {
   options.out_dir = args.out;
   options.seed = args.seed;
   options.realtime = args.realtime;
+  options.deployment = args.deployment;
   options.external_vehicle = args.vehicle == "external";
   options.keep_logs = hitch::hil::keep_logs_from_string(args.keep_logs).value_or(hitch::hil::KeepLogs::kAll);
   if (options.external_vehicle && !options.realtime) {
@@ -62,8 +64,8 @@ int run(const HilRunArguments& args) {
   }
   const auto outcome = hitch::hil::run_scenario(*loaded.scenario, options);
   if (!outcome.completed) {
-    fmt::print(stderr, "hitch hil run: {}\n", outcome.error);
-    return 1;
+    fmt::print(stderr, "{}{}\n", outcome.vehicle_refused ? "" : "hitch hil run: ", outcome.error);
+    return outcome.vehicle_refused ? 2 : 1;
   }
   fmt::print("{}\n", outcome.summary_path);
   return 0;
@@ -78,7 +80,10 @@ const bool registered = hitch::cli::register_command(
       run_cmd->add_option("--out", args->out, "Output folder (created if needed)")->required();
       run_cmd->add_option("--seed", args->seed, "Overrides the scenario's seed");
       run_cmd->add_flag("--realtime", args->realtime, "Wall clock; CAN through a broker on OUT/can.sock");
-      run_cmd->add_option("--vehicle", args->vehicle, "internal (the vehicle loop in this process) or external")
+      run_cmd->add_option("--deployment", args->deployment,
+                          "The vehicle graph's deployment file (default: deployments/hil-lockstep.yaml, built in; "
+                          "with --realtime deployments/hil-realtime-inprocess.yaml)");
+      run_cmd->add_option("--vehicle", args->vehicle, "internal (the vehicle graph in this process) or external")
           ->check(CLI::IsMember({"internal", "external"}));
       run_cmd->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
       run_cmd->add_option("--keep-logs", args->keep_logs,

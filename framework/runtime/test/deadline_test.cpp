@@ -35,6 +35,35 @@ TEST(DeadlineTest, WorkerResultIsPublishedAtItsDeadline) {
   EXPECT_EQ(latest_plan(*runtime).steering_rad[1], 1.0);  // input tick 0, + index 1
 }
 
+// The same graph with the planner publishing on completion (budget 100 ms).
+std::string on_completion_graph() {
+  std::string g = kLockstepGraph;
+  const std::string worker = "budget_ms: 200, worker: true}";
+  g.replace(g.find(worker), worker.size(), "budget_ms: 100, worker: true, publish: on_completion}");
+  return g;
+}
+
+TEST(DeadlineTest, LockstepOnCompletionPublishesInTheReleaseTickOrAtItsSimulatedCompletion) {
+  auto runtime = make_runtime(on_completion_graph());
+  ASSERT_TRUE(runtime && runtime->activate());
+  runtime->run_lockstep(1);  // released at tick 0, no extra time: published in tick 0
+  EXPECT_EQ(latest_plan(*runtime).computed_at_tick, 0u);
+  const std::size_t planner = *runtime->index_of("planner");
+  runtime->run_lockstep(19);
+  runtime->inject_extra_execution_time(planner, 45'000'000, 1);  // the release at tick 20: done at 25
+  runtime->run_lockstep(5);                                      // ticks 20..24
+  EXPECT_EQ(latest_plan(*runtime).computed_at_tick, 0u);
+  runtime->run_lockstep(1);  // tick 25
+  EXPECT_EQ(latest_plan(*runtime).computed_at_tick, 20u);
+  EXPECT_EQ(runtime->health(planner).overruns, 0u);
+  runtime->run_lockstep(14);
+  runtime->inject_extra_execution_time(planner, 150'000'000, 1);  // the release at tick 40: past its budget
+  runtime->run_lockstep(11);                                      // through tick 50, its deadline
+  EXPECT_EQ(latest_plan(*runtime).computed_at_tick, 20u);          // shifted, never the late result
+  EXPECT_EQ(latest_plan(*runtime).shifts, 1u);
+  EXPECT_EQ(runtime->health(planner).overruns, 1u);
+}
+
 TEST(DeadlineTest, LockstepInjectedExtraTimePastBudgetTakesTheShiftedPlan) {
   auto runtime = make_runtime(kLockstepGraph);
   ASSERT_TRUE(runtime && runtime->activate());

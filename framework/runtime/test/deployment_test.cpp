@@ -45,7 +45,7 @@ TEST(DeploymentTest, ParsesTheExampleRatesWithDefaults) {
 
 TEST(DeploymentTest, UnknownKeyIsRefusedWithFileLineAndKey) {
   EXPECT_EQ(first_error(std::string(kMinimal) + "  - {name: b, type: gain, rate_group: all, budget_ms: 1, budjet: 2}\n"),
-            "d.yaml:5: components[1].budjet: unknown key (allowed: name, type, rate_group, budget_ms, worker, events, "
+            "d.yaml:5: components[1].budjet: unknown key (allowed: name, type, rate_group, budget_ms, worker, events, publish, "
             "overrun_limit, parameters)");
 }
 
@@ -126,6 +126,8 @@ TEST(RuntimeBuildTest, UndelayedCycleIsRefusedAndADelayedEdgeBreaksIt) {
   ASSERT_EQ(cyclic.errors.size(), 1u);
   EXPECT_EQ(cyclic.errors[0].message,
             "data-flow cycle among or downstream of: a, b; mark one connection of the cycle 'delayed: true'");
+  EXPECT_EQ(cyclic.errors[0].line, 7);  // the first undelayed connection of the cycle
+  EXPECT_EQ(cyclic.errors[0].key, "connections[0]");
   const BuildResult delayed = build(graph + "  - {from: b.out, to: a.in, delayed: true}\n");
   EXPECT_TRUE(delayed.runtime) << config::join_errors(delayed.errors);
 }

@@ -1,0 +1,71 @@
+#include "components/gps_receiver/gps_receiver.hpp"
+
+#include <algorithm>
+#include <string>
+#include <thread>
+#include <variant>
+
+namespace hitch::gps_receiver {
+namespace {
+
+// Lockstep: how often a tick polls a line for the lines the emulator wrote before giving up
+// (the rest is read next tick and counted as a shortfall by the driver's counters).
+constexpr int kMaxLockstepPolls = 1000;
+
+}  // namespace
+
+rt::ReturnCode GpsReceiver::on_configure(const YAML::Node& parameters, std::uint64_t) {
+  const std::string antenna = parameters && parameters["antenna"] ? parameters["antenna"].as<std::string>() : "";
+  if (antenna != "tractor" && antenna != "trailer") return rt::ReturnCode::error;
+  const std::size_t index = antenna == "tractor" ? 0 : 1;
+  if (driver_.configure(devices_.serial[index]) != gps::SerialGpsConfigError::kNone) return rt::ReturnCode::error;
+  frame_ = gps::LocalEnuFrame(devices_.datum);
+  sink_.sample = {};
+  sink_.frame = &frame_;
+  lockstep_lines_ = devices_.lockstep_lines[index];
+  return rt::ReturnCode::ok;
+}
+
+void GpsReceiver::Sink::on_sentence(const gps::Sentence& sentence, std::chrono::nanoseconds received_at) noexcept {
+  if (const auto* gga = std::get_if<gps::GgaData>(&sentence.data)) {
+    const bool has_position = gga->lat_deg && gga->lon_deg;
+    sample.quality = has_position ? gga->fix_quality : gps::FixQuality::kInvalid;
+    sample.satellites = gga->satellites_used.value_or(0);
+    if (gga->hdop) sample.hdop = *gga->hdop;
+    if (sample.quality == gps::FixQuality::kInvalid) return;
+    // Ellipsoidal height from GGA's altitude above the geoid and the geoid separation.
+    const double height = gga->alt_msl_m.value_or(0.0) + gga->geoid_separation_m.value_or(0.0);
+    const gps::Enu enu = frame->to_enu(gps::Geodetic{*gga->lat_deg, *gga->lon_deg, height});
+    sample.east_m = enu.east_m;
+    sample.north_m = enu.north_m;
+    sample.up_m = enu.up_m;
+    sample.received_at_ns = received_at.count();
+    sample.has_fix = true;
+    ++sample.fixes;
+  } else if (const auto* gst = std::get_if<gps::GstData>(&sentence.data)) {
+    if (gst->lat_sigma_m && gst->lon_sigma_m) sample.sigma_m = std::max(*gst->lat_sigma_m, *gst->lon_sigma_m);
+  }
+}
+
+std::uint64_t GpsReceiver::lines_read() const noexcept {
+  const auto& c = driver_.counters();
+  return c.accepted + c.rejected_total();
+}
+
+rt::ReturnCode GpsReceiver::step(const rt::StepContext& context) noexcept {
+  const std::chrono::nanoseconds now(context.now_ns);
+  driver_.poll(now, &sink_);
+  if (lockstep_lines_ != nullptr) {
+    const std::uint64_t written = lockstep_lines_->lines_written();
+    // A line that is down (reconnect backoff) delivers nothing this tick: do not spin on it.
+    for (int i = 1; i < kMaxLockstepPolls && lines_read() < written && driver_.connected(); ++i) {
+      std::this_thread::yield();
+      driver_.poll(now, &sink_);
+    }
+  }
+  sink_.sample.lines = lines_read();
+  fix.write(sink_.sample);
+  return rt::ReturnCode::ok;
+}
+
+}  // namespace hitch::gps_receiver

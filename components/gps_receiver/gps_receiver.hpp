@@ -1,0 +1,59 @@
+#pragma once
+// One RTK receiver on its serial line, as a runtime component: the NMEA driver
+// (components/gps) polled every tick, the newest valid GGA position converted into the local
+// east-north frame of the datum, published on `fix` every tick (its `fixes` count says when a
+// new one came). One instance per antenna; parameter `antenna: tractor | trailer` picks the
+// line. No allocation after configure.
+#include <array>
+#include <chrono>
+#include <cstdint>
+
+#include "components/gps/enu.hpp"
+#include "components/gps/serial_gps_driver.hpp"
+#include "components/vehicle_ports/vehicle_ports.hpp"
+#include "framework/runtime/component.hpp"
+
+namespace hitch::gps_receiver {
+
+// In lockstep the emulator says how many lines it has written to a line so far; the receiver
+// reads until it has framed as many, so a run never depends on when the kernel delivers them.
+class LineCounter {
+ public:
+  virtual ~LineCounter() = default;
+  virtual std::uint64_t lines_written() const noexcept = 0;
+};
+
+// The lines and the datum, from the deployment's io section (vehicle_io::VehicleIoSettings).
+struct GpsReceiverDevices {
+  std::array<gps::SerialGpsConfig, 2> serial{};               // tractor, trailer
+  gps::Geodetic datum{50.8640, 4.6790, 60.0};
+  std::array<const LineCounter*, 2> lockstep_lines{nullptr, nullptr};  // null: real time
+};
+
+class GpsReceiver final : public rt::Component {
+ public:
+  explicit GpsReceiver(const GpsReceiverDevices& devices) : devices_(devices) {}
+  rt::OutputPort<vehicle_ports::GpsFixSample> fix{*this, "fix"};
+
+  const gps::SerialGpsDriver& driver() const noexcept { return driver_; }
+
+ protected:
+  rt::ReturnCode on_configure(const YAML::Node& parameters, std::uint64_t seed) override;
+  rt::ReturnCode step(const rt::StepContext& context) noexcept override;
+
+ private:
+  struct Sink final : gps::NmeaSentenceSink {
+    void on_sentence(const gps::Sentence& sentence, std::chrono::nanoseconds received_at) noexcept override;
+    vehicle_ports::GpsFixSample sample;
+    const gps::LocalEnuFrame* frame = nullptr;
+  };
+  std::uint64_t lines_read() const noexcept;
+
+  const GpsReceiverDevices& devices_;
+  gps::SerialGpsDriver driver_;
+  gps::LocalEnuFrame frame_{gps::Geodetic{}};
+  Sink sink_;
+  const LineCounter* lockstep_lines_ = nullptr;
+};
+
+}  // namespace hitch::gps_receiver

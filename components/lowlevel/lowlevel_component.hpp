@@ -1,0 +1,37 @@
+#pragma once
+// The low-level loops as a runtime component, stepped every tick (100 Hz) whatever a solve
+// is doing: each measurement from `sensors` screened as the estimator screens it
+// (control_stack SensorWindow: non-finite and out-of-range values rejected and counted), the
+// accepted steering and a low-pass of the wheel speed kept for the controllers, the PI
+// steering loops on the steering references of `command` and the speed cascade on its speed
+// setpoint. `state` carries all of it, with the screened samples of the last 16 ticks, which
+// the estimator averages over its own period (so the two never share a window object).
+#include "components/control_stack/sensor_window.hpp"
+#include "components/lowlevel/speed_cascade.hpp"
+#include "components/lowlevel/steering_loop.hpp"
+#include "components/vehicle_ports/vehicle_ports.hpp"
+#include "components/vehicle_ports/vehicle_setup.hpp"
+#include "framework/runtime/component.hpp"
+
+namespace hitch::lowlevel {
+
+class LowlevelComponent final : public rt::Component {
+ public:
+  explicit LowlevelComponent(const vehicle_ports::VehicleSetup& setup);
+  rt::InputPort<vehicle_ports::SensorSample> sensors{*this, "sensors"};
+  rt::InputPort<vehicle_ports::ActuatorCommandSample> command{*this, "command"};
+  rt::OutputPort<vehicle_ports::LowlevelSample> state{*this, "state"};
+
+ protected:
+  rt::ReturnCode step(const rt::StepContext& context) noexcept override;
+
+ private:
+  const vehicle_ports::VehicleSetup& setup_;
+  control_stack::SensorWindow screen_;
+  SteeringLoop tractor_loop_;
+  SteeringLoop trailer_loop_;
+  SpeedCascade speed_cascade_;
+  vehicle_ports::LowlevelSample sample_{};
+};
+
+}  // namespace hitch::lowlevel
