@@ -5,10 +5,18 @@
 // reported as a warning; the minimum is always enough fields for the sentence's position.
 #include "components/gps/nmea_decoders.hpp"
 
+#include <cmath>
+
 #include "components/gps/nmea_fields.hpp"
 
 namespace hitch::gps::detail {
 namespace {
+
+// A whole number within [lo, hi]. The range is checked before the value is compared with its
+// integer part, so a field such as 3.8e31 is refused instead of overflowing a conversion.
+bool whole_in(double value, double lo, double hi) noexcept {
+  return value >= lo && value <= hi && value == std::trunc(value);
+}
 
 constexpr double kMetresPerSecondPerKnot = 1852.0 / 3600.0;
 constexpr double kMetresPerSecondPerKmh = 1.0 / 3.6;
@@ -254,8 +262,7 @@ NmeaParseResult decode_zda(const FieldList& f, ZdaData& out, NmeaWarnings& warni
     }
   }
   std::optional<double> zone_hours;
-  if (!fields::optional_decimal(f[5], zone_hours) || (zone_hours && (*zone_hours != static_cast<int>(*zone_hours) ||
-                                                                     *zone_hours < -13.0 || *zone_hours > 13.0))) {
+  if (!fields::optional_decimal(f[5], zone_hours) || (zone_hours && !whole_in(*zone_hours, -13.0, 13.0))) {
     return malformed(5);
   }
   if (zone_hours) out.local_zone_hours = static_cast<std::int8_t>(*zone_hours);
@@ -289,8 +296,7 @@ NmeaParseResult decode_gsv(const FieldList& f, GsvData& out) noexcept {
     if (!fields::optional_unsigned(f[first], 999, value) || !value) return malformed(first);
     satellite.id = static_cast<std::uint16_t>(*value);
     std::optional<double> elevation;
-    if (!fields::optional_decimal(f[first + 1], elevation) ||
-        (elevation && (*elevation != static_cast<int>(*elevation) || *elevation < -90.0 || *elevation > 90.0))) {
+    if (!fields::optional_decimal(f[first + 1], elevation) || (elevation && !whole_in(*elevation, -90.0, 90.0))) {
       return malformed(first + 1);
     }
     satellite.elevation_deg.reset();

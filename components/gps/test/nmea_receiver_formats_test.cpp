@@ -127,6 +127,8 @@ TEST(NmeaReceiverFormatsTest, DecodesZdaDateTimeAndZone) {
 
   // Trimble: a negative local zone.
   EXPECT_EQ(*std::get<ZdaData>(decoded(with_checksum("GPZDA,172809.456,12,07,2026,-07,30")).data).local_zone_hours, -7);
+  // A zone far outside any integer type is refused, not converted.
+  EXPECT_EQ(result_of(with_checksum("GPZDA,172809.456,12,07,2026,99999999999999999999999999999999,30")).field, 5);
   // MTK and others leave the zone out.
   const Sentence no_zone = decoded(with_checksum("GNZDA,235959.00,31,12,2016"));
   EXPECT_EQ(*std::get<ZdaData>(no_zone.data).date, (UtcDate{2016, 12, 31}));
@@ -174,6 +176,9 @@ TEST(NmeaReceiverFormatsTest, DecodesGsvSatellitesOfSirfAndUblox) {
   // A message number beyond the count, an elevation beyond 90 degrees, a cut satellite group.
   EXPECT_EQ(result_of(with_checksum("GPGSV,2,3,07,07,79,048,42")).field, 2);
   EXPECT_EQ(result_of(with_checksum("GPGSV,2,1,07,07,91,048,42")).field, 5);
+  // Far outside any integer type (a fuzzer's find): refused, not converted.
+  EXPECT_EQ(result_of(with_checksum("GPGSV,2,1,07,07,37777777777777777777777777777777,048,42")).field, 5);
+  EXPECT_EQ(result_of(with_checksum("GPGSV,2,1,07,07,-1e40,048,42")).field, 5);
   EXPECT_EQ(result_of(with_checksum("GPGSV,2,1,07,07,79")).status, NmeaStatus::kTruncated);
 }
 
