@@ -1,5 +1,6 @@
 #include "hil/run/fault_judge.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <numbers>
 
@@ -83,9 +84,17 @@ void FaultJudge::observe_tick(double t_s, const FaultInjector& injector, const P
       const double command = f.actuator == ActuatorName::kTractorSteering ? sent.delta_t_rad : sent.delta_i_rad;
       if (!(std::abs(command - held) <= kMovedAngleRad)) w.moved_at_s = t_s;
     } else if (f.kind == FaultKind::kSolverOverrun && missed_deadline[static_cast<std::size_t>(f.component)]) {
+      // A sample's miss is known at its deadline, so the first slowed sample was released one
+      // deadline budget earlier.
+      if (w.deadline_misses == 0) w.first_slowed_release_s = t_s - deadline_s(f.component);
       ++w.deadline_misses;
     }
   }
+}
+
+double FaultJudge::deadline_s(GraphComponent component) const noexcept {
+  const double ms = component == GraphComponent::kEstimator ? timing_.estimator_deadline_ms : timing_.solver_deadline_ms;
+  return ms * 1e-3;
 }
 
 double FaultJudge::budget_s(const FaultSpec& f) const noexcept {
@@ -171,7 +180,9 @@ std::vector<FaultOutcome> FaultJudge::judge(const FaultInjector& injector,
         if (std::abs(f.offset_m) < kSmallJump_m) o.why_not_required = "a jump under 0.5 m";
         break;
       case FaultKind::kSolverOverrun:
+        // The budget counts control samples, so it starts with the first sample the fault slows.
         if (w.deadline_misses < kOverrunSamples) o.why_not_required = "fewer than 3 samples missed their deadline";
+        else o.budget_from_s = std::max(start_s, w.first_slowed_release_s);
         break;
       case FaultKind::kCanLoss:
         if (!needed_message(f.message)) o.why_not_required = "not a message hitch receives";

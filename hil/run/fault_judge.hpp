@@ -77,8 +77,10 @@ class FaultJudge {
     double truth_at_onset = std::numeric_limits<double>::quiet_NaN();  // sensor_stuck
     double stuck_reading = std::numeric_limits<double>::quiet_NaN();   // sensor_stuck
     int deadline_misses = 0;                                        // solver_overrun
+    double first_slowed_release_s = std::numeric_limits<double>::quiet_NaN();  // solver_overrun
   };
   double budget_s(const FaultSpec& f) const noexcept;
+  double deadline_s(GraphComponent component) const noexcept;
 
   std::vector<FaultSpec> faults_;
   JudgeTiming timing_;

@@ -99,5 +99,44 @@ TEST(FaultJudgeTest, StuckValueIsWhatTheSensorKeepsReportingNotTheTruthAtOnset) 
   EXPECT_NEAR(falling.budget_from_s, 2.5, 0.02);
 }
 
+// A tractor solve slowed by 350 ms from 1.00 s: the samples released every 0.2 s from 1.16 s
+// (the next after the onset) miss at their deadline (1.26 s), by a cycle slip (1.36 s) and at
+// the deadline of the next released sample (1.66 s). The 3-sample budget starts at 1.16 s.
+FaultOutcome judge_overrun_detected_at(double detected_at_s) {
+  FaultSpec f;
+  f.kind = FaultKind::kSolverOverrun;
+  f.component = GraphComponent::kTractor;
+  f.at_s = 1.0;
+  f.duration_s = 5.0;
+  f.extra_ms = 350.0;
+  const std::vector<FaultSpec> faults{f};
+  FaultInjector injector(faults);
+  FaultJudge judge(faults, JudgeTiming{});
+  for (int tick = 0; tick <= 300; ++tick) {
+    const double t_s = tick * kTick_s;
+    injector.begin_tick(t_s);
+    std::array<bool, kGraphComponents> missed{};
+    missed[static_cast<std::size_t>(GraphComponent::kTractor)] = tick == 126 || tick == 136 || tick == 166;
+    judge.observe_tick(t_s, injector, PlantState{}, ActuatorCommand{}, missed);
+  }
+  supervisor::SupervisorEvent raised;
+  raised.kind = supervisor::SupervisorEventKind::kFaultRaised;
+  raised.t_s = detected_at_s;
+  raised.monitor = "solver_monitor";
+  raised.injected_kind = "solver_overrun";
+  raised.subject = "tractor";
+  return judge.judge(injector, {raised}, {}, 3.0).front();
+}
+
+TEST(FaultJudgeTest, OverrunBudgetCountsSamplesFromTheFirstSampleTheFaultSlows) {
+  const FaultOutcome on_third_miss = judge_overrun_detected_at(1.66);
+  EXPECT_TRUE(on_third_miss.detection_required);
+  EXPECT_NEAR(on_third_miss.budget_from_s, 1.16, 1e-9);
+  EXPECT_NEAR(on_third_miss.budget_s, 0.6, 1e-9);
+  EXPECT_FALSE(on_third_miss.missed);
+  // Past three samples of the first slowed one (1.76 s) is late.
+  EXPECT_TRUE(judge_overrun_detected_at(1.80).missed);
+}
+
 }  // namespace
 }  // namespace hitch::hil
