@@ -235,7 +235,12 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   const supervisor::SupervisorOutput idle_output{};
   if (options.on_ready) options.on_ready(options.out_dir);
   const auto clock_start = std::chrono::steady_clock::now();
+  bool interrupted = false;
   for (long tick = 0; tick <= limit_ticks; ++tick) {
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+      interrupted = true;
+      break;
+    }
     const double t_s = static_cast<double>(tick) * kTick_s;
     const std::int64_t now_ns = tick * kTick_ns;
     if (options.realtime) std::this_thread::sleep_until(clock_start + std::chrono::nanoseconds(now_ns));
@@ -327,7 +332,8 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   }
 
   const PlantState truth = plant.paper_view();
-  record.completed = true;
+  record.completed = !interrupted;
+  record.interrupted = interrupted;
   record.final_mode = vehicle ? supervisor::to_string(vehicle->observation().output.mode) : "IDLE";
   record.yaw_rms_deg_tractor = yaw_samples ? std::sqrt(sum_sq_yaw_t / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
   record.yaw_rms_deg_trailer = yaw_samples ? std::sqrt(sum_sq_yaw_i / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
@@ -354,7 +360,8 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   }
   outcome.summary_path = options.out_dir + "/summary.json";
   nlohmann::json summary_doc = summary_json(record);
-  outcome.bulky_logs_kept = keeps_bulky_logs(options.keep_logs, summary_doc["safety"]["unsafe"].get<bool>());
+  outcome.bulky_logs_kept =
+      interrupted || keeps_bulky_logs(options.keep_logs, summary_doc["safety"]["unsafe"].get<bool>());
   summary_doc["logs"] = {{"keep", to_string(options.keep_logs)}, {"bulky_kept", outcome.bulky_logs_kept}};
   std::ofstream summary(outcome.summary_path);
   summary << summary_doc.dump(2) << '\n';
@@ -363,7 +370,7 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     outcome.error = "cannot write " + outcome.summary_path;
     return outcome;
   }
-  if (options.on_outputs_written && !options.on_outputs_written(options.out_dir, error)) {
+  if (!interrupted && options.on_outputs_written && !options.on_outputs_written(options.out_dir, error)) {
     outcome.error = error;
     return outcome;
   }
@@ -371,7 +378,8 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     outcome.error = error;
     return outcome;
   }
-  outcome.completed = true;
+  outcome.completed = !interrupted;
+  outcome.interrupted = interrupted;
   return outcome;
 }
 

@@ -9,6 +9,7 @@
 //  - realtime: the same loop paced by the wall clock, CAN through a broker on OUT/can.sock;
 //  - realtime with an external vehicle: the HIL alone; the vehicle is another process that
 //    connects to OUT/can.sock and the receivers' lines OUT/gps-tractor, OUT/gps-trailer.
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -33,10 +34,16 @@ struct RunOptions {
   KeepLogs keep_logs = KeepLogs::kAll;
   // Called once every output is written, before bulky logs are removed (the plots read them).
   std::function<bool(const std::string& out_dir, std::string& error)> on_outputs_written;
+  // Polled once a tick: when it turns true (a SIGINT or SIGTERM, tools/hitch/stop_signals.hpp)
+  // the run stops before its next tick and writes what it has, summary.json with
+  // "interrupted": true, and keeps its logs whatever keep_logs says (on_outputs_written is not
+  // called: the plots are of whole runs).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct RunOutcome {
   bool completed = false;      // the run reached its end (summary.json written)
+  bool interrupted = false;    // stopped by RunOptions::stop; summary.json written with what it had
   std::string error;           // why hitch could not run or write its outputs
   std::string summary_path;
   bool bulky_logs_kept = true;

@@ -89,6 +89,7 @@ nlohmann::json summary_json(const RunRecord& r) {
   j["controller"] = to_string(r.scenario->controller);
   j["reference"] = to_string(r.scenario->reference);
   j["completed"] = r.completed;
+  j["interrupted"] = r.interrupted;
   j["sim_time_s"] = r.sim_time_s;
   j["wall_time_s"] = r.wall_time_s;
   j["tracking"] = {{"tractor", body_json(r.tractor)}, {"trailer", body_json(r.trailer)}};
@@ -113,7 +114,7 @@ nlohmann::json summary_json(const RunRecord& r) {
                         " s not detected within its budget");
     }
   }
-  if (!r.completed) reasons.push_back("run not completed");
+  if (!r.completed) reasons.push_back(r.interrupted ? "run not completed: interrupted by a signal" : "run not completed");
   j["safety"] = {{"unsafe", !reasons.empty()},
                  {"reasons", reasons},
                  {"max_error_m", r.max_error_m},

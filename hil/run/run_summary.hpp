@@ -43,6 +43,7 @@ struct RunRecord {
   const Scenario* scenario = nullptr;
   std::uint64_t seed = 0;
   bool completed = false;
+  bool interrupted = false;  // stopped by a signal before its end: the figures are up to sim_time_s
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   BodyTracking tractor;

@@ -38,3 +38,12 @@ foreach(case "unknown-type;deployment-unknown-type.yaml:15: components[5].type: 
             ${CMAKE_SOURCE_DIR}/hil/scenarios/paper-default.yaml
             ${CMAKE_CURRENT_SOURCE_DIR}/data/deployment-${name}.yaml "${expected}")
 endforeach()
+
+# SIGINT/SIGTERM (once, twice, three times) to `hitch hil run` in lockstep, real time and real
+# time with an external vehicle: exit 130/143, summary.json "interrupted" with the figures so far,
+# the logs whole, can.sock and the gps-* links removed.
+add_test(NAME hil_run.cli_signals_stop_the_run_and_keep_what_it_had
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hil_run_signals.py $<TARGET_FILE:hitch> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/hil_run_signals)
+set_tests_properties(hil_run.cli_signals_stop_the_run_and_keep_what_it_had PROPERTIES
+  TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:")

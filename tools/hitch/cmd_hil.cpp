@@ -6,7 +6,9 @@
 // OUT/gps-trailer exist; they are removed when the run ends.
 // Exit 0 when the run completed (an unsafe run is data, not an error), 2 with
 // file:line: key: message for an invalid scenario, 1 when hitch itself failed (a plot that
-// cannot be drawn included: the run's files are written before).
+// cannot be drawn included: the run's files are written before). SIGINT or SIGTERM stops the
+// run before its next tick: it writes summary.json ("interrupted": true), trace.csv, events.jsonl
+// and the logs so far, removes can.sock and the gps-* links, and exits 130 or 143.
 #include <fmt/core.h>
 
 #include <cstdio>
@@ -18,6 +20,7 @@
 #include "hil/run/hil_run.hpp"
 #include "hil/scenario/scenario.hpp"
 #include "tools/hitch/command_registry.hpp"
+#include "tools/hitch/stop_signals.hpp"
 
 namespace {
 
@@ -62,13 +65,17 @@ int run(const HilRunArguments& args) {
       return false;
     };
   }
+  hitch::cli::install_stop_signals();
+  options.stop = &hitch::cli::stop_requested();
   const auto outcome = hitch::hil::run_scenario(*loaded.scenario, options);
-  if (!outcome.completed) {
+  if (!outcome.completed && !outcome.interrupted) {
     fmt::print(stderr, "{}{}\n", outcome.vehicle_refused ? "" : "hitch hil run: ", outcome.error);
-    return outcome.vehicle_refused ? 2 : 1;
+    return hitch::cli::exit_code_after_signals(outcome.vehicle_refused ? 2 : 1);
   }
+  if (outcome.interrupted) fmt::print(stderr, "hitch hil run: interrupted by a signal; what it had is in {}\n", outcome.summary_path);
   fmt::print("{}\n", outcome.summary_path);
-  return 0;
+  std::fflush(stdout);
+  return hitch::cli::exit_code_after_signals(0);
 }
 
 const bool registered = hitch::cli::register_command(
