@@ -4,6 +4,8 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <cerrno>
+
 extern char** environ;
 
 namespace hitch::distributed {
@@ -24,7 +26,9 @@ int ChildProcess::signal_and_wait(int sig) noexcept {
   if (pid_ <= 0) return -1;
   int status = -1;
   ::kill(pid_, sig);
-  ::waitpid(pid_, &status, 0);
+  // Retried: a signal to this process (a second Ctrl-C) must not leave the child unreaped.
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
   pid_ = -1;
   return status;
 }

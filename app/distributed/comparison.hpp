@@ -6,6 +6,7 @@
 //   added      exchange minus the trailer's own solve (measured in its process, sent in the plan)
 //   sample     inputs ready -> both steering angles known (paper_loop.hpp), each variant
 // Median and p99 are nearest-rank over the samples (misses excluded from exchange and added).
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -21,10 +22,14 @@ struct ComparisonOptions {
   std::int64_t period_ns = 200'000'000;  // one sample per period; 0: back to back
   ExchangeOptions exchange{};
   std::int64_t match_timeout_ns = 20'000'000'000;
+  // Looked at before each sample and while waiting for the trailer process: when it turns true
+  // (SIGINT/SIGTERM) the comparison ends with the samples taken so far.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct ComparisonReport {
   std::string error;
+  bool interrupted = false;  // stopped by ComparisonOptions::stop: the figures are of the samples so far
   std::uint32_t single_samples = 0;
   std::uint32_t distributed_samples = 0;
   std::uint32_t identical_samples = 0;  // both angles bit-identical, counted up to the first difference

@@ -88,17 +88,20 @@ SampleOutput SingleProcessSet::step(std::uint32_t, const State& x0) noexcept {
   return out;
 }
 
-void run_samples(PaperLoop& loop, SampleController& controller, std::uint32_t max_samples, std::int64_t period_ns,
-                 std::vector<LoopSample>& out) {
+bool run_samples(PaperLoop& loop, SampleController& controller, std::uint32_t max_samples, std::int64_t period_ns,
+                 std::vector<LoopSample>& out, const std::atomic<bool>* stop) {
   out.reserve(out.size() + max_samples);
   const WallClock clock;
   const std::int64_t start_ns = clock.now_ns();
+  const auto stopped = [stop] { return stop != nullptr && stop->load(std::memory_order_relaxed); };
   LoopSample sample;
   for (std::uint32_t j = 0; j < max_samples; ++j) {
     if (period_ns > 0) clock.sleep_until(start_ns + static_cast<std::int64_t>(j) * period_ns);
-    if (!loop.step(controller, sample)) return;
+    if (stopped()) return false;
+    if (!loop.step(controller, sample)) return true;
     out.push_back(sample);
   }
+  return true;
 }
 
 }  // namespace hitch::distributed

@@ -6,6 +6,7 @@
 // exactly the same nodes and states for as long as they steer the same.
 // A sample's latency runs from the controllers' inputs being ready (state measured, references
 // computed) to both steering angles being known.
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -76,9 +77,10 @@ class SingleProcessSet final : public SampleController {
   WallClock clock_;
 };
 
-// Runs up to max_samples samples (until the path's end), one every period_ns from the first
-// (0: back to back), appending to out (reserved here, before the loop).
-void run_samples(PaperLoop& loop, SampleController& controller, std::uint32_t max_samples, std::int64_t period_ns,
-                 std::vector<LoopSample>& out);
+// Runs up to max_samples samples (until the path's end, or until *stop turns true: looked at
+// before each sample), one every period_ns from the first (0: back to back), appending to out
+// (reserved here, before the loop). False when stopped by *stop.
+bool run_samples(PaperLoop& loop, SampleController& controller, std::uint32_t max_samples, std::int64_t period_ns,
+                 std::vector<LoopSample>& out, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace hitch::distributed

@@ -1,7 +1,7 @@
 #!/bin/sh
 # SIGINT and SIGTERM sent to the long-running processes of the bench, as a terminal or a
 # service manager sends them: hitch supervisor, hitch monitor (live view), hitch distributed
-# trailer. Each stops its loop, closes what it writes and exits 128 + the signal (130, 143);
+# trailer and tractor. Each stops its loop, closes what it writes and exits 128 + the signal (130, 143);
 # a second signal while it winds down changes nothing. And hitch supervisor --io-base finds the
 # HIL's CAN socket in the HIL's out directory.
 # Usage: signals_end_to_end.sh HITCH HITCH_DDS_NODE DBC
@@ -74,6 +74,34 @@ run_and_signal monitor_int_twice 130 "INT INT" "$hitch" monitor --period-s 0.2 -
 run_and_signal trailer_int 130 INT "$hitch" distributed trailer --domain "$domain" --partition "trailer-$$"
 grep -q "hitch distributed trailer: answered 0" "$dir/trailer_int.out" || fail "trailer printed no summary: $(cat "$dir/trailer_int.out")"
 run_and_signal trailer_term_twice 143 "TERM TERM" "$hitch" distributed trailer --domain "$domain" --partition "trailer-$$"
+
+# hitch distributed tractor in its single-process variant (paced at 0.2 s a sample, so 1.5 s in
+# it is still at its first samples): the report written with "interrupted" and the samples so
+# far, the trailer process it spawned stopped and reaped.
+"$hitch" distributed tractor --domain "$domain" --partition "tractor-$$" --samples 900 --period-s 0.2 \
+  --report "$dir/tractor.json" > "$dir/tractor_int.out" 2> "$dir/tractor_int.err" & tractor=$!
+sleep 1.5
+trailer_pid=$(ps -o pid= --ppid $tractor | tr -d ' ')
+[ -n "$trailer_pid" ] || fail "the tractor spawned no trailer process: $(cat "$dir/tractor_int.err")"
+kill -s INT $tractor
+i=0
+while kill -0 $tractor 2>/dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+kill -0 $tractor 2>/dev/null && { kill -9 $tractor; fail "tractor still running 10 s after INT"; }
+wait $tractor; rc=$?
+[ $rc -eq 130 ] || fail "tractor after INT: exit $rc, want 130: $(cat "$dir/tractor_int.err")"
+kill -0 "$trailer_pid" 2>/dev/null && fail "the tractor's trailer process $trailer_pid outlived it"
+/usr/bin/python3 - "$dir/tractor.json" <<'PY' || fail "tractor report: $(cat "$dir/tractor.json")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["interrupted"] is True, r
+assert 1 <= r["single_samples"] < 900 and r["distributed_samples"] == 0, r
+assert r["single_sample"]["samples"] == r["single_samples"] and r["single_sample"]["median_us"] > 0, r
+PY
+echo "tractor after INT: exit $rc, $(grep -o 'single-process [0-9]*,' "$dir/tractor_int.out" | head -1)"
+# Waiting for an external trailer that never comes (it would give up after 20 s): TERM ends it.
+run_and_signal tractor_waiting_term 143 TERM "$hitch" distributed tractor --domain "$domain" \
+  --partition "nobody-$$" --samples 2 --period-s 0 --external-trailer
+grep -q "interrupted by a signal" "$dir/tractor_waiting_term.out" || fail "tractor_waiting_term: $(cat "$dir/tractor_waiting_term.out")"
 
 kill $broker 2>/dev/null
 wait $broker 2>/dev/null

@@ -4,7 +4,10 @@
 //   hitch distributed trailer [--dds FILE]   the trailer process, until SIGTERM/SIGINT
 //   hitch distributed tractor [--dds FILE] [--samples N] [--period-s S] [--report FILE]
 //       the paper path single-process, then two-process (spawning the trailer process unless
-//       --external-trailer), printing the latency figures and writing them as JSON.
+//       --external-trailer), printing the latency figures and writing them as JSON. SIGINT or
+//       SIGTERM ends it before its next sample (or while it waits for the trailer): the trailer
+//       process is stopped, the figures of the samples so far are printed and written with
+//       "interrupted": true, and it exits 130 / 143.
 #include <fmt/core.h>
 #include <signal.h>
 
@@ -102,6 +105,7 @@ void print_row(const char* what, const hitch::demo::TimingSummary& t) {
 }
 
 int run_tractor(const TractorArguments& args) {
+  hitch::cli::install_stop_signals();
   std::string error;
   const auto settings = link_settings(args.link, error);
   if (!settings) {
@@ -136,6 +140,7 @@ int run_tractor(const TractorArguments& args) {
   options.period_ns = static_cast<std::int64_t>(args.period_s * 1e9);
   options.exchange.deadline_ns = static_cast<std::int64_t>(args.deadline_s * 1e9);
   options.exchange.poll_ns = static_cast<std::int64_t>(args.poll_us * 1e3);
+  options.stop = &hitch::cli::stop_requested();
   const hitch::reference::Path path = hitch::reference::paper_path();
   fmt::print("hitch distributed tractor: paper path at {:.2f} m/s, up to {} samples, one per {:.3f} s, deadline {:.3f} s, "
              "domain {} partition {}, trailer {}, {}\n",
@@ -148,8 +153,9 @@ int run_tractor(const TractorArguments& args) {
   if (trailer) trailer->signal_and_wait(SIGTERM);
   if (!r.error.empty()) {
     fmt::print(stderr, "hitch distributed tractor: {}\n", r.error);
-    return 1;
+    return hitch::cli::exit_code_after_signals(1);
   }
+  if (r.interrupted) fmt::print("interrupted by a signal: the figures are of the samples so far\n");
   fmt::print("samples: single-process {}, two-process {}; trailer plans on time {}, missed {}, taken late {}, "
              "rejected {}\n",
              r.single_samples, r.distributed_samples, r.counts.on_time, r.counts.missed, r.counts.late_taken,
@@ -168,6 +174,7 @@ int run_tractor(const TractorArguments& args) {
              r.distributed_sample.median_us - r.single_sample.median_us, r.distributed_sample.p99_us - r.single_sample.p99_us);
   if (!args.report.empty()) {
     const nlohmann::json report = {
+        {"interrupted", r.interrupted},
         {"speed_mps", args.speed_mps}, {"period_s", args.period_s}, {"deadline_s", args.deadline_s},
         {"single_samples", r.single_samples}, {"distributed_samples", r.distributed_samples},
         {"identical_samples", r.identical_samples}, {"first_difference", r.first_difference},
@@ -180,10 +187,10 @@ int run_tractor(const TractorArguments& args) {
     out << report.dump(2) << "\n";
     if (!out) {
       fmt::print(stderr, "hitch distributed tractor: cannot write {}\n", args.report);
-      return 1;
+      return hitch::cli::exit_code_after_signals(1);
     }
   }
-  return r.counts.missed == 0 && r.first_difference < 0 ? 0 : 1;
+  return hitch::cli::exit_code_after_signals(r.counts.missed == 0 && r.first_difference < 0 ? 0 : 1);
 }
 
 const bool registered = hitch::cli::register_command(
