@@ -26,6 +26,7 @@ inline EstimatorInput to_estimator_input(const nmhe::Estimate& estimate, std::ui
   in.trailer_y_m = estimate.state(4);
   in.trailer_yaw_rad = estimate.state(5);
   in.trailer_slip_eta = estimate.state(8);
+  in.tractor_slip_mu = estimate.state(6);
   return in;
 }
 

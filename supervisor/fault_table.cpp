@@ -53,25 +53,33 @@ void FaultTable::update(const FaultReporter& reports, double t_s, Mode mode, boo
                         SupervisorEventRing& events) noexcept {
   request_ = Mode::kIdle;
   cause_ = -1;
+  speed_limit_mps_ = kNoLimit;
+  const double dt_s = started_ ? t_s - last_t_s_ : 0.0;
+  started_ = true;
+  last_t_s_ = t_s;
   bool refused_ack = false;
   for (int i = 0; i < kFaultCount; ++i) {
     FaultRecord& r = records_[static_cast<std::size_t>(i)];
     const FaultReport& report = reports.at(i);
-    const FaultPolicy& policy = config_.faults[static_cast<std::size_t>(i)];
     const Fault fault = static_cast<Fault>(i);
     if (report.active) {
-      const Mode wanted = requested_mode(report.action, mode);
-      if (!r.active) {
-        // A new onset: a fault still held keeps its request if that is the more severe.
-        r.request = r.held ? most_severe(r.request, wanted) : wanted;
+      const bool onset = !r.active;
+      if (onset) {
+        // A new onset: a fault still held keeps its response and request if they are stricter.
+        r.response = r.held ? stricter(r.response, report.response) : report.response;
         r.onset_s = t_s;
         r.onset = report;
+        if (!r.held) r.active_s = 0.0;
         r.active = true;
-        if (policy.latching) r.latched = true;
         r.raised_count = 0;
       } else {
-        r.request = most_severe(r.request, wanted);
+        r.response = stricter(r.response, report.response);
+        r.active_s += dt_s;
       }
+      r.rode_through = r.active_s >= r.response.ride_through_s;
+      const Mode wanted = requested_mode(r.response.action_after(r.active_s), mode);
+      r.request = onset && !r.held ? wanted : most_severe(r.request, wanted);
+      if (r.response.latching && !more_severe(Mode::kSafeStop, r.request)) r.latched = true;
       raise_new_subjects(r, report, i, t_s, mode, events);
       r.last_active_s = t_s;
     } else if (r.active) {
@@ -87,11 +95,12 @@ void FaultTable::update(const FaultReporter& reports, double t_s, Mode mode, boo
       }
     }
     const bool was_held = r.held;
-    r.held = r.active || r.latched || (was_held && t_s - r.last_active_s < config_.hold_s);
+    r.held = r.active || r.latched || (was_held && t_s - r.last_active_s < r.response.hold_or(config_.hold_s));
     if (!r.held) {
       if (was_held) emit(SupervisorEventKind::kFaultReleased, i, t_s, mode, "cleared", events);
       continue;
     }
+    if (r.response.speed_limit_mps < speed_limit_mps_) speed_limit_mps_ = r.response.speed_limit_mps;
     if (more_severe(r.request, request_) ||
         (r.request == request_ && cause_ >= 0 && r.onset_s > records_[static_cast<std::size_t>(cause_)].onset_s)) {
       request_ = r.request;

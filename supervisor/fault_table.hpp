@@ -1,8 +1,10 @@
 #pragma once
 // The faults' memory between ticks: when each was raised, what it requests, whether it is
-// still held (active, within hold_s of clearing, or latched) and the events of its life.
-// Latching faults clear only on an operator acknowledgement, and not while their cause is
-// still there (panda: a latch cannot be reset by the same fault).
+// still held (active, within its hold_s of clearing, or latched) and the events of its life.
+// A fault requests its policy's action, and its `then` once it has been active longer than its
+// ride_through_s. A latching fault latches when it requests a stop and then clears only on an
+// operator acknowledgement, not while its cause is still there (panda: a latch cannot be reset
+// by the same fault).
 #include <array>
 
 #include "supervisor/monitors/fault_reporter.hpp"
@@ -19,6 +21,11 @@ struct FaultRecord {
   double last_active_s = 0.0;
   Mode request = Mode::kIdle;  // kIdle: requests nothing (report only)
   FaultReport onset;           // the report that raised it
+  FaultResponse response;      // the policy in force: the onset's, made stricter by later subjects
+  // Time active since it was last released (its onsets while held add up: a fault whose
+  // monitor restarts with the mode, as the solver windows do, keeps its ride-through time).
+  double active_s = 0.0;
+  bool rode_through = false;   // active_s beyond its ride_through_s: it requests `then`
   // The subjects raised since this onset (each has had its kFaultRaised event).
   std::array<const char*, kMaxFaultSubjects> raised_subjects{};
   int raised_count = 0;
@@ -38,6 +45,8 @@ class FaultTable {
   // (the newest onset among equals); -1 when none.
   Mode request() const noexcept { return request_; }
   int cause() const noexcept { return cause_; }
+  // The lowest speed cap of the held faults (kNoLimit when none caps it).
+  double speed_limit_mps() const noexcept { return speed_limit_mps_; }
   const FaultRecord& record(int index) const noexcept { return records_[static_cast<std::size_t>(index)]; }
   const FaultRecord& record(Fault fault) const noexcept { return record(index_of(fault)); }
 
@@ -56,6 +65,9 @@ class FaultTable {
   std::array<FaultRecord, kFaultCount> records_{};
   Mode request_ = Mode::kIdle;
   int cause_ = -1;
+  double speed_limit_mps_ = kNoLimit;
+  bool started_ = false;
+  double last_t_s_ = 0.0;
 };
 
 }  // namespace hitch::supervisor

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "supervisor/estimated_speed.hpp"
 #include "supervisor/fault_table.hpp"
 #include "supervisor/mode_arbiter.hpp"
 #include "supervisor/monitors/actuator_monitor.hpp"
@@ -34,7 +35,8 @@ struct Supervisor::State {
         can(config.can),
         faults(config),
         arbiter(config),
-        safe_stop(config.safe_stop, config.constraints, path) {}
+        safe_stop(config.safe_stop, config.constraints, path),
+        estimated_speed(config.stuck_sensor.ground_speed_window_s) {}
 
   SupervisorConfig config;
   FaultReporter reporter;
@@ -51,6 +53,7 @@ struct Supervisor::State {
   FaultTable faults;
   ModeArbiter arbiter;
   SafeStopController safe_stop;
+  EstimatedSpeed estimated_speed;
   SupervisorEventRing events;
 
   bool started = false;
@@ -65,6 +68,8 @@ struct Supervisor::State {
   SupervisorOutput output;
 
   SupervisorOutput step(const SupervisorInputs& in, double t_s) noexcept;
+  // A subject of a held sensor_stuck whose policy rides it through.
+  bool rides_through_stuck(const char* subject) const noexcept;
   void enter_safe_stop(const SupervisorInputs& in, double t_s, bool estimate_valid, double speed_mps) noexcept;
 };
 
@@ -182,6 +187,8 @@ SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s)
       out.speed_limit_mps = fallback
                                 ? std::min(config.decentralized_speed_limit_mps, config.nominal_speed_limit_mps)
                                 : config.nominal_speed_limit_mps;
+      // A held fault's policy may lower it further (fault_policy.hpp: speed_limit_mps).
+      out.speed_limit_mps = std::min(out.speed_limit_mps, faults.speed_limit_mps());
       bool clamped = false;
       out.tractor_steering_cmd_rad = clamp_command(in.commands.tractor_steering_rad,
                                                    config.constraints.command_limit_rad(0),
@@ -223,11 +230,26 @@ SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s)
   out.reason = arbiter.reason();
   out.mode_since_s = arbiter.since_s();
   out.estimate_valid = ctx.estimate_valid;
+  out.estimated_speed_mps = estimated_speed.update(in.estimator, ctx.estimate_valid, t_s);
+  out.hitch_angle_from_estimate = rides_through_stuck("hitch_angle");
+  out.speed_from_estimate = rides_through_stuck("speed") && std::isfinite(out.estimated_speed_mps);
   out.active_faults = faults.active();
   out.held_faults = faults.held();
   out.latched_faults = faults.latched();
   out.events_dropped = events.dropped();
   return out;
+}
+
+bool Supervisor::State::rides_through_stuck(const char* subject) const noexcept {
+  const FaultRecord& r = faults.record(Fault::kSensorStuck);
+  if (!r.held) return false;
+  bool raised = false;
+  for (int k = 0; k < r.raised_count && !raised; ++k) {
+    raised = FaultReporter::same_subject(r.raised_subjects[static_cast<std::size_t>(k)], subject);
+  }
+  return raised && !requests_stop(config.faults[static_cast<std::size_t>(index_of(Fault::kSensorStuck))]
+                                      .for_subject(subject)
+                                      .worst_action());
 }
 
 std::unique_ptr<Supervisor> Supervisor::create(const SupervisorConfig& config, const reference::Path* path,

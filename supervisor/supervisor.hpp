@@ -58,6 +58,14 @@ struct SupervisorOutput {
   SafeStopCommand safe_stop;
   bool speed_valve_closed = false;  // STOPPED (and IDLE)
 
+  // The response to a stuck hitch-angle or speed sensor that the policy rides through (the
+  // monitors still judge the raw reading: detection and response are separate): while
+  // sensor_stuck is held for it, the vehicle drops the reading and takes the signal from the
+  // estimate (the hitch angle from the two antennas' yaws; the speed as estimated_speed_mps).
+  bool hitch_angle_from_estimate = false;
+  bool speed_from_estimate = false;
+  double estimated_speed_mps = kNotYet;  // the wheel speed the estimate implies (GPS ground speed / mu)
+
   FaultSet active_faults;   // causes present this tick
   FaultSet held_faults;     // active, still within hold_s of clearing, or latched
   FaultSet latched_faults;  // waiting for an operator acknowledgement

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "supervisor/monitors/can_monitor.hpp"
+#include "supervisor/ride_through_limits.hpp"
 
 namespace hitch::supervisor {
 
@@ -33,32 +34,76 @@ const char* to_string(FixRank rank) noexcept {
   return "unknown";
 }
 
-std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() noexcept {
+// The fail-operational policy (docs/supervisor.md, "Responses", says why each is safe): a
+// fault in the availability contract's ride-through column degrades the mode or the speed and
+// recovers by itself; one in its may-stop column stops, and the ones an operator must look at
+// latch.
+std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() {
   std::array<FaultPolicy, kFaultCount> p{};
-  const auto set = [&p](Fault fault, FaultAction action, bool latching) {
-    p[static_cast<std::size_t>(index_of(fault))] = FaultPolicy{action, latching};
+  const auto set = [&p](Fault fault, FaultAction action, bool latching) -> FaultPolicy& {
+    FaultPolicy& policy = p[static_cast<std::size_t>(index_of(fault))];
+    policy.action = action;
+    policy.latching = latching;
+    return policy;
   };
-  set(Fault::kGpsDropout, FaultAction::kDecentralized, false);
+  const auto ride = [](FaultAction action, double ride_through_s, FaultAction then) {
+    FaultResponse r;
+    r.action = action;
+    r.ride_through_s = ride_through_s;
+    r.then = then;
+    return r;
+  };
+  set(Fault::kGpsDropout, FaultAction::kDecentralized, false).hold_s = 1.0;
   set(Fault::kGpsLost, FaultAction::kSafeStop, false);
   set(Fault::kGpsDegraded, FaultAction::kDecentralized, false);
-  set(Fault::kGpsJump, FaultAction::kDecentralized, false);
+  set(Fault::kGpsJump, FaultAction::kReport, false);
   set(Fault::kPositionUncertainty, FaultAction::kSafeStop, false);
   set(Fault::kEstimatorFailed, FaultAction::kSafeStop, false);
-  set(Fault::kSolverOverrun, FaultAction::kEscalate, false);
+  {
+    // A late controller result is replaced by its previous plan, shifted (control_stack): the
+    // controllers ride through any overrun in DECENTRALIZED; a late estimator for up to 3 s.
+    FaultPolicy& overrun = set(Fault::kSolverOverrun, FaultAction::kDecentralized, false);
+    overrun.hold_s = 1.0;
+    // Raised after 3 late samples, cleared when the window of 10 has drained (8 samples at the
+    // estimator's 20 Hz): a 3 s overrun is active for about 3.25 s.
+    FaultResponse estimator = ride(FaultAction::kDecentralized, 3.4, FaultAction::kSafeStop);
+    estimator.hold_s = 1.0;
+    overrun.subjects.push_back({"estimator", estimator});
+  }
   set(Fault::kSolverStatus, FaultAction::kEscalate, false);
-  set(Fault::kNonFiniteInput, FaultAction::kSafeStop, false);
+  {
+    // One signal's NaN is replaced by the estimate for up to 1 s (the contract's ride-through).
+    FaultPolicy& nan = set(Fault::kNonFiniteInput, FaultAction::kDecentralized, false);
+    static_cast<FaultResponse&>(nan) = ride(FaultAction::kDecentralized, 1.05, FaultAction::kSafeStop);
+    nan.hold_s = 1.0;
+  }
   set(Fault::kCommandOutOfBounds, FaultAction::kDecentralized, false);
   set(Fault::kActuatorMismatch, FaultAction::kSafeStop, true);
   set(Fault::kJackknife, FaultAction::kSafeStop, false);
   set(Fault::kTrackingWarning, FaultAction::kReport, false);
   set(Fault::kTrackingCorridor, FaultAction::kSafeStop, false);
   set(Fault::kOverspeed, FaultAction::kSafeStop, false);
-  set(Fault::kSensorStuck, FaultAction::kSafeStop, true);
+  {
+    // The hitch angle and the speed are observable from the two antennas and the encoders: a
+    // stuck one is taken from the estimate in DECENTRALIZED. A stuck steering sensor stops.
+    FaultPolicy& stuck = set(Fault::kSensorStuck, FaultAction::kSafeStop, true);
+    for (const char* observable : {"hitch_angle", "speed"}) {
+      FaultResponse r;
+      r.action = FaultAction::kDecentralized;
+      stuck.subjects.push_back({observable, r});
+    }
+  }
   set(Fault::kWatchdog, FaultAction::kSafeStop, false);
   set(Fault::kComponentError, FaultAction::kSafeStop, false);
   set(Fault::kStaleInput, FaultAction::kSafeStop, false);
   set(Fault::kHealthMissing, FaultAction::kSafeStop, false);
-  set(Fault::kCanBusOff, FaultAction::kSafeStop, false);
+  {
+    // The actuator ECUs hold and brake 200 ms after their last command: a bus-off shorter
+    // than that is ridden through in DECENTRALIZED (ISO 11898 recovery takes 128 x 11 bits).
+    FaultPolicy& bus_off = set(Fault::kCanBusOff, FaultAction::kDecentralized, false);
+    static_cast<FaultResponse&>(bus_off) = ride(FaultAction::kDecentralized, 0.18, FaultAction::kSafeStop);
+    bus_off.hold_s = 1.0;
+  }
   set(Fault::kCanMessageLost, FaultAction::kSafeStop, false);
   set(Fault::kCanCorrupt, FaultAction::kReport, false);
   set(Fault::kActuatorHolding, FaultAction::kSafeStop, false);
@@ -158,10 +203,7 @@ std::string SupervisorConfig::validate() const {
     return "safe_stop.lookahead_m must be >= safe_stop.min_lookahead_m > 0";
   }
   if (!positive(safe_stop.tractor_wheelbase_m)) return "safe_stop.tractor_wheelbase_m must be > 0";
-  for (const FaultPolicy& policy : faults) {
-    if (static_cast<int>(policy.action) >= kFaultActionCount) return "faults: unknown action";
-  }
-  return {};
+  return check_fault_policies(*this);
 }
 
 }  // namespace hitch::supervisor

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "supervisor/fault.hpp"
+#include "supervisor/fault_policy.hpp"
 #include "supervisor/mode.hpp"
 #include "supervisor/supervisor_inputs.hpp"
 
@@ -22,10 +23,15 @@ const char* to_string(FixRank rank) noexcept;  // "none", "single", "dgps", "rtk
 
 struct GpsMonitorConfig {
   double dropout_s = 0.25;  // 4 missing fixes at 20 Hz; a dropout under 0.2 s is not a fault
-  double lost_s = 2.0;      // issue 6: a dropout over 2 s is a safe stop
+  // A dropout this long is a safe stop: the availability contract rides through 3 s of one
+  // antenna or both on dead reckoning, which position_uncertainty guards meanwhile.
+  double lost_s = 3.5;
   FixRank min_quality = FixRank::kRtkFixed;  // the estimator's 3 cm weights assume RTK fixed
   double degraded_s = 0.2;  // quality below min_quality this long
-  double max_position_drms_m = 0.3;  // issue 6: estimate uncertainty over 0.3 m is a safe stop
+  // Estimated position drms over this is a safe stop. 3 drms (at least 3 sigma along any axis)
+  // stays under half of tracking.corridor_m, the supervisor's own corridor inside the judged
+  // one: the stop starts before the uncertainty could take a body out of it.
+  double max_position_drms_m = 0.13;
 };
 
 struct EstimatorMonitorConfig {
@@ -146,16 +152,11 @@ struct SafeStopConfig {
   double tractor_wheelbase_m = 1.4;   // model::VehicleGeometry::tractor_wheelbase_m
 };
 
-struct FaultPolicy {
-  FaultAction action = FaultAction::kSafeStop;
-  bool latching = false;  // clears only on operator acknowledgement once its cause has gone
-};
-
 struct SupervisorConfig {
   Mode nominal_mode = Mode::kCooperative;  // engaged mode: cooperative or centralized
   double nominal_speed_limit_mps = 1.5;
   double decentralized_speed_limit_mps = 0.5;  // issue 6: DECENTRALIZED at reduced speed
-  double hold_s = 3.0;            // a cause must stay cleared this long before a milder mode
+  double hold_s = 3.0;            // a cause must stay cleared this long before a milder mode (a fault's own hold_s overrides)
   bool resume_required = true;    // leaving SAFE_STOP / STOPPED needs an operator resume
   // Low-pass time constant of the measured angles and speed the monitors compare (the HIL's
   // sensors carry 1 deg / 0.1 m/s noise at 100 Hz; 0.1 s leaves about 0.2 deg).
@@ -172,8 +173,9 @@ struct SupervisorConfig {
   SafeStopConfig safe_stop;
   std::array<FaultPolicy, kFaultCount> faults = default_fault_policies();
 
-  static std::array<FaultPolicy, kFaultCount> default_fault_policies() noexcept;
-  // Empty when consistent, else the first problem ("gps.lost_s must be > gps.dropout_s").
+  static std::array<FaultPolicy, kFaultCount> default_fault_policies();
+  // Empty when consistent, else the first problem ("gps.lost_s must be > gps.dropout_s"),
+  // including a fault policy beyond the availability contract (ride_through_limits.hpp).
   std::string validate() const;
 };
 

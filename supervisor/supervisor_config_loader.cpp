@@ -1,5 +1,6 @@
 #include "supervisor/supervisor_config_loader.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -25,6 +26,15 @@ void read(const YAML::Node& node, const char* key, std::string& value) {
 }
 void read(const YAML::Node& node, const char* key, FaultAction& value) {
   if (node[key]) parse_fault_action(node[key].as<std::string>().c_str(), value);
+}
+
+void read(const YAML::Node& node, FaultResponse& r) {
+  read(node, "action", r.action);
+  read(node, "ride_through_s", r.ride_through_s);
+  read(node, "then", r.then);
+  read(node, "latching", r.latching);
+  read(node, "hold_s", r.hold_s);
+  read(node, "speed_limit_mps", r.speed_limit_mps);
 }
 
 Mode parse_mode(const std::string& name) {
@@ -145,8 +155,20 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
       Fault fault{};
       if (!parse_fault(entry.first.as<std::string>().c_str(), fault)) continue;  // the schema rejected it
       FaultPolicy& policy = c.faults[static_cast<std::size_t>(index_of(fault))];
-      read(entry.second, "action", policy.action);
-      read(entry.second, "latching", policy.latching);
+      read(entry.second, policy);
+      for (const auto& subject : entry.second["subjects"]) {
+        const std::string name = subject.first.as<std::string>();
+        FaultResponse response = policy.for_subject(name.c_str());
+        read(subject.second, response);
+        bool found = false;
+        for (SubjectPolicy& s : policy.subjects) {
+          if (s.subject == name) {
+            s.response = response;
+            found = true;
+          }
+        }
+        if (!found) policy.subjects.push_back({name, response});
+      }
     }
   }
 }
@@ -157,6 +179,22 @@ const config::SchemaValidator& validator() {
 }
 
 int line_of(const YAML::Node& node) { return node.Mark().line < 0 ? 0 : node.Mark().line + 1; }
+
+// The line of the deepest node present on the dotted key a message starts with
+// ("faults.nan.hold_s: ..."); `line` (the parent's) when the next part is not there.
+int line_of_key(const YAML::Node& node, const std::string& key, std::size_t begin, int line) {
+  if (begin > key.size() || !node.IsMap()) return line;
+  const std::size_t end = std::min(key.find('.', begin), key.size());
+  const std::string part = key.substr(begin, end - begin);
+  for (const auto& entry : node) {
+    if (entry.first.Scalar() == part) return line_of_key(entry.second, key, end + 1, line_of(entry.first));
+  }
+  return line;
+}
+
+int line_of_key(const YAML::Node& root, const std::string& message) {
+  return line_of_key(root, message.substr(0, message.find(':')), 0, line_of(root));
+}
 
 }  // namespace
 
@@ -177,10 +215,11 @@ bool load_supervisor_config_node(YAML::Node node, const std::string& file, Super
     error = file + ":" + std::to_string(e.mark.line < 0 ? line_of(node) : e.mark.line + 1) + ": " + e.msg;
     return false;
   }
-  // Relations the schema cannot express (lost after dropout, corridor after warning, ...).
+  // Relations the schema cannot express (lost after dropout, corridor after warning, a policy
+  // beyond the availability contract, ...), at the line of the key they name when it is there.
   const std::string invalid = loaded.validate();
   if (!invalid.empty()) {
-    error = file + ":" + std::to_string(line_of(node)) + ": " + invalid;
+    error = file + ":" + std::to_string(line_of_key(node, invalid)) + ": " + invalid;
     return false;
   }
   config = loaded;

@@ -60,6 +60,7 @@ struct EstimatorInput {
   double trailer_y_m = 0.0;
   double trailer_yaw_rad = 0.0;  // psi
   double trailer_slip_eta = 1.0;  // eta: the drawbar trailer's track heading is psi + eta delta_i
+  double tractor_slip_mu = 1.0;   // mu: the tractor's ground speed is mu v (eq. 1)
 };
 
 struct SolverInput {

@@ -307,6 +307,8 @@ void HilVehicle::observe() noexcept {
     o.est_mu = e.state[6];
     o.est_kappa = e.state[7];
     o.est_eta = e.state[8];
+    o.est_tractor_drms_m = e.tractor_position_drms_m;
+    o.est_trailer_drms_m = e.trailer_position_drms_m;
   }
   o.estimator_updated = e.updates != estimate_updates_seen_;
   estimate_updates_seen_ = e.updates;

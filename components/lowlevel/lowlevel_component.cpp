@@ -26,6 +26,11 @@ rt::ReturnCode LowlevelComponent::step(const rt::StepContext&) noexcept {
   for (std::size_t s = 0; s < vehicle_ports::kSignals; ++s) {
     if (in.fresh[s]) *slots[s] = in.value[s];
   }
+  if (supervision.connected() && supervision.has_value()) {
+    const auto& response = supervision.value();
+    if (response.hitch_angle_from_estimate) channels.hitch_angle_rad.reset();
+    if (response.speed_from_estimate && channels.speed_mps) channels.speed_mps = response.estimated_speed_mps;
+  }
   const control_stack::SensorChannels accepted = screen_.add(channels);
   screen_.clear();  // only its screening and counts are used here; the estimator averages
   const std::optional<double>* kept[vehicle_ports::kSignals] = {&accepted.delta_t_rad, &accepted.delta_i_rad,

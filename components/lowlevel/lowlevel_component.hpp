@@ -6,6 +6,10 @@
 // steering loops on the steering references of `command` and the speed cascade on its speed
 // setpoint. `state` carries all of it, with the screened samples of the last 16 ticks, which
 // the estimator averages over its own period (so the two never share a window object).
+// `supervision` (the supervisor's status, delayed; optional) carries its response to a stuck
+// hitch-angle or speed sensor it rides through: the reading is dropped and the signal taken
+// from the estimate, for the loops and the estimator alike (the supervisor still judges the
+// raw reading on `sensors`: detection and response are separate).
 #include "components/control_stack/sensor_window.hpp"
 #include "components/lowlevel/speed_cascade.hpp"
 #include "components/lowlevel/steering_loop.hpp"
@@ -20,6 +24,7 @@ class LowlevelComponent final : public rt::Component {
   explicit LowlevelComponent(const vehicle_ports::VehicleSetup& setup);
   rt::InputPort<vehicle_ports::SensorSample> sensors{*this, "sensors"};
   rt::InputPort<vehicle_ports::ActuatorCommandSample> command{*this, "command"};
+  rt::InputPort<supervisor::SupervisorOutput> supervision{*this, "supervision"};
   rt::OutputPort<vehicle_ports::LowlevelSample> state{*this, "state"};
 
  protected:

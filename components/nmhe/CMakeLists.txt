@@ -1,6 +1,7 @@
 # hitch_nmhe: the paper's moving-horizon estimator (eq. 11) on the OCP solver of components/ocp.
 hitch_add_library(hitch_nmhe
   SOURCES moving_horizon_estimator.cpp window_covariance.cpp measurement_screen.cpp nmhe_settings.cpp
+          position_uncertainty.cpp
   DEPS hitch_ocp
   AGGREGATE)
 # GCC 12 flags its own AVX-512 intrinsics as uninitialized when Eigen's reductions are inlined

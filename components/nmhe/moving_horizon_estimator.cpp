@@ -386,6 +386,14 @@ void MovingHorizonEstimator::publish(double time_s) noexcept {
   e.trailer_fix_age_s = have_trailer_fix_ ? time_s - last_trailer_fix_s_ : std::numeric_limits<double>::infinity();
   e.dead_reckoning = !(e.tractor_fix_age_s < settings_.dead_reckoning_after_s) ||
                      !(e.trailer_fix_age_s < settings_.dead_reckoning_after_s);
+  // While predicting without an antenna's fixes its uncertainty grows with the distance driven
+  // (position_uncertainty.hpp), whatever the window covariance says.
+  const double step_m = std::abs(held_speed_mps_) * state(kLongitudinalSlip) * std::max(time_s - published_time_s_, 0.0);
+  published_time_s_ = time_s;
+  e.tractor_position_drms_m = reported_drms(dead_reckoning_[0], !(e.tractor_fix_age_s > 0.0), e.tractor_position_drms_m,
+                                            e.std_dev(kTractorYaw), step_m, dead_reckoning_errors_);
+  e.trailer_position_drms_m = reported_drms(dead_reckoning_[1], !(e.trailer_fix_age_s > 0.0), e.trailer_position_drms_m,
+                                            e.std_dev(kTrailerYaw), step_m, dead_reckoning_errors_);
   double max_steering = 0.0;
   for (const NmheModel::Input& u : solver_.inputs()) max_steering = std::max(max_steering, std::abs(u(0)));
   e.kappa_excited = max_steering >= settings_.kappa_excitation_rad;

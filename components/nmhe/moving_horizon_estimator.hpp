@@ -7,12 +7,14 @@
 // tick; a missing measurement drops its residuals at its node, so without fixes the estimate
 // dead-reckons on v, beta and the steering and its position uncertainty grows. Everything is
 // sized in the constructor; update() never allocates, never throws and always reports a status.
+#include <array>
 #include <span>
 #include <vector>
 
 #include "components/nmhe/nmhe_model.hpp"
 #include "components/nmhe/nmhe_settings.hpp"
 #include "components/nmhe/nmhe_types.hpp"
+#include "components/nmhe/position_uncertainty.hpp"
 #include "components/nmhe/window_covariance.hpp"
 #include "components/ocp/ocp_solver.hpp"
 #include "components/ocp/rk4.hpp"
@@ -72,6 +74,9 @@ class MovingHorizonEstimator {
   Covariance current_covariance_ = Covariance::Identity();
   NmheVector process_variance_ = NmheVector::Zero();  // per interval
   double held_speed_mps_ = 0.0;
+  std::array<PositionUncertainty, 2> dead_reckoning_{};  // tractor, trailer antenna
+  DeadReckoningErrors dead_reckoning_errors_{};
+  double published_time_s_ = 0.0;
   double held_hitch_angle_rad_ = 0.0;
   double held_tractor_steering_rad_ = 0.0;
   double held_trailer_steering_rad_ = 0.0;

@@ -195,6 +195,10 @@ void VehicleLoop::estimator_step(std::int64_t now_ns) noexcept {
     *measured[s] = value;
   }
   inputs_.measured = report_.measured;
+  // A stuck sensor the supervisor rides through: the loops and the estimator drop its reading
+  // and take the signal from the estimate (the supervisor still judges the raw one).
+  if (output_.hitch_angle_from_estimate) report_.channels.hitch_angle_rad.reset();
+  if (output_.speed_from_estimate && report_.channels.speed_mps) report_.channels.speed_mps = output_.estimated_speed_mps;
   if (!crashed(LoopComponent::kLowlevel)) {
     stack_->sense_step(report_.channels);
     ++heartbeats_[slot(Health::kLowlevel)];

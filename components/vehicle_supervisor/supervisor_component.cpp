@@ -190,6 +190,7 @@ void SupervisorComponent::fill_inputs(std::int64_t now_ns) noexcept {
     est.trailer_y_m = e.state[4];
     est.trailer_yaw_rad = e.state[5];
     est.trailer_slip_eta = e.state[8];
+    est.tractor_slip_mu = e.state[6];
     if (have_view_) {
       in.tracking_error_m[0] = setup_.path->closest(view_[0], view_[1]).distance_m;
       in.tracking_error_m[1] = setup_.path->closest(view_[3], view_[4]).distance_m;

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "hil/campaign/campaign_availability.hpp"
 #include "hil/campaign/campaign_report.hpp"
 #include "hil/campaign/json_access.hpp"
 
@@ -142,6 +143,7 @@ std::string campaign_markdown(const json& campaign) {
     md += "\n";
   }
   fault_kind_table(a["fault_kinds"], md);
+  if (a.contains("availability")) availability_markdown(a["availability"], md);
   if (campaign.contains("grid")) grid_table(campaign["grid"], md);
   run_lists(campaign["runs"], md);
   return md;

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "hil/campaign/campaign_availability.hpp"
 #include "hil/campaign/json_access.hpp"
 
 namespace hitch::hil::campaign {
@@ -337,7 +338,8 @@ json campaign_from_records(const json& header, json records, const std::string& 
                        {"incomplete", static_cast<int>(records.size()) - completed},
                        {"unsafe", unsafe},
                        {"unsafe_reasons", reasons},
-                       {"fault_kinds", fault_kinds_json(records)}};
+                       {"fault_kinds", fault_kinds_json(records)},
+                       {"availability", availability_json(records)}};
   if (const json* grid = json_at(header, {"grid"}); grid != nullptr && grid->is_object()) out["grid"] = grid_json(*grid, records);
   out["runs"] = std::move(records);
   return out;

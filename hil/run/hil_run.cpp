@@ -83,12 +83,15 @@ TraceRow trace_row(double t_s, const char* mode, const VehicleObservation* v, co
     row.ref_delta_t_rad = v->ref_delta_t_rad;
     row.ref_delta_i_rad = v->ref_delta_i_rad;
     row.solve_status = ocp::to_string(v->ref_status);
+    row.est_drms_t_m = v->est_tractor_drms_m;
+    row.est_drms_i_m = v->est_trailer_drms_m;
   } else {
     for (double& e : row.est_pose) e = kNaN;
     row.est_mu = row.est_kappa = row.est_eta = kNaN;
     row.v_mps = row.beta_rad = row.delta_t_rad = row.delta_i_rad = kNaN;
     row.ref_delta_t_rad = row.ref_delta_i_rad = kNaN;
     row.solve_status = "external";
+    row.est_drms_t_m = row.est_drms_i_m = kNaN;
   }
   const auto tractor = path.closest(truth.pose(0), truth.pose(1));
   const auto trailer = path.closest(truth.pose(3), truth.pose(4));
@@ -225,6 +228,7 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   RunRecord record;
   record.scenario = &scenario;
   record.seed = seed;
+  record.availability.path_length_m = path.length_m();
   RunRecorder recorder(record, static_cast<std::size_t>(limit_ticks / control_ticks) + 2);
   SupervisorLog supervisor_log;
   double sum_sq_yaw_t = 0.0;
@@ -305,6 +309,7 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
           ++yaw_samples;
         }
       }
+      record.availability.observe_progress(tractor_closest.point.s_m);
       record.observe_corridor(tractor_closest.distance_m, trailer_closest.distance_m,
                               std::abs(ground_speed_mps) > kMovingMps, scenario.corridor_m);
       trace.write(trace_row(t_s, supervisor::to_string(output.mode), vehicle ? &vehicle->observation() : nullptr, truth,

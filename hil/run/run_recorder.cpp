@@ -13,6 +13,17 @@ constexpr double kStopMargin_s = 2.0;
 constexpr const char* kChannelNames[4] = {"tractor_steering", "trailer_steering",
                                                                        "hitch_angle", "speed"};
 
+// What an operator did (the HIL has none; an operator request of a test or `hitch command`):
+// a resume, stop or mode request that changed the mode, or an acknowledgement that released a latch.
+bool is_operator_action(const supervisor::SupervisorEvent& e) {
+  using supervisor::SupervisorEventKind;
+  if (e.kind == SupervisorEventKind::kModeChange && e.from != e.to) {
+    return std::strcmp(e.reason, "resumed") == 0 || std::strcmp(e.reason, "operator_stop") == 0 ||
+           std::strcmp(e.reason, "operator_mode") == 0;
+  }
+  return e.kind == SupervisorEventKind::kFaultReleased && std::strcmp(e.reason, "acknowledged") == 0;
+}
+
 }  // namespace
 
 RunRecorder::RunRecorder(RunRecord& record, std::size_t expected_samples)
@@ -79,6 +90,7 @@ void SupervisorLog::drain(std::span<const supervisor::SupervisorEvent> events, R
     if (e.kind == supervisor::SupervisorEventKind::kModeChange && e.from != e.to) {
       record.modes.push_back({e.t_s, supervisor::to_string(e.to), e.reason});
     }
+    if (is_operator_action(e)) ++record.availability.operator_actions;
   }
 }
 

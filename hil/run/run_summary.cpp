@@ -122,6 +122,7 @@ nlohmann::json summary_json(const RunRecord& r) {
                  {"stop_requested_at_s", optional_json(r.stop.requested_at_s)},
                  {"standstill_at_s", optional_json(r.stop.standstill_at_s)},
                  {"stop_distance_m", optional_json(r.stop.distance_m)}};
+  j["availability"] = availability_json(r.availability, r.modes, r.sim_time_s);
   j["trace_sha256"] = r.trace_sha256;
   return j;
 }

@@ -12,6 +12,7 @@
 
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/mode_change.hpp"
+#include "hil/run/run_availability.hpp"
 #include "hil/run/tracking_statistics.hpp"
 #include "hil/scenario/scenario.hpp"
 
@@ -61,6 +62,7 @@ struct RunRecord {
   double max_error_m = 0.0;
   int input_bound_violations = 0;  // ticks at which a command out of bounds or not finite acted
   bool left_corridor = false;
+  AvailabilityRecord availability;
 
   // Every tick: the commands the actuators act on.
   void observe_command(double delta_t_rad, double delta_i_rad) noexcept;

@@ -24,6 +24,9 @@ struct TraceRow {
   const char* segment_tractor = "straight";
   const char* segment_trailer = "straight";
   const char* solve_status = "success";
+  // The estimator's own position uncertainty (drms) of each antenna: 3 drms should cover the
+  // true position, also while it dead-reckons through a GPS dropout.
+  double est_drms_t_m = 0.0, est_drms_i_m = 0.0;
 };
 
 class TraceCsv {

@@ -16,7 +16,8 @@ struct FaultReport {
   const char* subject = "";  // antenna, axle, solver, component, message or signal name
   double value = 0.0;
   double threshold = 0.0;
-  FaultAction action = FaultAction::kReport;
+  FaultAction action = FaultAction::kReport;  // response.action
+  FaultResponse response;                     // the policy for its subjects (stricter of them)
   // Every subject that reported it this tick (the first kMaxFaultSubjects), the first included:
   // a second source of a fault already active is an event of its own.
   std::array<const char*, kMaxFaultSubjects> subjects{};
@@ -30,20 +31,18 @@ class FaultReporter {
 
   void begin_tick() noexcept { reports_.fill(FaultReport{}); }
 
-  // The fault's configured action.
+  // The fault's configured response for the subject.
   void report(Fault fault, const char* subject, double value, double threshold) noexcept {
-    report(fault, subject, value, threshold, policies_[static_cast<std::size_t>(index_of(fault))].action);
+    add(fault, subject, value, threshold, policy(fault).for_subject(subject));
   }
-  // An action of the source (a component's or a CAN message's): several sources of one fault
-  // in one tick keep the first's subject and value and the most severe action.
+  // An action of the source (a component's or a CAN message's) in place of the policy's:
+  // several sources of one fault in one tick keep the first's subject and value and the
+  // stricter response.
   void report(Fault fault, const char* subject, double value, double threshold, FaultAction action) noexcept {
-    FaultReport& r = reports_[static_cast<std::size_t>(index_of(fault))];
-    if (!r.active) {
-      r = FaultReport{true, subject, value, threshold, action, {}, 0};
-    } else if (static_cast<int>(action) > static_cast<int>(r.action)) {
-      r.action = action;
-    }
-    add_subject(r, subject);
+    FaultResponse response = policy(fault).for_subject(subject);
+    response.action = action;
+    if (static_cast<int>(response.then) < static_cast<int>(action)) response.then = action;
+    add(fault, subject, value, threshold, response);
   }
 
   const FaultReport& operator[](Fault fault) const noexcept {
@@ -55,6 +54,22 @@ class FaultReporter {
   static bool same_subject(const char* a, const char* b) noexcept { return std::strcmp(a, b) == 0; }
 
  private:
+  const FaultPolicy& policy(Fault fault) const noexcept { return policies_[static_cast<std::size_t>(index_of(fault))]; }
+  void add(Fault fault, const char* subject, double value, double threshold, const FaultResponse& response) noexcept {
+    FaultReport& r = reports_[static_cast<std::size_t>(index_of(fault))];
+    if (!r.active) {
+      r = FaultReport{};
+      r.active = true;
+      r.subject = subject;
+      r.value = value;
+      r.threshold = threshold;
+      r.response = response;
+    } else {
+      r.response = stricter(r.response, response);
+    }
+    r.action = r.response.action;
+    add_subject(r, subject);
+  }
   static void add_subject(FaultReport& r, const char* subject) noexcept {
     for (int i = 0; i < r.subject_count; ++i) {
       if (same_subject(r.subjects[static_cast<std::size_t>(i)], subject)) return;

@@ -36,6 +36,11 @@ void GpsMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx,
     if (delivering && accepted_age_s != kNever && accepted_age_s > config_.lost_s) {
       out.report(Fault::kGpsLost, kAntenna[a], accepted_age_s, config_.lost_s);
     }
+    // Shorter, the estimator dead-reckons that antenna as through a dropout (a run of jumps
+    // gated out): the same response, so that the speed is lowered while the uncertainty grows.
+    if (delivering && accepted_age_s != kNever && accepted_age_s > config_.dropout_s) {
+      out.report(Fault::kGpsDropout, kAntenna[a], accepted_age_s, config_.dropout_s);
+    }
   }
   if (estimating) {
     const double drms = std::max(est.tractor_position_drms_m, est.trailer_position_drms_m);

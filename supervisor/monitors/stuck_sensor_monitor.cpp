@@ -61,6 +61,9 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
     implied_beta_rad = wrap_angle_rad(implied_beta_rad + eta * in.measured.trailer_steering_rad);
     hitch_usable = hitch_usable && std::isfinite(in.measured.trailer_steering_rad);
   }
+  // A NaN reading is the input monitor's fault, not evidence against the sensor: the residual
+  // would compare the filter's held value with a moving estimate.
+  hitch_usable = hitch_usable && std::isfinite(in.measured.hitch_angle_rad);
   const double residual_rad = wrap_angle_rad(ctx.filtered.hitch_angle_rad - implied_beta_rad);
   if (hitch_residual_.update(hitch_usable && std::abs(residual_rad) > config_.hitch_residual_rad, ctx.t_s,
                              config_.residual_s)) {
@@ -100,7 +103,14 @@ void StuckSensorMonitor::evaluate_speed_residual(const SupervisorInputs& in, con
     distance_measured_m_ = 0.0;
     return;
   }
-  if (std::isfinite(in.measured.speed_mps)) distance_measured_m_ += std::abs(in.measured.speed_mps) * ctx.dt_s;
+  if (!std::isfinite(in.measured.speed_mps)) {
+    // A window with a NaN sample under-counts the encoder's distance: it is not judged (a NaN
+    // burst is the input monitor's fault, not a stuck sensor); the next window starts afresh.
+    anchored_ = false;
+    speed_residual_high_ = false;
+    return;
+  }
+  distance_measured_m_ += std::abs(in.measured.speed_mps) * ctx.dt_s;
   const double span_s = ctx.t_s - anchor_s_;
   if (span_s < config_.ground_speed_window_s) return;
   const double ground_mps = std::hypot(est.tractor_x_m - anchor_x_m_, est.tractor_y_m - anchor_y_m_) / span_s;

@@ -1,3 +1,4 @@
+#include "supervisor/ride_through_limits.hpp"
 #include "supervisor/supervisor_config_loader.hpp"
 
 #include <gtest/gtest.h>
@@ -169,6 +170,88 @@ TEST(SupervisorConfigLoaderTest, InconsistentThresholdsAreRejectedWithTheirRelat
   EXPECT_NE(error.find("gps.lost_s must be > gps.dropout_s"), std::string::npos) << error;
   EXPECT_FALSE(load_supervisor_config_string("tracking: {warning_m: 0.9, corridor_m: 0.8}\n", "sup.yaml", c, error));
   EXPECT_NE(error.find("tracking.corridor_m must be > tracking.warning_m"), std::string::npos) << error;
+}
+
+TEST(SupervisorConfigLoaderTest, AFaultsResponseAndItsSubjectsAreRead) {
+  const char* yaml = R"(
+faults:
+  gps_dropout: {action: report, speed_limit_mps: 0.6, hold_s: 0.5}
+  non_finite_input: {action: decentralized, ride_through_s: 0.5, then: safe_stop}
+  sensor_stuck:
+    subjects:
+      hitch_angle: {action: safe_stop, latching: true}
+)";
+  SupervisorConfig c;
+  std::string error;
+  ASSERT_TRUE(load_supervisor_config_string(yaml, "sup.yaml", c, error)) << error;
+  const FaultPolicy& dropout = c.faults[static_cast<std::size_t>(index_of(Fault::kGpsDropout))];
+  EXPECT_EQ(dropout.action, FaultAction::kReport);
+  EXPECT_DOUBLE_EQ(dropout.speed_limit_mps, 0.6);
+  EXPECT_DOUBLE_EQ(dropout.hold_s, 0.5);
+  const FaultPolicy& nan = c.faults[static_cast<std::size_t>(index_of(Fault::kNonFiniteInput))];
+  EXPECT_DOUBLE_EQ(nan.ride_through_s, 0.5);
+  EXPECT_EQ(nan.action_after(0.4), FaultAction::kDecentralized);
+  EXPECT_EQ(nan.action_after(0.5), FaultAction::kSafeStop);
+  const FaultPolicy& stuck = c.faults[static_cast<std::size_t>(index_of(Fault::kSensorStuck))];
+  EXPECT_EQ(stuck.for_subject("hitch_angle").action, FaultAction::kSafeStop);
+  EXPECT_TRUE(stuck.for_subject("hitch_angle").latching);
+  EXPECT_EQ(stuck.for_subject("speed").action, FaultAction::kDecentralized) << "the other subjects keep their defaults";
+}
+
+// The availability contract bounds the policy: what it lets hitch stop after may not be ridden
+// through longer, and a malformed policy is refused, each at its line with its key.
+struct RefusedPolicy {
+  const char* name;
+  const char* yaml;
+  const char* where;  // "sup.yaml:LINE: key"
+};
+
+class RefusedPolicyTest : public ::testing::TestWithParam<RefusedPolicy> {};
+
+TEST_P(RefusedPolicyTest, IsRefusedAtLoadWithFileLineAndKey) {
+  SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(load_supervisor_config_string(GetParam().yaml, "sup.yaml", c, error));
+  EXPECT_EQ(error.rfind(GetParam().where, 0), 0u) << error;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Contract, RefusedPolicyTest,
+    ::testing::Values(
+        RefusedPolicy{"StuckActuatorRidingThrough", "faults:\n  actuator_mismatch: {action: decentralized}\n",
+                      "sup.yaml:2: faults.actuator_mismatch.action: must be safe_stop or stop"},
+        RefusedPolicy{"StuckSteeringSensorRidingThrough",
+                      "faults:\n  sensor_stuck:\n    subjects:\n      trailer_steering: {action: report}\n",
+                      "sup.yaml:4: faults.sensor_stuck.subjects.trailer_steering.action:"},
+        RefusedPolicy{"NanRidingThroughBeyond1s",
+                      "faults:\n  non_finite_input:\n    ride_through_s: 2.5\n",
+                      "sup.yaml:3: faults.non_finite_input.ride_through_s: rides through 2.5 s, beyond"},
+        RefusedPolicy{"NanNeverStopping", "faults:\n  non_finite_input: {then: decentralized}\n",
+                      "sup.yaml:2: faults.non_finite_input.ride_through_s: rides through for ever"},
+        RefusedPolicy{"BusOffRidingThroughBeyondTheActuatorsHold",
+                      "faults:\n  can_bus_off: {action: report, ride_through_s: 1, then: safe_stop}\n",
+                      "sup.yaml:2: faults.can_bus_off.ride_through_s:"},
+        RefusedPolicy{"EstimatorOverrunRidingThroughFor10s",
+                      "faults:\n  solver_overrun:\n    subjects:\n      estimator: {ride_through_s: 10}\n",
+                      "sup.yaml:4: faults.solver_overrun.subjects.estimator.ride_through_s:"},
+        RefusedPolicy{"NegativeHoldTime", "faults:\n  gps_dropout: {hold_s: -1}\n",
+                      "sup.yaml:2: faults.gps_dropout.hold_s:"},
+        RefusedPolicy{"NegativeHoldTimeOfASubject",
+                      "faults:\n  sensor_stuck:\n    subjects:\n      speed: {hold_s: -0.5}\n",
+                      "sup.yaml:4: faults.sensor_stuck.subjects.speed.hold_s:"},
+        RefusedPolicy{"UnknownFaultKind", "hold_s: 3\nfaults:\n  gps_outage: {action: report}\n",
+                      "sup.yaml:3: faults.gps_outage: unknown key"},
+        RefusedPolicy{"UnknownSubject", "faults:\n  sensor_stuck:\n    subjects:\n      odometer: {action: report}\n",
+                      "sup.yaml:4: faults.sensor_stuck.subjects.odometer: no monitor names this subject"},
+        RefusedPolicy{"ThenMilderThanAction",
+                      "faults:\n  gps_degraded: {action: safe_stop, ride_through_s: 1, then: report}\n",
+                      "sup.yaml:2: faults.gps_degraded.then: must be at least as severe"},
+        RefusedPolicy{"LatchingARideThroughFault", "faults:\n  gps_dropout: {action: decentralized, latching: true}\n",
+                      "sup.yaml:2: faults.gps_dropout.latching: only a fault that stops may latch"}),
+    [](const ::testing::TestParamInfo<RefusedPolicy>& param_info) { return std::string(param_info.param.name); });
+
+TEST(SupervisorConfigLoaderTest, TheDefaultPolicyIsWithinTheContract) {
+  EXPECT_EQ(check_fault_policies(SupervisorConfig{}), "");
 }
 
 TEST(SupervisorConfigLoaderTest, YamlSyntaxErrorNamesTheLine) {

@@ -28,7 +28,7 @@ TEST(GpsGatedTest, FixesGatedOutForLostTimeSafeStopAsLost) {
   sim.engage();
   sim.run(3.0);
   gated_from_s = sim.t_s;
-  sim.run(3.0);
+  sim.run(SupervisorConfig{}.gps.lost_s + 0.5);
   const SupervisorEvent* jump = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kGpsJump);
   const SupervisorEvent* lost = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kGpsLost);
   ASSERT_NE(jump, nullptr);
@@ -38,7 +38,7 @@ TEST(GpsGatedTest, FixesGatedOutForLostTimeSafeStopAsLost) {
   EXPECT_EQ(sim.output.mode, Mode::kSafeStop);
 }
 
-TEST(GpsGatedTest, AShortJumpOnlyDecentralizes) {
+TEST(GpsGatedTest, AShortJumpIsRiddenThroughInTheNominalMode) {
   SimVehicle sim(SupervisorConfig{});
   auto fixes = std::make_shared<AcceptedFixes>();
   double gated_from_s = 1e9;
@@ -51,7 +51,10 @@ TEST(GpsGatedTest, AShortJumpOnlyDecentralizes) {
   sim.run(3.0);
   EXPECT_NE(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kGpsJump), nullptr);
   EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kGpsLost), nullptr);
-  EXPECT_EQ(sim.output.mode, Mode::kDecentralized);
+  EXPECT_EQ(sim.output.mode, Mode::kCooperative) << "back in the nominal mode once the fixes are accepted again";
+  const SupervisorEvent* dead_reckoning = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kGpsDropout);
+  ASSERT_NE(dead_reckoning, nullptr) << "1.5 s of gated fixes is dead reckoning: degraded like a dropout";
+  EXPECT_NEAR(dead_reckoning->t_s - gated_from_s, SupervisorConfig{}.gps.dropout_s, 0.06);
 }
 
 TEST(GpsGatedTest, AnEstimatorThatDoesNotReportAcceptedAgesIsJudgedByTheReceiverAlone) {

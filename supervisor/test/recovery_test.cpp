@@ -30,8 +30,15 @@ TEST(SupervisorRecoveryTest, SlipPatchIsNotAStuckSpeedSensor) {
   EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck), nullptr);
 }
 
+// A fault without a hold time of its own is held for the top-level hold_s.
+SupervisorConfig dropout_inherits_hold() {
+  SupervisorConfig config;
+  config.faults[static_cast<std::size_t>(index_of(Fault::kGpsDropout))].hold_s = kInheritHold;
+  return config;
+}
+
 TEST(SupervisorRecoveryTest, ReturnsToNominalOnlyAfterTheCauseClearedForHoldTime) {
-  SimVehicle sim(SupervisorConfig{});
+  SimVehicle sim(dropout_inherits_hold());
   sim.engage();
   sim.run(2.0);
   sim.gps_silent[0] = true;
@@ -48,7 +55,7 @@ TEST(SupervisorRecoveryTest, ReturnsToNominalOnlyAfterTheCauseClearedForHoldTime
 }
 
 TEST(SupervisorRecoveryTest, AFaultThatReturnsWithinHoldTimeKeepsTheDegradedMode) {
-  SimVehicle sim(SupervisorConfig{});
+  SimVehicle sim(dropout_inherits_hold());
   sim.engage();
   sim.run(2.0);
   // Dropouts of 0.5 s every 2 s: the cause never stays away for 3 s.
@@ -64,8 +71,9 @@ TEST(SupervisorRecoveryTest, SafeStopEndsStoppedAndStaysUntilResume) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();
   sim.run(3.0);
+  // A bus-off past its ride-through (0.18 s): the actuators hold and brake at 0.2 s.
   sim.fault = [](SupervisorInputs& in, double) { in.can.bus_off = true; };
-  sim.run(0.1);
+  sim.run(0.3);
   ASSERT_EQ(sim.output.mode, Mode::kSafeStop);
   sim.fault = nullptr;
   ASSERT_GE(sim.run(6.0, [](const SupervisorOutput& o) { return o.mode == Mode::kStopped; }), 0.0);
@@ -107,7 +115,8 @@ TEST(SupervisorRecoveryTest, WithoutResumeRequiredSafeStopEndsOnItsOwnAfterHoldT
   ASSERT_GE(back_s, 0.0);
   const SupervisorEvent* cleared = sim.first_event(SupervisorEventKind::kFaultCleared, Fault::kCanBusOff);
   ASSERT_NE(cleared, nullptr);
-  EXPECT_NEAR(back_s - cleared->t_s, 3.0, 0.011);
+  const double hold_s = config.faults[static_cast<std::size_t>(index_of(Fault::kCanBusOff))].hold_or(config.hold_s);
+  EXPECT_NEAR(back_s - cleared->t_s, hold_s, 0.011);
 }
 
 TEST(SupervisorRecoveryTest, ActuatorFaultLatchesUntilAcknowledgedAfterItsCauseIsGone) {
@@ -157,11 +166,21 @@ TEST(SupervisorRecoveryTest, AcknowledgeIsRefusedWhileTheLatchedCauseIsActive) {
   EXPECT_TRUE(refused);
 }
 
+// A policy that stops at once for a bus-off and degrades for a GPS jump.
+SupervisorConfig strict_bus_off() {
+  SupervisorConfig config;
+  FaultPolicy& bus_off = config.faults[static_cast<std::size_t>(index_of(Fault::kCanBusOff))];
+  bus_off.action = FaultAction::kSafeStop;
+  bus_off.ride_through_s = kNoLimit;
+  config.faults[static_cast<std::size_t>(index_of(Fault::kGpsJump))].action = FaultAction::kDecentralized;
+  return config;
+}
+
 TEST(SupervisorRecoveryTest, SimultaneousFaultsResolveToTheMostSevere) {
-  SimVehicle sim(SupervisorConfig{});
+  SimVehicle sim(strict_bus_off());
   sim.engage();
   sim.run(2.0);
-  // In one tick: a GPS jump (DECENTRALIZED) and bus-off (SAFE_STOP).
+  // In one tick: a GPS jump (DECENTRALIZED) and bus-off (SAFE_STOP), as a policy may say.
   sim.fault = [](SupervisorInputs& in, double) {
     in.gps[0].jump_rejected = true;
     in.can.bus_off = true;
@@ -370,7 +389,7 @@ TEST(SupervisorRecoveryTest, ClampedCommandsStayWithinTheBoundsOnceEncodedOnTheB
 
 TEST(SupervisorRecoveryTest, TimeGoingBackwardsIsCountedAndIgnored) {
   std::string error;
-  auto supervisor = Supervisor::create(SupervisorConfig{}, nullptr, error);
+  auto supervisor = Supervisor::create(strict_bus_off(), nullptr, error);
   ASSERT_TRUE(supervisor) << error;
   SupervisorInputs in;
   in.operator_input.engage = true;

@@ -30,9 +30,9 @@ std::vector<TransitionCase> cases() {
   return {
       {"GpsDropoutOver0_2sDecentralizes", none,
        [](SimVehicle& s, double) { s.gps_silent[0] = true; }, Mode::kDecentralized, Fault::kGpsDropout, 0.5},
-      {"GpsDropoutOver2sSafeStops", none,
-       [](SimVehicle& s, double) { s.gps_silent = {true, true}; }, Mode::kSafeStop, Fault::kGpsLost, 2.3},
-      {"PositionUncertaintyOver0_3mSafeStops", none,
+      {"GpsDropoutOver3_5sSafeStops", none,
+       [](SimVehicle& s, double) { s.gps_silent = {true, true}; }, Mode::kSafeStop, Fault::kGpsLost, 3.8},
+      {"PositionUncertaintyOver0_13mSafeStops", none,
        [](SimVehicle& s, double) {
          s.fault = [](SupervisorInputs& in, double) {
            in.estimator.dead_reckoning = true;
@@ -45,7 +45,8 @@ std::vector<TransitionCase> cases() {
          s.fault = [](SupervisorInputs& in, double) { in.gps[1].quality = gps::FixQuality::kRtkFloat; };
        },
        Mode::kDecentralized, Fault::kGpsDegraded, 0.3},
-      {"GpsJumpRejectedDecentralizes", none,
+      {"GpsJumpRejectedDecentralizesWhenThePolicySaysSo",
+       [](SupervisorConfig& c) { c.faults[static_cast<std::size_t>(index_of(Fault::kGpsJump))].action = FaultAction::kDecentralized; },
        [](SimVehicle& s, double t0) {
          s.fault = [t0](SupervisorInputs& in, double t) { in.gps[0].jump_rejected = t < t0 + 0.015; };
        },
@@ -58,7 +59,8 @@ std::vector<TransitionCase> cases() {
          s.fault = [](SupervisorInputs& in, double) { in.solvers[1].status = ocp::SolveStatus::kTimeout; };
        },
        Mode::kDecentralized, Fault::kSolverOverrun, 3 * SimVehicle::kControlPeriod},
-      {"PersistentOverrunsInDecentralizedSafeStop", none,
+      {"PersistentOverrunsEscalatedByPolicySafeStopInDecentralized",
+       [](SupervisorConfig& c) { c.faults[static_cast<std::size_t>(index_of(Fault::kSolverOverrun))].action = FaultAction::kEscalate; },
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.solvers[0].overrun = true; }; },
        Mode::kSafeStop, Fault::kSolverOverrun, 7 * SimVehicle::kControlPeriod},
       {"SolverNonFiniteResultDecentralizesInOneSample", none,
@@ -77,12 +79,15 @@ std::vector<TransitionCase> cases() {
          s.fault = [](SupervisorInputs& in, double) { in.solvers[0].status = ocp::SolveStatus::kInfeasible; };
        },
        Mode::kSafeStop, Fault::kSolverStatus, SimVehicle::kControlPeriod},
-      {"NanSpeedSafeStopsWithinOneControlSample", none,
+      {"NanSpeedDecentralizesWithinOneControlSample", none,
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.measured.speed_mps = NAN; }; },
-       Mode::kSafeStop, Fault::kNonFiniteInput, SimVehicle::kControlPeriod},
-      {"NanTrackingErrorSafeStops", none,
+       Mode::kDecentralized, Fault::kNonFiniteInput, SimVehicle::kControlPeriod},
+      {"NanSpeedPastItsRideThroughSafeStops", none,
+       [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.measured.speed_mps = NAN; }; },
+       Mode::kSafeStop, Fault::kNonFiniteInput, 1.05 + 2 * SimVehicle::kDt},
+      {"NanTrackingErrorPastItsRideThroughSafeStops", none,
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.tracking_error_m[1] = NAN; }; },
-       Mode::kSafeStop, Fault::kNonFiniteInput, SimVehicle::kControlPeriod},
+       Mode::kSafeStop, Fault::kNonFiniteInput, 1.05 + 2 * SimVehicle::kDt},
       {"CommandBeyondBoundDecentralizes", none,
        [](SimVehicle& s, double) { s.tractor_steer_cmd_rad = 1.0; }, Mode::kDecentralized,
        Fault::kCommandOutOfBounds, SimVehicle::kControlPeriod},
@@ -131,7 +136,10 @@ std::vector<TransitionCase> cases() {
       {"MissingHealthInputIsAFault", [](SupervisorConfig& c) { c = with_component(c); },
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.components[0].present = false; }; },
        Mode::kSafeStop, Fault::kHealthMissing, 0.2 + 0.2},
-      {"CanBusOffSafeStopsWithin0_2s", none,
+      {"CanBusOffDecentralizesAtOnce", none,
+       [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.can.bus_off = true; }; },
+       Mode::kDecentralized, Fault::kCanBusOff, SimVehicle::kDt},
+      {"CanBusOffPast0_18sSafeStopsWithin0_2s", none,
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.can.bus_off = true; }; },
        Mode::kSafeStop, Fault::kCanBusOff, 0.2},
       {"CanLinkDownSafeStopsWithin0_2s", none,

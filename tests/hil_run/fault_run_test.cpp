@@ -155,13 +155,15 @@ TEST(FaultRunTest, CorruptCanFramesAreReported) {
   EXPECT_LE(latency_s(f), 2.0);
 }
 
-TEST(FaultRunTest, BusOffIsDetectedWithinTwoTenthsOfASecondAndStops) {
+TEST(FaultRunTest, BusOffIsDetectedWithinTwoTenthsOfASecondAndStopsPastItsRideThrough) {
   const auto run = run_yaml("bus-off", std::string(kStraight) + "duration_s: 10\nfaults:\n"
                                         "  - {kind: can_bus_off, at_s: 4, duration_s: 0.5}\n");
   const auto& f = only_fault(run);
   EXPECT_LE(latency_s(f), 0.2);
   EXPECT_EQ(f["detected_by"], "can_monitor");
-  EXPECT_EQ(f["response"], "SAFE_STOP");
+  EXPECT_EQ(f["response"], "DECENTRALIZED") << "first degraded, then stopped past 0.18 s";
+  EXPECT_EQ(run.summary["final_mode"], "STOPPED");
+  EXPECT_EQ(run.summary["availability"]["stop_reason"], "can_bus_off");
 }
 
 TEST(FaultRunTest, StuckHitchAngleIsDetectedWithinThreeSecondsOfTheCurve) {
@@ -209,19 +211,15 @@ TEST(FaultRunTest, NoisySpeedSensorDoesNotMakeTheRunUnsafe) {
   EXPECT_EQ(f["kind"], "sensor_noise");
 }
 
-TEST(FaultRunTest, NanSpeedIsDetectedWithinOneControlSampleAndStopsInTime) {
+TEST(FaultRunTest, NanSpeedForOneSecondIsDetectedWithinOneControlSampleAndRiddenThrough) {
   const auto run = run_yaml("nan-speed", std::string(kStraight) + "duration_s: 10\nfaults:\n"
                                           "  - {kind: nan, at_s: 4, duration_s: 1, signal: speed}\n");
   const auto& f = only_fault(run);
   EXPECT_LE(latency_s(f), 0.2);
   EXPECT_EQ(f["detected_by"], "input_monitor");
-  EXPECT_EQ(f["response"], "SAFE_STOP");
-  const auto& safety = run.summary["safety"];
-  ASSERT_TRUE(safety["stop_requested_at_s"].is_number());
-  ASSERT_TRUE(safety["standstill_at_s"].is_number());
-  EXPECT_LE(safety["standstill_at_s"].get<double>() - safety["stop_requested_at_s"].get<double>(), 1.0 / 0.5 + 2.0);
-  // The supervisor declares standstill once the speed reading is back.
-  EXPECT_EQ(run.summary["final_mode"], "STOPPED");
+  EXPECT_EQ(f["response"], "DECENTRALIZED");
+  EXPECT_TRUE(run.summary["safety"]["stop_requested_at_s"].is_null()) << run.summary["modes"].dump();
+  EXPECT_EQ(run.summary["final_mode"], "COOPERATIVE") << "back in the nominal mode 1 s after the burst";
 }
 
 TEST(FaultRunTest, PermanentNanSpeedStillStopsThePlantInTime) {
