@@ -166,7 +166,7 @@ TEST(FaultRunTest, BusOffIsDetectedWithinTwoTenthsOfASecondAndStopsPastItsRideTh
   EXPECT_EQ(run.summary["availability"]["stop_reason"], "can_bus_off");
 }
 
-TEST(FaultRunTest, StuckHitchAngleIsDetectedWithinThreeSecondsOfTheCurve) {
+TEST(FaultRunTest, StuckHitchAngleIsDetectedWithinThreeSecondsOfTheCurveAndRiddenThrough) {
   const auto run = run_yaml("stuck-hitch", std::string(kCurve) + "duration_s: 16\nfaults:\n"
                                             "  - {kind: sensor_stuck, at_s: 4, sensor: hitch_angle}\n");
   const auto& f = only_fault(run);
@@ -174,7 +174,8 @@ TEST(FaultRunTest, StuckHitchAngleIsDetectedWithinThreeSecondsOfTheCurve) {
   ASSERT_FALSE(f["detected_at_s"].is_null()) << f.dump();
   EXPECT_LE(f["detected_at_s"].get<double>(), f["budget_from_s"].get<double>() + 3.0);
   EXPECT_EQ(f["detected_by"], "stuck_sensor_monitor");
-  EXPECT_EQ(f["response"], "SAFE_STOP");
+  EXPECT_EQ(f["response"], "DECENTRALIZED") << "observable from the two antennas: taken from the estimate";
+  EXPECT_TRUE(run.summary["safety"]["stop_requested_at_s"].is_null()) << run.summary["modes"].dump();
 }
 
 // A steering sensor stuck in the loop makes its PI loop drive the actuator away (it matters);
