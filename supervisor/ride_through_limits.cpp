@@ -12,12 +12,13 @@ namespace {
 // sensor frame and one tick beyond the contract's figure (a 1 s NaN burst is seen for up to
 // 1 s + 20 ms); the bus-off limit is the actuators' own: their ECUs hold and brake 200 ms after
 // their last command, so riding through longer would be driving on held actuators.
-constexpr std::array<RideThroughLimit, 6> kLimits{{
+constexpr std::array<RideThroughLimit, 7> kLimits{{
     {Fault::kActuatorMismatch, nullptr, 0.0, "actuator_stuck must always end in a safe stop"},
     {Fault::kSensorStuck, "tractor_steering", 0.0, "a stuck steering sensor may stop, it is not ridden through"},
     {Fault::kSensorStuck, "trailer_steering", 0.0, "a stuck steering sensor may stop, it is not ridden through"},
     {Fault::kNonFiniteInput, nullptr, 1.1, "nan rides through one signal for up to 1 s"},
     {Fault::kCanBusOff, nullptr, 0.2, "can_bus_off rides through up to 0.15 s; the actuators hold and brake after 0.2 s"},
+    {Fault::kCanSendRefused, nullptr, 0.2, "commands refused: the actuators hold and brake after 0.2 s"},
     {Fault::kSolverOverrun, "estimator", 3.5, "an estimator overrun rides through up to 3 s (and its window drains 0.4 s)"},
 }};
 

@@ -108,7 +108,12 @@ std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() 
   set(Fault::kCanCorrupt, FaultAction::kReport, false);
   set(Fault::kActuatorHolding, FaultAction::kSafeStop, false);
   set(Fault::kCanErrorPassive, FaultAction::kReport, false);
-  set(Fault::kCanSendRefused, FaultAction::kSafeStop, false);
+  {
+    // What a bus-off looks like from the sender: the same ride-through, the same reason.
+    FaultPolicy& refused = set(Fault::kCanSendRefused, FaultAction::kDecentralized, false);
+    static_cast<FaultResponse&>(refused) = ride(FaultAction::kDecentralized, 0.18, FaultAction::kSafeStop);
+    refused.hold_s = 1.0;
+  }
   set(Fault::kCanLinkDown, FaultAction::kSafeStop, false);
   return p;
 }
