@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package hitch needs to build, test, fuzz and run.
-# Idempotent: when all packages are present it returns after one dpkg query.
+# Idempotent: when all packages are present it returns after one dpkg query and a file check.
 set -euo pipefail
 
 packages=(
@@ -25,13 +25,24 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
-fi
+# Node and npm for the tests with Foxglove's official clients: Debian's unless a node is
+# already installed (another node package would conflict with Debian's npm).
+if ! command -v npm >/dev/null 2>&1; then missing+=(nodejs npm); fi
 
-echo "setup: installing ${missing[*]}"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The Node packages the tests use, exactly as tools/node/package-lock.json pins them; again
+# only when the lockfile is newer than the installed tree.
+node_dir="$(cd "$(dirname "$0")/.." && pwd)/tools/node"
+if [ ! -f "$node_dir/node_modules/.package-lock.json" ] ||
+   [ "$node_dir/package-lock.json" -nt "$node_dir/node_modules/.package-lock.json" ]; then
+  echo "setup: npm ci in tools/node"
+  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error)
+fi

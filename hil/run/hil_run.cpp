@@ -18,6 +18,7 @@
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/run_events.hpp"
 #include "hil/run/run_logs.hpp"
+#include "hil/run/run_mcap.hpp"
 #include "hil/run/run_recorder.hpp"
 #include "hil/run/run_summary.hpp"
 #include "hil/run/sha256_file.hpp"
@@ -220,6 +221,12 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     outcome.error = "cannot write " + trace_path;
     return outcome;
   }
+  RunMcap mcap;
+  if (!mcap.open(options.out_dir + "/run.mcap",
+                 mcap_run_info(scenario, path, plant_config, pxi_config, seed, options.realtime), error)) {
+    outcome.error = error;
+    return outcome;
+  }
   const double nominal_s = path.length_m() / scenario.speed_mps;
   // Without duration_s: until 5 s after the vehicle stopped, bounded in case it never stops.
   const double limit_s = scenario.duration_s.value_or(2.0 * nominal_s + 60.0);
@@ -269,6 +276,7 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
       missed = r.missed_deadline;
       recorder.solves(std::span<const SolveReport>(r.solves.data(), static_cast<std::size_t>(r.solve_count)));
       supervisor_log.drain(r.events, record);
+      mcap.events(r.events);
     }
     const PlantInputs acting = hil->actuate(now_ns, plant);
     const PlantState truth = plant.paper_view();
@@ -312,8 +320,10 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
       record.availability.observe_progress(tractor_closest.point.s_m);
       record.observe_corridor(tractor_closest.distance_m, trailer_closest.distance_m,
                               std::abs(ground_speed_mps) > kMovingMps, scenario.corridor_m);
-      trace.write(trace_row(t_s, supervisor::to_string(output.mode), vehicle ? &vehicle->observation() : nullptr, truth,
-                            acting, path));
+      const TraceRow row = trace_row(t_s, supervisor::to_string(output.mode),
+                                     vehicle ? &vehicle->observation() : nullptr, truth, acting, path);
+      trace.write(row);
+      mcap.sample(row, output, vehicle != nullptr);
       record.sim_time_s = t_s;
       // The end: STOPPED (an external vehicle: at rest at the path's end) for 5 s.
       const bool stopped = vehicle ? output.mode == supervisor::Mode::kStopped
@@ -329,6 +339,10 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   }
   if (!trace.close()) {
     outcome.error = "writing " + trace_path + " failed";
+    return outcome;
+  }
+  if (!mcap.close(error)) {
+    outcome.error = error;
     return outcome;
   }
   if (!hil->close(error)) {

@@ -6,8 +6,8 @@
 namespace hitch::hil {
 namespace {
 
-constexpr std::array<const char*, 5> kBulkyLogs = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea",
-                                                   "path.csv"};
+constexpr std::array<const char*, 6> kBulkyLogs = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea",
+                                                   "path.csv", "run.mcap"};
 
 }  // namespace
 

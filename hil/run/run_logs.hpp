@@ -1,6 +1,6 @@
 #pragma once
 // Which of a run's files stay after it (docs/campaigns.md, "Disk"): summary.json and
-// events.jsonl always; the bulky logs (trace.csv, can.log, the two .nmea files, path.csv;
+// events.jsonl always; the bulky logs (trace.csv, can.log, the two .nmea files, path.csv, run.mcap;
 // about 2.4 MB a full-length run) by policy: all, none, or only for a run that went wrong
 // (unsafe, which includes not completed; a run that failed writes no summary and removes nothing).
 // Also the names a real-time run leaves in OUT for other processes (can.sock, the gps-* links),

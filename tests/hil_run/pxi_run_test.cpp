@@ -135,7 +135,8 @@ TEST(PxiRunTest, ExternalVehicleRunAnnouncesTheSocketAndTheSerialLines) {
   EXPECT_EQ(summary["tracking"]["tractor"]["all"]["samples"], 0);
 }
 
-constexpr const char* kBulkyLogs[] = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea", "path.csv"};
+constexpr const char* kBulkyLogs[] = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea", "path.csv",
+                                      "run.mcap"};
 
 TEST(PxiRunTest, KeepLogsFailedRemovesTheBulkyLogsOfASafeRunAfterTheyWereWritten) {
   const auto s = scenario("keep-failed-safe", std::string(kStraight) + "duration_s: 3\n");
@@ -150,7 +151,7 @@ TEST(PxiRunTest, KeepLogsFailedRemovesTheBulkyLogsOfASafeRunAfterTheyWereWritten
   const auto summary = run(s, dir, options);
   ASSERT_TRUE(summary["completed"].get<bool>());
   ASSERT_FALSE(summary["safety"]["unsafe"].get<bool>()) << summary["safety"].dump();
-  EXPECT_EQ(logs_seen, 5);  // the plots' hook still sees every log
+  EXPECT_EQ(logs_seen, 6);  // the plots' hook still sees every log
   for (const char* log : kBulkyLogs) EXPECT_FALSE(fs::exists(dir / log)) << log;
   EXPECT_TRUE(fs::exists(dir / "events.jsonl"));
   EXPECT_EQ(summary["logs"]["keep"], "failed");

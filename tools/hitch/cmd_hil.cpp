@@ -94,7 +94,7 @@ const bool registered = hitch::cli::register_command(
           ->check(CLI::IsMember({"internal", "external"}));
       run_cmd->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
       run_cmd->add_option("--keep-logs", args->keep_logs,
-                          "Keep trace.csv, can.log, the .nmea files and path.csv: all (default), failed "
+                          "Keep trace.csv, can.log, the .nmea files, path.csv and run.mcap: all (default), failed "
                           "(only for an unsafe run) or none; summary.json and events.jsonl always stay")
           ->check(CLI::IsMember({"all", "failed", "none"}));
       run_cmd->callback([args] { hitch::cli::set_exit_code(run(*args)); });

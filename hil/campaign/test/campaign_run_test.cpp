@@ -85,7 +85,8 @@ TEST_F(CampaignRunTest, FourRunCampaignCompletesAndWritesItsAggregates) {
   EXPECT_NE(read_text(dir_ / "out" / "campaign.md").find("| 4 | 4 | 0 | 0 |"), std::string::npos);
 }
 
-constexpr const char* kBulkyLogs[] = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea", "path.csv"};
+constexpr const char* kBulkyLogs[] = {"trace.csv", "can.log", "gps_tractor.nmea", "gps_trailer.nmea", "path.csv",
+                                      "run.mcap"};
 
 TEST_F(CampaignRunTest, SafeRunsKeepOnlySummaryAndEventsByDefault) {
   const std::string spec = write_spec("name: lean\nbase: straight.yaml\nruns: 2\nseed: 3\n");
