@@ -1,6 +1,7 @@
 #include "framework/foxglove/foxglove_messages.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 namespace hitch::foxglove {
@@ -60,7 +61,7 @@ json frame_transforms(std::uint64_t ns, const Pose2& tractor, const Pose2& trail
   const double dy = trailer.y_m - tractor.y_m;
   const double c = std::cos(tractor.yaw_rad);
   const double s = std::sin(tractor.yaw_rad);
-  const double rel_yaw = std::remainder(trailer.yaw_rad - tractor.yaw_rad, 2.0 * M_PI);
+  const double rel_yaw = std::remainder(trailer.yaw_rad - tractor.yaw_rad, 2.0 * std::numbers::pi);
   return {{"transforms",
            {transform(ns, "world", "tractor", tractor.x_m, tractor.y_m, tractor.yaw_rad),
             transform(ns, "tractor", "trailer", c * dx + s * dy, -s * dx + c * dy, rel_yaw)}}};

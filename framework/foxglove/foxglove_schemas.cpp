@@ -30,7 +30,7 @@ json object(const char* title, std::initializer_list<std::pair<const char*, json
 json type(const char* t) { return {{"type", t}}; }
 json integer(std::int64_t min, std::int64_t max) { return {{"type", "integer"}, {"minimum", min}, {"maximum", max}}; }
 json array_of(const json& items) { return {{"type", "array"}, {"items", items}}; }
-json numbers(int n) { return {{"type", "array"}, {"items", type("number")}, {"minItems", n}, {"maxItems", n}}; }
+json number_array(int n) { return {{"type", "array"}, {"items", type("number")}, {"minItems", n}, {"maxItems", n}}; }
 json one_of(std::initializer_list<int> values) {
   json alternatives = json::array();
   for (int v : values) alternatives.push_back({{"const", v}});
@@ -58,7 +58,7 @@ json vehicle_state() {
                  {"tractor_y_m", type("number")}, {"tractor_yaw_rad", type("number")}, {"trailer_x_m", type("number")},
                  {"trailer_y_m", type("number")}, {"trailer_yaw_rad", type("number")},
                  {"hitch_angle_rad", type("number")}, {"speed_mps", type("number")}, {"slip_mu", type("number")},
-                 {"slip_kappa", type("number")}, {"slip_eta", type("number")}, {"std_dev", numbers(9)},
+                 {"slip_kappa", type("number")}, {"slip_eta", type("number")}, {"std_dev", number_array(9)},
                  {"estimator_status", integer(0, 255)}, {"tractor_gps", gps_status()}, {"trailer_gps", gps_status()}},
                 // A HIL recording observes the estimate, not its covariance or receivers' status.
                 {"std_dev", "estimator_status", "tractor_gps", "trailer_gps"});
@@ -108,11 +108,11 @@ json event() {
 }
 
 json frame_transforms() {
-  const json transform = object("foxglove.FrameTransform",
+  const json transform_item = object("foxglove.FrameTransform",
                                 {{"timestamp", time_schema()}, {"parent_frame_id", type("string")},
                                  {"child_frame_id", type("string")}, {"translation", vector3()},
                                  {"rotation", quaternion()}});
-  return object("foxglove.FrameTransforms", {{"transforms", array_of(transform)}});
+  return object("foxglove.FrameTransforms", {{"transforms", array_of(transform_item)}});
 }
 
 json scene_update() {
@@ -123,7 +123,7 @@ json scene_update() {
                             {"color", color()}, {"colors", array_of(color())}, {"indices", array_of(type("integer"))}});
   const json key_value = object("foxglove.KeyValuePair", {{"key", type("string")}, {"value", type("string")}});
   const json empty = {{"type", "array"}, {"maxItems", 0}};  // primitives hitch does not draw
-  const json entity = object("foxglove.SceneEntity",
+  const json entity_item = object("foxglove.SceneEntity",
                              {{"timestamp", time_schema()}, {"frame_id", type("string")}, {"id", type("string")},
                               {"lifetime", time_schema()}, {"frame_locked", type("boolean")},
                               {"metadata", array_of(key_value)}, {"arrows", empty}, {"cubes", array_of(cube)},
@@ -131,13 +131,13 @@ json scene_update() {
                               {"triangles", empty}, {"texts", empty}, {"models", empty}});
   const json deletion = object("foxglove.SceneEntityDeletion",
                                {{"timestamp", time_schema()}, {"type", one_of({0, 1})}, {"id", type("string")}});
-  return object("foxglove.SceneUpdate", {{"deletions", array_of(deletion)}, {"entities", array_of(entity)}});
+  return object("foxglove.SceneUpdate", {{"deletions", array_of(deletion)}, {"entities", array_of(entity_item)}});
 }
 
 json location_fix() {
   return object("foxglove.LocationFix",
                 {{"timestamp", time_schema()}, {"frame_id", type("string")}, {"latitude", type("number")},
-                 {"longitude", type("number")}, {"altitude", type("number")}, {"position_covariance", numbers(9)},
+                 {"longitude", type("number")}, {"altitude", type("number")}, {"position_covariance", number_array(9)},
                  {"position_covariance_type", one_of({0, 1, 2, 3})}});
 }
 
