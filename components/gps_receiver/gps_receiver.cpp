@@ -22,18 +22,19 @@ rt::ReturnCode GpsReceiver::on_configure(const YAML::Node& parameters, std::uint
   frame_ = gps::LocalEnuFrame(devices_.datum);
   sink_.sample = {};
   sink_.frame = &frame_;
+  sink_.epochs = gps::FixEpochFilter{};
   lockstep_lines_ = devices_.lockstep_lines[index];
   return rt::ReturnCode::ok;
 }
 
 void GpsReceiver::Sink::on_sentence(const gps::Sentence& sentence, std::chrono::nanoseconds received_at) noexcept {
-  if (const auto* gga = std::get_if<gps::GgaData>(&sentence.data)) {
-    const bool has_position = gga->lat_deg && gga->lon_deg;
-    sample.quality = has_position ? gga->fix_quality : gps::FixQuality::kInvalid;
+  if (const auto gga = gps::fix_sentence(sentence)) {  // GGA or GNS
+    if (epochs.repeats_epoch(*gga)) return;
+    sample.quality = gga->quality;
     sample.satellites = gga->satellites_used.value_or(0);
     if (gga->hdop) sample.hdop = *gga->hdop;
     if (sample.quality == gps::FixQuality::kInvalid) return;
-    // Ellipsoidal height from GGA's altitude above the geoid and the geoid separation.
+    // Ellipsoidal height from the altitude above the geoid and the geoid separation.
     const double height = gga->alt_msl_m.value_or(0.0) + gga->geoid_separation_m.value_or(0.0);
     const gps::Enu enu = frame->to_enu(gps::Geodetic{*gga->lat_deg, *gga->lon_deg, height});
     sample.east_m = enu.east_m;

@@ -1,6 +1,6 @@
 #pragma once
 // One RTK receiver on its serial line, as a runtime component: the NMEA driver
-// (components/gps) polled every tick, the newest valid GGA position converted into the local
+// (components/gps) polled every tick, the newest valid GGA or GNS position converted into the local
 // east-north frame of the datum, published on `fix` every tick (its `fixes` count says when a
 // new one came). One instance per antenna; parameter `antenna: tractor | trailer` picks the
 // line. No allocation after configure.
@@ -46,6 +46,7 @@ class GpsReceiver final : public rt::Component {
     void on_sentence(const gps::Sentence& sentence, std::chrono::nanoseconds received_at) noexcept override;
     vehicle_ports::GpsFixSample sample;
     const gps::LocalEnuFrame* frame = nullptr;
+    gps::FixEpochFilter epochs;
   };
   std::uint64_t lines_read() const noexcept;
 

@@ -15,6 +15,7 @@ std::string GpsLink::configure(const GpsLinkConfig& config) {
     if (error != gps::SerialGpsConfigError::kNone) return std::string(names[i]) + " receiver: " + std::string(gps::describe(error));
     antennas_[i].driver.start_reader();  // only with stamp_at_arrival
     antennas_[i].fix = AntennaFix{};
+    antennas_[i].epochs = gps::FixEpochFilter{};
     antennas_[i].frame = &frame_;
   }
   lockstep_ = GpsLockstepCounts{};
@@ -22,13 +23,13 @@ std::string GpsLink::configure(const GpsLinkConfig& config) {
 }
 
 void GpsLink::AntennaChannel::on_sentence(const gps::Sentence& sentence, std::chrono::nanoseconds received_at) noexcept {
-  if (const auto* gga = std::get_if<gps::GgaData>(&sentence.data)) {
-    const bool has_position = gga->lat_deg && gga->lon_deg;
-    fix.quality = has_position ? gga->fix_quality : gps::FixQuality::kInvalid;
+  if (const auto gga = gps::fix_sentence(sentence)) {  // GGA or GNS
+    if (epochs.repeats_epoch(*gga)) return;
+    fix.quality = gga->quality;
     fix.satellites = gga->satellites_used.value_or(0);
     if (gga->hdop) fix.hdop = *gga->hdop;
     if (fix.quality == gps::FixQuality::kInvalid) return;
-    // Ellipsoidal height from GGA's altitude above the geoid and the geoid separation.
+    // Ellipsoidal height from the altitude above the geoid and the geoid separation.
     const double height = gga->alt_msl_m.value_or(0.0) + gga->geoid_separation_m.value_or(0.0);
     const gps::Enu enu = frame->to_enu(gps::Geodetic{*gga->lat_deg, *gga->lon_deg, height});
     fix.east_m = enu.east_m;

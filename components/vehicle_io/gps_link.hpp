@@ -18,11 +18,11 @@ namespace hitch::vehicle_io {
 enum class Antenna : std::uint8_t { kTractor = 0, kTrailer = 1 };
 
 struct AntennaFix {
-  bool has_fix = false;  // a valid GGA position has arrived at least once
+  bool has_fix = false;  // a valid GGA or GNS position has arrived at least once
   double east_m = 0.0;   // x of the local frame
   double north_m = 0.0;  // y
   double up_m = 0.0;
-  gps::FixQuality quality = gps::FixQuality::kInvalid;  // of the latest GGA
+  gps::FixQuality quality = gps::FixQuality::kInvalid;  // of the latest GGA or GNS
   std::uint8_t satellites = 0;
   double hdop = std::numeric_limits<double>::quiet_NaN();
   double sigma_m = std::numeric_limits<double>::quiet_NaN();  // latest GST, max of lat/lon sigma
@@ -72,6 +72,7 @@ class GpsLink {
     gps::SerialGpsDriver driver;
     AntennaFix fix;
     const gps::LocalEnuFrame* frame = nullptr;
+    gps::FixEpochFilter epochs;
   };
 
   static std::size_t index(Antenna antenna) noexcept { return static_cast<std::size_t>(antenna); }

@@ -25,7 +25,7 @@ struct GpsFixSample {
   double east_m = 0.0;
   double north_m = 0.0;
   double up_m = 0.0;
-  gps::FixQuality quality = gps::FixQuality::kInvalid;  // of the newest GGA
+  gps::FixQuality quality = gps::FixQuality::kInvalid;  // of the newest GGA or GNS
   std::uint8_t satellites = 0;
   double hdop = kNaN;
   double sigma_m = kNaN;            // newest GST, max of the lat/lon sigma

@@ -43,10 +43,11 @@ DoctorRun run_doctor(const fs::path& deployment) {
   return run;
 }
 
-// Writes receiver output into a pseudo-terminal until stopped: NMEA at 20 Hz, or garbage.
+// Writes receiver output into a pseudo-terminal until stopped: NMEA at 20 Hz (GGA and GST, or
+// a receiver configured for GNS instead of GGA), or garbage.
 class Receiver {
  public:
-  enum class Talk { kRtkAt20Hz, kGarbage, kNothing };
+  enum class Talk { kRtkAt20Hz, kGnsRtkAt20Hz, kGarbage, kNothing };
   explicit Receiver(Talk talk) : talk_(talk), thread_([this] { run(); }) {}
   ~Receiver() {
     stop_ = true;
@@ -61,6 +62,11 @@ class Receiver {
       if (talk_ == Talk::kRtkAt20Hz) {
         pty_.write(hitch::gps::test::with_checksum(
                        "GNGGA,123519.00,4807.03812345,N,01131.00012345,E,4,24,0.62,545.412,M,46.900,M,1.0,0001") +
+                   "\r\n" + hitch::gps::test::with_checksum("GNGST,123519.00,0.012,0.008,0.006,45.2,0.007,0.006,0.014") +
+                   "\r\n");
+      } else if (talk_ == Talk::kGnsRtkAt20Hz) {
+        pty_.write(hitch::gps::test::with_checksum(
+                       "GNGNS,123519.00,4807.03812345,N,01131.00012345,E,RRR,24,0.62,545.412,46.900,1.0,0001,S") +
                    "\r\n" + hitch::gps::test::with_checksum("GNGST,123519.00,0.012,0.008,0.006,45.2,0.007,0.006,0.014") +
                    "\r\n");
       } else if (talk_ == Talk::kGarbage) {
@@ -91,11 +97,12 @@ class DoctorTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   fs::path deployment(const std::string& tractor, const std::string& trailer, const std::string& can = "can0",
-                      const std::string& extra_can = "", const std::string& extra = "") {
+                      const std::string& extra_can = "", const std::string& extra = "",
+                      const std::string& sentences = "GGA, GST") {
     const fs::path file = dir_ / "vehicle.yaml";
     std::ofstream(file) << "realtime: {fifo_priority: 80, cpu: -1, lock_memory: true}\n"
                         << "io:\n  gps:\n    tractor: " << tractor << "\n    trailer: " << trailer
-                        << "\n    baud: 115200\n    rate_hz: 20\n    sentences: [GGA, GST]\n"
+                        << "\n    baud: 115200\n    rate_hz: 20\n    sentences: [" << sentences << "]\n"
                         << "    datum: {lat_deg: 50.864, lon_deg: 4.679, height_m: 60}\n"
                         << "  can: {backend: socketcan, interface: " << can << extra_can << "}\n"
                         << "preflight: {dbc: " << dbc_.string() << ", listen_s: 1, log_dir: " << dir_.string()
@@ -128,6 +135,18 @@ TEST_F(DoctorTest, StreamingRtkReceiversPassEveryReceiverItem) {
     EXPECT_NE(run.output.find(": streams GGA, GST"), std::string::npos) << run.output;
     EXPECT_NE(run.output.find(": RTK fixed"), std::string::npos) << run.output;
   }
+  EXPECT_EQ(run.output.find("FAIL  gps"), std::string::npos) << run.output;
+}
+
+TEST_F(DoctorTest, ReceiversSendingGnsInsteadOfGgaPassEveryReceiverItem) {
+  Receiver tractor(Receiver::Talk::kGnsRtkAt20Hz), trailer(Receiver::Talk::kGnsRtkAt20Hz);
+  const DoctorRun run = run_doctor(deployment(tractor.path(), trailer.path(), "can0", "", "", "GNS, GST"));
+  for (const auto& [which, path] : {std::pair{"tractor", tractor.path()}, std::pair{"trailer", trailer.path()}}) {
+    const std::string prefix = std::string("PASS  gps ") + which + " " + path;
+    EXPECT_NE(run.output.find(prefix + ": streams GNS, GST"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find(prefix + ": RTK fixed"), std::string::npos) << run.output;
+  }
+  EXPECT_NE(run.output.find(": fixes (GGA/GNS) at "), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("FAIL  gps"), std::string::npos) << run.output;
 }
 

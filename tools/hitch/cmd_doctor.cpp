@@ -34,6 +34,7 @@
 
 #include "components/gps/nmea_framer.hpp"
 #include "components/gps/nmea_parser.hpp"
+#include "components/gps/receiver_fix.hpp"
 #include "components/gps/serial_port.hpp"
 #include "components/vehicle_io/io_settings.hpp"
 #include "framework/can/socketcan_transport.hpp"
@@ -293,7 +294,8 @@ void check_receiver(const char* which, const hitch::gps::SerialGpsConfig& config
   hitch::gps::NmeaFramer framer;
   hitch::gps::Sentence sentence;
   std::map<std::string, int> by_type;
-  int good = 0, bad = 0, gga = 0;
+  int good = 0, bad = 0, epochs = 0;  // epochs: fixes (GGA or GNS), one per epoch
+  hitch::gps::FixEpochFilter epoch_filter;
   hitch::gps::FixQuality quality = hitch::gps::FixQuality::kInvalid;
   std::array<std::uint8_t, 1024> buffer{};
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(e.listen_s);
@@ -312,9 +314,9 @@ void check_receiver(const char* which, const hitch::gps::SerialGpsConfig& config
       ++good;
       const std::string type(line.text.substr(3, std::min<std::size_t>(3, line.text.size() - 3)));
       ++by_type[type];
-      if (const auto* g = std::get_if<hitch::gps::GgaData>(&sentence.data)) {
-        ++gga;
-        quality = g->fix_quality;
+      if (const auto fix = hitch::gps::fix_sentence(sentence); fix && !epoch_filter.repeats_epoch(*fix)) {
+        ++epochs;
+        quality = fix->quality;
       }
     });
   }
@@ -340,12 +342,12 @@ void check_receiver(const char* which, const hitch::gps::SerialGpsConfig& config
     r.item(Verdict::kPass, fmt::format("{}: streams {} ({} sentences, {} refused)", prefix,
                                        fmt::format("{}", fmt::join(e.gps_sentences, ", ")), good, bad));
   }
-  const double rate = gga / e.listen_s;
+  const double rate = epochs / e.listen_s;
   if (rate < 0.8 * e.gps_rate_hz) {
-    r.item(Verdict::kFail, fmt::format("{}: GGA at {:.1f} Hz, the deployment expects {:.0f} Hz", prefix, rate, e.gps_rate_hz),
+    r.item(Verdict::kFail, fmt::format("{}: fixes (GGA/GNS) at {:.1f} Hz, the deployment expects {:.0f} Hz", prefix, rate, e.gps_rate_hz),
            "set the navigation rate (CFG-RATE-MEAS on a u-blox) and check the bandwidth at this baud (docs/gps.md)");
   } else {
-    r.item(Verdict::kPass, fmt::format("{}: GGA at {:.1f} Hz", prefix, rate));
+    r.item(Verdict::kPass, fmt::format("{}: fixes (GGA/GNS) at {:.1f} Hz", prefix, rate));
   }
   if (quality == hitch::gps::FixQuality::kRtkFixed) {
     r.item(Verdict::kPass, prefix + ": RTK fixed");

@@ -5,6 +5,7 @@
 #include <array>
 #include <string>
 
+#include "components/gps/test/nmea_test_support.hpp"
 #include "hil/pxi/gps_receiver_emulator.hpp"
 #include "hil/pxi/pseudo_terminal.hpp"
 
@@ -104,6 +105,51 @@ TEST_F(GpsLinkTest, LockstepPollGivesUpOnALineThatIsDown) {
   EXPECT_FALSE(link.poll_lockstep(0, 1, 0));
   EXPECT_EQ(link.lockstep_counts().shortfalls, 1u);
   EXPECT_EQ(link.driver(Antenna::kTractor).counters().open_failures, 1u);
+}
+
+
+// Lines written straight to the tractor's line, as a receiver configured for them sends them
+// (at the datum: 50.8640 N 4.6790 E, 13 m MSL + 47 m geoid = the datum's 60 m).
+class GpsLinkSentencesTest : public GpsLinkTest {
+ protected:
+  void send_and_poll(const std::vector<std::string>& bodies) {
+    if (lines_ == 0) link_.poll(0);  // opens the line (which flushes what was queued before)
+    for (const auto& body : bodies) {
+      const std::string line = gps::test::with_checksum(body) + "\r\n";
+      ASSERT_EQ(tractor_pty_.write(std::span<const char>(line.data(), line.size())), line.size());
+      ++lines_;
+    }
+    k_ += 5;
+    ASSERT_TRUE(link_.poll_lockstep(k_ * kTick_ns, lines_, 0));
+  }
+  std::uint64_t lines_ = 0;
+};
+
+TEST_F(GpsLinkSentencesTest, AReceiverSendingGnsInsteadOfGgaGivesItsFixes) {
+  send_and_poll({"GNGNS,100000.00,5051.84000,N,00440.74000,E,RRRR,21,0.6,13.0,47.0,1.0,0031,S"});
+  send_and_poll({"GNGNS,100000.05,5051.84000,N,00440.74000,E,FFFF,19,0.8,13.0,47.0,1.0,0031,S"});
+  const AntennaFix& t = link_.fix(Antenna::kTractor);
+  ASSERT_TRUE(t.has_fix);
+  EXPECT_EQ(t.fixes, 2u);
+  EXPECT_EQ(t.quality, gps::FixQuality::kRtkFloat);
+  EXPECT_EQ(t.satellites, 19);
+  EXPECT_DOUBLE_EQ(t.hdop, 0.8);
+  EXPECT_NEAR(t.east_m, 0.0, 1e-3);
+  EXPECT_NEAR(t.north_m, 0.0, 1e-3);
+  EXPECT_NEAR(t.up_m, 0.0, 1e-3);
+  send_and_poll({"GNGNS,100000.10,,,,,NNNN,00,,,,,,V"});
+  EXPECT_EQ(t.quality, gps::FixQuality::kInvalid);
+  EXPECT_EQ(t.fixes, 2u);
+  EXPECT_TRUE(t.has_fix);
+}
+
+TEST_F(GpsLinkSentencesTest, GgaAndGnsOfOneEpochAreOneFix) {
+  for (const char* time : {"100000.00", "100000.05", "100000.10"}) {
+    send_and_poll({std::string("GNGGA,") + time + ",5051.84000,N,00440.74000,E,4,21,0.6,13.0,M,47.0,M,1.0,0031",
+                   std::string("GNGNS,") + time + ",5051.84000,N,00440.74000,E,RR,21,0.6,13.0,47.0,1.0,0031,S"});
+  }
+  EXPECT_EQ(link_.fix(Antenna::kTractor).fixes, 3u);
+  EXPECT_EQ(link_.fix(Antenna::kTractor).quality, gps::FixQuality::kRtkFixed);
 }
 
 }  // namespace
