@@ -1,13 +1,13 @@
-# The vehicle graph: the HIL-free vehicle loop (components/vehicle) as runtime components,
-# with DDS telemetry and operator commands, laid out by a deployment file (hitch run).
+# The vehicle graph as a process (hitch run): the vehicle's component types
+# (app/vehicle_components) on the deployment's devices, with DDS telemetry and operator commands.
 if(NOT CycloneDDS_FOUND)
   return()
 endif()
 
 hitch_add_library(hitch_vehicle_graph
-  SOURCES graph_deployment.cpp graph_context.cpp telemetry.cpp loop_components.cpp operator_gateway.cpp
+  SOURCES graph_deployment.cpp graph_vehicle.cpp telemetry.cpp telemetry_components.cpp operator_gateway.cpp
           operator_request.cpp
-  DEPS hitch_vehicle hitch_runtime hitch_dds hitch_vehicle_io hitch_reference hitch_control_stack hitch_operator
+  DEPS hitch_vehicle_components hitch_runtime hitch_dds hitch_vehicle_io hitch_reference hitch_control_stack hitch_operator
        fmt::fmt yaml-cpp Threads::Threads
   AGGREGATE)
 

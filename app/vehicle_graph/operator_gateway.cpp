@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "components/vehicle/vehicle_loop.hpp"
 #include "app/vehicle_graph/operator_request.hpp"
 #include "framework/dds/topics.hpp"
 #include "framework/runtime/clock.hpp"
@@ -20,7 +19,7 @@ class OperatorCommands final : public rt::Component {
     supervisor::OperatorInput merged{};
     bool any = false;
     while (gateway_.try_take(scratch_)) {
-      vehicle::merge_request(merged, scratch_);
+      merge_request(merged, scratch_);
       any = true;
     }
     if (any) request.write(merged);

@@ -68,8 +68,8 @@ class OperatorGateway {
 };
 
 // operator_commands (every tick): takes the gateway's accepted requests; output `request`
-// (supervisor::OperatorInput) carries those taken in one tick, merged (vehicle::merge_request),
-// to vehicle_supervisor's input `operator_request`, which hands them to VehicleLoop::request.
+// (supervisor::OperatorInput) carries those taken in one tick, merged (merge_request), to
+// vehicle_supervisor's input `operator_request`, which gives them to the supervisor's next step.
 void register_operator_component(rt::ComponentRegistry& registry, OperatorGateway& gateway);
 
 }  // namespace hitch::vehicle_graph

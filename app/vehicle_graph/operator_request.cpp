@@ -27,4 +27,12 @@ const char* operator_request(const hitch_msg_OperatorCommand& command, superviso
   return "not a mode the operator may choose (COOPERATIVE, CENTRALIZED, DECENTRALIZED)";
 }
 
+void merge_request(supervisor::OperatorInput& pending, const supervisor::OperatorInput& later) noexcept {
+  pending.engage = pending.engage || later.engage;
+  pending.resume = pending.resume || later.resume;
+  pending.acknowledge = pending.acknowledge || later.acknowledge;
+  pending.stop = pending.stop || later.stop;
+  if (later.nominal_mode != supervisor::Mode::kIdle) pending.nominal_mode = later.nominal_mode;
+}
+
 }  // namespace hitch::vehicle_graph

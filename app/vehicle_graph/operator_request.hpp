@@ -12,4 +12,7 @@ namespace hitch::vehicle_graph {
 // Fills out from a command the verifier accepted; returns "" or why it cannot be applied.
 const char* operator_request(const hitch_msg_OperatorCommand& command, supervisor::OperatorInput& out) noexcept;
 
+// Requests taken in one tick, as one: the flags add up, the later nominal mode wins.
+void merge_request(supervisor::OperatorInput& pending, const supervisor::OperatorInput& later) noexcept;
+
 }  // namespace hitch::vehicle_graph

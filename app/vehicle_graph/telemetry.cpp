@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <span>
 
 #include "supervisor/fault.hpp"
 #include "supervisor/mode.hpp"
@@ -12,7 +11,7 @@
 namespace hitch::vehicle_graph {
 namespace {
 
-hitch_msg_GpsStatus gps_status(const vehicle_io::AntennaFix& fix, std::int64_t now_ns) {
+hitch_msg_GpsStatus gps_status(const vehicle_ports::GpsFixSample& fix, std::int64_t now_ns) {
   hitch_msg_GpsStatus s{};
   s.fix_quality = static_cast<std::uint8_t>(fix.quality);
   s.satellites = fix.satellites;
@@ -20,53 +19,49 @@ hitch_msg_GpsStatus gps_status(const vehicle_io::AntennaFix& fix, std::int64_t n
   return s;
 }
 
-std::uint32_t to_us(std::int64_t ns) { return static_cast<std::uint32_t>(std::clamp<std::int64_t>(ns / 1000, 0, UINT32_MAX)); }
-
 }  // namespace
 
-hitch_msg_VehicleState vehicle_state_sample(const vehicle::VehicleLoop& loop, std::int64_t now_ns, std::uint32_t sample) {
+hitch_msg_VehicleState vehicle_state_sample(const vehicle_ports::EstimateSample& estimate,
+                                            const vehicle_ports::GpsFixSample& tractor_fix,
+                                            const vehicle_ports::GpsFixSample& trailer_fix, double speed_mps,
+                                            double hitch_angle_rad, std::int64_t now_ns, std::uint32_t sample) {
   hitch_msg_VehicleState s{};
   s.stamp_ns = now_ns;
   s.sample = sample;
-  const auto& view = loop.stack().estimate();
-  const auto& e = loop.stack().estimator_estimate();
-  s.tractor_x_m = view.pose(0);
-  s.tractor_y_m = view.pose(1);
-  s.tractor_yaw_rad = view.pose(2);
-  s.trailer_x_m = view.pose(3);
-  s.trailer_y_m = view.pose(4);
-  s.trailer_yaw_rad = view.pose(5);
-  s.hitch_angle_rad = e.hitch_angle_rad;
-  s.speed_mps = e.speed_mps;
-  s.slip_mu = view.mu;
-  s.slip_kappa = view.kappa;
-  s.slip_eta = view.eta;
-  for (int i = 0; i < 9; ++i) s.std_dev[i] = e.std_dev(i);
-  s.estimator_status = static_cast<std::uint8_t>(e.status);
-  s.tractor_gps = gps_status(loop.gps().fix(vehicle_io::Antenna::kTractor), now_ns);
-  s.trailer_gps = gps_status(loop.gps().fix(vehicle_io::Antenna::kTrailer), now_ns);
+  const auto& x = estimate.state;
+  s.tractor_x_m = x[0];
+  s.tractor_y_m = x[1];
+  s.tractor_yaw_rad = x[2];
+  s.trailer_x_m = x[3];
+  s.trailer_y_m = x[4];
+  s.trailer_yaw_rad = x[5];
+  s.hitch_angle_rad = hitch_angle_rad;
+  s.speed_mps = speed_mps;
+  s.slip_mu = x[6];
+  s.slip_kappa = x[7];
+  s.slip_eta = x[8];
+  for (int i = 0; i < 9; ++i) s.std_dev[i] = estimate.std_dev[static_cast<std::size_t>(i)];
+  s.estimator_status = static_cast<std::uint8_t>(estimate.status);
+  s.tractor_gps = gps_status(tractor_fix, now_ns);
+  s.trailer_gps = gps_status(trailer_fix, now_ns);
   return s;
 }
 
-hitch_msg_ControlCommand control_command_sample(const vehicle::VehicleLoop& loop, std::int64_t now_ns,
-                                                std::uint32_t sample) {
+hitch_msg_ControlCommand control_command_sample(const vehicle_ports::ActuatorCommandSample& sent,
+                                                const std::array<double, 2>& tracking_error_m, const SolveTimes& solves,
+                                                std::int64_t now_ns, std::uint32_t sample) {
   hitch_msg_ControlCommand c{};
   c.stamp_ns = now_ns;
   c.sample = sample;
-  const auto& sent = loop.report().sent;
   c.tractor_steer_rad = sent.tractor_steer_rad;
   c.trailer_steer_rad = sent.trailer_steer_rad;
-  c.speed_mps = loop.supervisor_inputs().commands.speed_setpoint_mps;
-  c.tractor_tracking_error_m = loop.supervisor_inputs().tracking_error_m[0];
-  c.trailer_tracking_error_m = loop.supervisor_inputs().tracking_error_m[1];
-  const auto& set = loop.stack().controllers();
-  for (int i = 0; i < set.component_count(); ++i) {
-    const bool trailer = std::strcmp(set.component_name(i), "trailer") == 0;
-    (trailer ? c.trailer_solve_us : c.tractor_solve_us) = to_us(set.last_solve_ns(i));
-  }
-  const auto status = static_cast<std::uint8_t>(loop.stack().steering_references().status);
-  c.tractor_solver_status = status;
-  c.trailer_solver_status = status;
+  c.speed_mps = sent.speed_setpoint_mps;
+  c.tractor_tracking_error_m = tracking_error_m[0];
+  c.trailer_tracking_error_m = tracking_error_m[1];
+  c.tractor_solve_us = solves.us[0];
+  c.trailer_solve_us = solves.us[1];
+  c.tractor_solver_status = solves.status[0];
+  c.trailer_solver_status = solves.status[1];
   return c;
 }
 
@@ -91,19 +86,20 @@ hitch_msg_SupervisorStatus supervisor_status_sample(const supervisor::Supervisor
   return s;
 }
 
-hitch_msg_Plan plan_sample(const vehicle::VehicleLoop& loop, hitch_msg_PlanSource source, std::int64_t now_ns,
-                           std::uint32_t sample, double step_s) {
+hitch_msg_Plan plan_sample(const vehicle_ports::PlanSample& plan, hitch_msg_PlanSource source, std::uint8_t solver_status,
+                           std::int64_t now_ns, std::uint32_t sample, double step_s) {
   hitch_msg_Plan p{};
   p.source = source;
   p.sample = sample;
   p.stamp_ns = now_ns;
   p.step_s = step_s;
   // The whole planned trajectory of the body (the first input applied now), as the
-  // distributed partner would receive it; a horizon longer than kPlanMaxSteps is cut there.
-  const int body = source == hitch_msg_PLAN_TRACTOR ? 0 : 1;
-  const int steps = loop.stack().controllers().planned_steering(body, std::span<double>(p.steer_rad));
-  p.steps = static_cast<std::uint16_t>(std::max(steps, 0));
-  p.solver_status = static_cast<std::uint8_t>(loop.stack().steering_references().status);
+  // distributed partner receives it; a horizon longer than the message's is cut there.
+  const int capacity = static_cast<int>(sizeof p.steer_rad / sizeof p.steer_rad[0]);
+  const int steps = plan.valid ? std::clamp(plan.steps, 0, std::min(capacity, vehicle_ports::kMaxPlan)) : 0;
+  for (int i = 0; i < steps; ++i) p.steer_rad[i] = plan.steering_rad[static_cast<std::size_t>(i)];
+  p.steps = static_cast<std::uint16_t>(steps);
+  p.solver_status = solver_status;
   return p;
 }
 

@@ -1,33 +1,42 @@
 #pragma once
-// The vehicle loop's state as DDS samples (schemas/*.idl). Plain copies into fixed-size
-// structs: nothing here allocates, so the converters run on the real-time thread.
+// The vehicle graph's port samples (components/vehicle_ports) as DDS samples (schemas/*.idl).
+// Plain copies into fixed-size structs: nothing here allocates, so the converters run on the
+// real-time thread.
+#include <array>
 #include <cstdint>
 
-#include "components/vehicle/vehicle_loop.hpp"
+#include "components/vehicle_ports/vehicle_ports.hpp"
 #include "framework/dds/topics.hpp"
 #include "framework/runtime/event.hpp"
 #include "framework/runtime/health.hpp"
+#include "supervisor/supervisor.hpp"
 #include "supervisor/supervisor_event.hpp"
 
 namespace hitch::vehicle_graph {
 
 // Estimate, slips, their standard deviations and both receivers' status.
-hitch_msg_VehicleState vehicle_state_sample(const vehicle::VehicleLoop& loop, std::int64_t now_ns, std::uint32_t sample);
+hitch_msg_VehicleState vehicle_state_sample(const vehicle_ports::EstimateSample& estimate,
+                                            const vehicle_ports::GpsFixSample& tractor_fix,
+                                            const vehicle_ports::GpsFixSample& trailer_fix, double speed_mps,
+                                            double hitch_angle_rad, std::int64_t now_ns, std::uint32_t sample);
 
-// What was sent to the actuators this tick, the tracking errors the supervisor judged, and the
-// active set's solve times and status.
-hitch_msg_ControlCommand control_command_sample(const vehicle::VehicleLoop& loop, std::int64_t now_ns,
-                                                std::uint32_t sample);
+// What the supervisor sends to the actuators this tick, the tracking errors it judged (by body)
+// and the active controllers' solve times [us] and status.
+struct SolveTimes {
+  std::array<std::uint32_t, 2> us{};  // tractor, trailer
+  std::array<std::uint8_t, 2> status{};
+};
+hitch_msg_ControlCommand control_command_sample(const vehicle_ports::ActuatorCommandSample& sent,
+                                                const std::array<double, 2>& tracking_error_m, const SolveTimes& solves,
+                                                std::int64_t now_ns, std::uint32_t sample);
 
-// Mode, the faults held (active, within their hold time, or latched) with the monitor that
-// raised each, and whether the vehicle is engaged (a tracking mode or a stop it drives).
 hitch_msg_SupervisorStatus supervisor_status_sample(const supervisor::SupervisorOutput& output, std::int64_t now_ns);
 
-// The plan of one body: its whole planned steering trajectory (ControllerSet::planned_steering:
-// 15 inputs over the 3 s horizon, the first applied from this sample on), step_s apart (the
+// The plan of one body: a cooperative controller's whole planned steering trajectory
+// (15 inputs over the 3 s horizon, the first applied from this sample on), step_s apart (the
 // control period, which is the NMPC's interval, 0.2 s).
-hitch_msg_Plan plan_sample(const vehicle::VehicleLoop& loop, hitch_msg_PlanSource source, std::int64_t now_ns,
-                           std::uint32_t sample, double step_s);
+hitch_msg_Plan plan_sample(const vehicle_ports::PlanSample& plan, hitch_msg_PlanSource source, std::uint8_t solver_status,
+                           std::int64_t now_ns, std::uint32_t sample, double step_s);
 // The runtime's fallback when the controller misses its deadline: the plan shifted by one step.
 void shift_plan(hitch_msg_Plan& plan) noexcept;
 

@@ -1,6 +1,7 @@
 // `hitch run --deployment FILE`: the vehicle graph in its own process, in real time. The
 // deployment file chooses the I/O (the HIL's broker socket and pseudo-terminals, or SocketCAN and
-// the receivers' serial devices), the graph and what crosses to DDS (app/vehicle_graph).
+// the receivers' serial devices), the graph of runtime components (app/vehicle_components, the
+// same component types the HIL runs) and what crosses to DDS (app/vehicle_graph).
 #include <fmt/core.h>
 #include <fmt/format.h>
 
@@ -13,8 +14,11 @@
 #include <string>
 
 #include "components/operator/key_file.hpp"
-#include "app/vehicle_graph/loop_components.hpp"
+#include "app/vehicle_components/vehicle_components.hpp"
+#include "app/vehicle_graph/graph_vehicle.hpp"
 #include "app/vehicle_graph/operator_gateway.hpp"
+#include "app/vehicle_graph/telemetry_components.hpp"
+#include "supervisor/mode.hpp"
 #include "framework/dds/dds_port_components.hpp"
 #include "framework/runtime/realtime.hpp"
 #include "framework/runtime/runtime.hpp"
@@ -68,13 +72,17 @@ int run_graph(const RunOptions& options) {
   auto opened = hitch::dds::Participant::open(deployment.dds, "graph");
   if (!opened.participant) return fail(opened.error);
   hitch::dds::DdsBridge bridge(*opened.participant, std::chrono::milliseconds(20));
-  auto context = vg::GraphContext::create(deployment, options.dbc, nullptr, &bridge, error);
-  if (!context) return fail(error);
+  auto vehicle = vg::GraphVehicle::create(deployment, options.dbc, nullptr, error);
+  if (!vehicle) return fail(error);
+  vg::TelemetryContext telemetry;
+  telemetry.bridge = &bridge;
+  telemetry.dds = &deployment.dds;
   auto gateway = vg::OperatorGateway::open(*opened.participant, deployment.dds, std::move(key), {}, error);
   if (!gateway) return fail(error);
 
   hitch::rt::ComponentRegistry registry;
-  vg::register_vehicle_graph_components(registry, *context);
+  hitch::app::register_vehicle_components(registry, vehicle->setup(), vehicle->devices());
+  vg::register_telemetry_components(registry, vehicle->setup(), telemetry);
   hitch::dds::register_dds_components(registry, bridge, deployment.dds);
   vg::register_operator_component(registry, *gateway);
   hitch::rt::RuntimeOptions runtime_options;
@@ -85,7 +93,7 @@ int run_graph(const RunOptions& options) {
     return 2;
   }
   hitch::rt::Runtime& runtime = *built.runtime;
-  context->set_component_names(runtime.component_names());
+  telemetry.component_names = runtime.component_names();
 
   // The bridge and the gateway first, at their own priority; then the cyclic thread takes
   // SCHED_FIFO and the locked memory, so the worker threads activate() creates inherit it.
@@ -121,15 +129,15 @@ int run_graph(const RunOptions& options) {
   gateway->stop();
   bridge.stop();
   const auto stats = runtime.stats();
-  const auto& loop = context->loop();
   const std::string summary = fmt::format(
       "{{\"ticks\":{},\"late_ticks\":{},\"max_tick_us\":{:.1f},\"wake_p50_us\":{:.1f},\"wake_p99_us\":{:.1f},"
-      "\"deferred_ticks\":{},\"control_samples\":{},\"started\":{},\"mode\":\"{}\",\"operator_accepted\":{},"
+      "\"control_samples\":{},\"started\":{},\"mode\":\"{}\",\"operator_accepted\":{},"
       "\"operator_refused\":{},\"supervisor_events_dropped\":{}}}",
       stats.ticks, stats.late_ticks, static_cast<double>(stats.max_tick_ns) * 1e-3,
       static_cast<double>(lateness.percentile_ns(50)) * 1e-3, static_cast<double>(lateness.percentile_ns(99)) * 1e-3,
-      context->deferred_ticks(), context->control_sample(), loop.started(), hitch::supervisor::to_string(loop.output().mode),
-      gateway->counts().accepted.load(), gateway->counts().refused.load(), context->supervisor_events_dropped());
+      telemetry.control_samples.load(), telemetry.estimator_started.load(),
+      hitch::supervisor::to_string(telemetry.mode.load()), gateway->counts().accepted.load(),
+      gateway->counts().refused.load(), telemetry.supervisor_events_dropped.load());
   fmt::print("hitch run: stopped {}\n", summary);
   std::ofstream(options.out + "/run-summary.json") << summary << "\n";
   return 0;

@@ -1,7 +1,8 @@
-// The vehicle graph as the shipped deployment lays it out, run by the runtime in lockstep
-// against the HIL's PXI devices and rich plant: it drives along the path, publishes its
-// telemetry through the DDS bridge, its components' steps do not allocate after start, and an
-// operator command accepted by the gateway reaches the supervisor.
+// The vehicle graph as hitch run's deployment lays it out (the vehicle's component types with
+// telemetry, DDS and operator components), run by the runtime in lockstep against the HIL's PXI
+// devices and rich plant: it drives along the path, publishes its telemetry through the DDS
+// bridge, its components' steps do not allocate after start, and an operator command accepted
+// by the gateway reaches the supervisor.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,9 +18,10 @@
 
 #include "components/can_bus/dbc_parser.hpp"
 #include "components/operator/command_auth.hpp"
-#include "app/vehicle_graph/loop_components.hpp"
+#include "app/vehicle_components/vehicle_components.hpp"
+#include "app/vehicle_graph/graph_vehicle.hpp"
 #include "app/vehicle_graph/operator_gateway.hpp"
-#include "app/vehicle_graph/telemetry.hpp"
+#include "app/vehicle_graph/telemetry_components.hpp"
 #include "framework/dds/dds_port_components.hpp"
 #include "framework/dds/topics.hpp"
 #include "framework/runtime/runtime.hpp"
@@ -68,21 +70,24 @@ class GraphRig {
     EXPECT_NE(opened.participant, nullptr) << opened.error;
     participant_ = std::move(opened.participant);
     bridge_ = std::make_unique<dds::DdsBridge>(*participant_, std::chrono::microseconds(20000));
-    context_ = GraphContext::create(deployment_, source_dir() + "/schemas/hitch.dbc", &hil_->vehicle_transport(),
-                                    bridge_.get(), error);
-    EXPECT_NE(context_, nullptr) << error;
+    vehicle_ = GraphVehicle::create(deployment_, source_dir() + "/schemas/hitch.dbc", &hil_->vehicle_transport(), error);
+    EXPECT_NE(vehicle_, nullptr) << error;
+    telemetry_.bridge = bridge_.get();
+    telemetry_.dds = &deployment_.dds;
     gateway_ = OperatorGateway::open(*participant_, deployment_.dds, std::move(key), {}, error);
     EXPECT_NE(gateway_, nullptr) << error;
-    register_vehicle_graph_components(registry_, *context_);
+    app::register_vehicle_components(registry_, vehicle_->setup(), vehicle_->devices());
+    register_telemetry_components(registry_, vehicle_->setup(), telemetry_);
     dds::register_dds_components(registry_, *bridge_, deployment_.dds);
     register_operator_component(registry_, *gateway_);
     auto built = rt::Runtime::build(deployment_.runtime, registry_);
     EXPECT_NE(built.runtime, nullptr) << (built.errors.empty() ? "" : built.errors.front().to_string());
     runtime_ = std::move(built.runtime);
-    context_->set_component_names(runtime_->component_names());
+    telemetry_.component_names = runtime_->component_names();
     EXPECT_TRUE(bridge_->start(error)) << error;
     EXPECT_TRUE(runtime_->activate());
   }
+  supervisor::Mode mode() const { return telemetry_.mode.load(); }
   ~GraphRig() {
     if (runtime_) runtime_->deactivate();
     runtime_.reset();
@@ -109,13 +114,27 @@ class GraphRig {
   GraphDeployment deployment_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::DdsBridge> bridge_;
-  std::unique_ptr<GraphContext> context_;
+  std::unique_ptr<GraphVehicle> vehicle_;
+  TelemetryContext telemetry_;
   std::unique_ptr<OperatorGateway> gateway_;
   rt::ComponentRegistry registry_;
   std::unique_ptr<rt::Runtime> runtime_;
   std::int64_t k_ = 0;
   std::size_t allocations_ = 0;
 };
+
+// The newest sample a component published on one of its output ports.
+template <typename T>
+T latest(rt::Runtime& runtime, const std::string& component, const std::string& port) {
+  T out{};
+  for (const rt::OutputPortBase* p : runtime.component(*runtime.index_of(component)).outputs()) {
+    if (p->name() != port) continue;
+    const auto* typed = dynamic_cast<const rt::OutputPort<T>*>(p);
+    EXPECT_NE(typed, nullptr) << component << "." << port;
+    if (typed != nullptr) typed->read_latest(out);
+  }
+  return out;
+}
 
 template <typename T>
 const dds::DdsPublishComponent<T>& publisher(rt::Runtime& runtime, const std::string& name) {
@@ -129,9 +148,12 @@ TEST(VehicleGraphLockstepTest, DrivesAlongThePathStartInATrackingMode) {
   const auto& s = rig.plant_->state();
   EXPECT_GT(s.x_t_m, 2.4 + 3.0);
   EXPECT_LT(std::abs(s.y_t_m), 0.1);
-  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kCooperative);
-  EXPECT_GE(rig.context_->control_sample(), 20u);  // 5 Hz from the start, 0.03 s after t = 0
-  EXPECT_EQ(rig.context_->deferred_ticks(), 0u);   // lockstep waits for the worker before the next tick
+  EXPECT_EQ(rig.mode(), supervisor::Mode::kCooperative);
+  EXPECT_GE(rig.telemetry_.control_samples.load(), 20u);  // 5 Hz from 0.06 s
+  const auto command = latest<hitch_msg_ControlCommand>(*rig.runtime_, "telemetry", "command");
+  EXPECT_LT(command.tractor_tracking_error_m, 0.1);
+  EXPECT_LT(command.trailer_tracking_error_m, 0.1);
+  EXPECT_GT(command.speed_mps, 0.5);
 }
 
 TEST(VehicleGraphLockstepTest, PublishesCommandStatePlanHealthAndEventsThroughTheBridge) {
@@ -162,15 +184,14 @@ TEST(VehicleGraphLockstepTest, ComponentStepsDoNotAllocateAfterStart) {
   GraphRig rig;
   ASSERT_NE(rig.runtime_, nullptr);
   for (int k = 0; k < 100; ++k) rig.tick();
-  ASSERT_TRUE(rig.context_->loop().started());
+  ASSERT_TRUE(rig.telemetry_.estimator_started.load());
   for (int k = 0; k < 300; ++k) rig.tick(true);  // 3 s: 15 control samples on the worker, 60 estimator updates
   EXPECT_EQ(rig.allocations_, 0u);
 }
 
-// The worker holds the loop while it solves (graph_context.hpp): released before the supervisor
-// phase, it would defer that phase or be deferred itself, in real time. The operator's
-// connection into the supervisor must not move the controller ahead of it.
-TEST(VehicleGraphLockstepTest, ExecutionOrderRunsOperatorThenSupervisorBeforeTheController) {
+// The operator's request reaches the supervisor in the tick it is taken, and the telemetry
+// reports what the actuators sent in that same tick, before the DDS components take it.
+TEST(VehicleGraphLockstepTest, ExecutionOrderRunsOperatorThenSupervisorThenTelemetryThenDds) {
   GraphRig rig;
   ASSERT_NE(rig.runtime_, nullptr);
   const auto& order = rig.runtime_->execution_order();
@@ -179,37 +200,38 @@ TEST(VehicleGraphLockstepTest, ExecutionOrderRunsOperatorThenSupervisorBeforeThe
     EXPECT_TRUE(index.has_value()) << name;
     return std::find(order.begin(), order.end(), index.value_or(0)) - order.begin();
   };
-  EXPECT_LT(position("inputs"), position("estimator"));
-  EXPECT_LT(position("estimator"), position("supervisor"));
   EXPECT_LT(position("operator"), position("supervisor"));
-  EXPECT_LT(position("supervisor"), position("controller"));
+  EXPECT_LT(position("supervisor"), position("actuators"));
+  EXPECT_LT(position("actuators"), position("telemetry"));
+  EXPECT_LT(position("telemetry"), position("command_out"));
+  EXPECT_LT(position("tractor_plan"), position("tractor_plan_out"));
 }
 
 TEST(VehicleGraphLockstepTest, ControlCommandCarriesTheMeasuredSolveTimes) {
   GraphRig rig;
   ASSERT_NE(rig.runtime_, nullptr);
   for (int k = 0; k < 100; ++k) rig.tick();
-  const hitch_msg_ControlCommand command = control_command_sample(rig.context_->loop(), 0, 1);
+  const auto command = latest<hitch_msg_ControlCommand>(*rig.runtime_, "telemetry", "command");
   // The cooperative set: the tractor's and the trailer's NMPC each took some microseconds.
   EXPECT_GT(command.tractor_solve_us, 0u);
   EXPECT_GT(command.trailer_solve_us, 0u);
   EXPECT_LT(command.tractor_solve_us, 100'000u);  // inside the worker's 100 ms budget
+  EXPECT_GE(command.sample, 4u);
 }
 
 TEST(VehicleGraphLockstepTest, PlanSamplesCarryTheWholePlannedHorizonOfEachBody) {
   GraphRig rig;
   ASSERT_NE(rig.runtime_, nullptr);
   for (int k = 0; k < 300; ++k) rig.tick();
-  const auto& loop = rig.context_->loop();
-  const int horizon = loop.stack().controllers().horizon();
-  ASSERT_EQ(horizon, 15);  // 3 s in 15 intervals of 0.2 s (paper section 4)
-  const hitch_msg_Plan tractor = plan_sample(loop, hitch_msg_PLAN_TRACTOR, 0, 1, 0.2);
-  const hitch_msg_Plan trailer = plan_sample(loop, hitch_msg_PLAN_TRAILER, 0, 1, 0.2);
+  const int horizon = 15;  // 3 s in 15 intervals of 0.2 s (paper section 4)
+  const auto tractor = latest<hitch_msg_Plan>(*rig.runtime_, "tractor_plan", "out");
+  const auto trailer = latest<hitch_msg_Plan>(*rig.runtime_, "trailer_plan", "out");
   EXPECT_EQ(tractor.steps, horizon);
   EXPECT_EQ(trailer.steps, horizon);
-  // The first input is the one applied now; the rest is the plan, not a copy of it.
-  EXPECT_DOUBLE_EQ(tractor.steer_rad[0], loop.stack().steering_references().tractor_rad);
-  EXPECT_DOUBLE_EQ(trailer.steer_rad[0], loop.stack().steering_references().trailer_rad);
+  EXPECT_DOUBLE_EQ(tractor.step_s, 0.2);
+  // The first input is the one the cooperative controller sent with this plan.
+  const auto references = latest<vehicle_ports::ReferencesSample>(*rig.runtime_, "cooperative_tractor", "references");
+  EXPECT_DOUBLE_EQ(tractor.steer_rad[0], references.tractor_rad);
   bool tractor_varies = false;
   for (int i = 0; i < horizon; ++i) {
     EXPECT_TRUE(std::isfinite(tractor.steer_rad[i]) && std::isfinite(trailer.steer_rad[i])) << i;
@@ -277,26 +299,26 @@ TEST(VehicleGraphLockstepTest, AcceptedOperatorCommandsChangeTheModeAtTheNextTic
   rig.gateway_->start();
   CommandWriter tool(rig);
   for (int k = 0; k < 100; ++k) rig.tick();
-  ASSERT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kCooperative);
+  ASSERT_EQ(rig.mode(), supervisor::Mode::kCooperative);
 
   tool.send(test_key(0x33), hitch_msg_COMMAND_REQUEST_MODE, "DECENTRALIZED");  // another key: bad tag
   ASSERT_TRUE(wait_for_verdicts(*rig.gateway_, 1));
   EXPECT_EQ(rig.gateway_->counts().refused.load(), 1u);
   for (int k = 0; k < 5; ++k) rig.tick();
-  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kCooperative);
+  EXPECT_EQ(rig.mode(), supervisor::Mode::kCooperative);
 
   tool.send(key, hitch_msg_COMMAND_REQUEST_MODE, "DECENTRALIZED");
   ASSERT_TRUE(wait_for_verdicts(*rig.gateway_, 2));
   EXPECT_EQ(rig.gateway_->counts().accepted.load(), 1u);
   rig.tick();  // operator_commands and vehicle_supervisor run in the same tick
-  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kDecentralized);
+  EXPECT_EQ(rig.mode(), supervisor::Mode::kDecentralized);
   for (int k = 0; k < 50; ++k) rig.tick();
-  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kDecentralized);
+  EXPECT_EQ(rig.mode(), supervisor::Mode::kDecentralized);
 
   tool.send(key, hitch_msg_COMMAND_STOP);
   ASSERT_TRUE(wait_for_verdicts(*rig.gateway_, 3));
   rig.tick();
-  EXPECT_EQ(rig.context_->loop().output().mode, supervisor::Mode::kSafeStop);
+  EXPECT_EQ(rig.mode(), supervisor::Mode::kSafeStop);
   rig.gateway_->stop();
 }
 

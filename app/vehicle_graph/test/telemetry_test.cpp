@@ -1,4 +1,4 @@
-// The converters from the loop's types to the DDS samples.
+// The converters from the graph's port samples to the DDS samples.
 #include "app/vehicle_graph/telemetry.hpp"
 
 #include <gtest/gtest.h>
@@ -25,6 +25,46 @@ TEST(TelemetryTest, ShiftedPlanDropsTheAppliedInputAndAdvancesOneStep) {
   EXPECT_DOUBLE_EQ(plan.steer_rad[2], 0.3);  // the last input is held
   EXPECT_EQ(plan.sample, 8u);
   EXPECT_EQ(plan.stamp_ns, 1'200'000'000);
+}
+
+TEST(TelemetryTest, PlanSampleCopiesTheValidStepsOnlyAndCutsAtTheMessagesCapacity) {
+  vehicle_ports::PlanSample plan;
+  plan.valid = true;
+  plan.steps = 3;
+  plan.steering_rad = {0.1, -0.2, 0.3, 9.0};
+  const hitch_msg_Plan p = plan_sample(plan, hitch_msg_PLAN_TRAILER, 2, 5, 17, 0.2);
+  EXPECT_EQ(p.source, hitch_msg_PLAN_TRAILER);
+  EXPECT_EQ(p.steps, 3u);
+  EXPECT_DOUBLE_EQ(p.steer_rad[1], -0.2);
+  EXPECT_EQ(p.steer_rad[3], 0.0);  // past the plan's steps nothing is copied
+  EXPECT_EQ(p.solver_status, 2u);
+  EXPECT_EQ(p.sample, 17u);
+  EXPECT_DOUBLE_EQ(p.step_s, 0.2);
+  plan.steps = 1000;  // a corrupt count never reads past either array
+  EXPECT_LE(plan_sample(plan, hitch_msg_PLAN_TRACTOR, 0, 0, 0, 0.2).steps, vehicle_ports::kMaxPlan);
+  plan.valid = false;
+  EXPECT_EQ(plan_sample(plan, hitch_msg_PLAN_TRACTOR, 0, 0, 0, 0.2).steps, 0u);
+}
+
+TEST(TelemetryTest, ControlCommandCarriesWhatWasSentTheErrorsAndTheSolvesByBody) {
+  vehicle_ports::ActuatorCommandSample sent;
+  sent.tractor_steer_rad = 0.05;
+  sent.trailer_steer_rad = -0.02;
+  sent.speed_setpoint_mps = 1.1;
+  SolveTimes solves;
+  solves.us = {1500, 2500};
+  solves.status = {0, 3};
+  const hitch_msg_ControlCommand c = control_command_sample(sent, {0.03, 0.04}, solves, 42, 9);
+  EXPECT_DOUBLE_EQ(c.tractor_steer_rad, 0.05);
+  EXPECT_DOUBLE_EQ(c.trailer_steer_rad, -0.02);
+  EXPECT_DOUBLE_EQ(c.speed_mps, 1.1);
+  EXPECT_DOUBLE_EQ(c.tractor_tracking_error_m, 0.03);
+  EXPECT_DOUBLE_EQ(c.trailer_tracking_error_m, 0.04);
+  EXPECT_EQ(c.tractor_solve_us, 1500u);
+  EXPECT_EQ(c.trailer_solve_us, 2500u);
+  EXPECT_EQ(c.trailer_solver_status, 3u);
+  EXPECT_EQ(c.stamp_ns, 42);
+  EXPECT_EQ(c.sample, 9u);
 }
 
 TEST(TelemetryTest, SupervisorStatusListsHeldFaultsWithTheirMonitor) {

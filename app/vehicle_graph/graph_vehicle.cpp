@@ -1,0 +1,55 @@
+#include "app/vehicle_graph/graph_vehicle.hpp"
+
+#include "components/can_bus/dbc_parser.hpp"
+#include "components/vehicle_io/io_settings.hpp"
+
+namespace hitch::vehicle_graph {
+namespace {
+
+supervisor::Mode nominal_mode(control_stack::ControllerSetKind kind) {
+  switch (kind) {
+    case control_stack::ControllerSetKind::kCentralized: return supervisor::Mode::kCentralized;
+    case control_stack::ControllerSetKind::kDecentralized: return supervisor::Mode::kDecentralized;
+    case control_stack::ControllerSetKind::kCooperative: break;
+  }
+  return supervisor::Mode::kCooperative;
+}
+
+}  // namespace
+
+GraphVehicle::GraphVehicle(const GraphDeployment& deployment)
+    : deployment_(deployment), path_(deployment.mission.start, deployment.mission.segments) {}
+
+std::unique_ptr<GraphVehicle> GraphVehicle::create(const GraphDeployment& deployment, const std::string& dbc_path,
+                                                   can::CanTransport* transport, std::string& error) {
+  std::unique_ptr<GraphVehicle> g(new GraphVehicle(deployment));
+  if (!can_bus::load_dbc_file(dbc_path, g->database_, error)) {
+    error = dbc_path + ": " + error;
+    return nullptr;
+  }
+  if (transport == nullptr) {
+    // The kernel filters on what the controller reads: the other nodes' messages.
+    g->owned_transport_ = vehicle_io::open_can_transport(
+        deployment.io.can, vehicle_io::ids_received_by(g->database_, deployment.io.can.node_name), error);
+    if (!g->owned_transport_) return nullptr;
+    transport = g->owned_transport_.get();
+  }
+  const Mission& m = deployment.mission;
+  auto& s = g->setup_;
+  s.path = &g->path_;
+  s.stack.controller = m.controller;
+  s.stack.reference_mode = m.reference;
+  s.stack.planned_speed_mps = m.speed_mps;
+  s.stack.lowlevel_sample_s = static_cast<double>(deployment.runtime.base_period_ns) * 1e-9;
+  s.planned_speed_mps = m.speed_mps;
+  s.supervisor = app::default_supervisor_config(nominal_mode(m.controller), m.speed_mps, m.corridor_m);
+
+  auto& d = g->devices_;
+  d.gps.serial = {deployment.io.gps.tractor, deployment.io.gps.trailer};
+  d.gps.datum = deployment.io.gps.datum;
+  d.can.database = &g->database_;
+  d.can.transport = transport;
+  return g;
+}
+
+}  // namespace hitch::vehicle_graph
