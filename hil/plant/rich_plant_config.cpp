@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "hil/plant/drawbar_dynamics.hpp"
+
 namespace hitch::hil {
 namespace {
 
@@ -20,7 +22,69 @@ const char* validate_steering(const HydraulicSteeringConfig& c) noexcept {
   return "";
 }
 
+void read_dynamics(const PlantSpec& spec, RichPlantConfig& config) {
+  const PlantDetail& d = spec.detail;
+  config.model = spec.dynamic ? PlantModel::kDynamic : PlantModel::kKinematic;
+  auto& y = config.dynamics;
+  y.slope_deg = spec.slope_deg;
+  y.grade_deg = spec.grade_deg;
+  y.tractor_mass_kg = d.tractor_mass_kg.value_or(y.tractor_mass_kg);
+  y.tractor_yaw_inertia_kg_m2 = d.tractor_yaw_inertia_kg_m2.value_or(y.tractor_yaw_inertia_kg_m2);
+  y.tractor_cg_ahead_of_rear_axle_m = d.tractor_cg_ahead_of_rear_axle_m.value_or(y.tractor_cg_ahead_of_rear_axle_m);
+  y.trailer_mass_kg = d.trailer_mass_kg.value_or(y.trailer_mass_kg);
+  y.trailer_yaw_inertia_kg_m2 = d.trailer_yaw_inertia_kg_m2.value_or(y.trailer_yaw_inertia_kg_m2);
+  y.trailer_cg_ahead_of_axle_m = d.trailer_cg_ahead_of_axle_m.value_or(y.trailer_cg_ahead_of_axle_m);
+  y.trailer_rolling_resistance = d.trailer_rolling_resistance.value_or(y.trailer_rolling_resistance);
+  y.front_cornering_stiffness_per_rad = d.front_cornering_stiffness_per_rad.value_or(y.front_cornering_stiffness_per_rad);
+  y.rear_cornering_stiffness_per_rad = d.rear_cornering_stiffness_per_rad.value_or(y.rear_cornering_stiffness_per_rad);
+  y.trailer_cornering_stiffness_per_rad =
+      d.trailer_cornering_stiffness_per_rad.value_or(y.trailer_cornering_stiffness_per_rad);
+  y.relaxation_length_m = d.relaxation_length_m.value_or(y.relaxation_length_m);
+  y.friction = d.friction.value_or(y.friction);
+  config.slip.friction = y.friction;
+}
+
+bool friction_ok(double value) noexcept { return positive(value) && value <= 2.0; }
+
+const char* validate_dynamics(const RichPlantConfig& config) noexcept {
+  const auto& y = config.dynamics;
+  if (!positive(y.tractor_mass_kg) || !positive(y.trailer_mass_kg) || !positive(y.tractor_yaw_inertia_kg_m2) ||
+      !positive(y.trailer_yaw_inertia_kg_m2)) {
+    return "masses and yaw inertias must be positive";
+  }
+  if (!positive(y.front_cornering_stiffness_per_rad) || !positive(y.rear_cornering_stiffness_per_rad) ||
+      !positive(y.trailer_cornering_stiffness_per_rad) || !positive(y.relaxation_length_m) ||
+      !non_negative(y.low_speed_damping_s)) {
+    return "cornering stiffnesses and the relaxation length must be positive";
+  }
+  if (!friction_ok(y.friction) || !friction_ok(config.slip.friction)) return "the friction coefficient must lie in (0, 2]";
+  for (const auto& p : config.slip.patches) {
+    if ((p.friction && !friction_ok(*p.friction)) || (p.stiffness_scale && !positive(*p.stiffness_scale))) {
+      return "a slip patch's friction must lie in (0, 2] and its stiffness scale be positive";
+    }
+  }
+  if (!non_negative(y.trailer_rolling_resistance) || !std::isfinite(y.slope_deg) || !std::isfinite(y.grade_deg) ||
+      std::abs(y.slope_deg) > 30.0 || std::abs(y.grade_deg) > 30.0) {
+    return "rolling resistance must be >= 0 and slopes within 30 deg";
+  }
+  const AxleLoads loads = static_axle_loads(config.geometry, y);
+  if (!(loads.front_n > 0.0) || !(loads.rear_n > 0.0) || !(loads.trailer_n > 0.0)) {
+    return "the centres of gravity leave an axle without load (tractor_cg_ahead_of_rear_axle_m, trailer_cg_ahead_of_axle_m)";
+  }
+  // Uphill the rear axle must pull both bodies up the grade and the trailer's rolling resistance.
+  constexpr double kGravity = 9.81;
+  const double grade = y.grade_deg * kDegToRad;
+  const double needed_n = (y.tractor_mass_kg + y.trailer_mass_kg) * kGravity * std::sin(grade) +
+                          y.trailer_rolling_resistance * loads.trailer_n * std::cos(grade);
+  if (needed_n > y.friction * loads.rear_n * std::cos(grade)) {
+    return "the tractor cannot pull the trailer up this grade: traction needed exceeds friction times the rear axle's load";
+  }
+  return "";
+}
+
 }  // namespace
+
+const char* to_string(PlantModel model) noexcept { return model == PlantModel::kDynamic ? "dynamic" : "kinematic"; }
 
 RichPlantConfig rich_plant_config_from(const PlantSpec& spec, std::uint64_t seed) {
   RichPlantConfig config;
@@ -58,6 +122,7 @@ RichPlantConfig rich_plant_config_from(const PlantSpec& spec, std::uint64_t seed
   if (d.angle_resolution_deg) se.angle_resolution_rad = *d.angle_resolution_deg * kDegToRad;
   se.wheel_radius_m = d.wheel_radius_m.value_or(se.wheel_radius_m);
   se.encoder_ticks_per_rev = d.encoder_ticks_per_rev.value_or(se.encoder_ticks_per_rev);
+  read_dynamics(spec, config);
   config.antennas.latency_s = d.gps_latency_s.value_or(config.antennas.latency_s);
   config.antennas.rate_hz = d.gps_rate_hz.value_or(config.antennas.rate_hz);
   return config;
@@ -98,7 +163,7 @@ const char* validate(const RichPlantConfig& config) noexcept {
   if (!non_negative(a.gps_sigma_m) || !non_negative(a.latency_s) || !positive(a.rate_hz)) {
     return "GPS sigma and latency must be >= 0, rate > 0";
   }
-  return "";
+  return validate_dynamics(config);
 }
 
 }  // namespace hitch::hil

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <vector>
 
+#include "hil/plant/plant_dynamics_config.hpp"
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
@@ -42,7 +43,7 @@ struct HydraulicSteeringConfig {
 // Hydrostatic drive: the valve opening sets the wheel speed it settles at; the speed lags it
 // and is acceleration-limited; the brake decelerates to standstill.
 struct HydrostaticDriveConfig {
-  double speed_at_full_valve_mps = 2.5;
+  double speed_at_full_valve_mps = kDefaultSpeedAtFullValveMps;
   double valve_dead_band_percent = 2.0;
   double lag_s = 0.4;
   double acceleration_limit_mps2 = 0.8;
@@ -62,6 +63,10 @@ struct SlipFieldConfig {
   double undulation_wavelength_m = 12.0;
   double mu_loss_per_mps = 0.02;
   double side_slip_loss_per_mps = 0.02;  // kappa and eta
+  // The dynamic plant's tyre-soil friction and cornering-stiffness scale, replaced inside the
+  // patches that set them (same ramps); the kinematic plant ignores both.
+  double friction = 0.8;
+  double stiffness_scale = 1.0;
 };
 
 struct PlantSensorConfig {
@@ -79,6 +84,8 @@ struct GpsAntennaConfig {
 
 struct RichPlantConfig {
   double step_s = 0.005;
+  PlantModel model = PlantModel::kKinematic;
+  PlantDynamicsConfig dynamics{};
   DrawbarGeometry geometry{};
   HydraulicSteeringConfig tractor_steering{};
   HydraulicSteeringConfig trailer_steering = [] {
@@ -98,7 +105,8 @@ struct RichPlantConfig {
 RichPlantConfig rich_plant_config_from(const PlantSpec& spec, std::uint64_t seed);
 
 // Empty when valid, else what is wrong (a non-positive length, lag or rate, a slip outside
-// [0.25, 1]): checked before a plant is built.
+// [0.25, 1], a non-positive mass or stiffness, a friction coefficient over 2, a grade the tractor
+// cannot climb with the trailer): checked before a plant is built.
 const char* validate(const RichPlantConfig& config) noexcept;
 
 }  // namespace hitch::hil

@@ -23,13 +23,15 @@ double blend(double base, const std::optional<double>& patch_value, double weigh
 }  // namespace
 
 PlantSlips slips_at(const SlipFieldConfig& c, double distance_m, double wheel_speed_mps) noexcept {
-  PlantSlips s{c.mu, c.kappa, c.eta};
+  PlantSlips s{c.mu, c.kappa, c.eta, c.friction, c.stiffness_scale};
   for (const auto& patch : c.patches) {
     const double w = patch_weight(patch, distance_m, c.ramp_m);
     if (w <= 0.0) continue;
     s.mu = blend(s.mu, patch.mu, w);
     s.kappa = blend(s.kappa, patch.kappa, w);
     s.eta = blend(s.eta, patch.eta, w);
+    s.friction = blend(s.friction, patch.friction, w);
+    s.stiffness_scale = blend(s.stiffness_scale, patch.stiffness_scale, w);
   }
   const double wave = c.undulation_amplitude * std::sin(2.0 * std::numbers::pi * distance_m / c.undulation_wavelength_m);
   const double speed = std::abs(wheel_speed_mps);

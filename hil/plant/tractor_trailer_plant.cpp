@@ -55,11 +55,13 @@ TractorTrailerPlant::TractorTrailerPlant(const RichPlantConfig& config, double x
     : config_(config),
       tractor_steering_(config.tractor_steering),
       trailer_steering_(config.trailer_steering),
+      dynamics_(config.geometry, config.dynamics, theta_rad),
       tick_length_m_(2.0 * std::numbers::pi * config.sensors.wheel_radius_m / config.sensors.encoder_ticks_per_rev) {
   state_.x_t_m = x_t_m;
   state_.y_t_m = y_t_m;
   state_.theta_rad = theta_rad;
   state_.slips = slips_at(config_.slip, 0.0, 0.0);
+  dynamic_.q = {x_t_m, y_t_m, theta_rad, 0.0};
 }
 
 void TractorTrailerPlant::set_actuator_stuck(bool tractor, bool stuck) noexcept {
@@ -95,31 +97,68 @@ void TractorTrailerPlant::step(const PlantInputs& inputs) noexcept {
   state_.delta_t_rad = tractor_steering_.angle_rad();
   state_.delta_t_rate_rad_per_s = tractor_steering_.rate_rad_per_s();
   state_.delta_i_rad = trailer_steering_.angle_rad();
-  state_.delta_i_rate_rad_per_s = trailer_steering_.rate_rad_per_s();
   state_.slips = slips_at(config_.slip, state_.odometer_m, state_.wheel_speed_mps);
 
+  const double ground_speed_mps = state_.slips.mu * state_.wheel_speed_mps;
+  const double trailer_rate_before = state_.delta_i_rate_rad_per_s;
+  state_.delta_i_rate_rad_per_s = trailer_steering_.rate_rad_per_s();
+  if (config_.model == PlantModel::kDynamic) {
+    step_dynamic(h, (state_.delta_i_rate_rad_per_s - trailer_rate_before) / h);
+  } else {
+    step_kinematic(h);
+  }
+  const auto& g = config_.geometry;
+
+  // The rear wheels roll at the wheel speed, each on its side of the turn: the bicycle's
+  // curvature (paper's kappa), or the dynamic plant's yaw rate over its speed.
+  const double curvature = config_.model == PlantModel::kDynamic && std::abs(ground_speed_mps) > 1e-3
+                               ? dynamic_.q_dot[2] / ground_speed_mps
+                               : std::tan(state_.slips.kappa * state_.delta_t_rad) / g.tractor_wheelbase_m;
+  const double half_track = 0.5 * g.rear_track_m;
+  state_.left_wheel_m += state_.wheel_speed_mps * (1.0 - half_track * curvature) * h;
+  state_.right_wheel_m += state_.wheel_speed_mps * (1.0 + half_track * curvature) * h;
+  state_.odometer_m += ground_speed_mps * h;
+  state_.t_s += h;
+}
+
+void TractorTrailerPlant::step_kinematic(double h) noexcept {
   const HeldInputs u{state_.slips.mu * state_.wheel_speed_mps, state_.delta_t_rad, state_.delta_i_rad,
                      state_.delta_i_rate_rad_per_s, state_.slips};
-  const auto& g = config_.geometry;
   const Kinematic y{state_.x_t_m, state_.y_t_m, state_.theta_rad, state_.beta_rad};
-  const Kinematic k1 = flow(y, u, g);
-  const Kinematic k2 = flow(add_scaled(y, k1, 0.5 * h), u, g);
-  const Kinematic k3 = flow(add_scaled(y, k2, 0.5 * h), u, g);
-  const Kinematic k4 = flow(add_scaled(y, k3, h), u, g);
+  const Kinematic k1 = flow(y, u, config_.geometry);
+  const Kinematic k2 = flow(add_scaled(y, k1, 0.5 * h), u, config_.geometry);
+  const Kinematic k3 = flow(add_scaled(y, k2, 0.5 * h), u, config_.geometry);
+  const Kinematic k4 = flow(add_scaled(y, k3, h), u, config_.geometry);
   Kinematic next = y;
   for (std::size_t i = 0; i < next.size(); ++i) next[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   state_.x_t_m = next[0];
   state_.y_t_m = next[1];
   state_.theta_rad = next[2];
   state_.beta_rad = next[3];
+}
 
-  // The rear wheels roll at the wheel speed, each on its side of the turn (paper's kappa).
-  const double curvature = std::tan(state_.slips.kappa * state_.delta_t_rad) / g.tractor_wheelbase_m;
-  const double half_track = 0.5 * g.rear_track_m;
-  state_.left_wheel_m += state_.wheel_speed_mps * (1.0 - half_track * curvature) * h;
-  state_.right_wheel_m += state_.wheel_speed_mps * (1.0 + half_track * curvature) * h;
-  state_.odometer_m += u.ground_speed_mps * h;
-  state_.t_s += h;
+DynamicInputs TractorTrailerPlant::dynamic_inputs(double delta_i_acceleration_rad_per_s2) const noexcept {
+  DynamicInputs u;
+  u.ground_speed_mps = state_.slips.mu * state_.wheel_speed_mps;
+  u.delta_t_rad = state_.delta_t_rad;
+  u.delta_i_rad = state_.delta_i_rad;
+  u.delta_i_rate_rad_per_s = state_.delta_i_rate_rad_per_s;
+  u.delta_i_acceleration_rad_per_s2 = delta_i_acceleration_rad_per_s2;
+  u.slips = state_.slips;
+  return u;
+}
+
+void TractorTrailerPlant::step_dynamic(double h, double delta_i_acceleration_rad_per_s2) noexcept {
+  dynamics_.step(dynamic_, dynamic_inputs(delta_i_acceleration_rad_per_s2), h);
+  state_.x_t_m = dynamic_.q[0];
+  state_.y_t_m = dynamic_.q[1];
+  state_.theta_rad = dynamic_.q[2];
+  state_.beta_rad = dynamic_.q[3];
+}
+
+DynamicForces TractorTrailerPlant::dynamic_forces() const noexcept {
+  if (config_.model != PlantModel::kDynamic) return {};
+  return dynamics_.forces(dynamic_, dynamic_inputs(0.0));
 }
 
 PlantPoint TractorTrailerPlant::rj1() const noexcept {

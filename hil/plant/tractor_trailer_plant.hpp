@@ -8,9 +8,12 @@
 // every step, never integrated on their own. Steering through HydraulicSteering (PI, dead band,
 // rate limit, lag, stops), the hydrostatic drive from the valve opening (lag, acceleration
 // limit, brake), slips from slips_at(), encoder ticks from the rear wheels' rolled distance.
+// With config.model dynamic the same state is moved by DrawbarDynamics (masses, tyre forces,
+// the drawbar force, slopes) instead of the kinematic flow; everything else is shared.
 // No randomness here: sensors and receivers add their noise (hil/pxi).
 #include <cstdint>
 
+#include "hil/plant/drawbar_dynamics.hpp"
 #include "hil/plant/hydraulic_steering.hpp"
 #include "hil/plant/paper_plant.hpp"
 #include "hil/plant/rich_plant_config.hpp"
@@ -72,6 +75,10 @@ class TractorTrailerPlant {
   std::int64_t left_encoder_ticks() const noexcept;
   std::int64_t right_encoder_ticks() const noexcept;
 
+  // The dynamic plant's forces at the current state (zero for the kinematic plant).
+  DynamicForces dynamic_forces() const noexcept;
+  const DynamicState& dynamic_state() const noexcept { return dynamic_; }
+
   // The v1 view that hil_run's trace uses: pose (x_t, y_t, theta, trailer antenna x, y, psi),
   // wheel speed, actual steering angles, odometer and slips.
   PlantState paper_view() const noexcept;
@@ -79,11 +86,16 @@ class TractorTrailerPlant {
  private:
   void step(const PlantInputs& inputs) noexcept;
   void step_drive(const PlantInputs& inputs, double h) noexcept;
+  void step_kinematic(double h) noexcept;
+  void step_dynamic(double h, double delta_i_acceleration_rad_per_s2) noexcept;
+  DynamicInputs dynamic_inputs(double delta_i_acceleration_rad_per_s2) const noexcept;
 
   RichPlantConfig config_;
   HydraulicSteering tractor_steering_;
   HydraulicSteering trailer_steering_;
   RichPlantState state_;
+  DrawbarDynamics dynamics_;
+  DynamicState dynamic_;
   double tick_length_m_;
 };
 

@@ -61,6 +61,7 @@ class ScenarioReader {
     read_modes(s);
     read_initial(s);
     read_plant(s);
+    check_reachable_speed(s);
     if (const YAML::Node supervisor = root_["supervisor"]; is_map(supervisor)) {
       s.corridor_m = number_or(supervisor, "corridor_m", 1.0);
       if (const YAML::Node config = supervisor["config"]; config.IsDefined()) {
@@ -171,7 +172,11 @@ class ScenarioReader {
     s.plant.kappa = number_or(plant, "kappa", 0.9);
     s.plant.eta = number_or(plant, "eta", 0.9);
     s.plant.gps_sigma_m = number_or(plant, "gps_sigma_m", 0.02);
+    if (const YAML::Node model = plant["model"]; model.IsDefined()) s.plant.dynamic = model.as<std::string>() == "dynamic";
+    s.plant.slope_deg = number_or(plant, "slope_deg", 0.0);
+    s.plant.grade_deg = number_or(plant, "grade_deg", 0.0);
     read_plant_detail(plant, s.plant.detail);
+    read_plant_dynamics(plant, s.plant.detail);
     const YAML::Node patches = plant["slip_patches"];
     if (!is_sequence(patches)) return;
     for (std::size_t i = 0; i < patches.size(); ++i) {
@@ -183,6 +188,8 @@ class ScenarioReader {
       patch.mu = optional_number(p, "mu");
       patch.kappa = optional_number(p, "kappa");
       patch.eta = optional_number(p, "eta");
+      patch.friction = optional_number(p, "friction");
+      patch.stiffness_scale = optional_number(p, "stiffness_scale");
       if (patch.to_m <= patch.from_m) fail(p["to_m"], key + ".to_m", "must be greater than from_m");
       for (const auto& earlier : s.plant.slip_patches) {
         if (patch.from_m < earlier.to_m && earlier.from_m < patch.to_m) {
@@ -191,6 +198,37 @@ class ScenarioReader {
         }
       }
       s.plant.slip_patches.push_back(patch);
+    }
+  }
+
+  void read_plant_dynamics(const YAML::Node& plant, PlantDetail& d) {
+    if (const YAML::Node b = plant["dynamics"]; is_map(b)) {
+      d.tractor_mass_kg = optional_number(b, "tractor_mass_kg");
+      d.tractor_yaw_inertia_kg_m2 = optional_number(b, "tractor_yaw_inertia_kg_m2");
+      d.tractor_cg_ahead_of_rear_axle_m = optional_number(b, "tractor_cg_ahead_of_rear_axle_m");
+      d.trailer_mass_kg = optional_number(b, "trailer_mass_kg");
+      d.trailer_yaw_inertia_kg_m2 = optional_number(b, "trailer_yaw_inertia_kg_m2");
+      d.trailer_cg_ahead_of_axle_m = optional_number(b, "trailer_cg_ahead_of_axle_m");
+      d.trailer_rolling_resistance = optional_number(b, "trailer_rolling_resistance");
+    }
+    if (const YAML::Node t = plant["tyres"]; is_map(t)) {
+      d.front_cornering_stiffness_per_rad = optional_number(t, "front_cornering_stiffness_per_rad");
+      d.rear_cornering_stiffness_per_rad = optional_number(t, "rear_cornering_stiffness_per_rad");
+      d.trailer_cornering_stiffness_per_rad = optional_number(t, "trailer_cornering_stiffness_per_rad");
+      d.relaxation_length_m = optional_number(t, "relaxation_length_m");
+      d.friction = optional_number(t, "friction");
+    }
+  }
+
+  // The drive cannot go faster than its full valve: a scenario asking for more is refused, not
+  // clipped to what the hydrostat gives.
+  void check_reachable_speed(const Scenario& s) {
+    const double full_valve_mps = s.plant.detail.speed_at_full_valve_mps.value_or(kDefaultSpeedAtFullValveMps);
+    if (s.speed_mps > full_valve_mps) {
+      std::ostringstream message;
+      message << s.speed_mps << " m/s is more than the drive reaches at full valve (" << full_valve_mps
+              << " m/s, plant.drive.speed_at_full_valve_mps)";
+      fail(root_["speed_mps"], "speed_mps", message.str());
     }
   }
 

@@ -29,6 +29,8 @@ struct SlipPatch {
   std::optional<double> mu;
   std::optional<double> kappa;
   std::optional<double> eta;
+  std::optional<double> friction;         // the dynamic plant's tyre-soil friction coefficient
+  std::optional<double> stiffness_scale;  // of the dynamic plant's cornering stiffness
 };
 
 // The rich plant's parameters a scenario may set (docs/pxi.md, `plant:`); an absent key keeps
@@ -42,9 +44,21 @@ struct PlantDetail {
   std::optional<double> angle_noise_sigma_rad, angle_resolution_deg, wheel_radius_m;
   std::optional<std::uint32_t> encoder_ticks_per_rev;
   std::optional<double> gps_latency_s, gps_rate_hz;
+  // The dynamic plant (hil/plant/plant_dynamics_config.hpp).
+  std::optional<double> tractor_mass_kg, tractor_yaw_inertia_kg_m2, tractor_cg_ahead_of_rear_axle_m;
+  std::optional<double> trailer_mass_kg, trailer_yaw_inertia_kg_m2, trailer_cg_ahead_of_axle_m;
+  std::optional<double> front_cornering_stiffness_per_rad, rear_cornering_stiffness_per_rad;
+  std::optional<double> trailer_cornering_stiffness_per_rad, relaxation_length_m, friction;
+  std::optional<double> trailer_rolling_resistance;
 };
 
+// hil::HydrostaticDriveConfig's default, for the scenario's reachability check.
+inline constexpr double kDefaultSpeedAtFullValveMps = 2.5;
+
 struct PlantSpec {
+  bool dynamic = false;  // plant.model: kinematic (default) or dynamic
+  double slope_deg = 0.0;  // cross slope, positive: the field falls to the left of the start heading
+  double grade_deg = 0.0;  // positive: the field rises along the start heading
   double mu = 0.9;
   double kappa = 0.9;
   double eta = 0.9;

@@ -2,6 +2,7 @@
 hitch_add_test(hil_run_test
   SOURCES scenario_test.cpp fault_spec_test.cpp paper_run_test.cpp fault_run_test.cpp pxi_run_test.cpp fault_judge_test.cpp
           graph_run_test.cpp install_vehicle.cpp ride_through_run_test.cpp
+          dynamic_scenario_test.cpp
   DEPS hitch_hil_run hitch_app_hil_run hitch_can_bus hitch_test_support nlohmann_json::nlohmann_json
   TIMEOUT 300)
 
@@ -9,7 +10,9 @@ hitch_add_test(hil_run_test
 foreach(case "negative-speed;negative-speed.yaml:2: speed_mps: must be > 0"
              "tight-radius;tight-radius.yaml:5: path.segments[1].arc.radius_m:"
              "fault-field-of-another-kind;fault-field-of-another-kind.yaml:4: faults[1].antenna: not a field of solver_overrun"
-             "fault-unknown-kind;fault-unknown-kind.yaml:4: faults[1].kind: 'meteor_strike' is not one of")
+             "fault-unknown-kind;fault-unknown-kind.yaml:4: faults[1].kind: 'meteor_strike' is not one of"
+             "unreachable-speed;unreachable-speed.yaml:2: speed_mps: 3 m/s is more than the drive reaches"
+             "negative-trailer-mass;negative-trailer-mass.yaml:4: plant.dynamics.trailer_mass_kg: must be > 0")
   list(GET case 0 name)
   list(GET case 1 expected)
   add_test(NAME hil_run.cli_invalid_scenario_exits_2.${name}

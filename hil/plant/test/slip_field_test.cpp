@@ -15,7 +15,7 @@ SlipFieldConfig flat() {
 
 TEST(SlipFieldTest, PatchIsEnteredOverItsRamp) {
   SlipFieldConfig c = flat();
-  c.patches.push_back({10.0, 20.0, 0.5, std::nullopt, std::nullopt});
+  c.patches.push_back({10.0, 20.0, 0.5, std::nullopt, std::nullopt, std::nullopt, std::nullopt});
   EXPECT_DOUBLE_EQ(slips_at(c, 9.0, 1.0).mu, 0.9);
   EXPECT_DOUBLE_EQ(slips_at(c, 10.0, 1.0).mu, 0.7);  // half-way through the 1 m ramp
   EXPECT_DOUBLE_EQ(slips_at(c, 15.0, 1.0).mu, 0.5);

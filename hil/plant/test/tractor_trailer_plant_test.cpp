@@ -31,7 +31,7 @@ TEST(TractorTrailerPlantTest, ConfigFromPlantSpecTakesTheScenariosSlipsAndSigma)
   spec.mu = 0.7;
   spec.eta = 0.8;
   spec.gps_sigma_m = 0.05;
-  spec.slip_patches.push_back({5.0, 8.0, 0.5, std::nullopt, std::nullopt});
+  spec.slip_patches.push_back({5.0, 8.0, 0.5, std::nullopt, std::nullopt, std::nullopt, std::nullopt});
   const RichPlantConfig c = rich_plant_config_from(spec, 42);
   EXPECT_EQ(c.slip.mu, 0.7);
   EXPECT_EQ(c.slip.eta, 0.8);

@@ -1,0 +1,2 @@
+name: unreachable-speed
+speed_mps: 3.0
