@@ -166,6 +166,7 @@ void SupervisorComponent::fill_inputs(std::int64_t now_ns) noexcept {
     est_solver.present = true;
     ++est_solver.heartbeat;
     est_solver.overrun = overran_[kEstimator];
+    if (overran_[kEstimator]) ++estimator_late_samples_;
   }
   overran_[kEstimator] = false;
   if (e.started) {
@@ -209,7 +210,9 @@ void SupervisorComponent::fill_inputs(std::int64_t now_ns) noexcept {
     std::uint64_t beat = 0;
     bool present = true;
     if (name == "estimator") {
-      beat = e.updates;
+      // As for the controllers: a release the runtime reported late or busy is alive, and the
+      // solver monitor judges it as an overrun, not the watchdog as a crash.
+      beat = e.updates + estimator_late_samples_;
     } else if (name == "reference") {
       beat = nodes.value().sample;
     } else if (name == "controller") {

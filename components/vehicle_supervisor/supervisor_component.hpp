@@ -88,6 +88,7 @@ class SupervisorComponent final : public rt::Component {
   std::array<double, 6> view_{};                    // the newest finite estimated pose
   bool have_view_ = false;
   std::uint64_t estimate_updates_seen_ = 0;
+  std::uint64_t estimator_late_samples_ = 0;       // reported late or busy: alive, judged as overruns
   std::uint64_t controller_heartbeat_ = 0;
   std::array<std::uint64_t, kSources> controller_samples_seen_{};
   double braking_distance_m_ = 0.0;

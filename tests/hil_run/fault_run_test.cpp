@@ -128,6 +128,18 @@ TEST(FaultRunTest, SolverOverrunPastTheDeadlineIsDetectedWithinThreeSamples) {
   EXPECT_GE(run.summary["solver"]["tractor"]["overruns"].get<int>(), 3);
 }
 
+// A late estimator is alive: its releases that the runtime reports late or busy keep its
+// heartbeat, so the solver monitor judges them as overruns before the watchdog could call
+// the silence a crash (a 90 ms solve, past its 25 ms deadline, for four 50 ms samples).
+TEST(FaultRunTest, EstimatorOverrunIsJudgedAsAnOverrunNotAsACrash) {
+  const auto run = run_yaml("overrun-estimator", std::string(kStraight) + "duration_s: 8\nfaults:\n"
+                                                  "  - {kind: solver_overrun, at_s: 4, duration_s: 0.22, component: estimator, extra_ms: 90}\n");
+  const auto& f = only_fault(run);
+  EXPECT_TRUE(f["detection_required"].get<bool>());
+  EXPECT_EQ(f["detected_by"], "solver_monitor");
+  EXPECT_FALSE(f["missed"].get<bool>());
+}
+
 TEST(FaultRunTest, OverrunThatStillMeetsTheDeadlineChangesNothing) {
   const auto run = run_yaml("overrun-ok", std::string(kStraight) + "duration_s: 8\nfaults:\n"
                                            "  - {kind: solver_overrun, at_s: 4, duration_s: 3, component: tractor, extra_ms: 50}\n");
