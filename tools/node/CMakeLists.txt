@@ -8,7 +8,16 @@ endif()
 
 add_test(NAME foxglove.node_run_mcap
   COMMAND ${HITCH_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/test/run_mcap.test.mjs)
+add_test(NAME foxglove.node_bridge_during_realtime_hil
+  COMMAND ${HITCH_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/test/bridge.test.mjs)
 set_tests_properties(foxglove.node_run_mcap PROPERTIES
   ENVIRONMENT "HITCH_BIN=$<TARGET_FILE:hitch>"
   TIMEOUT 120
+  LABELS node)
+# A real-time HIL, the vehicle graph and the bridge: serial, it uses the shipped deployment's
+# DDS domain (as the README's bench sequence does).
+set_tests_properties(foxglove.node_bridge_during_realtime_hil PROPERTIES
+  ENVIRONMENT "HITCH_BIN=$<TARGET_FILE:hitch>;HITCH_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+  TIMEOUT 180
+  RUN_SERIAL TRUE
   LABELS node)

@@ -1,0 +1,252 @@
+// `hitch foxglove` during a real-time HIL run, with Foxglove's official client
+// (@foxglove/ws-protocol over ws): the advertised channels and schemas, subscriptions, every
+// message valid against its schema (and Foxglove's own for the well-known types), values
+// against the run (positions on the run's path, the mode), the operator service refusing a
+// call without the token, bad input answered on its own connection only, a client that never
+// reads not slowing the others, the page and 404s over HTTP, and SIGTERM.
+//
+// HITCH_BIN: the hitch executable; HITCH_SOURCE_DIR: the repository (deployments, scenario).
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn, execFileSync } from "node:child_process";
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import http from "node:http";
+import { join } from "node:path";
+import { createRequire } from "node:module";
+import { setTimeout as sleep } from "node:timers/promises";
+
+import wsProtocol from "@foxglove/ws-protocol";
+import WebSocket from "ws";
+import Ajv from "ajv";
+
+const { FoxgloveClient } = wsProtocol;
+const foxgloveSchemas = createRequire(import.meta.url)("@foxglove/schemas/jsonschema");
+const hitch = process.env.HITCH_BIN;
+const source = process.env.HITCH_SOURCE_DIR;
+assert.ok(hitch && source, "HITCH_BIN and HITCH_SOURCE_DIR must be set");
+
+const dir = mkdtempSync(join(tmpdir(), "hitch-foxglove-"));
+const out = join(dir, "out");
+const scenarioFile = join(dir, "drive.yaml");
+writeFileSync(scenarioFile, readFileSync(join(source, "tests/system/data/short-drive.yaml"), "utf8").replace("duration_s: 12", "duration_s: 60"));
+const keyFile = join(dir, "operator.key");
+execFileSync(hitch, ["command", "keygen", "--key", keyFile], { stdio: "ignore" });
+
+const processes = [];
+function start(name, args) {
+  const p = spawn(hitch, args, { cwd: source, stdio: ["ignore", "pipe", "pipe"] });
+  p.output = "";
+  p.stdout.on("data", (d) => (p.output += d));
+  p.stderr.on("data", (d) => (p.output += d));
+  p.exited = new Promise((resolve) => p.on("exit", (code, signal) => resolve({ code, signal })));
+  processes.push(p);
+  p.label = name;
+  return p;
+}
+after(async () => {
+  for (const p of processes) if (p.exitCode === null && p.signalCode === null) p.kill("SIGKILL");
+  await Promise.all(processes.map((p) => p.exited));
+  rmSync(dir, { recursive: true, force: true });
+});
+
+async function until(what, check, timeoutMs = 30000) {
+  const end = Date.now() + timeoutMs;
+  for (;;) {
+    const v = await check();
+    if (v) return v;
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
+    await sleep(50);
+  }
+}
+
+// The run: the HIL alone, the vehicle graph against it, then the bridge.
+const hil = start("hil", ["hil", "run", "--realtime", "--vehicle", "external", "--scenario", scenarioFile, "--out", out, "--no-plots"]);
+await until("the HIL's endpoints", () => ["can.sock", "gps-tractor", "gps-trailer"].every((f) => existsSync(join(out, f))));
+start("vehicle", ["run", "--deployment", "deployments/hil-realtime.yaml", "--io-base", out]);
+const bridge = start("bridge", ["foxglove", "--port", "0", "--scenario", scenarioFile, "--allow-commands", "--key", keyFile]);
+const banner = await until("the bridge's banner", () => /ws:\/\/127\.0\.0\.1:(\d+)[\s\S]*token ([0-9a-f]{32})/.exec(bridge.output));
+const port = Number(banner[1]);
+const token = banner[2];
+const path = readFileSync(join(out, "path.csv"), "utf8").trim().split("\n").slice(1).map((l) => l.split(",").map(Number));
+
+function connect() {
+  const client = new FoxgloveClient({ ws: new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+  const c = { client, channels: null, services: null, serverInfo: null, received: {}, statuses: [], failures: [], responses: [] };
+  c.subs = new Map();
+  client.on("serverInfo", (s) => (c.serverInfo = s));
+  client.on("advertise", (channels) => (c.channels = channels));
+  client.on("advertiseServices", (services) => (c.services = services));
+  client.on("status", (s) => c.statuses.push(s));
+  client.on("serviceCallFailure", (f) => c.failures.push(f));
+  client.on("serviceCallResponse", (r) => c.responses.push(r));
+  client.on("message", ({ subscriptionId, timestamp, data }) => {
+    const channel = c.subs.get(subscriptionId);
+    const value = JSON.parse(new TextDecoder().decode(data));
+    (c.received[channel.topic] ??= []).push({ t: timestamp, value, at: Date.now() });
+  });
+  c.subscribeAll = () => {
+    for (const ch of c.channels) c.subs.set(client.subscribe(ch.id), ch);
+  };
+  c.closed = new Promise((resolve) => client.on("close", resolve));
+  return c;
+}
+
+const good = connect();
+await until("advertise", () => good.channels && good.services && good.serverInfo);
+good.subscribeAll();
+
+test("serverInfo, advertised channels with JSON Schemas, the operator service", () => {
+  assert.equal(good.serverInfo.name, "hitch");
+  assert.deepEqual(good.serverInfo.capabilities, ["services"]);
+  assert.deepEqual(good.channels.map((c) => c.topic), [
+    "/hitch/vehicle_state", "/hitch/control_command", "/hitch/supervisor_status", "/hitch/plan/tractor",
+    "/hitch/plan/trailer", "/hitch/health", "/hitch/events", "/tf", "/scene", "/gps/tractor", "/gps/trailer", "/log",
+  ]);
+  for (const c of good.channels) {
+    assert.equal(c.encoding, "json");
+    assert.equal(c.schemaEncoding, "jsonschema");
+    assert.equal(JSON.parse(c.schema).title, c.schemaName);
+  }
+  assert.deepEqual(good.services.map((s) => s.name), ["/hitch/operator_command"]);
+});
+
+test("every topic's messages validate against their schemas; values agree with the run", async () => {
+  await until("messages on the vehicle's topics", () =>
+    ["/hitch/vehicle_state", "/hitch/control_command", "/hitch/supervisor_status", "/hitch/plan/tractor", "/hitch/plan/trailer",
+     "/hitch/health", "/tf", "/scene", "/gps/tractor", "/gps/trailer"].every((t) => (good.received[t]?.length ?? 0) >= 3), 40000);
+  const ajv = new Ajv({ strict: false, allErrors: true });
+  const official = { "foxglove.FrameTransforms": foxgloveSchemas.FrameTransforms, "foxglove.SceneUpdate": foxgloveSchemas.SceneUpdate,
+                     "foxglove.LocationFix": foxgloveSchemas.LocationFix, "foxglove.Log": foxgloveSchemas.Log };
+  let checked = 0;
+  for (const c of good.channels) {
+    const own = ajv.compile(JSON.parse(c.schema));
+    const theirs = official[c.schemaName] ? ajv.compile(official[c.schemaName]) : null;
+    for (const m of good.received[c.topic] ?? []) {
+      assert.ok(own(m.value), `${c.topic}: ${ajv.errorsText(own.errors)} in ${JSON.stringify(m.value).slice(0, 300)}`);
+      if (theirs) assert.ok(theirs(m.value), `${c.topic} vs ${c.schemaName}: ${ajv.errorsText(theirs.errors)}`);
+      ++checked;
+    }
+  }
+  assert.ok(checked > 50, `${checked} messages checked`);
+  // The scenario's path (latched, first on /scene) is the run's path.csv.
+  const scenePath = good.received["/scene"][0].value.entities.find((e) => e.id === "path").lines[0].points;
+  for (const p of scenePath) {
+    const d = Math.min(...path.map(([, x, y]) => Math.hypot(p.x - x, p.y - y)));
+    assert.ok(d < 0.1, `scene path point ${p.x},${p.y} is ${d} m from path.csv`);
+  }
+  // Both bodies on the path (within the 1 m corridor), the transforms and fixes from the same state.
+  for (const { value: s } of good.received["/hitch/vehicle_state"]) {
+    for (const [x, y] of [[s.tractor_x_m, s.tractor_y_m], [s.trailer_x_m, s.trailer_y_m]]) {
+      const d = Math.min(...path.map(([, px, py]) => Math.hypot(x - px, y - py)));
+      assert.ok(d < 1.0, `(${x}, ${y}) is ${d} m off the path`);
+    }
+    assert.equal(s.tractor_gps.fix_quality, 4, "RTK fixed");
+  }
+  const states = good.received["/hitch/vehicle_state"].map((m) => m.value);
+  const tf = good.received["/tf"].map((m) => m.value.transforms[0].translation.x);
+  assert.ok(states.some((s) => tf.includes(s.tractor_x_m)), "a /tf transform carries a received state's position");
+  const status = good.received["/hitch/supervisor_status"].map((m) => m.value).filter((s) => s.source === "SUPERVISOR_GRAPH").at(-1);
+  assert.ok(["COOPERATIVE", "SAFE_STOP"].includes(status.mode), status.mode);
+  assert.ok(status.engaged);
+  const speeds = good.received["/hitch/control_command"].map((m) => m.value.speed_mps);
+  assert.ok(speeds.some((v) => v > 0.1), "the vehicle is commanded to drive");
+  const fix = good.received["/gps/tractor"].at(-1).value;
+  assert.ok(Math.abs(fix.latitude - 50.864) < 0.01 && Math.abs(fix.longitude - 4.679) < 0.01, JSON.stringify(fix));
+});
+
+test("the operator service refuses a call without the token and signs one with it", async () => {
+  const service = good.services[0];
+  const call = (callId, request) =>
+    good.client.sendServiceCallRequest({ serviceId: service.id, callId, encoding: "json", data: new TextEncoder().encode(JSON.stringify(request)) });
+  call(1, { command: "stop" });
+  call(2, { token: "0".repeat(32), command: "stop" });
+  await until("two refusals", () => good.failures.length >= 2, 5000);
+  for (const f of good.failures) assert.match(f.message, /refused: the call carries no valid token/);
+  assert.match(bridge.output, /operator command refused: no token/);
+  assert.match(bridge.output, /operator command refused: wrong token/);
+  // With the token it reaches DDS, signed with a key the vehicle does not hold: refused there.
+  call(3, { token, command: "ack" });
+  await until("a verdict", () => good.responses.length >= 1 || good.failures.length >= 3, 15000);
+  assert.equal(good.responses.length, 1, JSON.stringify(good.failures));
+  const r = JSON.parse(new TextDecoder().decode(good.responses[0].data));
+  assert.equal(r.accepted, false);
+  assert.notEqual(r.result, "error", r.text);
+});
+
+test("bad input is answered on its own connection and leaves the others alone", async () => {
+  const raw = new WebSocket(`ws://127.0.0.1:${port}`, ["foxglove.websocket.v1"]);
+  const statuses = [];
+  raw.on("message", (d, binary) => { if (!binary) { const m = JSON.parse(d); if (m.op === "status") statuses.push(m.message); } });
+  await new Promise((resolve) => raw.on("open", resolve));
+  raw.send("{not json");
+  raw.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 1, channelId: 999 }] }));
+  raw.send(JSON.stringify({ op: "unsubscribe", subscriptionIds: [77] }));
+  raw.send(JSON.stringify({ op: "getParameters", parameterNames: [] }));
+  raw.send(Buffer.from([0x07, 1, 2]));
+  raw.send(Buffer.from([0x02, 1, 0]));
+  await until("six errors", () => statuses.length >= 6, 5000);
+  assert.match(statuses.join("\n"), /malformed message/);
+  assert.match(statuses.join("\n"), /unknown channel id 999/);
+  assert.match(statuses.join("\n"), /unknown subscription id 77/);
+  assert.match(statuses.join("\n"), /unsupported operation "getParameters"/);
+  assert.match(statuses.join("\n"), /unknown binary opcode 0x07/);
+  assert.match(statuses.join("\n"), /shorter than its header/);
+  // An oversized frame closes that connection with 1009.
+  const closed = new Promise((resolve) => raw.on("close", (code) => resolve(code)));
+  raw.send("x".repeat(200 * 1024));
+  assert.equal(await closed, 1009);
+  // A handshake without the subprotocol is refused.
+  const plain = new WebSocket(`ws://127.0.0.1:${port}`);
+  const refused = await new Promise((resolve) => { plain.on("unexpected-response", (req, res) => resolve(res.statusCode)); plain.on("error", () => resolve("error")); });
+  assert.equal(refused, 400);
+  // The good client still receives.
+  const before = good.received["/hitch/vehicle_state"].length;
+  await until("more states", () => good.received["/hitch/vehicle_state"].length > before + 5, 5000);
+});
+
+test("HTTP: the page at /, 404 elsewhere, 405 for other methods", async () => {
+  const page = await fetch(`http://127.0.0.1:${port}/`);
+  assert.equal(page.status, 200);
+  const html = await page.text();
+  assert.match(html, /<title>hitch bench<\/title>/);
+  assert.doesNotMatch(html, /<script[^>]+src=|<link[^>]+href=|https?:\/\//, "self-contained: nothing from the network");
+  // Sent as written (fetch would normalise the dots away).
+  const status = (p) => new Promise((resolve, reject) =>
+    http.get({ host: "127.0.0.1", port, path: p }, (res) => { res.resume(); resolve(res.statusCode); }).on("error", reject));
+  for (const p of ["/etc/passwd", "/../../etc/passwd", "/index.js", "/%2e%2e/%2e%2e/etc/passwd", "/?x=" + "a".repeat(3000)]) {
+    assert.equal(await status(p), p.startsWith("/?") ? 200 : 404, p);
+  }
+  assert.equal((await fetch(`http://127.0.0.1:${port}/`, { method: "POST", body: "x" })).status, 405);
+});
+
+test("a client that never reads does not slow the others", async () => {
+  const rate = async (ms) => {
+    const n0 = good.received["/hitch/vehicle_state"].length;
+    await sleep(ms);
+    return (good.received["/hitch/vehicle_state"].length - n0) / (ms / 1000);
+  };
+  const alone = await rate(3000);
+  // Subscribes to everything, then stops reading its socket.
+  const stalled = new WebSocket(`ws://127.0.0.1:${port}`, ["foxglove.websocket.v1"]);
+  await new Promise((resolve) => stalled.on("message", (d, binary) => {
+    if (binary) return;
+    const m = JSON.parse(d);
+    if (m.op !== "advertise") return;
+    stalled.send(JSON.stringify({ op: "subscribe", subscriptions: m.channels.map((c) => ({ id: c.id, channelId: c.id })) }));
+    stalled._socket.pause();
+    resolve();
+  }));
+  const withStalled = await rate(4000);
+  assert.ok(alone > 10, `${alone} states/s alone (the estimator publishes at 20 Hz)`);
+  assert.ok(withStalled > 0.8 * alone, `${withStalled} states/s with a stalled client, ${alone} alone`);
+  stalled.terminate();
+});
+
+test("SIGTERM stops the bridge cleanly (exit 143) and closes its clients", async () => {
+  bridge.kill("SIGTERM");
+  const { code } = await bridge.exited;
+  assert.equal(code, 143, bridge.output);
+  assert.match(bridge.output, /hitch foxglove: stopped; \d+ messages sent/);
+  await good.closed;
+});
