@@ -19,7 +19,7 @@ add_library(hitch_foxglove_ws STATIC ws_server.cpp)
 target_link_libraries(hitch_foxglove_ws PUBLIC hitch_warnings websocketpp::websocketpp Threads::Threads)
 set_target_properties(hitch_foxglove_ws PROPERTIES CXX_STANDARD 17)
 # GCC's flow warnings fire inside asio's inlined scheduler, not in this file's code.
-set_source_files_properties(ws_server.cpp PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference;-Wno-maybe-uninitialized")
+set_source_files_properties(ws_server.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-null-dereference>;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 hitch_add_library(hitch_foxglove_bridge
   SOURCES foxglove_server.cpp dds_telemetry.cpp operator_service.cpp bench_page.cpp
