@@ -38,10 +38,12 @@ void Worker::acknowledge() noexcept {
 bool Worker::wait_done(double wall_limit_s) const noexcept {
   // Wall time only bounds how long a lockstep run may hang on a stuck job; it never decides a
   // result of a job that finishes.
-  const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(wall_limit_s);
-  for (int spins = 0; !done(); ++spins) {
-    if (spins > 1000) std::this_thread::sleep_for(std::chrono::microseconds(20));
-    if (std::chrono::steady_clock::now() > limit) return false;
+  // A signal left by a job that finished after an earlier wait gave up is taken and the state
+  // checked again.
+  const auto limit = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(wall_limit_s));
+  while (!done()) {
+    if (!done_signal_.try_acquire_until(limit)) return done();
   }
   return true;
 }
@@ -60,6 +62,7 @@ void Worker::loop() noexcept {
     exec_ns_ = wall_clock_ != nullptr ? wall_clock_->now_ns() - start_ns : 0;
     state_.store(kDone, std::memory_order_release);
     state_.notify_all();
+    if (wall_clock_ == nullptr) done_signal_.release();
   }
 }
 

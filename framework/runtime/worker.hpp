@@ -4,6 +4,7 @@
 // never finishes (a solver stuck in a loop) keeps only this thread busy.
 #include <atomic>
 #include <cstdint>
+#include <semaphore>
 #include <thread>
 
 #include "framework/runtime/component.hpp"
@@ -41,6 +42,9 @@ class Worker {
   ReturnCode result_ = ReturnCode::ok;
   std::int64_t exec_ns_ = 0;
   std::atomic<std::uint32_t> state_{kIdle};
+  // Lockstep only: signalled when a job is done, so wait_done() sleeps in the kernel until then
+  // instead of polling (a poll's sleep costs the run its timer slack on every job).
+  mutable std::counting_semaphore<> done_signal_{0};
   std::thread thread_;
 };
 
