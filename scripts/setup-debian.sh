@@ -16,7 +16,7 @@ packages=(
   libssl-dev libexpat1-dev openssl valgrind python3-jsonschema
   slurm-wlm munge
   systemd python3-gps shellcheck
-  libwebsocketpp-dev libasio-dev
+  libwebsocketpp-dev libasio-dev chromium
 )
 
 missing=()

@@ -21,3 +21,12 @@ set_tests_properties(foxglove.node_bridge_during_realtime_hil PROPERTIES
   TIMEOUT 180
   RUN_SERIAL TRUE
   LABELS node)
+
+# The bench page in headless Chromium during a real-time HIL (skips without /usr/bin/chromium).
+add_test(NAME foxglove.chromium_bench_page_stops_the_vehicle
+  COMMAND ${HITCH_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/test/page.test.mjs)
+set_tests_properties(foxglove.chromium_bench_page_stops_the_vehicle PROPERTIES
+  ENVIRONMENT "HITCH_BIN=$<TARGET_FILE:hitch>;HITCH_SOURCE_DIR=${CMAKE_SOURCE_DIR};HITCH_SCREENSHOT=${CMAKE_CURRENT_BINARY_DIR}/bench-page.png"
+  TIMEOUT 180
+  RUN_SERIAL TRUE
+  LABELS node)

@@ -1,0 +1,107 @@
+// The bench page in headless Chromium (Debian's chromium, driven by puppeteer-core) during a
+// real-time HIL run: it draws the path and the vehicle, a screenshot is saved, and its stop
+// button (with the token hitch foxglove printed) stops the vehicle: the page shows the mode
+// change and the HIL's trace shows the vehicle come to rest.
+//
+// HITCH_BIN, HITCH_SOURCE_DIR; HITCH_SCREENSHOT: where to save the screenshot (default: the
+// test's temporary folder). Skips when /usr/bin/chromium is missing.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn, execFileSync } from "node:child_process";
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { setTimeout as sleep } from "node:timers/promises";
+
+import puppeteer from "puppeteer-core";
+
+const chromium = "/usr/bin/chromium";
+const hitch = process.env.HITCH_BIN;
+const source = process.env.HITCH_SOURCE_DIR;
+assert.ok(hitch && source, "HITCH_BIN and HITCH_SOURCE_DIR must be set");
+
+const dir = mkdtempSync(join(tmpdir(), "hitch-page-"));
+const out = join(dir, "out");
+const screenshot = process.env.HITCH_SCREENSHOT || join(dir, "bench-page.png");
+const processes = [];
+let browser;
+after(async () => {
+  if (browser) await browser.close();
+  for (const p of processes) if (p.exitCode === null && p.signalCode === null) p.kill("SIGKILL");
+  await Promise.all(processes.map((p) => p.exited));
+  rmSync(dir, { recursive: true, force: true });
+});
+
+function start(args) {
+  const p = spawn(hitch, args, { cwd: source, stdio: ["ignore", "pipe", "pipe"] });
+  p.output = "";
+  p.stdout.on("data", (d) => (p.output += d));
+  p.stderr.on("data", (d) => (p.output += d));
+  p.exited = new Promise((resolve) => p.on("exit", (code, signal) => resolve({ code, signal })));
+  processes.push(p);
+  return p;
+}
+
+async function until(what, check, timeoutMs = 30000) {
+  const end = Date.now() + timeoutMs;
+  for (;;) {
+    const v = await check();
+    if (v) return v;
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
+    await sleep(100);
+  }
+}
+
+test("the page draws the vehicle and its stop button stops it", { skip: !existsSync(chromium) && `${chromium} is not installed` }, async () => {
+  const scenario = join(dir, "drive.yaml");
+  writeFileSync(scenario, readFileSync(join(source, "tests/system/data/short-drive.yaml"), "utf8").replace("duration_s: 12", "duration_s: 60"));
+  const key = join(dir, "operator.key");
+  execFileSync(hitch, ["command", "keygen", "--key", key], { stdio: "ignore" });
+  const hil = start(["hil", "run", "--realtime", "--vehicle", "external", "--scenario", scenario, "--out", out, "--no-plots"]);
+  await until("the HIL's endpoints", () => ["can.sock", "gps-tractor", "gps-trailer"].every((f) => existsSync(join(out, f))));
+  start(["run", "--deployment", "deployments/hil-realtime.yaml", "--io-base", out, "--key", key]);
+  const bridge = start(["foxglove", "--port", "0", "--scenario", scenario, "--allow-commands", "--key", key]);
+  const banner = await until("the bridge's banner", () => /ws:\/\/127\.0\.0\.1:(\d+)[\s\S]*token ([0-9a-f]{32})/.exec(bridge.output));
+  const [, port, token] = banner;
+
+  browser = await puppeteer.launch({ executablePath: chromium, headless: true, args: ["--no-sandbox", "--disable-gpu"] });
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1300, height: 900 });
+  const requests = [];
+  page.on("request", (r) => requests.push(r.url()));
+  await page.goto(`http://127.0.0.1:${port}/`);
+  await page.waitForFunction(() => window.hitchBench.path.length > 10 && window.hitchBench.drawn > 5 &&
+                                   window.hitchBench.mode === "COOPERATIVE" && window.hitchBench.error.length > 5, { timeout: 40000 });
+  // Let the plots fill a little, then the screenshot.
+  await sleep(3000);
+  await page.screenshot({ path: screenshot });
+  assert.ok(readFileSync(screenshot).length > 10000, "a screenshot with content");
+  assert.deepEqual(requests.filter((u) => !u.startsWith(`http://127.0.0.1:${port}/`) && !u.startsWith("ws:")), [], "no request leaves the bridge");
+  const drawn = await page.evaluate(() => ({ tractor: window.hitchBench.tractor, mode: document.getElementById("mode").textContent,
+                                             gps: document.getElementById("gps-tractor").textContent }));
+  assert.equal(drawn.mode, "COOPERATIVE");
+  assert.match(drawn.gps, /^RTK fixed, \d+ sat/);
+  assert.ok(Number.isFinite(drawn.tractor.x));
+
+  // The operator's stop, with the token.
+  await page.type("#token", token);
+  await page.click('button[data-c="stop"]');
+  await page.waitForFunction(() => ["SAFE_STOP", "STOPPED"].includes(document.getElementById("mode").textContent), { timeout: 10000 });
+  await page.waitForFunction(() => /stop: accepted/.test(document.getElementById("op-result").textContent), { timeout: 10000 });
+  assert.match(bridge.output, /operator command stop accepted/);
+  await sleep(4000);
+  const finalMode = await page.evaluate(() => document.getElementById("mode").textContent);
+  assert.equal(finalMode, "STOPPED");
+
+  // The HIL's trace (kept when it is stopped by a signal): the vehicle drove, then came to rest.
+  hil.kill("SIGTERM");
+  await hil.exited;
+  const rows = readFileSync(join(out, "trace.csv"), "utf8").trim().split("\n");
+  const header = rows[0].split(",");
+  const xi = header.indexOf("true_x_t_m"), yi = header.indexOf("true_y_t_m"), ti = header.indexOf("t_s");
+  const pts = rows.slice(1).map((l) => l.split(",")).map((c) => [Number(c[ti]), Number(c[xi]), Number(c[yi])]);
+  const speed = (a, b) => Math.hypot(b[1] - a[1], b[2] - a[2]) / (b[0] - a[0]);
+  const speeds = pts.slice(1).map((p, i) => speed(pts[i], p));
+  assert.ok(Math.max(...speeds) > 0.5, `the vehicle drove (max ${Math.max(...speeds)} m/s)`);
+  assert.ok(speeds.slice(-5).every((v) => v < 0.02), `at rest at the end: ${speeds.slice(-5)}`);
+});
