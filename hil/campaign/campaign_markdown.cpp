@@ -1,6 +1,7 @@
 // campaign.md from campaign.json (campaign_report.hpp): the same figures, as tables.
 #include <fmt/core.h>
 
+#include <filesystem>
 #include <string>
 
 #include "hil/campaign/campaign_availability.hpp"
@@ -68,7 +69,8 @@ void fault_kind_table(const json& kinds, std::string& md) {
 }
 
 void grid_table(const json& grid, std::string& md) {
-  md += fmt::format("## Grid: {} (each combination {} time(s))\n\n", grid["fault"].dump(), grid["repeat"].get<int>());
+  const std::string fault = grid["fault"].empty() ? std::string("no fault") : grid["fault"].dump();
+  md += fmt::format("## Grid: {} (each combination {} time(s))\n\n", fault, grid["repeat"].get<int>());
   std::string header = "|", rule = "|";
   for (const auto& axis : grid["axes"]) {
     header += fmt::format(" {} |", axis.get<std::string>());
@@ -86,6 +88,37 @@ void grid_table(const json& grid, std::string& md) {
                             mean_cell, centimetres(c["tracking_max_m"]), text(c["most_severe_mode"]),
                             c["detected"].get<int>(), c["faults"].get<int>(), seconds(c["detection_latency_s"]["p50"]),
                             seconds(c["detection_latency_s"]["max"]));
+  }
+  md += "\n";
+}
+
+// A grid without a fault compares scenarios and controllers: mean and max error per body on the
+// straights and the curves, per combination (a base scenario shown by its file's stem).
+void segment_tracking_table(const json& grid, std::string& md) {
+  if (!grid["fault"].empty()) return;
+  md += "## Tracking per combination: mean / max Euclidean error [cm]\n\n|";
+  std::string rule = "|";
+  for (const auto& axis : grid["axes"]) {
+    md += fmt::format(" {} |", axis.get<std::string>());
+    rule += " --- |";
+  }
+  md += " tractor straights | tractor curves | trailer straights | trailer curves |\n" + rule + " ---: | ---: | ---: | ---: |\n";
+  for (const auto& c : grid["combinations"]) {
+    std::string row = "|";
+    for (const auto& axis : grid["axes"]) {
+      const std::string key = axis.get<std::string>();
+      std::string value = text(c["values"][key]);
+      if (key == "base") value = std::filesystem::path(value).stem().string();
+      row += fmt::format(" {} |", value);
+    }
+    if (!c.contains("tracking")) continue;
+    for (const char* body : {"tractor", "trailer"}) {
+      for (const char* part : {"straight", "curve"}) {
+        const json& t = c["tracking"][body][part];
+        row += fmt::format(" {} / {} |", centimetres(t["mean_m"]), centimetres(t["max_m"]));
+      }
+    }
+    md += row + "\n";
   }
   md += "\n";
 }
@@ -144,7 +177,10 @@ std::string campaign_markdown(const json& campaign) {
   }
   fault_kind_table(a["fault_kinds"], md);
   if (a.contains("availability")) availability_markdown(a["availability"], md);
-  if (campaign.contains("grid")) grid_table(campaign["grid"], md);
+  if (campaign.contains("grid")) {
+    grid_table(campaign["grid"], md);
+    segment_tracking_table(campaign["grid"], md);
+  }
   run_lists(campaign["runs"], md);
   return md;
 }

@@ -140,6 +140,32 @@ json fault_kinds_json(const json& records) {
   return out;
 }
 
+// Per body, straights and curves: the mean of the runs' mean errors and the largest maximum.
+json segment_tracking_json(int c, const json& records) {
+  json out = json::object();
+  for (const char* body : {"tractor", "trailer"}) {
+    for (const char* part : {"straight", "curve"}) {
+      double sum_m = 0.0;
+      int samples = 0;
+      std::optional<double> max_m;
+      for (const auto& record : records) {
+        const json* combination = json_at(record, {"combination"});
+        if (combination == nullptr || !combination->is_number_integer() || combination->get<int>() != c) continue;
+        const json* summary = summary_of(record);
+        if (summary == nullptr) continue;
+        if (const auto mean = number_at(*summary, {"tracking", body, part, "mean_m"})) {
+          sum_m += *mean;
+          ++samples;
+        }
+        if (const auto m = number_at(*summary, {"tracking", body, part, "max_m"})) max_m = std::max(max_m.value_or(*m), *m);
+      }
+      out[body][part] = {{"mean_m", samples > 0 ? json(sum_m / samples) : json(nullptr)},
+                         {"max_m", max_m ? json(*max_m) : json(nullptr)}};
+    }
+  }
+  return out;
+}
+
 json combination_json(const json& values, int c, const json& records) {
   int runs = 0, completed = 0, unsafe = 0, detected = 0, faults = 0;
   double sum_mean_m[2] = {0.0, 0.0};
@@ -192,6 +218,7 @@ json combination_json(const json& values, int c, const json& records) {
           {"unsafe", unsafe},
           {"tracking_mean_m", mean},
           {"tracking_max_m", max_error_m ? json(*max_error_m) : json(nullptr)},
+          {"tracking", segment_tracking_json(c, records)},
           {"most_severe_mode", severe_mode},
           {"faults", faults},
           {"detected", detected},

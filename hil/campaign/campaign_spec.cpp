@@ -51,12 +51,21 @@ class SpecReader {
     spec.name = root_["name"].as<std::string>();
     spec.seed = static_cast<std::uint64_t>(root_["seed"].as<long long>());
     spec.keep_logs = root_["keep_logs"].as<std::string>();
-    const std::filesystem::path base = root_["base"].as<std::string>();
-    spec.base_file = (base.is_absolute() ? base : std::filesystem::path(base_folder_) / base).lexically_normal().string();
-    if (!std::filesystem::is_regular_file(spec.base_file)) {
-      fail(root_["base"], "base", "scenario file " + spec.base_file + " not found");
-    }
     const YAML::Node grid = root_["grid"];
+    // A grid over base scenarios names its first one as the campaign's base.
+    const YAML::Node base_axis = grid.IsDefined() ? grid["axes"]["base"] : YAML::Node();
+    const YAML::Node base_node = root_["base"].IsDefined() || !base_axis.IsDefined() || base_axis.size() == 0
+                                     ? root_["base"]
+                                     : base_axis[0];
+    if (!base_node.IsDefined()) {
+      fail(root_, "base", "needs the base scenario (or a grid axis base)");
+    } else {
+      const std::filesystem::path base = base_node.as<std::string>();
+      spec.base_file = (base.is_absolute() ? base : std::filesystem::path(base_folder_) / base).lexically_normal().string();
+      if (!std::filesystem::is_regular_file(spec.base_file)) {
+        fail(base_node, "base", "scenario file " + spec.base_file + " not found");
+      }
+    }
     if (grid.IsDefined()) {
       read_grid(spec, grid);
     } else {
@@ -145,7 +154,10 @@ class SpecReader {
     if (root_["runs"].IsDefined()) fail(root_["runs"], "runs", "a grid has one run per combination; remove runs");
     if (root_["faults"].IsDefined()) fail(root_["faults"], "faults", "give either faults (random draws) or grid");
     spec.repeat = root_["repeat"].IsDefined() ? root_["repeat"].as<int>() : 1;
-    for (const auto& field : grid["fault"]) {
+    spec.common_seeds = grid["common_seeds"].IsDefined() && grid["common_seeds"].as<bool>();
+    bool fault_axis = false;
+    const YAML::Node fixed = grid["fault"].IsDefined() ? grid["fault"] : YAML::Node(YAML::NodeType::Map);
+    for (const auto& field : fixed) {
       const std::string name = field.first.Scalar();
       if (name == "kind") {
         spec.grid_fixed.insert(spec.grid_fixed.begin(), {name, field.second.Scalar()});
@@ -158,19 +170,43 @@ class SpecReader {
     for (const auto& axis : axes) {
       const std::string name = axis.first.Scalar();
       const std::string key = "grid.axes." + name;
-      if (fault_keys().count(name) == 0) {
-        fail(axis.first, key, "is not a fault key (at_s, duration_s, extra_ms, ...)");
+      if (name == "base" || name.rfind("scenario.", 0) == 0) {
+        GridAxis out;
+        out.key = name;
+        for (const auto& value : axis.second) {
+          out.values.push_back(name == "base" ? resolve_base(value, key) : value.Scalar());
+        }
+        spec.axes.push_back(std::move(out));
         continue;
       }
-      if (grid["fault"][name].IsDefined()) fail(axis.first, key, "is also fixed in grid.fault; give it once");
+      fault_axis = true;
+      if (fault_keys().count(name) == 0) {
+        fail(axis.first, key, "is not a fault key (at_s, duration_s, extra_ms, ...), scenario.KEY or base");
+        continue;
+      }
+      if (grid["fault"].IsDefined() && grid["fault"][name].IsDefined()) {
+        fail(axis.first, key, "is also fixed in grid.fault; give it once");
+      }
       GridAxis out;
       out.key = name;
       for (const auto& value : axis.second) out.values.push_back(value.Scalar());
       spec.axes.push_back(std::move(out));
     }
+    if (!grid["fault"].IsDefined()) {
+      if (fault_axis) fail(grid, "grid.fault", "fault axes need the fault they vary");
+      return;
+    }
     if (!grid["fault"]["at_s"].IsDefined() && !axes["at_s"].IsDefined()) {
       fail(grid["fault"], "grid.fault.at_s", "every fault needs at_s (fixed or as an axis)");
     }
+  }
+
+  std::string resolve_base(const YAML::Node& value, const std::string& key) {
+    const std::filesystem::path file = value.Scalar();
+    const std::string resolved =
+        (file.is_absolute() ? file : std::filesystem::path(base_folder_) / file).lexically_normal().string();
+    if (!std::filesystem::is_regular_file(resolved)) fail(value, key, "scenario file " + resolved + " not found");
+    return resolved;
   }
 
   YAML::Node root_;

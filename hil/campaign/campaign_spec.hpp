@@ -49,8 +49,12 @@ struct CampaignSpec {
   std::vector<FaultDraw> kinds;
   // Grid: one run per combination of axis values (first axis slowest), times repeat.
   std::vector<std::pair<std::string, std::string>> grid_fixed;  // kind first
+  // Axes name fault keys, scenario keys (`scenario.plant.model`: set in the run's scenario) or
+  // `base` (the run's base scenario, resolved against the spec's folder). Without grid.fault
+  // (only scenario axes) the runs have no fault of the grid's.
   std::vector<GridAxis> axes;
   int repeat = 1;
+  bool common_seeds = false;  // the seed depends on the repeat only: every combination sees the same noise
 
   int run_count() const noexcept;
 };

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <map>
 
 #include "hil/campaign/run_seed.hpp"
 
@@ -61,12 +62,39 @@ void draw_random(const YAML::Node& base, const CampaignSpec& spec, DrawOutcome& 
   }
 }
 
+// Sets a dotted scenario key (plant.model) in doc, creating the maps on the way.
+void set_scenario_key(YAML::Node doc, const std::string& dotted, const std::string& value) {
+  std::size_t from = 0;
+  for (std::size_t dot = dotted.find('.'); dot != std::string::npos; dot = dotted.find('.', from)) {
+    const std::string part = dotted.substr(from, dot - from);
+    if (!doc[part].IsMap()) doc[part] = YAML::Node(YAML::NodeType::Map);
+    doc.reset(doc[part]);
+    from = dot + 1;
+  }
+  doc[dotted.substr(from)] = value;
+}
+
 void draw_grid(const YAML::Node& base, const CampaignSpec& spec, DrawOutcome& outcome) {
   const int total = spec.run_count();
+  bool has_fault = !spec.grid_fixed.empty();
+  for (const auto& axis : spec.axes) has_fault = has_fault || (axis.key != "base" && axis.key.rfind("scenario.", 0) != 0);
+  std::map<std::string, YAML::Node> bases;
+  for (const auto& axis : spec.axes) {
+    if (axis.key != "base") continue;
+    for (const auto& file : axis.values) {
+      try {
+        bases[file] = YAML::LoadFile(file);
+      } catch (const YAML::Exception& e) {
+        outcome.error = file + ": " + e.what();
+        return;
+      }
+    }
+  }
   for (int k = 0; k < total; ++k) {
     DrawnRun run;
     run.index = k;
-    run.seed = run_seed(spec.seed, static_cast<std::uint64_t>(k));
+    const int repeat_index = spec.repeat > 0 ? k % spec.repeat : 0;
+    run.seed = run_seed(spec.seed, static_cast<std::uint64_t>(spec.common_seeds ? repeat_index : k));
     run.combination = k / spec.repeat;
     // Row-major over the axes: the first axis varies slowest.
     int rest = run.combination;
@@ -77,11 +105,22 @@ void draw_grid(const YAML::Node& base, const CampaignSpec& spec, DrawOutcome& ou
       run.grid_point[a] = {spec.axes[a].key, values[static_cast<std::size_t>(rest % n)]};
       rest /= n;
     }
-    YAML::Node doc = run_document(base, spec, run);
+    const YAML::Node* run_base = &base;
+    for (const auto& [key, value] : run.grid_point) {
+      if (key == "base") run_base = &bases[value];
+    }
+    YAML::Node doc = run_document(*run_base, spec, run);
     YAML::Node fault = fault_node();
     for (const auto& [key, value] : spec.grid_fixed) fault[key] = value;
-    for (const auto& [key, value] : run.grid_point) fault[key] = value;
-    doc["faults"].push_back(fault);
+    for (const auto& [key, value] : run.grid_point) {
+      if (key == "base") continue;
+      if (key.rfind("scenario.", 0) == 0) {
+        set_scenario_key(doc, key.substr(9), value);
+      } else {
+        fault[key] = value;
+      }
+    }
+    if (has_fault) doc["faults"].push_back(fault);
     run.scenario_yaml = emit(doc, spec, run);
     outcome.runs.push_back(std::move(run));
   }

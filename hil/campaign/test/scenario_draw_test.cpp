@@ -157,6 +157,49 @@ grid:
   EXPECT_EQ(drawn.runs[9].grid_point[0].second, "50");
 }
 
+TEST_F(ScenarioDrawTest, AScenarioGridSetsScenarioKeysAndBasesWithoutAFault) {
+  std::ofstream(dir_ / "other.yaml") << "name: other\nspeed_mps: 2\npath:\n  segments:\n    - line: {length_m: 30}\n";
+  const CampaignSpec spec = load(R"(name: suite
+grid:
+  common_seeds: true
+  axes:
+    base: [base.yaml, other.yaml]
+    scenario.plant.model: [kinematic, dynamic]
+    scenario.controller: [cooperative, decentralized]
+)");
+  EXPECT_EQ(spec.base_file, (dir_ / "base.yaml").lexically_normal().string());  // the first of the axis
+  const DrawOutcome drawn = draw_runs(spec);
+  ASSERT_TRUE(drawn.error.empty()) << drawn.error;
+  ASSERT_EQ(drawn.runs.size(), 8u);
+  for (const auto& run : drawn.runs) {
+    const YAML::Node doc = YAML::Load(run.scenario_yaml);
+    EXPECT_EQ(doc["faults"].size(), 0u) << run.scenario_yaml;
+    EXPECT_EQ(doc["plant"]["model"].as<std::string>(), run.grid_point[1].second);
+    EXPECT_EQ(doc["controller"].as<std::string>(), run.grid_point[2].second);
+    const bool other = run.grid_point[0].second.ends_with("other.yaml");
+    EXPECT_EQ(doc["path"]["segments"][0]["line"]["length_m"].as<double>(), other ? 30.0 : 20.0);
+    EXPECT_EQ(doc["speed_mps"].IsDefined(), other);
+    // Common seeds: every combination runs the seed of its repeat, here the first.
+    EXPECT_EQ(run.seed, drawn.runs[0].seed);
+  }
+}
+
+TEST_F(ScenarioDrawTest, FaultAxesNeedTheGridsFault) {
+  const SpecLoad loaded =
+      load_campaign_text("name: x\nbase: base.yaml\ngrid:\n  axes:\n    extra_ms: [0, 50]\n", "campaign.yaml", dir_.string());
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.errors.front().to_string().rfind("campaign.yaml:4: grid.fault: fault axes need the fault they vary", 0), 0u)
+      << loaded.errors.front().to_string();
+}
+
+TEST_F(ScenarioDrawTest, AMissingBaseOfTheAxisIsNamedWithItsLine) {
+  const SpecLoad loaded = load_campaign_text("name: x\ngrid:\n  axes:\n    base: [base.yaml, absent.yaml]\n",
+                                             "campaign.yaml", dir_.string());
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.errors.front().to_string().find("campaign.yaml:4: grid.axes.base: scenario file"), std::string::npos)
+      << loaded.errors.front().to_string();
+}
+
 TEST_F(ScenarioDrawTest, BaseFaultsStayAndTheDrawnOnesFollow) {
   std::ofstream(dir_ / "base.yaml", std::ios::app) << "faults:\n  - {kind: can_bus_off, at_s: 2, duration_s: 1}\n";
   const DrawOutcome drawn = draw_runs(load(kRandom));
