@@ -65,20 +65,25 @@ std::string PxiFaults::configure(const std::vector<FaultSpec>& faults, const can
   entries_.clear();
   started_ = 0;
   for (const FaultSpec& f : faults) {
-    if (!handles(f.kind)) continue;
-    Entry e{f};
-    if (f.kind == FaultKind::kCanLoss || f.kind == FaultKind::kCanCorrupt) {
-      if (f.message == "all") {
-        e.can_id = can::kEveryId;
-      } else if (const auto* m = database.find(f.message)) {
-        e.can_id = m->id;
-      } else {
-        return "fault at line " + std::to_string(f.line) + ": the DBC has no message " + f.message;
-      }
-      if (!(f.rate >= 0.0 && f.rate <= 1.0)) return "fault at line " + std::to_string(f.line) + ": rate outside [0, 1]";
-    }
-    entries_.push_back(e);
+    if (std::string error = add(f, database); !error.empty()) return error;
   }
+  return {};
+}
+
+std::string PxiFaults::add(const FaultSpec& f, const can_bus::CanDatabase& database) {
+  if (!handles(f.kind)) return {};
+  Entry e{f};
+  if (f.kind == FaultKind::kCanLoss || f.kind == FaultKind::kCanCorrupt) {
+    if (f.message == "all") {
+      e.can_id = can::kEveryId;
+    } else if (const auto* m = database.find(f.message)) {
+      e.can_id = m->id;
+    } else {
+      return "fault at line " + std::to_string(f.line) + ": the DBC has no message " + f.message;
+    }
+    if (!(f.rate >= 0.0 && f.rate <= 1.0)) return "fault at line " + std::to_string(f.line) + ": rate outside [0, 1]";
+  }
+  entries_.push_back(e);
   return {};
 }
 

@@ -25,6 +25,9 @@ class PxiFaults {
   // Empty on success, else the first fault this cannot map (a CAN message not in the DBC).
   std::string configure(const std::vector<FaultSpec>& faults, const can_bus::CanDatabase& database);
 
+  // A fault injected while the run goes on (hitch hil inject); empty on success, as configure.
+  std::string add(const FaultSpec& fault, const can_bus::CanDatabase& database);
+
   static bool handles(FaultKind kind) noexcept;
 
   // Call at the start of each tick, before PxiHil::sense().

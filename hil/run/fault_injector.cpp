@@ -24,6 +24,13 @@ FaultInjector::FaultInjector(const std::vector<FaultSpec>& faults)
   events_.reserve(2 * faults.size());
 }
 
+void FaultInjector::add(const FaultSpec& fault) {
+  faults_.push_back(fault);
+  active_.push_back(0);
+  started_at_s_.push_back(kNotYet);
+  held_value_.push_back(kNotYet);
+}
+
 void FaultInjector::begin_tick(double t_s) {
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const bool now = faults_[i].active_at(t_s);

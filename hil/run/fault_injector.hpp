@@ -44,6 +44,9 @@ class FaultInjector {
  public:
   explicit FaultInjector(const std::vector<FaultSpec>& faults);
 
+  // A fault injected while the run goes on (hitch hil inject); it takes the next index.
+  void add(const FaultSpec& fault);
+
   void begin_tick(double t_s);
   void hold_at_onset(const PlantState& truth) noexcept;
 

@@ -63,6 +63,11 @@ class FaultJudge {
   void observe_tick(double t_s, const FaultInjector& injector, const PlantState& truth,
                     const ActuatorCommand& sent, const std::array<bool, kGraphComponents>& missed_deadline);
   void notice(const VehicleNotice& notice) { notices_.push_back(notice); }
+  // A fault injected while the run goes on, at the injector's next index.
+  void add(const FaultSpec& fault) {
+    faults_.push_back(fault);
+    watch_.emplace_back();
+  }
   // What the sensor of sensor_stuck fault `fault_index` keeps reporting, each tick before
   // observe_tick (NaN while not stuck). The spec's budget starts when the true signal moves 2 deg
   // (0.1 m/s) away from this stuck value; without it (no sensor device), from the truth at onset.

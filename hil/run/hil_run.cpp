@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "components/can_bus/dbc_parser.hpp"
@@ -17,6 +18,7 @@
 #include "hil/run/fault_injector.hpp"
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/run_events.hpp"
+#include "hil/run/live_faults.hpp"
 #include "hil/run/run_logs.hpp"
 #include "hil/run/run_mcap.hpp"
 #include "hil/run/run_recorder.hpp"
@@ -38,6 +40,7 @@ constexpr double kDefaultEstimatorDeadlineMs = 25.0;
 constexpr double kMovingMps = 0.05;  // spec: "moved faster than 0.05 m/s"
 constexpr double kAfterStop_s = 5.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr long kInboxTicks = 10;  // a real-time run looks for injected faults every 100 ms
 
 struct StartPose {
   double x_t_m = 0.0;
@@ -245,6 +248,9 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   std::array<bool, kGraphComponents> missed{};
   const supervisor::SupervisorOutput idle_output{};
   if (options.on_ready) options.on_ready(options.out_dir);
+  // A real-time run takes faults while it goes on (hitch hil inject).
+  std::optional<LiveFaultInbox> inbox;
+  if (options.realtime) inbox.emplace(options.out_dir);
   const auto clock_start = std::chrono::steady_clock::now();
   bool interrupted = false;
   for (long tick = 0; tick <= limit_ticks; ++tick) {
@@ -255,6 +261,16 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     const double t_s = static_cast<double>(tick) * kTick_s;
     const std::int64_t now_ns = tick * kTick_ns;
     if (options.realtime) std::this_thread::sleep_until(clock_start + std::chrono::nanoseconds(now_ns));
+    if (inbox && tick % kInboxTicks == 0) {
+      inbox->take(t_s, [&](const FaultSpec& f) {
+        std::string refused = io_faults.add(f, database);
+        if (refused.empty()) {
+          faults.add(f);
+          judge.add(f);
+        }
+        return refused;
+      });
+    }
     faults.begin_tick(t_s);
     faults.hold_at_onset(plant.paper_view());
     io_faults.apply(t_s, now_ns, *hil, plant);
@@ -288,9 +304,9 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
       sent.delta_t_rad = acting.tractor_steer_ref_rad;
       sent.delta_i_rad = acting.trailer_steer_ref_rad;
     }
-    for (std::size_t i = 0; i < scenario.faults.size(); ++i) {
-      if (scenario.faults[i].kind == FaultKind::kSensorStuck && faults.active(i)) {
-        judge.stuck_reading(i, pxi::PxiFaults::stuck_reading(*hil, scenario.faults[i].sensor));
+    for (std::size_t i = 0; i < faults.faults().size(); ++i) {
+      if (faults.faults()[i].kind == FaultKind::kSensorStuck && faults.active(i)) {
+        judge.stuck_reading(i, pxi::PxiFaults::stuck_reading(*hil, faults.faults()[i].sensor));
       }
     }
     judge.observe_tick(t_s, faults, truth, sent, missed);

@@ -58,3 +58,10 @@ add_test(NAME hil_run.scenario_suite_campaign
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/suite_campaign_check.py $<TARGET_FILE:hitch>
           ${CMAKE_SOURCE_DIR}/hil/campaigns/suite.yaml)
 set_tests_properties(hil_run.scenario_suite_campaign PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# A fault injected into a running real-time HIL (hitch hil inject), refused when invalid,
+# judged in summary.json like a scheduled one.
+add_test(NAME hil_run.live_inject_into_a_realtime_run
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/live_inject_test.py $<TARGET_FILE:hitch>
+          ${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml ${CMAKE_CURRENT_BINARY_DIR}/live_inject)
+set_tests_properties(hil_run.live_inject_into_a_realtime_run PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS")

@@ -15,9 +15,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hil/report/plots.hpp"
 #include "hil/run/hil_run.hpp"
+#include "hil/run/live_faults.hpp"
 #include "hil/scenario/scenario.hpp"
 #include "tools/hitch/command_registry.hpp"
 #include "tools/hitch/stop_signals.hpp"
@@ -78,6 +80,13 @@ int run(const HilRunArguments& args) {
   return hitch::cli::exit_code_after_signals(0);
 }
 
+struct HilInjectArguments {
+  std::string out;
+  std::string kind;
+  std::vector<std::string> fields;
+  double timeout_s = 3.0;
+};
+
 const bool registered = hitch::cli::register_command(
     "hil", "Hardware-in-the-loop runs against the simulated tractor-trailer", [](CLI::App& hil) {
       hil.require_subcommand(1);
@@ -98,6 +107,21 @@ const bool registered = hitch::cli::register_command(
                           "(only for an unsafe run) or none; summary.json and events.jsonl always stay")
           ->check(CLI::IsMember({"all", "failed", "none"}));
       run_cmd->callback([args] { hitch::cli::set_exit_code(run(*args)); });
+      // A fault into a running real-time HIL (hil/run/live_faults.hpp).
+      CLI::App* inject_cmd = hil.add_subcommand("inject", "Inject a fault into a running hitch hil run --realtime");
+      auto inject = std::make_shared<HilInjectArguments>();
+      inject_cmd->add_option("--out", inject->out, "The running HIL's output folder")->required();
+      inject_cmd->add_option("--timeout-s", inject->timeout_s, "How long to wait for the HIL to take it")
+          ->check(CLI::Range(0.1, 60.0))
+          ->capture_default_str();
+      inject_cmd->add_option("kind", inject->kind, "A scenario fault kind (gps_dropout, can_loss, ...)")->required();
+      inject_cmd->add_option("fields", inject->fields, "The fault's fields as key=value (duration_s=3 antenna=tractor)");
+      inject_cmd->callback([inject] {
+        const auto outcome = hitch::hil::inject_live_fault(inject->out, inject->kind, inject->fields, inject->timeout_s);
+        fmt::print(outcome.exit_code == 0 ? stdout : stderr, "hitch hil inject: {}{}", outcome.message,
+                   outcome.message.empty() || outcome.message.back() != '\n' ? "\n" : "");
+        hitch::cli::set_exit_code(outcome.exit_code);
+      });
     });
 
 }  // namespace
