@@ -65,3 +65,11 @@ add_test(NAME hil_run.live_inject_into_a_realtime_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/live_inject_test.py $<TARGET_FILE:hitch>
           ${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml ${CMAKE_CURRENT_BINARY_DIR}/live_inject)
 set_tests_properties(hil_run.live_inject_into_a_realtime_run PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS")
+
+# The dynamic plant reduces to the kinematic one with slips: the paper path at 0.5 m/s through
+# `hitch hil run` on both plants (firm, high-friction ground for the dynamic one), the true
+# antenna positions within 1 cm at every sample. About 10 s.
+add_test(NAME hil_run.dynamic_plant_reduces_to_the_kinematic
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plant_reduction_check.py $<TARGET_FILE:hitch>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/reduction-kinematic.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/reduction-dynamic-firm.yaml 0.01)

@@ -1,0 +1,19 @@
+# The kinematic half of the reduction check (plant_reduction_check.py): suite/paper-0.5.yaml on the kinematic plant.
+name: reduction-kinematic
+seed: 1
+speed_mps: 0.5
+settle_s: 5
+path:
+  preset: paper
+controller: cooperative
+reference: preview
+plant:
+  model: kinematic
+  mu: 0.9
+  kappa: 0.85
+  eta: 0.9
+  gps_sigma_m: 0.02
+  slip_patches:
+    - {from_m: 40, to_m: 60, mu: 0.8, kappa: 0.75, eta: 0.8}
+supervisor:
+  corridor_m: 1.0
