@@ -12,7 +12,7 @@ namespace {
 // sensor frame and one tick beyond the contract's figure (a 1 s NaN burst is seen for up to
 // 1 s + 20 ms); the bus-off limit is the actuators' own: their ECUs hold and brake 200 ms after
 // their last command, so riding through longer would be driving on held actuators.
-constexpr std::array<RideThroughLimit, 7> kLimits{{
+constexpr std::array<RideThroughLimit, 10> kLimits{{
     {Fault::kActuatorMismatch, nullptr, 0.0, "actuator_stuck must always end in a safe stop"},
     {Fault::kSensorStuck, "tractor_steering", 0.0, "a stuck steering sensor may stop, it is not ridden through"},
     {Fault::kSensorStuck, "trailer_steering", 0.0, "a stuck steering sensor may stop, it is not ridden through"},
@@ -20,13 +20,17 @@ constexpr std::array<RideThroughLimit, 7> kLimits{{
     {Fault::kCanBusOff, nullptr, 0.2, "can_bus_off rides through up to 0.15 s; the actuators hold and brake after 0.2 s"},
     {Fault::kCanSendRefused, nullptr, 0.2, "commands refused: the actuators hold and brake after 0.2 s"},
     {Fault::kSolverOverrun, "estimator", 3.5, "an estimator overrun rides through up to 3 s (and its window drains 0.4 s)"},
+    {Fault::kWatchdog, "controller", 1.5,
+     "a crashed controller rides through while it is restarted; meanwhile the last references drive"},
+    {Fault::kWatchdog, "estimator", 0.0, "a crashed estimator may stop, it is not ridden through"},
+    {Fault::kWatchdog, "lowlevel", 0.0, "a crashed low-level loop may stop, it is not ridden through"},
 }};
 
 // Subjects the monitors name besides configured components and CAN messages.
-constexpr std::array<const char*, 14> kKnownSubjects{
+constexpr std::array<const char*, 16> kKnownSubjects{
     "tractor", "trailer", "centralized", "estimator", "hitch_angle", "speed", "tractor_steering",
     "trailer_steering", "speed_valve", "can", "heartbeat", "tractor_steering_cmd", "trailer_steering_cmd",
-    "speed_setpoint"};
+    "speed_setpoint", "controller", "lowlevel"};
 
 bool known_subject(const SupervisorConfig& c, const std::string& subject) {
   for (const char* s : kKnownSubjects) {

@@ -55,6 +55,7 @@ struct Supervisor::State {
   SafeStopController safe_stop;
   EstimatedSpeed estimated_speed;
   SupervisorEventRing events;
+  std::array<RestartBudget, kMaxRestartSlots> restarts{};
 
   bool started = false;
   double start_s = 0.0;
@@ -263,6 +264,24 @@ Supervisor::Supervisor(std::unique_ptr<State> state) noexcept : state_(std::move
 Supervisor::~Supervisor() = default;
 
 SupervisorOutput Supervisor::step(const SupervisorInputs& inputs, double t_s) noexcept { return state_->step(inputs, t_s); }
+bool Supervisor::request_restart(int slot, const char* component, const char* cause, double t_s) noexcept {
+  State& s = *state_;
+  const bool granted = slot >= 0 && slot < kMaxRestartSlots &&
+                       s.restarts[static_cast<std::size_t>(slot)].grant(s.config.restart, t_s);
+  SupervisorEvent e;
+  e.kind = granted ? SupervisorEventKind::kComponentRestart : SupervisorEventKind::kRequestRefused;
+  e.t_s = t_s;
+  e.from = e.to = s.arbiter.mode();
+  e.reason = granted ? cause : "restart_limit";
+  e.monitor = "health_monitor";
+  e.injected_kind = "component_crash";
+  e.subject = component;
+  e.value = slot >= 0 && slot < kMaxRestartSlots ? s.restarts[static_cast<std::size_t>(slot)].granted() : 0;
+  e.threshold = s.config.restart.max_restarts;
+  s.events.push(e);
+  return granted;
+}
+
 bool Supervisor::pop_event(SupervisorEvent& event) noexcept { return state_->events.pop(event); }
 std::size_t Supervisor::pending_events() const noexcept { return state_->events.size(); }
 Mode Supervisor::mode() const noexcept { return state_->arbiter.mode(); }

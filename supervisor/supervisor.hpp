@@ -94,6 +94,12 @@ class Supervisor {
   // counted in bad_time_count()). Never allocates, locks, throws or logs.
   SupervisorOutput step(const SupervisorInputs& inputs, double t_s) noexcept;
 
+  // A component of the caller's (slot: 0 .. kMaxRestartSlots - 1, its name a literal or
+  // configuration string) was found crashed: whether to restart it within SupervisorConfig::restart. The
+  // restart is an event (component_restart, with the cause), a refusal too (request_refused,
+  // "restart_limit"); a refused component stays down. Never allocates.
+  bool request_restart(int slot, const char* component, const char* cause, double t_s) noexcept;
+
   // Events since the last drain, oldest first.
   bool pop_event(SupervisorEvent& event) noexcept;
   std::size_t pending_events() const noexcept;

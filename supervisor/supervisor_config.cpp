@@ -93,7 +93,15 @@ std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() 
       stuck.subjects.push_back({observable, r});
     }
   }
-  set(Fault::kWatchdog, FaultAction::kSafeStop, false);
+  {
+    // A crashed controller is restarted (SupervisorConfig::restart) and its absence covered by the
+    // fallback set; the references in force meanwhile are the last ones. Its watchdog stops
+    // the vehicle only when no controller answers for 1 s (a restart refused, or failed).
+    FaultPolicy& watchdog = set(Fault::kWatchdog, FaultAction::kSafeStop, false);
+    FaultResponse controller = ride(FaultAction::kDecentralized, 1.0, FaultAction::kSafeStop);
+    controller.hold_s = 1.0;
+    watchdog.subjects.push_back({"controller", controller});
+  }
   set(Fault::kComponentError, FaultAction::kSafeStop, false);
   set(Fault::kStaleInput, FaultAction::kSafeStop, false);
   set(Fault::kHealthMissing, FaultAction::kSafeStop, false);
@@ -177,6 +185,10 @@ std::string SupervisorConfig::validate() const {
     return "stuck_sensor: thresholds and windows must be > 0 (ratio and residual_s >= 0)";
   }
   if (!non_negative(health.watchdog_margin_s)) return "health.watchdog_margin_s must be >= 0";
+  if (restart.max_restarts < 0 || restart.max_restarts > kMaxRestartsTracked) {
+    return "restart.max_restarts must be in [0, " + std::to_string(kMaxRestartsTracked) + "]";
+  }
+  if (!non_negative(restart.window_s)) return "restart.window_s must be >= 0";
   if (health.components.size() > static_cast<std::size_t>(kMaxComponents)) {
     return "health.components: at most " + std::to_string(kMaxComponents) + " components";
   }

@@ -12,6 +12,7 @@
 #include "supervisor/fault.hpp"
 #include "supervisor/fault_policy.hpp"
 #include "supervisor/mode.hpp"
+#include "supervisor/restart_budget.hpp"
 #include "supervisor/supervisor_inputs.hpp"
 
 namespace hitch::supervisor {
@@ -169,6 +170,7 @@ struct SupervisorConfig {
   TrackingMonitorConfig tracking;
   StuckSensorMonitorConfig stuck_sensor;
   HealthMonitorConfig health;
+  RestartConfig restart;  // how often a crashed controller component may be restarted
   CanMonitorConfig can;
   SafeStopConfig safe_stop;
   std::array<FaultPolicy, kFaultCount> faults = default_fault_policies();

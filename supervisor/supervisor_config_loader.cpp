@@ -112,6 +112,10 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "frozen_angle_rad", s.frozen_angle_rad);
     read(n, "frozen_speed_mps", s.frozen_speed_mps);
   }
+  if (const YAML::Node n = root["restart"]) {
+    read(n, "max_restarts", c.restart.max_restarts);
+    read(n, "window_s", c.restart.window_s);
+  }
   if (const YAML::Node n = root["health"]) {
     read(n, "watchdog_margin_s", c.health.watchdog_margin_s);
     if (const YAML::Node list = n["components"]) {

@@ -17,7 +17,9 @@ enum class SupervisorEventKind : std::uint8_t {
   kFaultRaised,     // a monitor's condition became true
   kFaultCleared,    // its cause went away (the hold time starts)
   kFaultReleased,   // held or latched fault released (hold time over, or acknowledged)
-  kRequestRefused,  // an operator request that a held fault forbids (reason says which)
+  kRequestRefused,  // an operator request that a held fault forbids (reason says which), or a
+                    // restart beyond the restart budget (reason "restart_limit")
+  kComponentRestart,  // a crashed component (subject) restarted; reason: what showed it crashed
 };
 const char* to_string(SupervisorEventKind kind) noexcept;
 

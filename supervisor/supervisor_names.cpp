@@ -40,6 +40,7 @@ const char* to_string(SupervisorEventKind kind) noexcept {
     case SupervisorEventKind::kFaultCleared: return "fault_cleared";
     case SupervisorEventKind::kFaultReleased: return "fault_released";
     case SupervisorEventKind::kRequestRefused: return "request_refused";
+    case SupervisorEventKind::kComponentRestart: return "component_restart";
   }
   return "unknown";
 }

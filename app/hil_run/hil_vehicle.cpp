@@ -102,6 +102,7 @@ class HilVehicle final : public hil::VehicleUnderTest {
   HilVehicle() = default;
   bool resolve(std::string& error);
   void observe() noexcept;
+  void apply_restarts() noexcept;
   std::uint64_t misses(std::size_t index) const noexcept {
     const auto& h = runtime_->health(index);
     return h.overruns + h.cycle_slips;
@@ -134,6 +135,9 @@ class HilVehicle final : public hil::VehicleUnderTest {
   const rt::OutputPort<vp::ActuatorCommandSample>* sent_ = nullptr;
   const rt::OutputPort<supervisor::SupervisorOutput>* status_ = nullptr;
   const rt::OutputPort<vp::SupervisorEventsSample>* events_ = nullptr;
+  const rt::OutputPort<vp::RestartSample>* restart_ = nullptr;
+  std::array<std::optional<std::size_t>, vp::kControllerComponents> restartable_{};
+  vp::RestartSample restarts_applied_{};
   struct Controller {
     const rt::OutputPort<vp::ReferencesSample>* references = nullptr;
     const SolverSource* source = nullptr;
@@ -167,6 +171,8 @@ bool HilVehicle::resolve(std::string& error) {
   command_ = output_of<vp::ActuatorCommandSample>(r, r.index_of("supervisor"), "command");
   status_ = output_of<supervisor::SupervisorOutput>(r, r.index_of("supervisor"), "status");
   events_ = output_of<vp::SupervisorEventsSample>(r, r.index_of("supervisor"), "events");
+  restart_ = output_of<vp::RestartSample>(r, r.index_of("supervisor"), "restart");
+  for (std::size_t s = 0; s < restartable_.size(); ++s) restartable_[s] = r.index_of(vp::kControllerComponentNames[s]);
   sent_ = output_of<vp::ActuatorCommandSample>(r, r.index_of("actuators"), "sent");
   if (!estimate_ || !sensors_ || !lowlevel_ || !command_ || !status_ || !events_ || !sent_) {
     error = "the HIL reads estimator.estimate, can_input.sensors, lowlevel.state, supervisor.command, "
@@ -276,7 +282,7 @@ void HilVehicle::set_faults(const std::array<double, kGraphComponents>& extra_ms
     if (crash_[i] == stopped_[i]) continue;
     if (crash_[i]) {
       runtime_->request_deactivate(i);
-    } else {
+    } else if (runtime_->health(i).state != rt::LifecycleState::active) {  // not restarted meanwhile
       runtime_->request_activate(i);
     }
     stopped_[i] = crash_[i];
@@ -292,7 +298,28 @@ void HilVehicle::step(std::int64_t now_ns) noexcept {
     clock_offset_known_ = true;
   }
   runtime_->tick();
+  apply_restarts();
   observe();
+}
+
+// The supervisor's restart of a crashed controller, through the runtime's lifecycle (applied
+// at the next tick): a stopped component is activated, a failed one recovered and activated.
+// Its state is kept; the controller warm-starts when the mode next selects it.
+void HilVehicle::apply_restarts() noexcept {
+  if (restart_ == nullptr) return;
+  vp::RestartSample requested;
+  restart_->read_latest(requested);
+  for (std::size_t s = 0; s < restartable_.size(); ++s) {
+    if (requested.requests[s] == restarts_applied_.requests[s]) continue;
+    restarts_applied_.requests[s] = requested.requests[s];
+    if (!restartable_[s]) continue;
+    const rt::LifecycleState state = runtime_->health(*restartable_[s]).state;
+    if (state == rt::LifecycleState::error) {
+      runtime_->request_recover(*restartable_[s]);
+    } else if (state == rt::LifecycleState::inactive) {
+      runtime_->request_activate(*restartable_[s]);
+    }
+  }
 }
 
 void HilVehicle::observe() noexcept {

@@ -150,6 +150,16 @@ struct ReferencesSample {
   double solve_time_s = 0.0;        // of the newest solve, on the wall clock (statistics only)
 };
 
+// supervisor.restart: the controller components the supervisor found crashed (their samples
+// stopped) and restarts, within the supervisor's `restart` budget; the composition applies a request when its
+// count moves (the runtime's lifecycle: activate a stopped component, recover a failed one).
+inline constexpr int kControllerComponents = 4;
+inline constexpr const char* kControllerComponentNames[kControllerComponents] = {
+    "cooperative_tractor", "cooperative_trailer", "centralized", "decentralized"};
+struct RestartSample {
+  std::array<std::uint64_t, kControllerComponents> requests{};  // restarts requested so far, by component
+};
+
 // supervisor.mode: what the supervisor runs (the controllers read it, delayed by one tick).
 struct ModeSample {
   supervisor::Mode mode = supervisor::Mode::kIdle;

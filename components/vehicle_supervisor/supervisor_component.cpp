@@ -44,11 +44,15 @@ rt::ReturnCode SupervisorComponent::on_configure(const YAML::Node&, std::uint64_
   // 0.5 m/s^2 ramp bring the vehicle to rest at the end.
   const double v = setup_.planned_speed_mps;
   braking_distance_m_ = v * 0.5 + v * v / (2.0 * 0.5);
+  for (const auto& c : setup_.supervisor.health.components) {
+    if (c.name == "controller") controller_timeout_s_ = c.period_s + setup_.supervisor.health.watchdog_margin_s;
+  }
   return rt::ReturnCode::ok;
 }
 
 rt::ReturnCode SupervisorComponent::step(const rt::StepContext& context) noexcept {
   take_runtime_events(context);
+  restart_crashed(context.now_ns);
   take_controller_results();
   fill_inputs(context.now_ns);
   const supervisor::SupervisorOutput out = supervisor_->step(inputs_, seconds(context.now_ns));
@@ -70,6 +74,28 @@ void SupervisorComponent::take_runtime_events(const rt::StepContext& context) no
       overran_[s] = true;
     }
   }
+}
+
+void SupervisorComponent::restart_crashed(std::int64_t now_ns) noexcept {
+  static_assert(static_cast<int>(kDecentralized) + 1 == vehicle_ports::kControllerComponents);
+  for (std::size_t s = 0; s < vehicle_ports::kControllerComponents; ++s) {
+    const auto* port = controllers_[s];
+    if (!port->connected()) continue;
+    const std::uint64_t samples = port->value().samples;
+    if (!alive_seen_[s] || samples != alive_samples_[s] || overran_[s]) {
+      alive_seen_[s] = true;
+      alive_samples_[s] = samples;
+      alive_since_ns_[s] = now_ns;
+      continue;
+    }
+    if (seconds(now_ns - alive_since_ns_[s]) <= controller_timeout_s_) continue;
+    alive_since_ns_[s] = now_ns;  // a restart that did not bring it back is tried again a timeout later
+    if (supervisor_->request_restart(static_cast<int>(s), vehicle_ports::kControllerComponentNames[s], "watchdog",
+                                     seconds(now_ns))) {
+      ++restart_.requests[s];
+    }
+  }
+  restart.write(restart_);
 }
 
 void SupervisorComponent::take_controller_results() noexcept {

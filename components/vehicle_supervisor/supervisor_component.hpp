@@ -13,7 +13,11 @@
 //   operator_request           engage, resume, acknowledge, stop, a nominal mode
 // Outputs: `command` (what the actuator output sends; its references also drive the
 // low-level loops), `mode` (which controller set runs; the controllers read it through a
-// delayed connection), `status` (the supervisor's whole output) and `events`.
+// delayed connection), `status` (the supervisor's whole output), `events` and `restart`: a
+// controller whose samples stopped for its period + the watchdog margin (the runtime
+// releases it every control period, active or not; a late or skipped release counts as alive)
+// crashed, and is restarted within the supervisor's `restart` budget (the composition applies it), its absence
+// covered meanwhile by the watchdog's policy (the fallback set).
 // In a tracking mode the active controllers' references go out (clamped by the supervisor);
 // in SAFE_STOP and STOPPED the supervisor's own safe-stop controller's. The commands stay
 // disabled until the estimator has started. After configure nothing allocates.
@@ -51,6 +55,7 @@ class SupervisorComponent final : public rt::Component {
   rt::OutputPort<vehicle_ports::ModeSample> mode{*this, "mode"};
   rt::OutputPort<supervisor::SupervisorOutput> status{*this, "status"};
   rt::OutputPort<vehicle_ports::SupervisorEventsSample> events{*this, "events"};
+  rt::OutputPort<vehicle_ports::RestartSample> restart{*this, "restart"};
 
   void on_graph_names(const std::vector<std::string>& names) override;
 
@@ -67,6 +72,7 @@ class SupervisorComponent final : public rt::Component {
   };
 
   void take_runtime_events(const rt::StepContext& context) noexcept;
+  void restart_crashed(std::int64_t now_ns) noexcept;
   void take_controller_results() noexcept;
   void fill_inputs(std::int64_t now_ns) noexcept;
   void apply_and_command(const supervisor::SupervisorOutput& out) noexcept;
@@ -101,6 +107,12 @@ class SupervisorComponent final : public rt::Component {
   bool references_valid_ = false;
   vehicle_ports::ModeSample mode_{};
   vehicle_ports::SupervisorEventsSample events_{};
+  // Crash detection per controller (by Source, kCoopTractor .. kDecentralized).
+  double controller_timeout_s_ = 0.3;
+  std::array<std::uint64_t, vehicle_ports::kControllerComponents> alive_samples_{};
+  std::array<std::int64_t, vehicle_ports::kControllerComponents> alive_since_ns_{};
+  std::array<bool, vehicle_ports::kControllerComponents> alive_seen_{};
+  vehicle_ports::RestartSample restart_{};
 };
 
 }  // namespace hitch::vehicle_supervisor

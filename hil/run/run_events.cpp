@@ -24,6 +24,9 @@ nlohmann::json supervisor_json(const supervisor::SupervisorEvent& e) {
     j["from"] = supervisor::to_string(e.from);
     j["mode"] = supervisor::to_string(e.to);
     j["reason"] = e.reason;
+  } else if (e.kind == SupervisorEventKind::kComponentRestart || e.kind == SupervisorEventKind::kRequestRefused) {
+    j["event"] = supervisor::to_string(e.kind);  // component_restart, request_refused
+    j["reason"] = e.reason;
   } else {
     j["event"] = e.kind == SupervisorEventKind::kFaultRaised    ? "fault_raised"
                  : e.kind == SupervisorEventKind::kFaultCleared ? "fault_cleared"

@@ -38,8 +38,14 @@ class FaultReporter {
   // An action of the source (a component's or a CAN message's) in place of the policy's:
   // several sources of one fault in one tick keep the first's subject and value and the
   // stricter response.
+  // A response the policy gives that subject itself is more specific and stands.
   void report(Fault fault, const char* subject, double value, double threshold, FaultAction action) noexcept {
-    FaultResponse response = policy(fault).for_subject(subject);
+    const FaultPolicy& p = policy(fault);
+    if (&p.for_subject(subject) != &p) {
+      add(fault, subject, value, threshold, p.for_subject(subject));
+      return;
+    }
+    FaultResponse response = p;
     response.action = action;
     if (static_cast<int>(response.then) < static_cast<int>(action)) response.then = action;
     add(fault, subject, value, threshold, response);

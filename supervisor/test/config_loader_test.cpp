@@ -36,7 +36,7 @@ std::string describe(const SupervisorConfig& c) {
     << c.stuck_sensor.ground_speed_window_s << ' ' << c.stuck_sensor.frozen_min_s << ' '
     << c.stuck_sensor.frozen_angle_rad << ' ' << c.stuck_sensor.frozen_speed_mps << ' '
     << static_cast<int>(c.stuck_sensor.hitch_geometry) << " | "
-    << c.health.watchdog_margin_s << " | " << c.can.required << ' ' << c.can.corrupt_failures << ' '
+    << c.health.watchdog_margin_s << " | " << c.restart.max_restarts << ' ' << c.restart.window_s << " | " << c.can.required << ' ' << c.can.corrupt_failures << ' '
     << c.can.corrupt_window_s << ' ' << c.can.refused_send_streak << " | " << c.safe_stop.decel_mps2 << ' ' << c.safe_stop.emergency_decel_mps2 << ' '
     << c.safe_stop.standstill_mps << ' ' << c.safe_stop.lookahead_m << ' ' << c.safe_stop.min_lookahead_m << ' '
     << c.safe_stop.tractor_wheelbase_m;
@@ -93,8 +93,8 @@ TEST(SupervisorConfigLoaderTest, SchemaDefaultsAreTheCodesDefaultsAndEveryKeyIsR
       check("", name, p.second);
     }
   }
-  EXPECT_EQ(compared, 54);  // 6 top-level, gps 5, estimator 3, solver 3, constraints 6, actuator 9,
-                            // tracking 2, stuck_sensor 9, health 1, can 4, safe_stop 6
+  EXPECT_EQ(compared, 56);  // 6 top-level, gps 5, estimator 3, solver 3, constraints 6, actuator 9,
+                            // tracking 2, stuck_sensor 9, health 1, restart 2, can 4, safe_stop 6
 }
 
 TEST(SupervisorConfigLoaderTest, ReadsEverySectionAndTheFaultPolicies) {

@@ -273,7 +273,9 @@ TEST(FaultRunTest, TractorControllerCrashIsDetectedWithinItsPeriodPlusTwoTenths)
   const auto& f = only_fault(run);
   EXPECT_LE(latency_s(f), 0.2 + 0.2);
   EXPECT_EQ(f["detected_by"], "health_monitor");
-  EXPECT_EQ(f["response"], "SAFE_STOP");
+  // Ridden through: the fallback set while the crashed controllers are restarted.
+  EXPECT_EQ(f["response"], "DECENTRALIZED");
+  EXPECT_EQ(run.summary["final_mode"], "COOPERATIVE");
 }
 
 TEST(FaultRunTest, LowlevelCrashIsDetectedWithinItsPeriodPlusTwoTenths) {

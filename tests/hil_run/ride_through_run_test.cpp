@@ -85,7 +85,9 @@ INSTANTIATE_TEST_SUITE_P(
         EdgeCase{"bus-off-0_15s", "{kind: can_bus_off, at_s: 8, duration_s: 0.15}", true},
         EdgeCase{"bus-off-0_4s", "{kind: can_bus_off, at_s: 8, duration_s: 0.4}", false},
         EdgeCase{"jump-10m-3s", "{kind: gps_jump, at_s: 8, duration_s: 3, antenna: tractor, offset_m: 10}", true},
-        EdgeCase{"actuator-stuck", "{kind: actuator_stuck, at_s: 8, actuator: tractor_steering}", false}),
+        EdgeCase{"actuator-stuck", "{kind: actuator_stuck, at_s: 8, actuator: tractor_steering}", false},
+        EdgeCase{"crash-trailer", "{kind: component_crash, at_s: 8, component: trailer}", true},
+        EdgeCase{"crash-estimator", "{kind: component_crash, at_s: 8, component: estimator}", false}),
     [](const ::testing::TestParamInfo<EdgeCase>& param_info) {
       std::string name = param_info.param.name;
       for (char& ch : name) {
@@ -93,6 +95,32 @@ INSTANTIATE_TEST_SUITE_P(
       }
       return name;
     });
+
+// A crashed tractor controller (the HIL stops cooperative_tractor and decentralized, both of
+// which solve the tractor's steering, for the rest of the run) is found by its stopped samples
+// and restarted by the supervisor within the crash's detection budget; the run finishes.
+TEST(ComponentRestartRunTest, CrashedTractorControllersAreRestartedAndTheRunFinishes) {
+  const EdgeCase c{"crash-tractor-restart", "{kind: component_crash, at_s: 8, component: tractor}", true};
+  const nlohmann::json s = run_case(c);
+  ASSERT_TRUE(s.contains("availability")) << s.dump();
+  EXPECT_FALSE(s["safety"]["unsafe"].get<bool>()) << s["safety"].dump();
+  EXPECT_TRUE(s["availability"]["finished_path"].get<bool>()) << s["modes"].dump();
+  std::ifstream events(scratch_root() / c.name / "events.jsonl");
+  std::string line;
+  std::vector<std::string> restarted;
+  while (std::getline(events, line)) {
+    const auto e = nlohmann::json::parse(line);
+    if (e.value("event", "") != "component_restart") continue;
+    EXPECT_EQ(e["reason"], "watchdog");
+    EXPECT_LE(e["t_s"].get<double>(), 8.0 + 0.2 + 0.2 + 1e-6);  // one control period + 0.2 s
+    restarted.push_back(e["subject"].get<std::string>());
+  }
+  std::sort(restarted.begin(), restarted.end());
+  EXPECT_EQ(restarted, (std::vector<std::string>{"cooperative_tractor", "decentralized"}));
+  // Restarted at once: the tractor's solver misses about one sample of the trailer's.
+  const auto& solver = s["solver"];
+  EXPECT_LE(solver["trailer"]["samples"].get<int>() - solver["tractor"]["samples"].get<int>(), 3) << solver.dump();
+}
 
 // Dead reckoning: during GPS dropouts the estimator's own 3 drms bound covers the true position
 // of both antennas in at least 95 % of the control samples (trace.csv: true_, est_ and
