@@ -8,7 +8,7 @@
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
-namespace {
+namespace dynamic_scenario_local {  // named, not anonymous: unity builds merge this target's files
 
 std::string first_error(const std::string& yaml) {
   const auto loaded = load_scenario_text(yaml, "bad.yaml");
@@ -76,5 +76,5 @@ TEST(DynamicScenarioTest, ReportsASpeedTheDriveCannotReach) {
   EXPECT_TRUE(load_scenario_text("name: x\nspeed_mps: 3\nplant:\n  drive: {speed_at_full_valve_mps: 3.5}\n", "ok.yaml").ok());
 }
 
-}  // namespace
+}  // namespace dynamic_scenario_local
 }  // namespace hitch::hil
