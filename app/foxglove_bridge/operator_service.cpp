@@ -34,6 +34,16 @@ std::string make_session_token() {
   return out;
 }
 
+bool call_has_token(const json& request, const std::string& token, const char* service) {
+  const std::string given =
+      request.contains("token") && request["token"].is_string() ? request["token"].get<std::string>() : "";
+  if (given.size() == token.size() && !token.empty() && CRYPTO_memcmp(given.data(), token.data(), token.size()) == 0) {
+    return true;
+  }
+  fmt::print(stderr, "hitch foxglove: {} refused: {} token\n", service, given.empty() ? "no" : "wrong");
+  return false;
+}
+
 ServiceAdvert operator_command_service(const dds::DdsSettings& settings, const operator_io::CommandKey& key,
                                        const std::string& token, const std::string& operator_id) {
   ServiceAdvert s;
@@ -57,9 +67,7 @@ ServiceAdvert operator_command_service(const dds::DdsSettings& settings, const o
                             {"required", {"accepted", "result", "text"}}})
                           .dump();
   s.handle = [settings, key, token, operator_id](const json& request, std::string& error) -> json {
-    const std::string given = request.contains("token") && request["token"].is_string() ? request["token"].get<std::string>() : "";
-    if (given.size() != token.size() || token.empty() || CRYPTO_memcmp(given.data(), token.data(), token.size()) != 0) {
-      fmt::print(stderr, "hitch foxglove: operator command refused: {} token\n", given.empty() ? "no" : "wrong");
+    if (!call_has_token(request, token, "operator command")) {
       error = "refused: the call carries no valid token (the one `hitch foxglove` printed at start)";
       return {};
     }

@@ -15,6 +15,10 @@ namespace hitch::foxglove_bridge {
 // 128 random bits as 32 hex digits, from the kernel's random source.
 std::string make_session_token();
 
+// Whether a call's request carries the session token (compared in constant time); a refusal
+// is logged on stderr naming the service.
+bool call_has_token(const nlohmann::json& request, const std::string& token, const char* service);
+
 ServiceAdvert operator_command_service(const dds::DdsSettings& settings, const operator_io::CommandKey& key,
                                        const std::string& token, const std::string& operator_id);
 

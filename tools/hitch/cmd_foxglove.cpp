@@ -6,6 +6,9 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "app/foxglove_bridge/bench_page.hpp"
 #include "app/foxglove_bridge/dds_telemetry.hpp"
@@ -14,6 +17,7 @@
 #include "components/reference/path.hpp"
 #include "framework/foxglove/foxglove_schemas.hpp"
 #include "hil/plant/rich_plant_config.hpp"
+#include "hil/run/live_faults.hpp"
 #include "hil/scenario/scenario.hpp"
 #include "tools/hitch/command_registry.hpp"
 #include "tools/hitch/stop_signals.hpp"
@@ -30,7 +34,49 @@ struct FoxgloveOptions {
   std::string key;
   std::string operator_id = "foxglove";
   std::string scenario;
+  std::string hil_out;
 };
+
+// The bench page's fault buttons: `hitch hil inject` as a service, for a real-time HIL on OUT.
+fb::ServiceAdvert hil_inject_service(const std::string& hil_out, const std::string& token) {
+  using nlohmann::json;
+  fb::ServiceAdvert s;
+  s.name = "/hitch/hil_inject";
+  s.type = "hitch.HilInject";
+  s.request_schema_name = "hitch.HilInjectRequest";
+  s.request_schema = json({{"type", "object"},
+                           {"properties",
+                            {{"token", {{"type", "string"}}},
+                             {"kind", {{"type", "string"}}},
+                             {"fields", {{"type", "array"}, {"items", {{"type", "string"}}}}}}},
+                           {"required", {"token", "kind"}}})
+                         .dump();
+  s.response_schema_name = "hitch.HilInjectResponse";
+  s.response_schema = json({{"type", "object"},
+                            {"properties", {{"accepted", {{"type", "boolean"}}}, {"result", {{"type", "string"}}},
+                                            {"text", {{"type", "string"}}}}},
+                            {"required", {"accepted", "result", "text"}}})
+                          .dump();
+  s.handle = [hil_out, token](const json& request, std::string& error) -> json {
+    if (!fb::call_has_token(request, token, "fault injection")) {
+      error = "refused: the call carries no valid token (the one `hitch foxglove` printed at start)";
+      return {};
+    }
+    const std::string kind = request.contains("kind") && request["kind"].is_string() ? request["kind"].get<std::string>() : "";
+    std::vector<std::string> fields;
+    if (request.contains("fields") && request["fields"].is_array()) {
+      for (const auto& f : request["fields"]) {
+        if (f.is_string()) fields.push_back(f.get<std::string>());
+      }
+    }
+    const auto outcome = hitch::hil::inject_live_fault(hil_out, kind, fields, 3.0);
+    fmt::print(stderr, "hitch foxglove: fault injection {}: {}", kind, outcome.message);
+    return {{"accepted", outcome.exit_code == 0},
+            {"result", outcome.exit_code == 0 ? "injected" : outcome.exit_code == 2 ? "refused" : "no_hil"},
+            {"text", outcome.message}};
+  };
+  return s;
+}
 
 int run_foxglove(const FoxgloveOptions& options) {
   std::string error;
@@ -41,6 +87,10 @@ int run_foxglove(const FoxgloveOptions& options) {
   }
   if (options.allow_commands != !options.key.empty()) {
     fmt::print(stderr, "hitch foxglove: --allow-commands and --key FILE go together\n");
+    return 2;
+  }
+  if (!options.hil_out.empty() && !options.allow_commands) {
+    fmt::print(stderr, "hitch foxglove: --hil-out (fault injection) needs --allow-commands --key FILE (its calls carry the token)\n");
     return 2;
   }
   fb::SceneSettings scene;
@@ -75,6 +125,7 @@ int run_foxglove(const FoxgloveOptions& options) {
       return 1;
     }
     services.push_back(fb::operator_command_service(*settings, key, token, options.operator_id));
+    if (!options.hil_out.empty()) services.push_back(hil_inject_service(options.hil_out, token));
   }
   fb::DdsTelemetry telemetry;
   if (!telemetry.open(*settings, scene, error)) {
@@ -128,6 +179,8 @@ const bool registered = hitch::cli::register_command(
                    "offer the operator commands as a service (needs --key; calls carry the printed token)");
       sub.add_option("--key", options->key, "operator key file the accepted commands are signed with");
       sub.add_option("--operator-id", options->operator_id, "operator id of the signed commands")->capture_default_str();
+      sub.add_option("--hil-out", options->hil_out,
+                     "a running real-time HIL's output folder: offer its fault injection (with --allow-commands)");
       sub.add_option("--scenario", options->scenario, "scenario file: draw its path and corridor, its bodies' sizes");
       sub.callback([options] { hitch::cli::set_exit_code(run_foxglove(*options)); });
     });

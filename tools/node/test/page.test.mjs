@@ -1,7 +1,8 @@
 // The bench page in headless Chromium (Debian's chromium, driven by puppeteer-core) during a
-// real-time HIL run: it draws the path and the vehicle, a screenshot is saved, and its stop
-// button (with the token hitch foxglove printed) stops the vehicle: the page shows the mode
-// change and the HIL's trace shows the vehicle come to rest.
+// real-time HIL run: it draws the path and the vehicle, a screenshot is saved; its GPS dropout
+// button (with the token hitch foxglove printed) injects the fault into the HIL: the page shows
+// the mode change and the HIL's summary.json the fault; its stop button stops the vehicle: the
+// page shows STOPPED and the HIL's trace the vehicle come to rest.
 //
 // HITCH_BIN, HITCH_SOURCE_DIR; HITCH_SCREENSHOT: where to save the screenshot (default: the
 // test's temporary folder). Skips when /usr/bin/chromium is missing.
@@ -52,7 +53,7 @@ async function until(what, check, timeoutMs = 30000) {
   }
 }
 
-test("the page draws the vehicle and its stop button stops it", { skip: !existsSync(chromium) && `${chromium} is not installed` }, async () => {
+test("the page draws the vehicle, its fault button injects a GPS dropout, its stop button stops it", { skip: !existsSync(chromium) && `${chromium} is not installed` }, async () => {
   const scenario = join(dir, "drive.yaml");
   writeFileSync(scenario, readFileSync(join(source, "tests/system/data/short-drive.yaml"), "utf8").replace("duration_s: 12", "duration_s: 60"));
   const key = join(dir, "operator.key");
@@ -60,7 +61,7 @@ test("the page draws the vehicle and its stop button stops it", { skip: !existsS
   const hil = start(["hil", "run", "--realtime", "--vehicle", "external", "--scenario", scenario, "--out", out, "--no-plots"]);
   await until("the HIL's endpoints", () => ["can.sock", "gps-tractor", "gps-trailer"].every((f) => existsSync(join(out, f))));
   start(["run", "--deployment", "deployments/hil-realtime.yaml", "--io-base", out, "--key", key]);
-  const bridge = start(["foxglove", "--port", "0", "--scenario", scenario, "--allow-commands", "--key", key]);
+  const bridge = start(["foxglove", "--port", "0", "--scenario", scenario, "--allow-commands", "--key", key, "--hil-out", out]);
   const banner = await until("the bridge's banner", () => /ws:\/\/127\.0\.0\.1:(\d+)[\s\S]*token ([0-9a-f]{32})/.exec(bridge.output));
   const [, port, token] = banner;
 
@@ -83,8 +84,17 @@ test("the page draws the vehicle and its stop button stops it", { skip: !existsS
   assert.match(drawn.gps, /^RTK fixed, \d+ sat/);
   assert.ok(Number.isFinite(drawn.tractor.x));
 
-  // The operator's stop, with the token.
+  // A fault button: a GPS dropout on the tractor's antenna, into the running HIL.
   await page.type("#token", token);
+  await page.click('button[data-fault="gps_dropout"]');
+  await page.waitForFunction(() => /fault gps_dropout: injected/.test(document.getElementById("fault-result").textContent), { timeout: 10000 });
+  await page.waitForFunction(() => !["COOPERATIVE"].includes(document.getElementById("mode").textContent), { timeout: 10000 });
+  const afterFault = await page.evaluate(() => ({ mode: document.getElementById("mode").textContent,
+                                                  faults: document.getElementById("faults").textContent }));
+  assert.equal(afterFault.mode, "DECENTRALIZED", JSON.stringify(afterFault));
+  assert.match(afterFault.faults, /gps/);
+
+  // The operator's stop, with the token.
   await page.click('button[data-c="stop"]');
   await page.waitForFunction(() => ["SAFE_STOP", "STOPPED"].includes(document.getElementById("mode").textContent), { timeout: 10000 });
   await page.waitForFunction(() => /stop: accepted/.test(document.getElementById("op-result").textContent), { timeout: 10000 });
@@ -93,9 +103,14 @@ test("the page draws the vehicle and its stop button stops it", { skip: !existsS
   const finalMode = await page.evaluate(() => document.getElementById("mode").textContent);
   assert.equal(finalMode, "STOPPED");
 
-  // The HIL's trace (kept when it is stopped by a signal): the vehicle drove, then came to rest.
+  // The HIL's summary (kept when it is stopped by a signal) lists the injected fault; its trace
+  // shows the vehicle drove, then came to rest.
   hil.kill("SIGTERM");
   await hil.exited;
+  const summary = JSON.parse(readFileSync(join(out, "summary.json"), "utf8"));
+  const injected = summary.faults.filter((f) => f.kind === "gps_dropout");
+  assert.equal(injected.length, 1, JSON.stringify(summary.faults));
+  assert.ok(injected[0].injected && injected[0].at_s > 5, JSON.stringify(injected[0]));
   const rows = readFileSync(join(out, "trace.csv"), "utf8").trim().split("\n");
   const header = rows[0].split(",");
   const xi = header.indexOf("true_x_t_m"), yi = header.indexOf("true_y_t_m"), ti = header.indexOf("t_s");
