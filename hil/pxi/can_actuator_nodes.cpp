@@ -7,12 +7,13 @@ struct NodeNames {
   const char* command;
   const char* value;
   const char* heartbeat;
+  const char* standby;
 };
 
 constexpr std::array<NodeNames, 3> kNames{{
-    {"TractorSteerCmd", "SteerAngleCmd", "HeartbeatTractorSteer"},
-    {"TrailerSteerCmd", "SteerAngleCmd", "HeartbeatTrailerSteer"},
-    {"SpeedValveCmd", "ValveOpeningCmd", "HeartbeatSpeedValve"},
+    {"TractorSteerCmd", "SteerAngleCmd", "HeartbeatTractorSteer", "StandbyTractorSteerCmd"},
+    {"TrailerSteerCmd", "SteerAngleCmd", "HeartbeatTrailerSteer", "StandbyTrailerSteerCmd"},
+    {"SpeedValveCmd", "ValveOpeningCmd", "HeartbeatSpeedValve", "StandbySpeedValveCmd"},
 }};
 
 }  // namespace
@@ -30,6 +31,15 @@ std::string CanActuatorNodes::configure(const can_bus::CanDatabase& database, co
     if (message->timeout_ms == 0) return std::string(kNames[i].command) + " has no HitchTimeoutMs";
     node.receiver.configure(*message, std::int64_t{message->timeout_ms} * 1'000'000);
     node.command_id = message->id;
+    const auto* standby = database.find(kNames[i].standby);
+    if (standby == nullptr) return std::string("the DBC has no message ") + kNames[i].standby;
+    if (standby->signal_index(kNames[i].value) != node.value_signal || standby->signal_index("Enable") != node.enable_signal ||
+        standby->timeout_ms == 0) {
+      return std::string(kNames[i].standby) + " does not carry " + kNames[i].command + "'s signals and a timeout";
+    }
+    node.standby.configure(*standby, std::int64_t{standby->timeout_ms} * 1'000'000);
+    node.standby_id = standby->id;
+    node.following_standby = false;
     if (auto error = node.heartbeat.configure(database, kNames[i].heartbeat); !error.empty()) return error;
     node.node_state_signal = node.heartbeat.signal("NodeState");
     node.transport = t[i];
@@ -50,9 +60,17 @@ void CanActuatorNodes::receive(Node& node, std::int64_t now_ns) noexcept {
     }
     if (status != can::CanIoStatus::kOk) continue;  // error frames: the ECU carries on
     const can_frame& f = received.frame;
-    if ((f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0 || (f.can_id & CAN_SFF_MASK) != node.command_id) {
-      continue;  // another node's traffic
+    if ((f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0) continue;
+    const std::uint32_t id = f.can_id & CAN_SFF_MASK;
+    if (id == node.standby_id) {
+      if (node.standby.on_frame(f, now_ns).accepted()) {
+        ++node.counts.standby_accepted;
+      } else {
+        ++node.counts.standby_rejected;
+      }
+      continue;
     }
+    if (id != node.command_id) continue;  // another node's traffic
     if (node.receiver.on_frame(f, now_ns).accepted()) {
       ++node.counts.commands_accepted;
     } else {
@@ -62,10 +80,16 @@ void CanActuatorNodes::receive(Node& node, std::int64_t now_ns) noexcept {
 }
 
 double CanActuatorNodes::decide(Node& node, std::int64_t now_ns, double actual) noexcept {
-  const auto& r = node.receiver;
   // "No valid command for 200 ms": age >= timeout holds (the receiver's own staleness is age > timeout).
-  const bool fresh = r.has_value() && r.age_ns(now_ns) < r.timeout_ns();
-  const bool enabled = fresh && r.values()[static_cast<std::size_t>(node.enable_signal)] > 0.5;
+  const auto enabled_by = [&](const can_bus::MessageReceiver& r) {
+    return r.has_value() && r.age_ns(now_ns) < r.timeout_ns() && r.values()[static_cast<std::size_t>(node.enable_signal)] > 0.5;
+  };
+  // The standby supervisor's stop first: it is only sent when the controller is lost or the
+  // operator stopped the vehicle.
+  node.following_standby = enabled_by(node.standby);
+  const auto& r = node.following_standby ? node.standby : node.receiver;
+  const bool enabled = node.following_standby || enabled_by(node.receiver);
+  if (node.following_standby) ++node.counts.standby_ticks;
   if (enabled) {
     node.state = ActuatorState::kActive;
     node.counts.hold_since_ns = -1;

@@ -4,8 +4,12 @@
 // check it as an ECU does (DLC, CRC, alive counter, range: can_bus::MessageReceiver), and pass
 // the reference on to the plant's hardware. When no valid command with Enable = 1 has arrived
 // for the DBC's timeout (200 ms), or none ever did, a steering node holds the angle it has and
-// the speed-valve node closes the valve and brakes. Each sends its heartbeat (100 ms). Fault
-// hook: a stuck steering actuator (the plant's cylinder stops moving; the node reports fault).
+// the speed-valve node closes the valve and brakes. Each also receives the standby
+// supervisor's stop on its own id (StandbyTractorSteerCmd, ...), checked the same way: while a
+// valid one with Enable = 1 is fresher than its timeout the node follows it, whatever the
+// controller sends, so a controller still on the bus cannot undo the stop. Each sends its
+// heartbeat (100 ms). Fault hook: a stuck steering actuator (the plant's cylinder stops
+// moving; the node reports fault).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -31,6 +35,9 @@ struct ActuatorNodeCounts {
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_rejected = 0;  // failed the ECU's checks
   std::uint64_t holds = 0;              // transitions into holding (timeout or Enable = 0)
+  std::uint64_t standby_accepted = 0;   // the standby supervisor's stop frames that passed the checks
+  std::uint64_t standby_rejected = 0;
+  std::uint64_t standby_ticks = 0;      // ticks the node followed the standby's stop
   std::int64_t hold_since_ns = -1;      // when the current hold began; -1 while active
 };
 
@@ -46,6 +53,8 @@ class CanActuatorNodes {
   void set_stuck(ActuatorNode node, bool stuck) noexcept { nodes_[index(node)].stuck = stuck; }
 
   ActuatorState state(ActuatorNode node) const noexcept { return nodes_[index(node)].state; }
+  // True while the node follows the standby supervisor's stop rather than the controller.
+  bool following_standby(ActuatorNode node) const noexcept { return nodes_[index(node)].following_standby; }
   const ActuatorNodeCounts& counts(ActuatorNode node) const noexcept { return nodes_[index(node)].counts; }
 
  private:
@@ -55,6 +64,9 @@ class CanActuatorNodes {
     can_bus::MessageReceiver receiver;
     int value_signal = -1;
     int enable_signal = -1;
+    std::uint32_t standby_id = 0;
+    can_bus::MessageReceiver standby;  // the same signals as the command (the DBC says so)
+    bool following_standby = false;
     vehicle_io::CyclicFrameSender heartbeat;
     int node_state_signal = -1;
     ActuatorState state = ActuatorState::kReady;

@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <cstring>
@@ -130,6 +131,7 @@ class SupervisorLoop {
 
  private:
   void watch_controller(std::int64_t now_ns);
+  void log_standstill(std::int64_t now_ns);
   void handle_commands();
   void report_security_refusals();
   std::string apply(const hitch_msg_OperatorCommand& command);
@@ -159,6 +161,8 @@ class SupervisorLoop {
   std::string loss_reason_;
   std::string requested_mode_;
   StopCommand hold_;
+  std::int64_t stop_began_ns_ = -1;  // when the current standby stop began; -1 while none
+  bool standstill_logged_ = false;
   bool status_dirty_ = true;
   std::int64_t next_status_ns_ = 0;
 };
@@ -175,7 +179,7 @@ bool SupervisorLoop::setup(std::string& error) {
     error = opened.error;
     can_bus_ = std::move(opened.client);
   } else {
-    auto opened = can::SocketCanTransport::open(can::SocketCanConfig{config_.can.interface_name, {}, true});
+    auto opened = can::SocketCanTransport::open(standby_socketcan_config(database_, config_.can.interface_name));
     error = opened.error;
     can_bus_ = std::move(opened.transport);
   }
@@ -346,6 +350,22 @@ void SupervisorLoop::publish_status(std::int64_t now_ns) {
   next_status_ns_ = now_ns + static_cast<std::int64_t>(config_.status_period_s * 1e9);
 }
 
+// The evidence that a standby stop worked: the first valid vehicle speed below 0.05 m/s after it
+// began, logged once per stop.
+void SupervisorLoop::log_standstill(std::int64_t now_ns) {
+  if (!standby_active_) {
+    stop_began_ns_ = -1;
+    standstill_logged_ = false;
+    return;
+  }
+  if (stop_began_ns_ < 0) stop_began_ns_ = now_ns;
+  const std::optional<double> speed = standby_.vehicle_speed_mps(now_ns);
+  if (standstill_logged_ || !speed || std::abs(*speed) >= 0.05) return;
+  standstill_logged_ = true;
+  log_.write({{"event", "standstill"}, {"after_stop_s", static_cast<double>(now_ns - stop_began_ns_) * 1e-9},
+              {"vehicle_speed_mps", *speed}});
+}
+
 void SupervisorLoop::run(const std::atomic<bool>& stop, double run_for_s) {
   log_.write({{"event", "started"}, {"domain_id", config_.dds.domain_id}, {"partition", config_.dds.partition},
               {"commands", verifier_ ? "authenticated" : "refused (no key_file)"}});
@@ -359,21 +379,29 @@ void SupervisorLoop::run(const std::atomic<bool>& stop, double run_for_s) {
     handle_commands();
     report_security_refusals();
     if (standby_active_) standby_.step(now, hold_, *can_bus_);
+    standby_.heartbeat(now, *can_bus_);
     can::CanReceived received;
-    for (;;) {  // the supervisor only sends, but its receive queue must not fill
+    for (;;) {  // every frame read, so the receive queue never fills
       const can::CanIoStatus got = can_bus_->receive(received);
       if (got == can::CanIoStatus::kWouldBlock || got == can::CanIoStatus::kClosed || got == can::CanIoStatus::kIoError) break;
+      if (got == can::CanIoStatus::kOk) standby_.observe(received.frame, now);
     }
+    log_standstill(now);
     publish_status(now);
     wake_ns += period_ns;
     if (wake_ns < monotonic_ns()) wake_ns = monotonic_ns();  // overran: do not try to catch up
     const timespec wake{static_cast<time_t>(wake_ns / 1000000000), static_cast<long>(wake_ns % 1000000000)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
   }
-  log_.write({{"event", "stopped"}, {"stop_frames", standby_.sent().frames}, {"stop_frames_refused", standby_.sent().refused}});
+  log_.write({{"event", "stopped"}, {"stop_frames", standby_.sent().frames}, {"stop_frames_refused", standby_.sent().refused},
+              {"heartbeats", standby_.sent().heartbeats}});
 }
 
 }  // namespace
+
+can::SocketCanConfig standby_socketcan_config(const can_bus::CanDatabase& database, const std::string& interface_name) {
+  return can::SocketCanConfig{interface_name, receive_ids(database, kStandbyNode), true};
+}
 
 int run_supervisor_process(const SupervisorProcessConfig& config, const std::atomic<bool>& stop, double run_for_s) {
   SupervisorLoop loop(config);

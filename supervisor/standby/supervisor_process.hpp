@@ -12,6 +12,8 @@
 #include <string>
 
 #include "components/operator/command_auth.hpp"
+#include "components/can_bus/can_database.hpp"
+#include "framework/can/socketcan_transport.hpp"
 #include "framework/dds/dds_settings.hpp"
 
 namespace hitch::operator_io {
@@ -39,6 +41,11 @@ struct SupervisorProcessConfig {
 // The file's `dds` and `supervisor` sections; relative paths are relative to the working
 // directory. Errors read "FILE: supervisor.<key>: message".
 std::optional<SupervisorProcessConfig> load_supervisor_config(const std::string& path, std::string& error);
+
+// The standby's SocketCAN socket on `interface_name`: CAN_RAW_FILTER lets through only the
+// messages the DBC addresses to HITCH_STANDBY (WheelEncoders), and error frames (its bus state);
+// everything else the kernel drops before it reaches the socket's queue.
+can::SocketCanConfig standby_socketcan_config(const can_bus::CanDatabase& database, const std::string& interface_name);
 
 // Runs until stop is set (signal handler) or run_for_s elapses (0: forever). Returns the
 // process exit code; setup failures are printed to stderr and return 2.

@@ -42,8 +42,8 @@ class SupervisorWatchTest : public ::testing::Test {
     remove_test_system(system_);
   }
 
-  // Services the broker for duration_ns; returns the first SpeedValveCmd frame seen and the
-  // time it was seen, or false.
+  // Services the broker for duration_ns; returns the first StandbySpeedValveCmd frame seen and
+  // the time it was seen, or false (the standby's stop has ids of its own: 240..242).
   bool watch_bus(std::int64_t duration_ns, can_frame& valve, can_frame& tractor, std::int64_t& seen_ns) {
     const std::int64_t end = monotonic_ns() + duration_ns;
     bool have_valve = false, have_tractor = false;
@@ -52,12 +52,12 @@ class SupervisorWatchTest : public ::testing::Test {
       broker_->service(monotonic_ns());
       can::CanReceived received;
       while (observer_->receive(received) == can::CanIoStatus::kOk) {
-        if (received.frame.can_id == 258 && !have_valve) {
+        if (received.frame.can_id == 242 && !have_valve) {
           valve = received.frame;
           seen_ns = monotonic_ns();
           have_valve = true;
         }
-        if (received.frame.can_id == 256 && !have_tractor) {
+        if (received.frame.can_id == 240 && !have_tractor) {
           tractor = received.frame;
           have_tractor = true;
         }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "components/can_bus/dbc_parser.hpp"
+#include "hil/pxi/pxi_faults.hpp"
 #include "hil/scenario/scenario.hpp"
 
 namespace hitch::hil {
@@ -53,6 +54,25 @@ TEST(FaultSpecTest, LoadsTheSpecsExampleWithEveryKindAndField) {
   EXPECT_EQ(f[9].signal, MeasuredSignal::kSpeed);
   EXPECT_EQ(f[10].actuator, ActuatorName::kTrailerSteering);
   EXPECT_EQ(f[11].component, GraphComponent::kEstimator);
+}
+
+// The standby supervisor's stop messages are messages of the DBC like the rest: a can_loss or
+// can_corrupt may name them (what a bench engineer does to test the stop's own path).
+TEST(FaultSpecTest, CanFaultsNameTheStandbyStopMessages) {
+  const auto f = faults_of(
+      "name: x\nfaults:\n"
+      "  - {kind: can_loss, at_s: 2, duration_s: 1, message: StandbySpeedValveCmd, rate: 1.0}\n"
+      "  - {kind: can_corrupt, at_s: 2, duration_s: 1, message: StandbyTractorSteerCmd, rate: 0.5}\n"
+      "  - {kind: can_loss, at_s: 2, duration_s: 1, message: HeartbeatStandby}\n");
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f[0].message, "StandbySpeedValveCmd");
+  can_bus::CanDatabase database;
+  std::string error;
+  ASSERT_TRUE(can_bus::load_dbc_file(source_dir() + "/schemas/hitch.dbc", database, error)) << error;
+  pxi::PxiFaults io_faults;
+  EXPECT_EQ(io_faults.configure(f, database), "");
+  EXPECT_EQ(first_error("name: x\nfaults:\n  - {kind: can_loss, at_s: 2, message: StandbyBrakeCmd}\n").substr(0, 9),
+            "bad.yaml:");
 }
 
 TEST(FaultSpecTest, FaultWithoutDurationLastsToTheEndOfTheRun) {

@@ -19,7 +19,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// The supervisor log's first controller_lost entry, or null.
+// The supervisor log's first entry of that event, or null.
 nlohmann::json first_event(const std::string& log, const std::string& name) {
   std::istringstream lines(log);
   std::string line;
@@ -89,6 +89,13 @@ TEST(GraphKillTest, KillNineOfTheGraphDuringAHilRunIsDetectedWithin500msAndEndsI
     }
   }
   EXPECT_GT(standstill_t_s, kill_t_s);
+  // The supervisor saw its own stop end at rest: the vehicle speed it reads (WheelEncoders, the
+  // one message its CAN filter lets through) below 0.05 m/s, after the stop began.
+  const auto standstill = first_event(log, "standstill");
+  ASSERT_TRUE(standstill.is_object()) << "no standstill in the supervisor's log:\n" << log;
+  EXPECT_GT(standstill["after_stop_s"].get<double>(), 0.0);
+  EXPECT_LT(std::abs(standstill["vehicle_speed_mps"].get<double>()), 0.05);
+  EXPECT_GT(standstill["t_mono_ns"].get<std::int64_t>(), lost["t_mono_ns"].get<std::int64_t>());
   std::printf("kill -9 to controller_lost in the supervisor's log: %.1f ms (%s); kill to standstill: %.2f s\n",
               detection_ms, lost.value("reason", "").c_str(), standstill_t_s - kill_t_s);
   if (!HasFailure()) std::filesystem::remove_all(run.dir);  // kept for diagnosis when the test failed

@@ -55,6 +55,39 @@ TEST_F(HitchDbcTest, EveryNodeSendsAHeartbeat) {
   }
 }
 
+// The standby supervisor's stop has ids of its own, below the controller's (they win
+// arbitration), sent by its own node, each with the signals, ranges, cycle and timeout of the
+// command it stands in for, received by the same actuator.
+TEST_F(HitchDbcTest, TheStandbyStopHasItsOwnIdsBelowTheControllers) {
+  for (const auto& [standby_name, command_name] :
+       {std::pair{"StandbyTractorSteerCmd", "TractorSteerCmd"}, std::pair{"StandbyTrailerSteerCmd", "TrailerSteerCmd"},
+        std::pair{"StandbySpeedValveCmd", "SpeedValveCmd"}}) {
+    const MessageDef* standby = db_.find(std::string_view(standby_name));
+    const MessageDef* command = db_.find(std::string_view(command_name));
+    ASSERT_NE(standby, nullptr) << standby_name;
+    ASSERT_NE(command, nullptr) << command_name;
+    EXPECT_LT(standby->id, 0x100u) << standby_name;  // below every controller id
+    EXPECT_EQ(standby->sender, "HITCH_STANDBY");
+    EXPECT_EQ(command->sender, "HITCH_CTRL");
+    EXPECT_EQ(standby->dlc, command->dlc);
+    EXPECT_EQ(standby->cycle_time_ms, command->cycle_time_ms);
+    EXPECT_EQ(standby->timeout_ms, command->timeout_ms);
+    ASSERT_EQ(standby->signals.size(), command->signals.size());
+    for (std::size_t i = 0; i < command->signals.size(); ++i) {
+      EXPECT_EQ(standby->signals[i].name, command->signals[i].name);
+      EXPECT_EQ(standby->signals[i].start_bit, command->signals[i].start_bit);
+      EXPECT_EQ(standby->signals[i].length, command->signals[i].length);
+      EXPECT_EQ(standby->signals[i].scale, command->signals[i].scale);
+      EXPECT_EQ(standby->signals[i].minimum, command->signals[i].minimum);
+      EXPECT_EQ(standby->signals[i].maximum, command->signals[i].maximum);
+      EXPECT_EQ(standby->signals[i].receivers, command->signals[i].receivers);
+    }
+  }
+  const MessageDef* heartbeat = db_.find(std::string_view("HeartbeatStandby"));
+  ASSERT_NE(heartbeat, nullptr);
+  EXPECT_EQ(heartbeat->sender, "HITCH_STANDBY");
+}
+
 TEST_F(HitchDbcTest, SteeringRangesMatchThePaperBounds) {
   // Paper section 3: -35 deg <= delta_t <= 35 deg, -25 deg <= delta_i <= 25 deg.
   const MessageDef* tractor = db_.find(std::string_view("TractorSteerCmd"));

@@ -5,6 +5,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "components/can_bus/dbc_parser.hpp"
 #include "components/can_bus/e2e_checksum.hpp"
@@ -102,6 +103,64 @@ TEST_F(CanNodesTest, ActuatorsHoldWhenEnableIsZero) {
   EXPECT_EQ(actuators_.state(ActuatorNode::kTractorSteer), ActuatorState::kHolding);
   EXPECT_NEAR(in.tractor_steer_ref_rad, angle, 0.01);
   EXPECT_TRUE(in.brake);
+}
+
+// The standby supervisor's stop on its own ids (240..242), from the spare endpoint, as
+// supervisor/standby sends it: valve closed, steering held, Enable = 1.
+void send_standby_stop(const can_bus::CanDatabase& db, can::CanTransport& bus, std::uint8_t counter, double tractor_rad) {
+  for (const auto& [name, value] : {std::pair{"StandbySpeedValveCmd", 0.0}, std::pair{"StandbyTractorSteerCmd", tractor_rad},
+                                    std::pair{"StandbyTrailerSteerCmd", 0.0}}) {
+    const can_bus::MessageDef& m = *db.find(std::string_view(name));
+    std::vector<double> physical(m.signals.size(), 0.0);
+    physical[static_cast<std::size_t>(m.signal_index("Enable"))] = 1.0;
+    physical[static_cast<std::size_t>(m.signals.size() - 1)] = value;  // the command value, last
+    can_frame frame{};
+    ASSERT_EQ(can_bus::encode_message(m, physical, counter, frame), can_bus::EncodeStatus::kOk);
+    ASSERT_EQ(bus.send(frame), can::CanIoStatus::kOk);
+  }
+}
+
+TEST_F(CanNodesTest, TheStandbyStopOverridesTheControllerWhileItIsFresh) {
+  const vehicle_io::ActuatorCommands c{0.2, -0.1, 40.0, true};
+  for (int i = 0; i < 5; ++i) tick(&c);
+  EXPECT_NEAR(tick(&c).valve_percent, 40.0, 0.01);
+  EXPECT_FALSE(actuators_.following_standby(ActuatorNode::kSpeedValve));
+  // The controller keeps sending (a controller that lost DDS but not CAN); the stop wins.
+  PlantInputs in{};
+  for (int i = 0; i < 30; ++i) {
+    if (i % 2 == 0) send_standby_stop(db_, bus_.endpoint(6), static_cast<std::uint8_t>((i / 2) & 0x0F), 0.05);
+    in = tick(&c);
+    EXPECT_EQ(in.valve_percent, 0.0) << i;
+    EXPECT_NEAR(in.tractor_steer_ref_rad, 0.05, 1e-4) << i;
+    EXPECT_NEAR(in.trailer_steer_ref_rad, 0.0, 1e-4) << i;
+  }
+  for (ActuatorNode node : {ActuatorNode::kTractorSteer, ActuatorNode::kTrailerSteer, ActuatorNode::kSpeedValve}) {
+    EXPECT_TRUE(actuators_.following_standby(node));
+    EXPECT_EQ(actuators_.counts(node).standby_accepted, 15u);
+    EXPECT_EQ(actuators_.counts(node).standby_rejected, 0u);
+  }
+  // The stop is no longer sent (resumed): the controller's commands rule once it is stale (200 ms).
+  // The last stop frame came at the loop's tick 28: it holds while it is up to 190 ms old and
+  // is stale at 200 ms (its HitchTimeoutMs).
+  for (int i = 0; i < 18; ++i) EXPECT_EQ(tick(&c).valve_percent, 0.0) << i;
+  in = tick(&c);
+  EXPECT_NEAR(in.valve_percent, 40.0, 0.01);
+  EXPECT_NEAR(in.tractor_steer_ref_rad, 0.2, 1e-4);
+  EXPECT_FALSE(actuators_.following_standby(ActuatorNode::kTractorSteer));
+}
+
+TEST_F(CanNodesTest, AStandbyStopFrameWithABadChecksumIsRejected) {
+  const can_bus::MessageDef& m = *db_.find(std::string_view("StandbySpeedValveCmd"));
+  std::vector<double> physical(m.signals.size(), 0.0);
+  physical[static_cast<std::size_t>(m.signal_index("Enable"))] = 1.0;
+  can_frame frame{};
+  ASSERT_EQ(can_bus::encode_message(m, physical, 0, frame), can_bus::EncodeStatus::kOk);
+  frame.data[0] ^= 0x5A;
+  ASSERT_EQ(bus_.endpoint(6).send(frame), can::CanIoStatus::kOk);
+  const vehicle_io::ActuatorCommands c{0.2, -0.1, 40.0, true};
+  EXPECT_NEAR(tick(&c).valve_percent, 40.0, 0.01);
+  EXPECT_EQ(actuators_.counts(ActuatorNode::kSpeedValve).standby_rejected, 1u);
+  EXPECT_FALSE(actuators_.following_standby(ActuatorNode::kSpeedValve));
 }
 
 TEST_F(CanNodesTest, StuckActuatorReportsFaultAndFreezesTheCylinder) {
