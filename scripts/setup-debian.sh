@@ -15,7 +15,7 @@ packages=(
   gpsd gpsd-clients socat can-utils
   libssl-dev libexpat1-dev openssl valgrind python3-jsonschema
   slurm-wlm munge
-  systemd python3-gps shellcheck
+  systemd python3-gps shellcheck python3-yaml
   libwebsocketpp-dev libasio-dev chromium
 )
 

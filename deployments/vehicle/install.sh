@@ -5,7 +5,11 @@
 #   deployments/vehicle/install.sh --tractor-serial SERIAL --trailer-serial SERIAL \
 #       [--deployment FILE] [--hitch BUILD/bin/hitch] [--root DIR] [--no-enable]
 #
-# --deployment is the vehicle graph's deployment (default deployments/vehicle.yaml).
+# --deployment is the vehicle graph's deployment (default deployments/vehicle.yaml of this
+# tree). It is checked before anything is installed (check_deployment.py): valid against
+# schemas/deployment.schema.json and naming what the kit sets up (the udev names of the
+# receivers, can0 as 80-can0.* configure it, the DBC and log paths); a mismatch is refused with
+# FILE:LINE: key: message.
 #
 # --root installs into DIR instead of / (a scratch root for tests, or an image being built)
 # and touches neither systemd nor udev there. Without it, it creates the user hitch, reloads
@@ -24,7 +28,7 @@ trailer_serial=""
 enable=1
 
 usage() {
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 }
 
@@ -50,7 +54,18 @@ for s in "$tractor_serial" "$trailer_serial"; do
   [[ "$s" =~ ^[A-Za-z0-9_.-]+$ ]] || fail "serial number '$s' has characters a udev match cannot hold"
 done
 [ -x "$hitch_binary" ] || fail "no hitch binary at $hitch_binary (build it, or pass --hitch)"
-[ -f "$deployment" ] || fail "no deployment file $deployment (pass --deployment)"
+if [ ! -f "$deployment" ]; then
+  if [ "$deployment" = "$repo/deployments/vehicle.yaml" ]; then
+    fail "no deployment file at the default $deployment (this tree has no deployments/vehicle.yaml; pass --deployment FILE)"
+  fi
+  fail "no deployment file $deployment (pass --deployment)"
+fi
+if ! command -v python3 > /dev/null || ! python3 -c 'import yaml' 2> /dev/null; then
+  fail "checking the deployment needs python3 with python3-yaml (scripts/setup-debian.sh installs them)"
+fi
+if ! python3 "$kit/check_deployment.py" "$deployment" "$repo/schemas/deployment.schema.json"; then
+  fail "$deployment does not fit the kit (above); nothing installed"
+fi
 if [ -z "$root" ] && [ "$(id -u)" -ne 0 ]; then fail "installing into / needs root (or pass --root DIR)"; fi
 
 dest() { echo "${root%/}$1"; }

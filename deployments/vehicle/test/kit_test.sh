@@ -1,23 +1,27 @@
 #!/usr/bin/env bash
 # shellcheck disable=SC2015  # `check && pass || fail`: pass only prints
 # The vehicle kit installed into a scratch root: every file where the units and the docs say,
-# the udev rules filled in and clean (check_udev_rules.py), every unit clean for
-# `systemd-analyze verify` against that root, edited configuration kept on a rerun, bad
-# arguments refused. Usage: kit_test.sh HITCH_BINARY
+# the default deployment (deployments/vehicle.yaml) checked and installed as it is, the udev
+# rules filled in and clean (check_udev_rules.py), every unit clean for `systemd-analyze verify`
+# against that root, edited configuration kept on a rerun, bad arguments and deployments that do
+# not fit the kit refused before anything is installed. Usage: kit_test.sh HITCH_BINARY
 set -euo pipefail
 hitch=${1:?usage: kit_test.sh HITCH_BINARY}
 kit=$(cd "$(dirname "$0")/.." && pwd)
 root=$(mktemp -d)
 trap 'rm -rf "$root"' EXIT
 failures=0
-# The vehicle graph's deployment the kit installs: a small one of the test's own, so the test
-# checks the kit, not the shipped mission.
-deployment="$root/vehicle-under-test.yaml"
-printf 'io:\n  gps: {tractor: /dev/gps-tractor, trailer: /dev/gps-trailer, datum: {lat_deg: 0, lon_deg: 0, height_m: 0}}\n  can: {backend: socketcan, interface: can0}\n' > "$deployment"
+# The deployments that do not fit the kit: the shipped one with a receiver on a raw tty name (the
+# udev rules name them), and with a key the schema does not know.
+repo=$(cd "$kit/../.." && pwd)
+shipped="$repo/deployments/vehicle.yaml"
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 pass() { echo "ok: $*"; }
 
-"$kit/install.sh" --root "$root" --deployment "$deployment" --hitch "$hitch" --tractor-serial 01ABC123 --trailer-serial 01DEF456 > "$root.log"
+# The default deployment: no --deployment.
+"$kit/install.sh" --root "$root" --hitch "$hitch" --tractor-serial 01ABC123 --trailer-serial 01DEF456 > "$root.log"
+cmp -s "$shipped" "$root/etc/hitch/vehicle.yaml" && pass "the default deployments/vehicle.yaml installed as /etc/hitch/vehicle.yaml" \
+  || fail "/etc/hitch/vehicle.yaml is not deployments/vehicle.yaml"
 for f in /usr/local/bin/hitch /usr/local/share/hitch/hitch.dbc /usr/local/share/doc/hitch/deployment.md \
          /etc/hitch/vehicle.yaml /etc/hitch/standby.yaml /etc/systemd/system/hitch-vehicle.service \
          /etc/systemd/system/hitch-standby.service /etc/systemd/system/hitch-liveview.service \
@@ -69,11 +73,39 @@ else
 fi
 
 echo "# edited" >> "$root/etc/hitch/vehicle.yaml"
-"$kit/install.sh" --root "$root" --deployment "$deployment" --hitch "$hitch" --tractor-serial 01ABC123 --trailer-serial 01DEF456 > /dev/null
+"$kit/install.sh" --root "$root" --hitch "$hitch" --tractor-serial 01ABC123 --trailer-serial 01DEF456 > /dev/null
 tail -1 "$root/etc/hitch/vehicle.yaml" | grep -q '^# edited$' && [ -e "$root/etc/hitch/vehicle.yaml.dist" ] \
   && pass "a rerun keeps the edited deployment, the shipped one beside it" || fail "rerun overwrote /etc/hitch/vehicle.yaml"
-if "$kit/install.sh" --root "$root" --deployment "$deployment" --hitch "$hitch" --tractor-serial X1 > /dev/null 2>&1; then fail "a missing serial was accepted"; else pass "a missing serial is refused"; fi
-if "$kit/install.sh" --root "$root" --deployment "$deployment" --hitch "$hitch" --tractor-serial 'X"1' --trailer-serial Y > /dev/null 2>&1; then fail "a quote in a serial was accepted"; else pass "a serial a udev match cannot hold is refused"; fi
+if "$kit/install.sh" --root "$root" --hitch "$hitch" --tractor-serial X1 > /dev/null 2>&1; then fail "a missing serial was accepted"; else pass "a missing serial is refused"; fi
+if "$kit/install.sh" --root "$root" --hitch "$hitch" --tractor-serial 'X"1' --trailer-serial Y > /dev/null 2>&1; then fail "a quote in a serial was accepted"; else pass "a serial a udev match cannot hold is refused"; fi
+
+# Deployments that do not fit the kit: refused with FILE:LINE: key, nothing installed.
+refused() {  # refused NAME EXPECTED_MESSAGE: install.sh on $root/NAME.yaml into a fresh root
+  local fresh out rc; fresh=$(mktemp -d)
+  out=$("$kit/install.sh" --root "$fresh" --deployment "$root/$1.yaml" --hitch "$hitch" --tractor-serial A1 --trailer-serial B2 2>&1) && rc=0 || rc=$?
+  if [ "$rc" -eq 2 ] && printf '%s\n' "$out" | grep -qF -- "$2" && [ ! -e "$fresh/usr/local/bin/hitch" ]; then
+    pass "$1 refused: $2"
+  else
+    fail "$1: exit $rc, want 2 with '$2' and nothing installed: $out"
+  fi
+  rm -rf "$fresh"
+}
+tty_line=$(grep -n 'tractor: /dev/gps-tractor' "$shipped" | cut -d: -f1)
+sed 's|tractor: /dev/gps-tractor|tractor: /dev/ttyACM0|' "$shipped" > "$root/raw-tty.yaml"
+refused raw-tty "$root/raw-tty.yaml:$tty_line: io.gps.tractor: '/dev/ttyACM0' is not what the kit sets up ('/dev/gps-tractor'"
+sed 's|interface: can0, bitrate: 500000|interface: can1, bitrate: 250000|' "$shipped" > "$root/other-can.yaml"
+refused other-can "io.can.interface: 'can1' is not what the kit sets up ('can0'"
+refused other-can "io.can.bitrate: 250000 is not what the kit sets up (500000"
+sed 's|^seed: 1$|seed: 1\nseeed: 2|' "$shipped" > "$root/unknown-key.yaml"
+refused unknown-key "('seeed' was unexpected)"
+printf 'base_rate_hz: 100\nrate_groups: [{name: t, divisor: 1}]\ncomponents: [{name: a, type: b, rate_group: t}]\n' > "$root/no-io.yaml"
+refused no-io "io.gps.tractor: missing; the kit sets up /dev/gps-tractor"
+out=$("$kit/install.sh" --root "$root" --deployment "$root/none.yaml" --hitch "$hitch" --tractor-serial A1 --trailer-serial B2 2>&1 || true)
+if printf '%s\n' "$out" | grep -q "no deployment file $root/none.yaml"; then
+  pass "a missing deployment file is refused"
+else
+  fail "a missing deployment file"
+fi
 
 if command -v shellcheck > /dev/null; then
   shellcheck "$kit/install.sh" "$kit/receivers/ublox-f9p.sh" "$kit/test/kit_test.sh" && pass "shellcheck" || fail "shellcheck"
