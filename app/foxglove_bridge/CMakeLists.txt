@@ -23,6 +23,6 @@ set_source_files_properties(ws_server.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_CO
 
 hitch_add_library(hitch_foxglove_bridge
   SOURCES foxglove_server.cpp dds_telemetry.cpp operator_service.cpp bench_page.cpp
-  DEPS hitch_foxglove_ws hitch_foxglove_messages hitch_operator_station hitch_dds hitch_gps fmt::fmt
+  DEPS hitch_foxglove_ws hitch_foxglove_messages hitch_operator_station hitch_dds hitch_gps hitch_model fmt::fmt
        nlohmann_json::nlohmann_json OpenSSL::Crypto
   AGGREGATE)

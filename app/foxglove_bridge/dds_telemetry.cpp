@@ -1,10 +1,12 @@
 #include "app/foxglove_bridge/dds_telemetry.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include <nlohmann/json.hpp>
 
 #include "components/gps/enu.hpp"
+#include "components/model/tractor_trailer_model.hpp"
 #include "framework/dds/topics.hpp"
 
 namespace hitch::foxglove_bridge {
@@ -168,6 +170,31 @@ foxglove::LogLevel log_level(hitch_msg_EventSeverity s) {
 
 }  // namespace
 
+std::vector<foxglove::Point2> DdsTelemetry::predict(const hitch_msg_VehicleState& s, bool trailer) const {
+  std::vector<foxglove::Point2> points;
+  const PlanSteps& tractor_plan = tractor_steps_;
+  const PlanSteps& trailer_plan = trailer_steps_;
+  const std::size_t steps = std::min(tractor_plan.steer_rad.size(), trailer_plan.steer_rad.size());
+  const double step_s = tractor_plan.step_s;
+  if (steps == 0 || !(step_s > 0.0) || !(step_s < 10.0)) return points;
+  const model::TractorTrailerModel vehicle;
+  model::TractorTrailerModel::State x;
+  x << s.tractor_x_m, s.tractor_y_m, s.tractor_yaw_rad, s.trailer_x_m, s.trailer_y_m, s.trailer_yaw_rad;
+  model::TractorTrailerModel::Parameters p;
+  p << s.speed_mps, s.hitch_angle_rad, s.slip_mu, s.slip_kappa, s.slip_eta;
+  constexpr int kSubsteps = 10;  // explicit Euler inside each plan step: a drawing, not a solve
+  const double h = step_s / kSubsteps;
+  points.push_back({x(trailer ? 3 : 0), x(trailer ? 4 : 1)});
+  for (std::size_t k = 0; k < steps; ++k) {
+    model::TractorTrailerModel::Input u;
+    u << tractor_plan.steer_rad[k], trailer_plan.steer_rad[k];
+    for (int i = 0; i < kSubsteps; ++i) x += h * vehicle.flow(x, u, p);
+    if (!x.allFinite()) break;
+    points.push_back({x(trailer ? 3 : 0), x(trailer ? 4 : 1)});
+  }
+  return points;
+}
+
 bool DdsTelemetry::open(const dds::DdsSettings& settings, const SceneSettings& scene, std::string& error) {
   scene_ = scene;
   auto opened = dds::Participant::open(settings, "foxglove");
@@ -200,6 +227,15 @@ bool DdsTelemetry::open(const dds::DdsSettings& settings, const SceneSettings& s
 std::size_t DdsTelemetry::poll(const ChannelSink& sink) {
   std::size_t taken = 0;
   const gps::LocalEnuFrame frame(gps::Geodetic{scene_.datum_lat_deg, scene_.datum_lon_deg, scene_.datum_height_m});
+  // Plans first, so the scene of a state drawn below has the newest ones.
+  for (const auto& [reader, channel] : {std::pair{tractor_plan_, kPlanTractor}, std::pair{trailer_plan_, kPlanTrailer}}) {
+    taken += take_all<hitch_msg_Plan>(reader, [&](const hitch_msg_Plan& p) {
+      sink(channel, wall_ns(), plan_json(p).dump(), false);
+      PlanSteps& steps = p.source == hitch_msg_PLAN_TRAILER ? trailer_steps_ : tractor_steps_;
+      steps.steer_rad.assign(p.steer_rad, p.steer_rad + std::min<std::size_t>(p.steps, hitch_msg_kPlanMaxSteps));
+      steps.step_s = p.step_s;
+    });
+  }
   taken += take_all<hitch_msg_VehicleState>(state_, [&](const hitch_msg_VehicleState& s) {
     const std::uint64_t ns = wall_ns();
     sink(kVehicleState, ns, state_json(s).dump(), false);
@@ -207,7 +243,10 @@ std::size_t DdsTelemetry::poll(const ChannelSink& sink) {
     const foxglove::Pose2 trailer{s.trailer_x_m, s.trailer_y_m, s.trailer_yaw_rad};
     sink(kTf, ns, foxglove::frame_transforms(ns, tractor, trailer).dump(), false);
     sink(kScene, ns,
-         foxglove::scene_bodies(ns, tractor, scene_.tractor_box, trailer, scene_.trailer_box, {}, {}).dump(), false);
+         foxglove::scene_bodies(ns, tractor, scene_.tractor_box, trailer, scene_.trailer_box, predict(s, false),
+                                predict(s, true))
+             .dump(),
+         false);
     const std::pair<const foxglove::Pose2*, const hitch_msg_GpsStatus*> antennas[] = {{&tractor, &s.tractor_gps},
                                                                                        {&trailer, &s.trailer_gps}};
     for (std::size_t a = 0; a < 2; ++a) {
@@ -225,11 +264,6 @@ std::size_t DdsTelemetry::poll(const ChannelSink& sink) {
   taken += take_all<hitch_msg_HealthReport>(health_, [&](const hitch_msg_HealthReport& h) {
     sink(kHealth, wall_ns(), health_json(h).dump(), false);
   });
-  for (const auto& [reader, channel] : {std::pair{tractor_plan_, kPlanTractor}, std::pair{trailer_plan_, kPlanTrailer}}) {
-    taken += take_all<hitch_msg_Plan>(reader, [&](const hitch_msg_Plan& p) {
-      sink(channel, wall_ns(), plan_json(p).dump(), false);
-    });
-  }
   taken += take_all<hitch_msg_Event>(events_, [&](const hitch_msg_Event& e) {
     const std::uint64_t ns = wall_ns();
     const std::string source = text(e.source);

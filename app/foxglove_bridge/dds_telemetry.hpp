@@ -3,7 +3,10 @@
 // framework/foxglove (foxglove::vehicle_channels()): every hitch topic as JSON with the IDL's
 // field names, and from them Foxglove's well-known messages: each VehicleState gives /tf, the
 // bodies on /scene and a LocationFix per antenna (the estimate's body reference points at the
-// datum, with the receivers' fix quality in the status); each Event a /log line.
+// datum, with the receivers' fix quality in the status) and both planned trajectories: the
+// newest plans' steering integrated from that state with the controllers' own prediction
+// model (paper eq. 1, components/model, speed, hitch angle and slips held as the NMPC holds
+// them); each Event a /log line.
 // Readers are the dds section's subscribe ports monitor.state, monitor.command, monitor.status,
 // monitor.health, monitor.events and the plan ports trailer.tractor_plan, tractor.trailer_plan
 // (each optional; at least one).
@@ -11,9 +14,11 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "framework/dds/dds_settings.hpp"
 #include "framework/dds/participant.hpp"
+#include "framework/dds/topics.hpp"
 #include "framework/foxglove/foxglove_messages.hpp"
 
 namespace hitch::foxglove_bridge {
@@ -37,7 +42,14 @@ class DdsTelemetry {
 
  private:
   std::unique_ptr<dds::Participant> participant_;
+  struct PlanSteps {
+    std::vector<double> steer_rad;
+    double step_s = 0.0;
+  };
+  std::vector<foxglove::Point2> predict(const hitch_msg_VehicleState& s, bool trailer) const;
+
   SceneSettings scene_;
+  PlanSteps tractor_steps_, trailer_steps_;
   dds_entity_t state_ = 0, command_ = 0, status_ = 0, health_ = 0, events_ = 0, tractor_plan_ = 0, trailer_plan_ = 0;
 };
 

@@ -146,6 +146,24 @@ test("every topic's messages validate against their schemas; values agree with t
   const states = good.received["/hitch/vehicle_state"].map((m) => m.value);
   const tf = good.received["/tf"].map((m) => m.value.transforms[0].translation.x);
   assert.ok(states.some((s) => tf.includes(s.tractor_x_m)), "a /tf transform carries a received state's position");
+  // Both planned trajectories: from the bodies' positions ahead along the path (the first
+  // straight), as the controllers' model predicts them from the newest plans.
+  const withPlans = good.received["/scene"].map((m) => m.value.entities.find((e) => e.id === "plans")).filter((e) => e && e.lines.length === 2);
+  assert.ok(withPlans.length >= 3, `${withPlans.length} scene updates with both plans`);
+    for (const plans of withPlans) {
+    for (const l of plans.lines) {
+      assert.ok(l.points.length > 10, `${l.points.length} predicted points`);
+      for (const p of l.points) {
+        const d = Math.min(...path.map(([, x, y]) => Math.hypot(p.x - x, p.y - y)));
+        assert.ok(d < 1.0, `predicted (${p.x}, ${p.y}) is ${d} m off the path`);
+      }
+    }
+  }
+  // Held at the state's speed (about 1 m/s once moving) over the horizon: metres ahead.
+  await until("a moving vehicle's plans", () => good.received["/scene"].slice(-5).some((m) => {
+    const plans = m.value.entities.find((e) => e.id === "plans");
+    return plans && plans.lines.some((l) => Math.hypot(l.points.at(-1).x - l.points[0].x, l.points.at(-1).y - l.points[0].y) > 2.0);
+  }), 20000);
   const status = good.received["/hitch/supervisor_status"].map((m) => m.value).filter((s) => s.source === "SUPERVISOR_GRAPH").at(-1);
   assert.ok(["COOPERATIVE", "SAFE_STOP"].includes(status.mode), status.mode);
   assert.ok(status.engaged);

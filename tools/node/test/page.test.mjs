@@ -72,7 +72,8 @@ test("the page draws the vehicle, its fault button injects a GPS dropout, its st
   page.on("request", (r) => requests.push(r.url()));
   await page.goto(`http://127.0.0.1:${port}/`);
   await page.waitForFunction(() => window.hitchBench.path.length > 10 && window.hitchBench.drawn > 5 &&
-                                   window.hitchBench.mode === "COOPERATIVE" && window.hitchBench.error.length > 5, { timeout: 40000 });
+                                   window.hitchBench.mode === "COOPERATIVE" && window.hitchBench.error.length > 5 &&
+                                   window.hitchBench.plans.length === 2, { timeout: 40000 });
   // Let the plots fill a little, then the screenshot.
   await sleep(3000);
   await page.screenshot({ path: screenshot });
