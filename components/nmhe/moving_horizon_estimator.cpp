@@ -269,6 +269,7 @@ const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, do
     estimate_.status = NmheStatus::kRejectedFrame;
     return estimate_;
   }
+  const double gap_s = have_time_ ? time_s - last_time_s_ : 0.0;
   have_time_ = true;
   last_time_s_ = time_s;
   MeasurementFrame screened = screen_measurements(frame, settings_, counts);
@@ -306,6 +307,12 @@ const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, do
     return estimate_;
   }
 
+  // Updates that never came (an overrun of this estimator skipped them): each missed interval is
+  // a node without measurements, predicted on the held signals as through a GPS dropout, so
+  // the window stays on the clock and the next fixes are gated against where the vehicle is.
+  const double missed = std::floor(gap_s / settings_.interval_s + 0.5) - 1.0;
+  const int catch_up = missed >= 1.0 ? static_cast<int>(std::min(missed, static_cast<double>(kMaxCatchUpNodes))) : 0;
+  for (int k = 0; k < catch_up; ++k) advance(MeasurementFrame{});
   gate_fixes(screened);
   if (screened.tractor_gps) {
     have_tractor_fix_ = true;
@@ -315,6 +322,12 @@ const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, do
     have_trailer_fix_ = true;
     last_trailer_fix_s_ = time_s;
   }
+  advance(screened);
+  publish(time_s);
+  return estimate_;
+}
+
+void MovingHorizonEstimator::advance(const MeasurementFrame& screened) noexcept {
   const auto n = static_cast<std::size_t>(settings_.horizon);
   for (std::size_t k = 0; k < n; ++k) nodes_[k] = nodes_[k + 1];
   nodes_[n] = make_node(screened);
@@ -341,8 +354,6 @@ const Estimate& MovingHorizonEstimator::update(const MeasurementFrame& frame, do
     reset_prior();
   }
   large_step_ticks_ = result.step_norm > settings_.divergence_step ? large_step_ticks_ + 1 : 0;
-  publish(time_s);
-  return estimate_;
 }
 
 void MovingHorizonEstimator::publish(double time_s) noexcept {

@@ -49,6 +49,11 @@ class MovingHorizonEstimator {
   const Solver& solver() const noexcept { return solver_; }
 
  private:
+  // Missed intervals predicted in one update at most (4 s at 20 Hz; the supervisor stops an
+  // estimator late for longer than 3 s).
+  static constexpr int kMaxCatchUpNodes = 80;
+  // The window one interval on: the frame's node in, one RTI iteration, the arrival cost on.
+  void advance(const MeasurementFrame& screened) noexcept;
   NodeMeasurement make_node(const MeasurementFrame& frame) noexcept;
   void gate_fixes(MeasurementFrame& frame) noexcept;
   bool start_window(const NmheVector& state, const Covariance& covariance, const MeasurementFrame& frame,

@@ -12,8 +12,14 @@ bool EstimatorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext
       seen_heartbeat_ = true;
       last_heartbeat_ = est.heartbeat;
       last_heartbeat_s_ = ctx.t_s;
+      last_estimate_s_ = ctx.t_s;
     }
   }
+  const SolverInput& solver = in.solvers[static_cast<std::size_t>(SolverSlot::kEstimator)];
+  if (seen_heartbeat_ && solver.present && solver.overrun && solver.heartbeat != last_overrun_beat_) {
+    last_heartbeat_s_ = ctx.t_s;
+  }
+  last_overrun_beat_ = solver.heartbeat;
   const double since_start_s = ctx.t_s - ctx.start_s;
   const double silent_s = seen_heartbeat_ ? ctx.t_s - last_heartbeat_s_ : since_start_s;
   const bool stalled = silent_s > config_.heartbeat_timeout_s;
@@ -34,7 +40,10 @@ bool EstimatorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext
                            std::isfinite(est.tractor_yaw_rad) && std::isfinite(est.trailer_x_m) &&
                            std::isfinite(est.trailer_y_m) && std::isfinite(est.trailer_yaw_rad);
   const double drms = std::max(est.tractor_position_drms_m, est.trailer_position_drms_m);
-  return est.present && !stalled && usable_status && finite_pose && drms <= max_drms_m_;
+  // Valid needs an estimate of its own within the timeout: a late one keeps the estimator from
+  // failing, not its old pose from being used.
+  const bool fresh = seen_heartbeat_ && ctx.t_s - last_estimate_s_ <= config_.heartbeat_timeout_s;
+  return est.present && !stalled && fresh && usable_status && finite_pose && drms <= max_drms_m_;
 }
 
 }  // namespace hitch::supervisor

@@ -1,7 +1,9 @@
 #pragma once
 // The estimator: a status other than ok (or a single rejected frame) for max_bad_s, or no new
 // estimate for heartbeat_timeout_s, is estimator_failed. It also decides whether the estimate
-// is valid for the safe stop's pure pursuit (else the stop is an emergency stop).
+// is valid for the safe stop's pure pursuit (else the stop is an emergency stop). A release of
+// the estimator that came too late (its solver slot reports an overrun) is not silence: the
+// estimator runs, slowly, and solver_overrun's own policy (ride through up to 3 s) answers it.
 #include <cstdint>
 
 #include "supervisor/monitors/fault_reporter.hpp"
@@ -23,6 +25,8 @@ class EstimatorMonitor {
   bool seen_heartbeat_ = false;
   std::uint64_t last_heartbeat_ = 0;
   double last_heartbeat_s_ = 0.0;
+  std::uint64_t last_overrun_beat_ = 0;
+  double last_estimate_s_ = 0.0;
   Persistence bad_;
 };
 

@@ -50,7 +50,9 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
     return;
   }
   const EstimatorInput& est = in.estimator;
-  const bool usable = ctx.estimate_valid && !est.dead_reckoning;
+  // A late estimator's pose stands still while the vehicle moves: no evidence either way.
+  const SolverInput& estimator = in.solvers[static_cast<std::size_t>(SolverSlot::kEstimator)];
+  const bool usable = ctx.estimate_valid && !est.dead_reckoning && !(estimator.present && estimator.overrun);
 
   // Hitch angle: what the estimate says the sensor should read (HitchGeometry). The drawbar's
   // reading needs the measured trailer steering; without it neither test can judge.

@@ -86,6 +86,10 @@ INSTANTIATE_TEST_SUITE_P(
         EdgeCase{"bus-off-0_4s", "{kind: can_bus_off, at_s: 8, duration_s: 0.4}", false},
         EdgeCase{"jump-10m-3s", "{kind: gps_jump, at_s: 8, duration_s: 3, antenna: tractor, offset_m: 10}", true},
         EdgeCase{"actuator-stuck", "{kind: actuator_stuck, at_s: 8, actuator: tractor_steering}", false},
+        EdgeCase{"estimator-overrun-3s",
+                 "{kind: solver_overrun, at_s: 8, duration_s: 3, extra_ms: 500, component: estimator}", true},
+        EdgeCase{"estimator-overrun-3_8s",
+                 "{kind: solver_overrun, at_s: 8, duration_s: 3.8, extra_ms: 500, component: estimator}", false},
         EdgeCase{"crash-trailer", "{kind: component_crash, at_s: 8, component: trailer}", true},
         EdgeCase{"crash-estimator", "{kind: component_crash, at_s: 8, component: estimator}", false}),
     [](const ::testing::TestParamInfo<EdgeCase>& param_info) {

@@ -170,6 +170,30 @@ TEST(NmheEstimationTest, GpsDropoutDeadReckonsWithGrowingUncertaintyAndRecovers)
   EXPECT_LT(run.trailer_position_error_m(), 0.06);
 }
 
+// Updates that never came (the estimator overran its budget for 3 s and the runtime skipped
+// its releases): the next update predicts through the missed intervals, so its position is
+// where the vehicle is and the fixes that arrive with it are accepted, not gated out as jumps.
+TEST(NmheEstimationTest, UpdateAfterMissedIntervalsPredictsThroughThemAndAcceptsTheFixes) {
+  Lockstep run(TrueSlips{}, 9);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  drive_for(run, kArc, 15.0, 0.0);
+  const double interval_s = run.nmhe.settings().interval_s;
+  for (int i = 0; i < 59; ++i) {  // the vehicle drives 3 s; the estimator is not called
+    run.sim.advance(interval_s, kArc.tractor_steering_rad, kArc.trailer_steering_rad, kArc.wheel_speed_mps);
+    run.time_s += interval_s;
+  }
+  const Estimate& e = run.tick(kArc);
+  EXPECT_EQ(e.status, NmheStatus::kOk);
+  EXPECT_FALSE(e.gps_outlier_rejected);
+  EXPECT_NEAR(e.tractor_fix_age_s, 0.0, 1e-9);
+  EXPECT_LT(run.tractor_position_error_m(), 0.1);
+  EXPECT_LT(run.trailer_position_error_m(), 0.1);
+  drive_for(run, kArc, 1.0, 0.0);
+  EXPECT_EQ(run.nmhe.estimate().rejected_total.gps_outlier, 0u);
+  EXPECT_LT(run.tractor_position_error_m(), 0.06);
+  EXPECT_LT(run.trailer_position_error_m(), 0.06);
+}
+
 TEST(NmheEstimationTest, GpsJumpOfFiveMetresIsRejectedAndReported) {
   Lockstep run(TrueSlips{}, 7);
   run.start_with_errors(0.0, 0.0, 0.9);
