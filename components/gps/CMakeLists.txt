@@ -1,6 +1,6 @@
 # NMEA 0183 parser, serial RTK receiver driver, WGS-84/ENU conversion (sdd.md).
 hitch_add_library(hitch_gps
-  SOURCES nmea_fields.cpp nmea_parser.cpp nmea_decoders.cpp nmea_framer.cpp receiver_fix.cpp
+  SOURCES nmea_fields.cpp nmea_parser.cpp nmea_decoders.cpp nmea_framer.cpp receiver_fix.cpp satellite_view.cpp
           serial_port.cpp serial_gps_driver.cpp enu.cpp
   AGGREGATE)
 
@@ -17,7 +17,7 @@ hitch_add_test(gps_nmea_test
 hitch_add_test(gps_enu_test SOURCES test/enu_test.cpp DEPS hitch_gps)
 hitch_add_test(gps_serial_test SOURCES test/serial_gps_driver_test.cpp test/serial_recovery_test.cpp DEPS hitch_gps hitch_test_support)
 hitch_add_test(gps_log_test
-  SOURCES test/nmea_log_decoder_test.cpp test/gpsd_corpus_test.cpp test/gns_fix_corpus_test.cpp
+  SOURCES test/nmea_log_decoder_test.cpp test/gpsd_corpus_test.cpp test/gns_fix_corpus_test.cpp test/satellite_view_test.cpp
   DEPS hitch_gps_log nlohmann_json::nlohmann_json)
 
 hitch_add_fuzz_target(gps_nmea_fuzz

@@ -47,7 +47,7 @@ DoctorRun run_doctor(const fs::path& deployment) {
 // a receiver configured for GNS instead of GGA), or garbage.
 class Receiver {
  public:
-  enum class Talk { kRtkAt20Hz, kGnsRtkAt20Hz, kGarbage, kNothing };
+  enum class Talk { kRtkAt20Hz, kGnsRtkAt20Hz, kGnsUnderARoof, kGarbage, kNothing };
   explicit Receiver(Talk talk) : talk_(talk), thread_([this] { run(); }) {}
   ~Receiver() {
     stop_ = true;
@@ -64,11 +64,20 @@ class Receiver {
                        "GNGGA,123519.00,4807.03812345,N,01131.00012345,E,4,24,0.62,545.412,M,46.900,M,1.0,0001") +
                    "\r\n" + hitch::gps::test::with_checksum("GNGST,123519.00,0.012,0.008,0.006,45.2,0.007,0.006,0.014") +
                    "\r\n");
-      } else if (talk_ == Talk::kGnsRtkAt20Hz) {
+      } else if (talk_ == Talk::kGnsRtkAt20Hz || talk_ == Talk::kGnsUnderARoof) {
+        // With its sky once a second: GPS on two signals, GLONASS.
         pty_.write(hitch::gps::test::with_checksum(
                        "GNGNS,123519.00,4807.03812345,N,01131.00012345,E,RRR,24,0.62,545.412,46.900,1.0,0001,S") +
                    "\r\n" + hitch::gps::test::with_checksum("GNGST,123519.00,0.012,0.008,0.006,45.2,0.007,0.006,0.014") +
                    "\r\n");
+        if (++epoch_ % 20 == 1 && talk_ == Talk::kGnsUnderARoof) {
+          pty_.write(hitch::gps::test::with_checksum("GPGSV,1,1,04,01,25,070,21,07,13,130,,13,48,243,,14,66,049,18") + "\r\n");
+        } else if (epoch_ % 20 == 1) {
+          pty_.write(hitch::gps::test::with_checksum("GPGSV,2,1,05,01,25,070,31,07,13,130,23,13,48,243,,14,66,049,33,1") +
+                     "\r\n" + hitch::gps::test::with_checksum("GPGSV,2,2,05,15,32,280,35,1") + "\r\n" +
+                     hitch::gps::test::with_checksum("GPGSV,1,1,02,01,25,070,37,07,13,130,18,6") + "\r\n" +
+                     hitch::gps::test::with_checksum("GLGSV,1,1,02,69,14,237,19,78,30,090,41,1") + "\r\n");
+        }
       } else if (talk_ == Talk::kGarbage) {
         // What 115200 baud reads of a receiver that talks at 38400: bytes, no '$' lines.
         std::string noise(64, '\0');
@@ -81,6 +90,7 @@ class Receiver {
 
   PseudoTerminal pty_;
   Talk talk_;
+  int epoch_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -147,7 +157,23 @@ TEST_F(DoctorTest, ReceiversSendingGnsInsteadOfGgaPassEveryReceiverItem) {
     EXPECT_NE(run.output.find(prefix + ": RTK fixed"), std::string::npos) << run.output;
   }
   EXPECT_NE(run.output.find(": fixes (GGA/GNS) at "), std::string::npos) << run.output;
+  // Its sky from GSV: GPS 01 on two signals counted once with its best SNR (37).
+  EXPECT_NE(run.output.find(": sky GPS 5 (4 with signal, SNR mean 32, max 37 dB-Hz), GLONASS 2 (2 with signal, SNR mean 30, "
+                            "max 41 dB-Hz)"),
+            std::string::npos)
+      << run.output;
   EXPECT_EQ(run.output.find("FAIL  gps"), std::string::npos) << run.output;
+}
+
+TEST_F(DoctorTest, AReceiverUnderARoofIsAWarningWithItsSky) {
+  Receiver tractor(Receiver::Talk::kGnsUnderARoof), trailer(Receiver::Talk::kGnsRtkAt20Hz);
+  const DoctorRun run = run_doctor(deployment(tractor.path(), trailer.path(), "can0", "", "", "GNS, GST"));
+  EXPECT_NE(run.output.find("WARN  gps tractor " + tractor.path() +
+                            ": sky GPS 4 (2 with signal, SNR mean 20, max 21 dB-Hz): 2 satellites with a signal, RTK needs 5"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("fix: give the antenna an open sky"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("PASS  gps trailer " + trailer.path() + ": sky GPS 5"), std::string::npos) << run.output;
 }
 
 TEST_F(DoctorTest, AReceiverThatTalksAtAnotherBaudIsAFailureNamingTheDevice) {

@@ -35,6 +35,7 @@
 #include "components/gps/nmea_framer.hpp"
 #include "components/gps/nmea_parser.hpp"
 #include "components/gps/receiver_fix.hpp"
+#include "components/gps/satellite_view.hpp"
 #include "components/gps/serial_port.hpp"
 #include "components/vehicle_io/io_settings.hpp"
 #include "framework/can/socketcan_transport.hpp"
@@ -296,6 +297,7 @@ void check_receiver(const char* which, const hitch::gps::SerialGpsConfig& config
   std::map<std::string, int> by_type;
   int good = 0, bad = 0, epochs = 0;  // epochs: fixes (GGA or GNS), one per epoch
   hitch::gps::FixEpochFilter epoch_filter;
+  hitch::gps::SatelliteView sky;  // from GSV, when the receiver sends it
   hitch::gps::FixQuality quality = hitch::gps::FixQuality::kInvalid;
   std::array<std::uint8_t, 1024> buffer{};
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(e.listen_s);
@@ -312,6 +314,7 @@ void check_receiver(const char* which, const hitch::gps::SerialGpsConfig& config
         return;
       }
       ++good;
+      sky.update(sentence);
       const std::string type(line.text.substr(3, std::min<std::size_t>(3, line.text.size() - 3)));
       ++by_type[type];
       if (const auto fix = hitch::gps::fix_sentence(sentence); fix && !epoch_filter.repeats_epoch(*fix)) {
@@ -355,6 +358,26 @@ void check_receiver(const char* which, const hitch::gps::SerialGpsConfig& config
     r.item(quality == hitch::gps::FixQuality::kRtkFloat ? Verdict::kWarn : Verdict::kFail,
            fmt::format("{}: fix quality {} (not RTK fixed)", prefix, static_cast<int>(quality)),
            "check the RTCM corrections reach the receiver (docs/gps.md, corrections) and the sky view");
+  }
+  if (sky.complete_sets() > 0) {
+    // The sky view per constellation; RTK needs at least 5 satellites with a signal.
+    std::string view;
+    int with_signal = 0;
+    for (std::size_t c = 0; c < hitch::gps::kConstellationCount; ++c) {
+      const auto constellation = static_cast<hitch::gps::Constellation>(c);
+      const hitch::gps::ConstellationSky s = sky.sky(constellation);
+      if (s.in_view == 0) continue;
+      with_signal += s.with_signal;
+      view += fmt::format("{}{} {} ({} with signal, SNR mean {:.0f}, max {} dB-Hz)", view.empty() ? "" : ", ",
+                          hitch::gps::to_string(constellation), s.in_view, s.with_signal, s.mean_snr_dbhz, s.max_snr_dbhz);
+    }
+    if (with_signal >= 5) {
+      r.item(Verdict::kPass, fmt::format("{}: sky {}", prefix, view.empty() ? "empty" : view));
+    } else {
+      r.item(Verdict::kWarn, fmt::format("{}: sky {}: {} satellites with a signal, RTK needs 5", prefix,
+                                         view.empty() ? "empty" : view, with_signal),
+             "give the antenna an open sky (no roof, cab or implement above it); check its cable");
+    }
   }
 }
 

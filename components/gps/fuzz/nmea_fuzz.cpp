@@ -1,6 +1,8 @@
 // libFuzzer target: arbitrary bytes through the serial framer and the NMEA parser, as they
 // would arrive from a receiver. Besides crashes and sanitizer reports, it traps when a decoded
-// sentence breaks the parser's contract (coordinates out of range, half a position).
+// sentence breaks the parser's contract (coordinates out of range, half a position), or when
+// the fix or the satellite view taken from it breaks theirs (a fix without a position, more
+// satellites with a signal than in view, an SNR mean above the maximum).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -10,10 +12,14 @@
 
 #include "components/gps/nmea_framer.hpp"
 #include "components/gps/nmea_parser.hpp"
+#include "components/gps/receiver_fix.hpp"
+#include "components/gps/satellite_view.hpp"
 
 namespace {
 
 using namespace hitch::gps;
+
+SatelliteView g_view;  // reset for each input: the inputs stay independent
 
 void require(bool condition) {
   if (!condition) __builtin_trap();
@@ -47,6 +53,13 @@ void check(const Sentence& sentence) {
   if (const auto position = reported_position(sentence)) {
     require(std::abs(position->lat_deg) <= 90.0 && std::abs(position->lon_deg) <= 180.0);
   }
+  if (const auto fix = fix_sentence(sentence)) require(!fix->has_fix() || (fix->lat_deg && fix->lon_deg));
+  // One view across the input's lines, as a receiver's sets arrive.
+  g_view.update(sentence);
+  for (std::size_t c = 0; c < kConstellationCount; ++c) {
+    const ConstellationSky sky = g_view.sky(static_cast<Constellation>(c));
+    require(sky.with_signal <= sky.in_view && sky.mean_snr_dbhz <= sky.max_snr_dbhz + 1e-9);
+  }
 }
 
 void parse_and_check(std::string_view line) {
@@ -62,6 +75,7 @@ void parse_and_check(std::string_view line) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  g_view = SatelliteView{};
   parse_and_check(std::string_view(reinterpret_cast<const char*>(data), size));
   NmeaFramer framer;
   // Two chunks, split where the first byte says, to exercise lines that straddle reads.
