@@ -17,7 +17,7 @@
 #include "components/gps/receiver_fix.hpp"
 
 namespace hitch::gps {
-namespace {
+namespace gns_fix_local {  // named, not anonymous: unity builds merge this target's files
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -120,5 +120,5 @@ TEST(GnsFixCorpusTest, GnsOfEveryRealGgaFeedsTheTrackerExactlyAsTheGga) {
   EXPECT_GE(fixes, 100);
 }
 
-}  // namespace
+}  // namespace gns_fix_local
 }  // namespace hitch::gps
