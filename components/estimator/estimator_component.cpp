@@ -118,7 +118,8 @@ void EstimatorComponent::update(std::int64_t now_ns) noexcept {
     if (fixes[b]->fixes == fixes_seen_[b]) continue;
     fixes_seen_[b] = fixes[b]->fixes;
     offered[b] = true;
-    (b == 0 ? frame.tractor_gps : frame.trailer_gps) = nmhe::PlanarFix{fixes[b]->east_m, fixes[b]->north_m};
+    (b == 0 ? frame.tractor_gps : frame.trailer_gps) =
+        nmhe::PlanarFix{fixes[b]->east_m, fixes[b]->north_m, fixes[b]->sigma_m};
   }
   drain_window(frame);
   // A non-finite or non-positive interval gives a time the NMHE rejects (kRejectedFrame); the

@@ -97,14 +97,13 @@ Covariance MovingHorizonEstimator::to_window_covariance(const NmheVector& window
 
 NodeMeasurement MovingHorizonEstimator::make_node(const MeasurementFrame& frame) noexcept {
   NodeMeasurement node;
-  const double s_gps = 1.0 / settings_.gps_std_m;
   if (frame.tractor_gps) {
     node.value.segment<2>(kResidualTractorX) << frame.tractor_gps->x_m, frame.tractor_gps->y_m;
-    node.sqrt_weight.segment<2>(kResidualTractorX).setConstant(s_gps);
+    node.sqrt_weight.segment<2>(kResidualTractorX).setConstant(1.0 / fix_std_m(*frame.tractor_gps));
   }
   if (frame.trailer_gps) {
     node.value.segment<2>(kResidualTrailerX) << frame.trailer_gps->x_m, frame.trailer_gps->y_m;
-    node.sqrt_weight.segment<2>(kResidualTrailerX).setConstant(s_gps);
+    node.sqrt_weight.segment<2>(kResidualTrailerX).setConstant(1.0 / fix_std_m(*frame.trailer_gps));
   }
   const double s_held = 1.0 / settings_.held_steering_std_rad;
   if (frame.tractor_steering_rad) held_tractor_steering_rad_ = *frame.tractor_steering_rad;
@@ -120,6 +119,12 @@ NodeMeasurement MovingHorizonEstimator::make_node(const MeasurementFrame& frame)
   return node;
 }
 
+// The standard deviation a fix is weighted by: the receiver's own when it is the larger (a
+// degraded fix, RTK float or DGPS, is down-weighted instead of pulling the estimate about).
+double MovingHorizonEstimator::fix_std_m(const PlanarFix& fix) const noexcept {
+  return std::isfinite(fix.sigma_m) && fix.sigma_m > settings_.gps_std_m ? fix.sigma_m : settings_.gps_std_m;
+}
+
 // A fix is a jump when it is improbable under the predicted covariance and also far in metres
 // (the second test keeps an overconfident covariance from rejecting good fixes).
 void MovingHorizonEstimator::gate_fixes(MeasurementFrame& frame) noexcept {
@@ -131,9 +136,9 @@ void MovingHorizonEstimator::gate_fixes(MeasurementFrame& frame) noexcept {
   integrator_.step_with_sensitivities(newest, solver_.inputs()[n - 1], node_parameters(nodes_[n]), predicted, a, b);
   Covariance covariance = current_covariance_;
   propagate(a, b, nodes_[n], process_variance_, covariance);
-  const double gps_variance = settings_.gps_std_m * settings_.gps_std_m;
   const double gate = settings_.outlier_gate_sigma * settings_.outlier_gate_sigma;
   auto is_jump = [&](const PlanarFix& fix, int first) {
+    const double gps_variance = fix_std_m(fix) * fix_std_m(fix);
     const Eigen::Vector2d innovation(fix.x_m - predicted(first), fix.y_m - predicted(first + 1));
     const Eigen::Matrix2d spread = covariance.block<2, 2>(first, first) + gps_variance * Eigen::Matrix2d::Identity();
     const double mahalanobis2 = innovation.dot(spread.ldlt().solve(innovation));

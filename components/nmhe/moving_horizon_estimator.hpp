@@ -54,6 +54,7 @@ class MovingHorizonEstimator {
   static constexpr int kMaxCatchUpNodes = 80;
   // The window one interval on: the frame's node in, one RTI iteration, the arrival cost on.
   void advance(const MeasurementFrame& screened) noexcept;
+  double fix_std_m(const PlanarFix& fix) const noexcept;
   NodeMeasurement make_node(const MeasurementFrame& frame) noexcept;
   void gate_fixes(MeasurementFrame& frame) noexcept;
   bool start_window(const NmheVector& state, const Covariance& covariance, const MeasurementFrame& frame,

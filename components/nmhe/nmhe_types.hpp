@@ -17,6 +17,9 @@ using NmheMatrix = Eigen::Matrix<double, 9, 9>;
 struct PlanarFix {
   double x_m = 0.0;  // local east-north frame of the GPS driver
   double y_m = 0.0;
+  // The receiver's own one-axis standard deviation (NMEA GST), NaN when it reports none. A fix
+  // the receiver calls noisier than NmheSettings::gps_std_m is weighted by its own figure.
+  double sigma_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct MeasurementFrame {

@@ -90,6 +90,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "{kind: solver_overrun, at_s: 8, duration_s: 3, extra_ms: 500, component: estimator}", true},
         EdgeCase{"estimator-overrun-3_8s",
                  "{kind: solver_overrun, at_s: 8, duration_s: 3.8, extra_ms: 500, component: estimator}", false},
+        EdgeCase{"degraded-dgps-0_3m",
+                 "{kind: gps_degraded, at_s: 6, duration_s: 15, antenna: both, fix: dgps, sigma_m: 0.3}", true},
         EdgeCase{"crash-trailer", "{kind: component_crash, at_s: 8, component: trailer}", true},
         EdgeCase{"crash-estimator", "{kind: component_crash, at_s: 8, component: estimator}", false}),
     [](const ::testing::TestParamInfo<EdgeCase>& param_info) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "components/nmhe/test/nmhe_harness.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -192,6 +193,40 @@ TEST(NmheEstimationTest, UpdateAfterMissedIntervalsPredictsThroughThemAndAccepts
   EXPECT_EQ(run.nmhe.estimate().rejected_total.gps_outlier, 0u);
   EXPECT_LT(run.tractor_position_error_m(), 0.06);
   EXPECT_LT(run.trailer_position_error_m(), 0.06);
+}
+
+// A receiver that reports its fixes degraded (GST sigma 0.3 m, as a DGPS fix) is weighted by
+// its own figure: the estimate leans on the model and the other sensors instead of following
+// the noise. The same drive and noise with the sigma unreported is the comparison.
+TEST(NmheEstimationTest, FixesTheReceiverReportsNoisyAreDownWeighted) {
+  const auto rms_error_m = [](bool reported) {
+    Lockstep run(TrueSlips{}, 10);
+    run.start_with_errors(0.0, 0.0, 0.9);
+    drive_for(run, kArc, 10.0, 0.0);
+    std::mt19937 rng(42);
+    std::normal_distribution<double> noise(0.0, 0.3);
+    double sum_sq = 0.0;
+    int samples = 0;
+    for (int i = 0; i < 200; ++i) {  // 10 s
+      run.tick(kArc, [&](MeasurementFrame& f) {
+        for (auto* fix : {&f.tractor_gps, &f.trailer_gps}) {
+          (*fix)->x_m += noise(rng);
+          (*fix)->y_m += noise(rng);
+          if (reported) (*fix)->sigma_m = 0.3;
+        }
+      });
+      sum_sq += run.tractor_position_error_m() * run.tractor_position_error_m() +
+                run.trailer_position_error_m() * run.trailer_position_error_m();
+      samples += 2;
+    }
+    return std::sqrt(sum_sq / samples);
+  };
+  const double weighted = rms_error_m(true);
+  const double unweighted = rms_error_m(false);
+  RecordProperty("rms_error_weighted_m", std::to_string(weighted));
+  RecordProperty("rms_error_unweighted_m", std::to_string(unweighted));
+  EXPECT_LT(weighted, 0.2);  // each fix is 0.42 m off (drms)
+  EXPECT_LT(weighted, 0.6 * unweighted) << "weighted " << weighted << " m, unweighted " << unweighted << " m";
 }
 
 TEST(NmheEstimationTest, GpsJumpOfFiveMetresIsRejectedAndReported) {
