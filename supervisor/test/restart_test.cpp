@@ -12,6 +12,8 @@
 
 namespace hitch::supervisor::test {
 namespace {
+// Named: a unity build merges this file with the other supervisor tests.
+namespace restart_test {
 
 TEST(RestartBudgetTest, GrantsUpToTheLimitWithinTheWindowAndAgainOnceTheOldestLeftIt) {
   const RestartConfig config{3, 60.0};
@@ -113,5 +115,6 @@ INSTANTIATE_TEST_SUITE_P(
                       DownCase{"EstimatorDownStopsAtOnce", "estimator", 0.5, Mode::kSafeStop, true}),
     [](const ::testing::TestParamInfo<DownCase>& param_info) { return std::string(param_info.param.name); });
 
+}  // namespace restart_test
 }  // namespace
 }  // namespace hitch::supervisor::test
