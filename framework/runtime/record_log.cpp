@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstring>
 
+#include "framework/runtime/event.hpp"
+
 namespace hitch::rt {
 namespace {
 
@@ -30,7 +32,7 @@ bool get_string(std::ifstream& in, std::string& text) {
 }  // namespace
 
 RecordWriter::RecordWriter(const std::string& path, std::vector<RecordPortInfo> ports, std::size_t capacity,
-                           bool lossless)
+                           bool lossless, const std::string& metadata)
     : ports_(std::move(ports)), out_(path, std::ios::binary | std::ios::trunc), lossless_(lossless), queue_(capacity) {
   ok_ = static_cast<bool>(out_);
   if (ok_) {
@@ -45,6 +47,8 @@ RecordWriter::RecordWriter(const std::string& path, std::vector<RecordPortInfo> 
       put_string(out_, port.name);
       put_string(out_, port.type);
     }
+    put(out_, static_cast<std::uint32_t>(metadata.size()));
+    out_.write(metadata.data(), static_cast<std::streamsize>(metadata.size()));
   }
   thread_ = std::thread([this] { drain(); });
 }
@@ -120,12 +124,22 @@ std::optional<RecordedLog> read_record_log(const std::string& path, std::string&
     port.is_output = is_output != 0;
     log.ports.push_back(std::move(port));
   }
+  std::uint32_t metadata_bytes = 0;
+  if (!get(in, metadata_bytes) || metadata_bytes > kMaxRecordMetadataBytes) {
+    error = path + ": truncated or oversized metadata";
+    return std::nullopt;
+  }
+  log.metadata.resize(metadata_bytes);
+  if (metadata_bytes > 0 && !in.read(log.metadata.data(), metadata_bytes)) {
+    error = path + ": truncated metadata";
+    return std::nullopt;
+  }
   for (;;) {
     std::uint8_t kind = 0;
     if (!get(in, kind)) break;  // clean end of file
     Record record{};
     std::uint32_t size = 0;
-    if (kind > static_cast<std::uint8_t>(RecordKind::discarded) || !get(in, record.id) || !get(in, record.tick) ||
+    if (kind > static_cast<std::uint8_t>(RecordKind::event) || !get(in, record.id) || !get(in, record.tick) ||
         !get(in, record.stamp_ns) || !get(in, record.step) || !get(in, size) || size > kMaxRecordBytes) {
       error = path + ": bad or truncated record " + std::to_string(log.records.size());
       return std::nullopt;
@@ -135,6 +149,10 @@ std::optional<RecordedLog> read_record_log(const std::string& path, std::string&
                              record.kind == RecordKind::fallback;
     if (port_record && (record.id >= log.ports.size() || log.ports[record.id].sample_bytes != size)) {
       error = path + ": record " + std::to_string(log.records.size()) + " names no port of this size";
+      return std::nullopt;
+    }
+    if (record.kind == RecordKind::event && size != sizeof(Event)) {
+      error = path + ": record " + std::to_string(log.records.size()) + " is an event of the wrong size";
       return std::nullopt;
     }
     record.bytes.resize(size);

@@ -3,8 +3,10 @@
 // runs. Layout (host byte order, little-endian on the targets hitch runs on):
 //   "HITCHREC" u32 schema_version u32 port_count
 //   per port:   u16 component u16 port u8 is_output u32 sample_bytes u16 n name[n] u16 m type[m]
+//   u32 metadata_bytes metadata[metadata_bytes]   (what the recording process says rebuilds the graph)
 //   per record: u8 kind u32 id u64 tick i64 stamp_ns u64 step u32 size bytes[size]
-// id is the port's index in the port table, or the component's index for step and discarded.
+// id is the port's index in the port table, or the component's index for step, discarded and
+// event.
 // The cyclic thread pushes records into a lock-free queue; a writer thread appends them.
 #include <array>
 #include <atomic>
@@ -19,7 +21,8 @@
 
 namespace hitch::rt {
 
-inline constexpr std::uint32_t kRecordSchemaVersion = 1;
+inline constexpr std::uint32_t kRecordSchemaVersion = 2;
+inline constexpr std::uint32_t kMaxRecordMetadataBytes = 16u << 20;
 inline constexpr std::size_t kMaxRecordBytes = 1024;  // the largest port sample that can be recorded
 
 enum class RecordKind : std::uint8_t {
@@ -28,6 +31,7 @@ enum class RecordKind : std::uint8_t {
   output = 2,     // an output the step wrote, published at the deadline; stamp is the release time
   fallback = 3,   // an output the runtime published from the fallback instead
   discarded = 4,  // the step's result was not used (overrun, timed out or error)
+  event = 5,      // a runtime event given to an event subscriber with step `step` (an rt::Event)
 };
 
 // The payload of a step record: what replay needs to rebuild the StepContext.
@@ -58,7 +62,8 @@ struct RecordSlot {
 class RecordWriter {
  public:
   // lossless: push waits for room (lockstep); otherwise a full queue drops and counts.
-  RecordWriter(const std::string& path, std::vector<RecordPortInfo> ports, std::size_t capacity, bool lossless);
+  RecordWriter(const std::string& path, std::vector<RecordPortInfo> ports, std::size_t capacity, bool lossless,
+               const std::string& metadata = "");
   ~RecordWriter();  // writes what is queued, then closes
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
@@ -92,6 +97,7 @@ struct Record {
 struct RecordedLog {
   std::uint32_t schema_version = 0;
   std::vector<RecordPortInfo> ports;
+  std::string metadata;
   std::vector<Record> records;
 };
 

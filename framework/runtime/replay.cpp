@@ -14,6 +14,7 @@ struct RecordedStep {
   StepTiming timing{};
   std::vector<const Record*> inputs;
   std::vector<const Record*> outputs;
+  std::vector<Event> events;
   bool discarded = false;
 };
 
@@ -53,7 +54,9 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
   std::map<std::uint64_t, RecordedStep> steps;
   std::uint64_t current = 0;
   for (const Record& record : log.records) {
-    if ((record.kind == RecordKind::step || record.kind == RecordKind::discarded) && record.id != *index) continue;
+    const bool by_component =
+        record.kind == RecordKind::step || record.kind == RecordKind::discarded || record.kind == RecordKind::event;
+    if (by_component && record.id != *index) continue;
     if (record.kind == RecordKind::step) {
       current = record.step;
       RecordedStep& step = steps[current];
@@ -66,6 +69,10 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
       steps[record.step].outputs.push_back(&record);
     } else if (record.kind == RecordKind::discarded) {
       steps[record.step].discarded = true;
+    } else if (record.kind == RecordKind::event && record.bytes.size() == sizeof(Event)) {
+      Event e;
+      std::memcpy(&e, record.bytes.data(), sizeof(Event));
+      steps[record.step].events.push_back(e);
     }
   }
 
@@ -79,6 +86,7 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
     context.now_ns = step.now_ns;
     context.period_ns = step.timing.period_ns;
     context.deadline_ns = step.timing.deadline_ns;
+    context.events = std::span<const Event>(step.events.data(), step.events.size());
     component.run_step(context);
     ++result.steps;
     const auto outputs = component.outputs();
@@ -91,14 +99,16 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
         const bool same = outputs[p]->written() &&
                           std::memcmp(outputs[p]->staged_bytes(), output->bytes.data(), output->bytes.size()) == 0;
         if (!same && result.mismatches++ == 0) {
-          result.first_mismatch = "step " + std::to_string(number) + ": " + name + "." + outputs[p]->name() +
-                                  " differs from the record";
+          result.first_mismatch = "tick " + std::to_string(step.tick) + " (step " + std::to_string(number) + "): " +
+                                  name + "." + outputs[p]->name() + " differs from the record";
+          result.first_mismatch_tick = step.tick;
         }
       }
       for (std::size_t p = 1; p < outputs.size(); ++p) {
         if (outputs[p]->written() && !recorded[p] && result.mismatches++ == 0) {
-          result.first_mismatch = "step " + std::to_string(number) + ": " + name + "." + outputs[p]->name() +
-                                  " was written but the record has no such output";
+          result.first_mismatch = "tick " + std::to_string(step.tick) + " (step " + std::to_string(number) + "): " +
+                                  name + "." + outputs[p]->name() + " was written but the record has no such output";
+          result.first_mismatch_tick = step.tick;
         }
       }
     }

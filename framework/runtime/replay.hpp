@@ -3,7 +3,7 @@
 // the step is run with the recorded tick and time, and every output it writes is compared
 // byte for byte with the recorded one. Steps whose result the runtime discarded (overrun,
 // timed out, error) are run, so the component's state follows the original, but not compared.
-// Events given to event subscribers are not recorded, so replay is for port-driven components.
+// An event subscriber gets the runtime events recorded for each of its steps.
 #include <cstdint>
 #include <string>
 
@@ -16,7 +16,8 @@ struct ReplayResult {
   std::uint64_t steps = 0;
   std::uint64_t compared_outputs = 0;
   std::uint64_t mismatches = 0;
-  std::string first_mismatch;  // "step 12: filter.out differs from the record"
+  std::string first_mismatch;  // "tick 1203 (step 12): filter.out differs from the record"
+  std::uint64_t first_mismatch_tick = 0;
   std::string error;           // the log does not fit the component
   bool identical() const { return error.empty() && mismatches == 0 && steps > 0; }
 };

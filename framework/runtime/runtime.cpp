@@ -156,7 +156,10 @@ void Runtime::run_release(Slot& slot) noexcept {
   context.period_ns = slot.period_ns;
   context.deadline_ns = now_ns_ + slot.spec.budget_ns;
   context.clock = &clock();
-  if (slot.spec.events) gather_events(slot, context);
+  if (slot.spec.events) {
+    gather_events(slot, context);
+    record_events(slot, context.events);
+  }
 
   std::int64_t extra_ns = 0;
   if (slot.extra_steps.load(std::memory_order_acquire) > 0) {
@@ -327,6 +330,21 @@ void Runtime::record_step(const Slot& slot) noexcept {
     record.step = port.sequence();  // an input's sequence tells replay whether it was updated
     record.size = static_cast<std::uint32_t>(port.sample_bytes());
     std::memcpy(record.bytes.data(), port.latched_bytes(), port.sample_bytes());
+    recorder_->push(record);
+  }
+}
+
+void Runtime::record_events(const Slot& slot, std::span<const Event> events) noexcept {
+  if (!recorder_) return;
+  for (const Event& e : events) {
+    RecordSlot record;
+    record.kind = RecordKind::event;
+    record.id = slot.index;
+    record.tick = tick_;
+    record.stamp_ns = e.time_ns;
+    record.step = slot.releases;
+    record.size = sizeof(Event);
+    std::memcpy(record.bytes.data(), &e, sizeof(Event));
     recorder_->push(record);
   }
 }

@@ -49,6 +49,7 @@ struct RuntimeOptions {
   std::size_t event_log_capacity = 4096;
   std::string record_path;            // non-empty: record every port write at the boundaries
   std::size_t record_capacity = 4096;
+  std::string record_metadata;        // written into the record's header (what rebuilds the graph)
 };
 
 class Runtime;
@@ -126,6 +127,7 @@ class Runtime {
   void record_output(const Slot& slot, RecordKind kind, const OutputPortBase& port, std::uint32_t port_id,
                      std::uint64_t step) noexcept;
   void record_marker(const Slot& slot, RecordKind kind, std::uint64_t step) noexcept;
+  void record_events(const Slot& slot, std::span<const Event> events) noexcept;
 
   Deployment deployment_;
   RuntimeOptions options_;

@@ -156,7 +156,8 @@ BuildResult Runtime::build(const Deployment& deployment, const ComponentRegistry
     }
     if (!result.errors.empty()) return result;
     runtime->recorder_ = std::make_unique<RecordWriter>(runtime->options_.record_path, std::move(ports),
-                                                        runtime->options_.record_capacity, runtime->lockstep());
+                                                        runtime->options_.record_capacity, runtime->lockstep(),
+                                                        runtime->options_.record_metadata);
     if (!runtime->recorder_->ok()) {
       error(0, "record", "cannot write " + runtime->options_.record_path);
       return result;

@@ -87,7 +87,8 @@ TEST(ReplayTest, ReplayWithAnotherSeedIsDetected) {
   filter.activate();
   const ReplayResult result = replay_component(log, "filter", filter);
   EXPECT_FALSE(result.identical());
-  EXPECT_EQ(result.first_mismatch, "step 1: filter.out differs from the record");
+  EXPECT_EQ(result.first_mismatch, "tick 0 (step 1): filter.out differs from the record");
+  EXPECT_EQ(result.first_mismatch_tick, 0u);
 }
 
 TEST(ReplayTest, UnknownComponentIsAnError) {
@@ -104,7 +105,56 @@ TEST(ReplayTest, LogOfAnotherSchemaVersionIsRefused) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   std::string error;
   EXPECT_FALSE(read_record_log(path, error));
-  EXPECT_EQ(error, path + ": record schema version 99, this build reads 1");
+  EXPECT_EQ(error, path + ": record schema version 99, this build reads 2");
+}
+
+TEST(ReplayTest, TheMetadataTheRecordingProcessGaveComesBack) {
+  RuntimeOptions options;
+  options.record_path = ::testing::TempDir() + "replay_metadata.hlog";
+  options.record_metadata = "kind: test\nscenario: |\n  name: x\n";
+  {
+    auto runtime = make_runtime(graph(3), options);
+    ASSERT_TRUE(runtime && runtime->activate());
+    runtime->run_lockstep(10);
+  }
+  EXPECT_EQ(read(options.record_path).metadata, options.record_metadata);
+}
+
+// An event subscriber's events are recorded with its steps, and replay hands them back: the
+// sink replayed from the record receives the planner's overrun as the one in the run did.
+TEST(ReplayTest, AnEventSubscriberGetsItsRecordedEventsInReplay) {
+  const std::string text = R"(base_rate_hz: 100
+seed: 4
+rate_groups: [{name: every_tick, divisor: 1}, {name: hz20, divisor: 5}, {name: hz5, divisor: 20}]
+components:
+  - {name: gps, type: tick_source, rate_group: every_tick, budget_ms: 1, parameters: {scale: 0.01}}
+  - {name: filter, type: noisy_filter, rate_group: hz20, budget_ms: 2}
+  - {name: planner, type: planner, rate_group: hz5, budget_ms: 100, worker: true}
+  - {name: sink, type: event_sink, rate_group: every_tick, budget_ms: 1, events: true}
+connections:
+  - {from: gps.out, to: filter.in}
+  - {from: filter.out, to: planner.in}
+)";
+  RuntimeOptions options;
+  options.record_path = ::testing::TempDir() + "replay_events.hlog";
+  std::size_t overruns_in_run = 0;
+  {
+    auto runtime = make_runtime(text, options);
+    ASSERT_TRUE(runtime && runtime->activate());
+    runtime->inject_extra_execution_time(*runtime->index_of("planner"), 150'000'000, 1);
+    runtime->run_lockstep(100);
+    const auto& sink = dynamic_cast<const EventSink&>(runtime->component(*runtime->index_of("sink")));
+    overruns_in_run = sink.count(EventKind::deadline_overrun);
+  }
+  ASSERT_GE(overruns_in_run, 1u);
+  const RecordedLog log = read(options.record_path);
+  EventSink replayed;
+  ASSERT_EQ(replayed.configure(YAML::Node(), 4), ReturnCode::ok);
+  ASSERT_EQ(replayed.activate(), ReturnCode::ok);
+  const ReplayResult result = replay_component(log, "sink", replayed);
+  EXPECT_TRUE(result.error.empty()) << result.error;
+  EXPECT_EQ(result.steps, 100u);
+  EXPECT_EQ(replayed.count(EventKind::deadline_overrun), overruns_in_run);
 }
 
 TEST(ReplayTest, TruncatedLogIsRefused) {
