@@ -18,7 +18,7 @@ void FaultTable::emit(SupervisorEventKind kind, int index, double t_s, Mode mode
                       SupervisorEventRing& events, const char* subject) const noexcept {
   const FaultRecord& r = records_[static_cast<std::size_t>(index)];
   const auto fault = static_cast<Fault>(index);
-  SupervisorEvent e;
+  SupervisorEvent e{};  // zeroed: its padding is the same in every run (a record compares bit for bit)
   e.kind = kind;
   e.t_s = t_s;
   e.from = mode;
@@ -108,7 +108,7 @@ void FaultTable::update(const FaultReporter& reports, double t_s, Mode mode, boo
     }
   }
   if (refused_ack) {
-    SupervisorEvent e;
+    SupervisorEvent e{};  // zeroed: its padding is the same in every run (a record compares bit for bit)
     e.kind = SupervisorEventKind::kRequestRefused;
     e.t_s = t_s;
     e.from = mode;

@@ -3,7 +3,7 @@
 namespace hitch::supervisor {
 
 void ModeArbiter::transition(double t_s, Mode to, const Cause& cause, SupervisorEventRing& events) noexcept {
-  SupervisorEvent e;
+  SupervisorEvent e{};  // zeroed: its padding is the same in every run (a record compares bit for bit)
   e.kind = SupervisorEventKind::kModeChange;
   e.t_s = t_s;
   e.from = mode_;
@@ -29,7 +29,7 @@ void ModeArbiter::transition(double t_s, Mode to, const Cause& cause, Supervisor
 }
 
 void ModeArbiter::refuse(double t_s, const char* reason, const Cause& cause, SupervisorEventRing& events) const noexcept {
-  SupervisorEvent e;
+  SupervisorEvent e{};  // zeroed: its padding is the same in every run (a record compares bit for bit)
   e.kind = SupervisorEventKind::kRequestRefused;
   e.t_s = t_s;
   e.from = mode_;

@@ -66,7 +66,7 @@ struct Supervisor::State {
   AppliedCommand applied;
   double last_finite_cmd_tractor_rad = 0.0;
   double last_finite_cmd_trailer_rad = 0.0;
-  SupervisorOutput output;
+  SupervisorOutput output{};  // zeroed: its padding is the same in every run (a record compares bit for bit)
 
   SupervisorOutput step(const SupervisorInputs& in, double t_s) noexcept;
   // A subject of a held sensor_stuck whose policy rides it through.

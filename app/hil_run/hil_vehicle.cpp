@@ -1,9 +1,13 @@
 #include "app/hil_run/hil_vehicle.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "app/hil_run/hil_deployments.hpp"
@@ -188,18 +192,41 @@ bool HilVehicle::resolve(std::string& error) {
   return true;
 }
 
+// The text of the vehicle's deployment: the file given, or the built-in default.
+std::string deployment_text(const hil::VehicleContext& c) {
+  if (c.deployment.empty()) return c.realtime ? kHilRealtimeDeployment : kHilLockstepDeployment;
+  std::ifstream in(c.deployment);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What `hitch replay` rebuilds the graph from: the scenario and deployment texts and the
+// plant's full-valve speed (the low-level loops' feed-forward).
+bool record_metadata(const hil::VehicleContext& c, const std::string& deployment, std::string& out, std::string& error) {
+  std::ifstream in(c.scenario->file);
+  if (!in) {
+    error = "--record: cannot read the scenario file " + c.scenario->file + " back for the record";
+    return false;
+  }
+  std::stringstream scenario;
+  scenario << in.rdbuf();
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "source" << YAML::Value << "hil";
+  e << YAML::Key << "scenario_file" << YAML::Value << c.scenario->file;
+  e << YAML::Key << "speed_at_full_valve_mps" << YAML::Value << c.plant->drive.speed_at_full_valve_mps;
+  e << YAML::Key << "scenario" << YAML::Value << YAML::Literal << scenario.str();
+  e << YAML::Key << "deployment" << YAML::Value << YAML::Literal << deployment;
+  e << YAML::EndMap;
+  out = e.c_str();
+  return true;
+}
+
 std::unique_ptr<HilVehicle> HilVehicle::create(const hil::VehicleContext& c, std::string& error) {
   std::unique_ptr<HilVehicle> v(new HilVehicle());
   const hil::Scenario& scenario = *c.scenario;
-  auto& s = v->setup_;
-  s.path = c.path;
-  s.stack.controller = stack_kind(scenario.controller);
-  s.stack.reference_mode = scenario.reference;
-  s.stack.planned_speed_mps = scenario.speed_mps;
-  s.stack.lowlevel_sample_s = 0.01;
-  s.planned_speed_mps = scenario.speed_mps;
-  s.speed_at_full_valve_mps = c.plant->drive.speed_at_full_valve_mps;
-  if (!supervisor_config_for(scenario, s.supervisor, error)) return nullptr;
+  if (!vehicle_setup_for(scenario, *c.path, c.plant->drive.speed_at_full_valve_mps, v->setup_, error)) return nullptr;
 
   auto& d = v->devices_;
   for (std::size_t b = 0; b < 2; ++b) {
@@ -241,7 +268,12 @@ std::unique_ptr<HilVehicle> HilVehicle::create(const hil::VehicleContext& c, std
     v->estimator_deadline_ms_ = static_cast<double>(estimator->budget_ns) * 1e-6;
   }
   register_vehicle_components(v->registry_, v->setup_, v->devices_);
-  rt::BuildResult built = rt::Runtime::build(deployment, v->registry_);
+  rt::RuntimeOptions runtime_options;
+  if (!c.record_path.empty()) {
+    runtime_options.record_path = c.record_path;
+    if (!record_metadata(c, deployment_text(c), runtime_options.record_metadata, error)) return nullptr;
+  }
+  rt::BuildResult built = rt::Runtime::build(deployment, v->registry_, runtime_options);
   if (!built.runtime) {
     error = built.errors.empty() ? deployment.file + ": the runtime refused it" : config::join_errors(built.errors);
     return nullptr;
@@ -402,6 +434,18 @@ void HilVehicle::observe() noexcept {
 }
 
 }  // namespace
+
+bool vehicle_setup_for(const hil::Scenario& scenario, const reference::Path& path, double speed_at_full_valve_mps,
+                       vehicle_ports::VehicleSetup& setup, std::string& error) {
+  setup.path = &path;
+  setup.stack.controller = stack_kind(scenario.controller);
+  setup.stack.reference_mode = scenario.reference;
+  setup.stack.planned_speed_mps = scenario.speed_mps;
+  setup.stack.lowlevel_sample_s = 0.01;
+  setup.planned_speed_mps = scenario.speed_mps;
+  setup.speed_at_full_valve_mps = speed_at_full_valve_mps;
+  return supervisor_config_for(scenario, setup.supervisor, error);
+}
 
 std::unique_ptr<hil::VehicleUnderTest> make_hil_vehicle(const hil::VehicleContext& context, std::string& error) {
   return HilVehicle::create(context, error);

@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include "components/reference/path.hpp"
+#include "components/vehicle_ports/vehicle_setup.hpp"
 #include "hil/run/vehicle_under_test.hpp"
 #include "supervisor/supervisor_config.hpp"
 
@@ -22,5 +24,10 @@ void install_hil_vehicle();
 // The supervisor's configuration for a scenario: nominal mode from `controller`, the corridor,
 // the graph's health components and CAN messages, then the scenario's `supervisor.config`.
 bool supervisor_config_for(const hil::Scenario& scenario, supervisor::SupervisorConfig& config, std::string& error);
+
+// The vehicle's configuration for a scenario (its controller set, reference, speed and
+// supervisor) on `path`, which must outlive it.
+bool vehicle_setup_for(const hil::Scenario& scenario, const reference::Path& path, double speed_at_full_valve_mps,
+                       vehicle_ports::VehicleSetup& setup, std::string& error);
 
 }  // namespace hitch::app

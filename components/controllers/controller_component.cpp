@@ -1,5 +1,7 @@
 #include "components/controllers/controller_component.hpp"
 
+#include <cstddef>
+
 namespace hitch::controllers {
 
 ControllerComponent::ControllerComponent(const vehicle_ports::VehicleSetup& setup, supervisor::ControllerSet runs,
@@ -13,6 +15,7 @@ rt::ReturnCode ControllerComponent::on_configure(const YAML::Node&, std::uint64_
   if (create_controller(error) != rt::ReturnCode::ok) return rt::ReturnCode::error;
   if (horizon() + 1 > vehicle_ports::kMaxNodes) return rt::ReturnCode::error;
   references.set_fallback(&ControllerComponent::shift);
+  references.skip_in_replay(offsetof(vehicle_ports::ReferencesSample, solve_time_s), sizeof(double));
   return rt::ReturnCode::ok;
 }
 

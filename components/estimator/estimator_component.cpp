@@ -1,5 +1,6 @@
 #include "components/estimator/estimator_component.hpp"
 
+#include <cstddef>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,7 +17,9 @@ std::size_t at(Signal s) { return static_cast<std::size_t>(s); }
 }  // namespace
 
 EstimatorComponent::EstimatorComponent(const vehicle_ports::VehicleSetup& setup)
-    : setup_(setup), estimator_(setup.stack.estimator, setup.stack.nmpc.geometry) {}
+    : setup_(setup), estimator_(setup.stack.estimator, setup.stack.nmpc.geometry) {
+  estimate.skip_in_replay(offsetof(vehicle_ports::EstimateSample, solve_time_s), sizeof(double));
+}
 
 bool EstimatorComponent::drawbar() const noexcept {
   return setup_.stack.trailer_joints == control_stack::TrailerJoints::kDrawbar;

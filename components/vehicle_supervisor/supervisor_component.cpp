@@ -1,5 +1,6 @@
 #include "components/vehicle_supervisor/supervisor_component.hpp"
 
+#include <cstddef>
 #include <algorithm>
 #include <cmath>
 #include <string_view>
@@ -22,7 +23,19 @@ constexpr const char* kSourceNames[] = {"cooperative_tractor", "cooperative_trai
 }  // namespace
 
 SupervisorComponent::SupervisorComponent(const vehicle_ports::VehicleSetup& setup)
-    : setup_(setup), controllers_{&cooperative_tractor, &cooperative_trailer, &centralized, &decentralized} {}
+    : setup_(setup), controllers_{&cooperative_tractor, &cooperative_trailer, &centralized, &decentralized} {
+  // The texts are static strings named by their address, which differs between the recording
+  // process and the replaying one: replay compares everything else.
+  status.skip_in_replay(offsetof(supervisor::SupervisorOutput, reason), sizeof(const char*));
+  for (std::size_t i = 0; i < static_cast<std::size_t>(vehicle_ports::kEventsPerStep); ++i) {
+    const std::size_t at = offsetof(vehicle_ports::SupervisorEventsSample, events) + i * sizeof(supervisor::SupervisorEvent);
+    for (const std::size_t field : {offsetof(supervisor::SupervisorEvent, reason), offsetof(supervisor::SupervisorEvent, monitor),
+                                    offsetof(supervisor::SupervisorEvent, injected_kind),
+                                    offsetof(supervisor::SupervisorEvent, subject)}) {
+      events.skip_in_replay(at + field, sizeof(const char*));
+    }
+  }
+}
 SupervisorComponent::~SupervisorComponent() = default;
 
 void SupervisorComponent::on_graph_names(const std::vector<std::string>& names) {
@@ -331,7 +344,7 @@ void SupervisorComponent::apply_and_command(const supervisor::SupervisorOutput& 
 
 void SupervisorComponent::publish_events() noexcept {
   events_.count = 0;
-  supervisor::SupervisorEvent e;
+  supervisor::SupervisorEvent e{};
   // The rest stays queued in the supervisor for the next step.
   while (events_.count < vehicle_ports::kEventsPerStep && supervisor_->pop_event(e)) {
     events_.events[static_cast<std::size_t>(events_.count++)] = e;

@@ -1,6 +1,24 @@
 #include "framework/runtime/component.hpp"
 
+#include <cstring>
+
 namespace hitch::rt {
+
+void* Component::operator new(std::size_t bytes) {
+  void* p = ::operator new(bytes);
+  std::memset(p, 0, bytes);
+  return p;
+}
+
+void* Component::operator new(std::size_t bytes, std::align_val_t alignment) {
+  void* p = ::operator new(bytes, alignment);
+  std::memset(p, 0, bytes);
+  return p;
+}
+
+void Component::operator delete(void* p) noexcept { ::operator delete(p); }
+
+void Component::operator delete(void* p, std::align_val_t alignment) noexcept { ::operator delete(p, alignment); }
 
 Component::Component() = default;
 Component::~Component() = default;

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <new>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -35,6 +36,14 @@ class Component {
   virtual ~Component();
   Component(const Component&) = delete;
   Component& operator=(const Component&) = delete;
+  // Components are built zeroed: the padding of the samples they keep as members is then the
+  // same in every run, so a record compares bit for bit with its replay.
+  // (The aligned forms too: an over-aligned component, one with Eigen members, must keep its
+  // alignment.)
+  static void* operator new(std::size_t bytes);
+  static void* operator new(std::size_t bytes, std::align_val_t alignment);
+  static void operator delete(void* p) noexcept;
+  static void operator delete(void* p, std::align_val_t alignment) noexcept;
 
   // The lifecycle; the runtime calls these, tests and replay may too.
   ReturnCode configure(const YAML::Node& parameters, std::uint64_t seed);

@@ -55,10 +55,26 @@ class OutputPortBase : public PortBase {
   // Any thread: the latest published sample; returns its sequence number (0 = none yet).
   virtual std::uint64_t load_published(void* out, std::int64_t& stamp_ns) const noexcept = 0;
 
+  // A field replay does not compare: a measurement of the machine rather than a result of the
+  // inputs (a solve's wall-clock time), or a pointer into the process (a string literal's
+  // address differs between the recording process and the replaying one). At most
+  // kMaxSkippedFields per port.
+  static constexpr std::size_t kMaxSkippedFields = 40;
+  void skip_in_replay(std::size_t offset, std::size_t size) noexcept;
+  // Replay: the staged sample equals `recorded` outside the skipped fields.
+  bool staged_matches(const void* recorded) const noexcept;
+
  protected:
   OutputPortBase(Component& owner, std::string name, const void* key, std::string type_name, std::size_t bytes);
   ~OutputPortBase() = default;
   bool written_ = false;
+
+ private:
+  struct Field {
+    std::size_t offset = 0, size = 0;
+  };
+  std::array<Field, kMaxSkippedFields> skipped_{};
+  std::size_t skipped_count_ = 0;
 };
 
 class InputPortBase : public PortBase {

@@ -96,8 +96,7 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
         const std::size_t p = output_of[output->id];
         recorded[p] = true;
         ++result.compared_outputs;
-        const bool same = outputs[p]->written() &&
-                          std::memcmp(outputs[p]->staged_bytes(), output->bytes.data(), output->bytes.size()) == 0;
+        const bool same = outputs[p]->written() && outputs[p]->staged_matches(output->bytes.data());
         if (!same && result.mismatches++ == 0) {
           result.first_mismatch = "tick " + std::to_string(step.tick) + " (step " + std::to_string(number) + "): " +
                                   name + "." + outputs[p]->name() + " differs from the record";

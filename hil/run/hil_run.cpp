@@ -192,6 +192,7 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     context.pxi = &pxi_config;
     context.realtime = options.realtime;
     context.deployment = options.deployment;
+    context.record_path = options.record_path;
     const VehicleFactory& make = options.make_vehicle ? options.make_vehicle : default_vehicle_factory();
     if (!make) {
       outcome.error = "no vehicle to run: the program installed no vehicle factory";

@@ -26,6 +26,7 @@ struct RunOptions {
   bool realtime = false;              // wall clock, CAN broker on out_dir/can.sock
   bool external_vehicle = false;      // realtime only: no vehicle in this process
   std::string deployment;             // the vehicle's deployment file; empty: the default
+  std::string record_path;            // non-empty: the vehicle graph's record log (hitch replay)
   VehicleFactory make_vehicle;        // empty: default_vehicle_factory()
   // Called once the devices exist (external vehicle: the socket and the symlinks), before the
   // first tick.

@@ -85,6 +85,7 @@ struct VehicleContext {
   const pxi::PxiHilConfig* pxi = nullptr;
   bool realtime = false;
   std::string deployment;  // empty: the composition's default for lockstep or real time
+  std::string record_path;  // non-empty: the vehicle graph records every component input there
 };
 
 using VehicleFactory = std::function<std::unique_ptr<VehicleUnderTest>(const VehicleContext&, std::string& error)>;

@@ -35,6 +35,7 @@ struct HilRunArguments {
   bool no_plots = false;
   std::string keep_logs = "all";
   std::string deployment;
+  std::string record;
 };
 
 int run(const HilRunArguments& args) {
@@ -48,6 +49,7 @@ int run(const HilRunArguments& args) {
   options.seed = args.seed;
   options.realtime = args.realtime;
   options.deployment = args.deployment;
+  options.record_path = args.record;
   options.external_vehicle = args.vehicle == "external";
   options.keep_logs = hitch::hil::keep_logs_from_string(args.keep_logs).value_or(hitch::hil::KeepLogs::kAll);
   if (options.external_vehicle && !options.realtime) {
@@ -102,6 +104,8 @@ const bool registered = hitch::cli::register_command(
       run_cmd->add_option("--vehicle", args->vehicle, "internal (the vehicle graph in this process) or external")
           ->check(CLI::IsMember({"internal", "external"}));
       run_cmd->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
+      run_cmd->add_option("--record", args->record,
+                          "Write the vehicle graph's record log of every component input here (hitch replay FILE)");
       run_cmd->add_option("--keep-logs", args->keep_logs,
                           "Keep trace.csv, can.log, the .nmea files, path.csv and run.mcap: all (default), failed "
                           "(only for an unsafe run) or none; summary.json and events.jsonl always stay")

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstddef>
+#include <cstring>
+#include <memory>
 #include <thread>
 
 #include "framework/runtime/port.hpp"
@@ -110,6 +113,58 @@ TEST(PortTest, ConcurrentReaderNeverSeesATornSample) {
   writer.join();
   EXPECT_GT(reads, 0u);
   EXPECT_EQ(torn, 0u);
+}
+
+struct TimedSample {
+  double value = 0.0;
+  double solve_time_s = 0.0;  // a wall-clock measurement: not compared in replay
+  double other = 0.0;
+};
+
+class TimedSource final : public Component {
+ public:
+  OutputPort<TimedSample> out{*this, "out"};
+
+ protected:
+  ReturnCode step(const StepContext&) noexcept override { return ReturnCode::ok; }
+};
+
+TEST(PortReplayTest, ASkippedFieldIsNotComparedAndEveryOtherByteIs) {
+  TimedSource source;
+  source.out.skip_in_replay(offsetof(TimedSample, solve_time_s), sizeof(double));
+  source.out.write(TimedSample{1.5, 0.002, 7.0});
+  const TimedSample same_but_slower{1.5, 0.9, 7.0};
+  const TimedSample other_value{1.5, 0.002, 7.5};
+  EXPECT_TRUE(source.out.staged_matches(&same_but_slower));
+  EXPECT_FALSE(source.out.staged_matches(&other_value));
+  TimedSource strict;
+  strict.out.write(TimedSample{1.5, 0.002, 7.0});
+  EXPECT_FALSE(strict.out.staged_matches(&same_but_slower));
+}
+
+struct Padded {
+  bool flag = false;  // seven bytes of padding follow
+  double value = 0.0;
+};
+
+class KeepsAPaddedSample final : public Component {
+ public:
+  Padded kept;  // default-initialised: only the allocation decides its padding
+
+ protected:
+  ReturnCode step(const StepContext&) noexcept override { return ReturnCode::ok; }
+};
+
+TEST(PortReplayTest, AComponentIsBuiltOnZeroedMemory) {
+  // Its members' padding is then the same in every run: a record compares bit for bit.
+  for (int i = 0; i < 3; ++i) {
+    void* scratch = ::operator new(sizeof(KeepsAPaddedSample));
+    std::memset(scratch, 0xa5, sizeof(KeepsAPaddedSample));
+    ::operator delete(scratch);
+    auto component = std::make_unique<KeepsAPaddedSample>();
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&component->kept);
+    for (std::size_t b = 0; b < sizeof(Padded); ++b) EXPECT_EQ(bytes[b], 0u) << b;
+  }
 }
 
 }  // namespace
