@@ -68,7 +68,7 @@ struct Supervisor::State {
   double last_finite_cmd_trailer_rad = 0.0;
   SupervisorOutput output{};  // zeroed: its padding is the same in every run (a record compares bit for bit)
 
-  SupervisorOutput step(const SupervisorInputs& in, double t_s) noexcept;
+  const SupervisorOutput& step(const SupervisorInputs& in, double t_s) noexcept;
   // A subject of a held sensor_stuck whose policy rides it through.
   bool rides_through_stuck(const char* subject) const noexcept;
   void enter_safe_stop(const SupervisorInputs& in, double t_s, bool estimate_valid, double speed_mps) noexcept;
@@ -102,7 +102,7 @@ void Supervisor::State::enter_safe_stop(const SupervisorInputs& in, double t_s, 
   output.stop_distance_m = 0.0;
 }
 
-SupervisorOutput Supervisor::State::step(const SupervisorInputs& in, double t_s) noexcept {
+const SupervisorOutput& Supervisor::State::step(const SupervisorInputs& in, double t_s) noexcept {
   if (!std::isfinite(t_s) || (started && t_s < last_t_s)) {
     ++bad_time;
     return output;
@@ -263,7 +263,9 @@ std::unique_ptr<Supervisor> Supervisor::create(const SupervisorConfig& config, c
 Supervisor::Supervisor(std::unique_ptr<State> state) noexcept : state_(std::move(state)) {}
 Supervisor::~Supervisor() = default;
 
-SupervisorOutput Supervisor::step(const SupervisorInputs& inputs, double t_s) noexcept { return state_->step(inputs, t_s); }
+const SupervisorOutput& Supervisor::step(const SupervisorInputs& inputs, double t_s) noexcept {
+  return state_->step(inputs, t_s);
+}
 bool Supervisor::request_restart(int slot, const char* component, const char* cause, double t_s) noexcept {
   State& s = *state_;
   const bool granted = slot >= 0 && slot < kMaxRestartSlots &&

@@ -92,7 +92,8 @@ class Supervisor {
 
   // One tick at time t_s (seconds, non-decreasing; a NaN or earlier t_s is ignored and
   // counted in bad_time_count()). Never allocates, locks, throws or logs.
-  SupervisorOutput step(const SupervisorInputs& inputs, double t_s) noexcept;
+  // The output lives in the supervisor until its next step.
+  const SupervisorOutput& step(const SupervisorInputs& inputs, double t_s) noexcept;
 
   // A component of the caller's (slot: 0 .. kMaxRestartSlots - 1, its name a literal or
   // configuration string) was found crashed: whether to restart it within SupervisorConfig::restart. The

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string_view>
+#include <utility>
 
 namespace hitch::vehicle_supervisor {
 namespace {
@@ -24,17 +25,50 @@ constexpr const char* kSourceNames[] = {"cooperative_tractor", "cooperative_trai
 
 SupervisorComponent::SupervisorComponent(const vehicle_ports::VehicleSetup& setup)
     : setup_(setup), controllers_{&cooperative_tractor, &cooperative_trailer, &centralized, &decentralized} {
-  // The texts are static strings named by their address, which differs between the recording
-  // process and the replaying one: replay compares everything else.
-  status.skip_in_replay(offsetof(supervisor::SupervisorOutput, reason), sizeof(const char*));
+  // Replay compares these fields of the status and the events: they have padding, and their
+  // texts are static strings named by their address, which differs between processes.
+#define HITCH_FIELD(T, f) offsetof(T, f), sizeof(T::f)
+  using Out = supervisor::SupervisorOutput;
+  using Stop = supervisor::SafeStopCommand;
+  const std::size_t stop = offsetof(Out, safe_stop);
+  for (const auto& [offset, size] : {std::pair{HITCH_FIELD(Out, mode)}, std::pair{HITCH_FIELD(Out, controllers)},
+                                     std::pair{HITCH_FIELD(Out, mode_since_s)}, std::pair{HITCH_FIELD(Out, speed_limit_mps)},
+                                     std::pair{HITCH_FIELD(Out, estimate_valid)},
+                                     std::pair{HITCH_FIELD(Out, tractor_steering_cmd_rad)},
+                                     std::pair{HITCH_FIELD(Out, trailer_steering_cmd_rad)},
+                                     std::pair{HITCH_FIELD(Out, commands_clamped)}, std::pair{HITCH_FIELD(Out, safe_stop_active)},
+                                     std::pair{HITCH_FIELD(Out, speed_valve_closed)},
+                                     std::pair{HITCH_FIELD(Out, hitch_angle_from_estimate)},
+                                     std::pair{HITCH_FIELD(Out, speed_from_estimate)},
+                                     std::pair{HITCH_FIELD(Out, estimated_speed_mps)}, std::pair{HITCH_FIELD(Out, active_faults)},
+                                     std::pair{HITCH_FIELD(Out, held_faults)}, std::pair{HITCH_FIELD(Out, latched_faults)},
+                                     std::pair{HITCH_FIELD(Out, stop_requested_at_s)},
+                                     std::pair{HITCH_FIELD(Out, stop_request_speed_mps)},
+                                     std::pair{HITCH_FIELD(Out, standstill_at_s)}, std::pair{HITCH_FIELD(Out, stop_distance_m)},
+                                     std::pair{HITCH_FIELD(Out, events_dropped)}}) {
+    status.replay_compares(offset, size);
+  }
+  for (const auto& [offset, size] : {std::pair{HITCH_FIELD(Stop, tractor_steering_rad)},
+                                     std::pair{HITCH_FIELD(Stop, trailer_steering_rad)},
+                                     std::pair{HITCH_FIELD(Stop, speed_setpoint_mps)}, std::pair{HITCH_FIELD(Stop, emergency)},
+                                     std::pair{HITCH_FIELD(Stop, standstill)}}) {
+    status.replay_compares(stop + offset, size);
+  }
+  using Events = vehicle_ports::SupervisorEventsSample;
+  using Event = supervisor::SupervisorEvent;
+  events.replay_compares(HITCH_FIELD(Events, count));
+  events.replay_compares(HITCH_FIELD(Events, dropped));
   for (std::size_t i = 0; i < static_cast<std::size_t>(vehicle_ports::kEventsPerStep); ++i) {
-    const std::size_t at = offsetof(vehicle_ports::SupervisorEventsSample, events) + i * sizeof(supervisor::SupervisorEvent);
-    for (const std::size_t field : {offsetof(supervisor::SupervisorEvent, reason), offsetof(supervisor::SupervisorEvent, monitor),
-                                    offsetof(supervisor::SupervisorEvent, injected_kind),
-                                    offsetof(supervisor::SupervisorEvent, subject)}) {
-      events.skip_in_replay(at + field, sizeof(const char*));
+    const std::size_t at = offsetof(Events, events) + i * sizeof(Event);
+    for (const auto& [offset, size] : {std::pair{HITCH_FIELD(Event, kind)}, std::pair{HITCH_FIELD(Event, t_s)},
+                                       std::pair{HITCH_FIELD(Event, from)}, std::pair{HITCH_FIELD(Event, to)},
+                                       std::pair{HITCH_FIELD(Event, has_fault)}, std::pair{HITCH_FIELD(Event, fault)},
+                                       std::pair{HITCH_FIELD(Event, action)}, std::pair{HITCH_FIELD(Event, value)},
+                                       std::pair{HITCH_FIELD(Event, threshold)}}) {
+      events.replay_compares(at + offset, size);
     }
   }
+#undef HITCH_FIELD
 }
 SupervisorComponent::~SupervisorComponent() = default;
 
@@ -68,7 +102,7 @@ rt::ReturnCode SupervisorComponent::step(const rt::StepContext& context) noexcep
   restart_crashed(context.now_ns);
   take_controller_results();
   fill_inputs(context.now_ns);
-  const supervisor::SupervisorOutput out = supervisor_->step(inputs_, seconds(context.now_ns));
+  const supervisor::SupervisorOutput& out = supervisor_->step(inputs_, seconds(context.now_ns));
   apply_and_command(out);
   status.write(out);
   publish_events();

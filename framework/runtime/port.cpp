@@ -53,21 +53,31 @@ void InputPortBase::inject(const void* bytes, std::int64_t stamp_ns, std::uint64
   age_ns_ = now_ns - stamp_ns;
 }
 
-void OutputPortBase::skip_in_replay(std::size_t offset, std::size_t size) noexcept {
-  if (skipped_count_ < skipped_.size() && offset + size <= sample_bytes()) skipped_[skipped_count_++] = {offset, size};
+void OutputPortBase::skip_in_replay(std::size_t offset, std::size_t size) {
+  if (offset + size <= sample_bytes()) skipped_.push_back({offset, size});
+}
+
+void OutputPortBase::replay_compares(std::size_t offset, std::size_t size) {
+  if (offset + size <= sample_bytes()) compared_.push_back({offset, size});
 }
 
 bool OutputPortBase::staged_matches(const void* recorded) const noexcept {
   const auto* a = static_cast<const unsigned char*>(staged_bytes());
   const auto* b = static_cast<const unsigned char*>(recorded);
+  if (!compared_.empty()) {
+    for (const Field& f : compared_) {
+      if (std::memcmp(a + f.offset, b + f.offset, f.size) != 0) return false;
+    }
+    return true;
+  }
   std::size_t at = 0;
   for (;;) {
     // The next skipped field at or after `at` (fields are few and may come in any order).
     std::size_t next = sample_bytes(), skip = 0;
-    for (std::size_t i = 0; i < skipped_count_; ++i) {
-      if (skipped_[i].offset >= at && skipped_[i].offset < next) {
-        next = skipped_[i].offset;
-        skip = skipped_[i].size;
+    for (const Field& f : skipped_) {
+      if (f.offset >= at && f.offset < next) {
+        next = f.offset;
+        skip = f.size;
       }
     }
     if (std::memcmp(a + at, b + at, next - at) != 0) return false;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 #include <type_traits>
 #include <typeinfo>
 
@@ -59,9 +60,12 @@ class OutputPortBase : public PortBase {
   // inputs (a solve's wall-clock time), or a pointer into the process (a string literal's
   // address differs between the recording process and the replaying one). At most
   // kMaxSkippedFields per port.
-  static constexpr std::size_t kMaxSkippedFields = 40;
-  void skip_in_replay(std::size_t offset, std::size_t size) noexcept;
-  // Replay: the staged sample equals `recorded` outside the skipped fields.
+  // For a sample with padding (whose bytes no copy is bound to keep), replay_compares names
+  // every field that replay compares instead; called at construction or configure.
+  void skip_in_replay(std::size_t offset, std::size_t size);
+  void replay_compares(std::size_t offset, std::size_t size);
+  // Replay: the staged sample equals `recorded` in the compared fields (all but the skipped
+  // ones when none is named).
   bool staged_matches(const void* recorded) const noexcept;
 
  protected:
@@ -73,13 +77,13 @@ class OutputPortBase : public PortBase {
   struct Field {
     std::size_t offset = 0, size = 0;
   };
-  std::array<Field, kMaxSkippedFields> skipped_{};
-  std::size_t skipped_count_ = 0;
+  std::vector<Field> skipped_;
+  std::vector<Field> compared_;
 };
 
 class InputPortBase : public PortBase {
  public:
-  bool connected() const noexcept { return source_ != nullptr; }
+  bool connected() const noexcept { return source_ != nullptr || replay_connected_; }
   bool has_value() const noexcept { return sequence_ > 0; }
   bool updated() const noexcept { return updated_; }  // a new sample since the previous step
   std::int64_t stamp_ns() const noexcept { return stamp_ns_; }
@@ -90,6 +94,8 @@ class InputPortBase : public PortBase {
 
   // Runtime side.
   void connect(const OutputPortBase& source) noexcept { source_ = &source; }
+  // Replay: the input was connected in the recorded graph; its samples come from the record.
+  void connect_for_replay() noexcept { replay_connected_ = true; }
   void latch(std::int64_t now_ns, std::int64_t activation_ns) noexcept;
   void inject(const void* bytes, std::int64_t stamp_ns, std::uint64_t sequence, std::int64_t now_ns) noexcept;
   virtual const void* latched_bytes() const noexcept = 0;
@@ -101,6 +107,7 @@ class InputPortBase : public PortBase {
 
  private:
   const OutputPortBase* source_ = nullptr;
+  bool replay_connected_ = false;
   std::int64_t stamp_ns_ = 0;
   std::int64_t age_ns_ = 0;
   std::uint64_t sequence_ = 0;

@@ -43,6 +43,7 @@ RecordWriter::RecordWriter(const std::string& path, std::vector<RecordPortInfo> 
       put(out_, port.component);
       put(out_, port.port);
       put(out_, static_cast<std::uint8_t>(port.is_output ? 1 : 0));
+      put(out_, static_cast<std::uint8_t>(port.connected ? 1 : 0));
       put(out_, port.sample_bytes);
       put_string(out_, port.name);
       put_string(out_, port.type);
@@ -116,12 +117,15 @@ std::optional<RecordedLog> read_record_log(const std::string& path, std::string&
   for (std::uint32_t i = 0; i < port_count; ++i) {
     RecordPortInfo port;
     std::uint8_t is_output = 0;
-    if (!get(in, port.component) || !get(in, port.port) || !get(in, is_output) || !get(in, port.sample_bytes) ||
+    std::uint8_t connected = 0;
+    if (!get(in, port.component) || !get(in, port.port) || !get(in, is_output) || !get(in, connected) ||
+        !get(in, port.sample_bytes) ||
         !get_string(in, port.name) || !get_string(in, port.type)) {
       error = path + ": truncated port table";
       return std::nullopt;
     }
     port.is_output = is_output != 0;
+    port.connected = connected != 0;
     log.ports.push_back(std::move(port));
   }
   std::uint32_t metadata_bytes = 0;

@@ -2,7 +2,7 @@
 // The binary record of port traffic at component boundaries, for replay and for comparing
 // runs. Layout (host byte order, little-endian on the targets hitch runs on):
 //   "HITCHREC" u32 schema_version u32 port_count
-//   per port:   u16 component u16 port u8 is_output u32 sample_bytes u16 n name[n] u16 m type[m]
+//   per port:   u16 component u16 port u8 is_output u8 connected u32 sample_bytes u16 n name[n] u16 m type[m]
 //   u32 metadata_bytes metadata[metadata_bytes]   (what the recording process says rebuilds the graph)
 //   per record: u8 kind u32 id u64 tick i64 stamp_ns u64 step u32 size bytes[size]
 // id is the port's index in the port table, or the component's index for step, discarded and
@@ -44,6 +44,7 @@ struct RecordPortInfo {
   std::uint16_t component = 0;
   std::uint16_t port = 0;  // index within the component's inputs or outputs
   bool is_output = false;
+  bool connected = true;  // an input wired to an output in the recorded graph
   std::uint32_t sample_bytes = 0;
   std::string name;  // "component.port"
   std::string type;

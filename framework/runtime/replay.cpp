@@ -44,6 +44,7 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
         return result;
       }
       input_of[id] = port.port;
+      if (port.connected) component.inputs()[port.port]->connect_for_replay();
     }
   }
   if (!index) {

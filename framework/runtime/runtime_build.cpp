@@ -136,14 +136,14 @@ BuildResult Runtime::build(const Deployment& deployment, const ComponentRegistry
       const auto outputs = component.outputs();
       for (std::size_t p = 0; p < outputs.size(); ++p) {
         slot->output_record_ids.push_back(static_cast<std::uint32_t>(ports.size()));
-        ports.push_back({slot->index, static_cast<std::uint16_t>(p), true,
+        ports.push_back({slot->index, static_cast<std::uint16_t>(p), true, true,
                          static_cast<std::uint32_t>(outputs[p]->sample_bytes()),
                          component.name() + "." + outputs[p]->name(), outputs[p]->type_name()});
       }
       slot->first_input_record_id = static_cast<std::uint32_t>(ports.size());
       const auto inputs = component.inputs();
       for (std::size_t p = 0; p < inputs.size(); ++p) {
-        ports.push_back({slot->index, static_cast<std::uint16_t>(p), false,
+        ports.push_back({slot->index, static_cast<std::uint16_t>(p), false, inputs[p]->connected(),
                          static_cast<std::uint32_t>(inputs[p]->sample_bytes()),
                          component.name() + "." + inputs[p]->name(), inputs[p]->type_name()});
       }

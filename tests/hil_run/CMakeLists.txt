@@ -73,3 +73,6 @@ add_test(NAME hil_run.dynamic_plant_reduces_to_the_kinematic
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plant_reduction_check.py $<TARGET_FILE:hitch>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/reduction-kinematic.yaml
           ${CMAKE_CURRENT_SOURCE_DIR}/data/reduction-dynamic-firm.yaml 0.01)
+add_test(NAME hil_run.record_and_replay_a_faulted_run
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/replay_cli_check.py $<TARGET_FILE:hitch> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/replay-check)
