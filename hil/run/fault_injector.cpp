@@ -32,6 +32,7 @@ void FaultInjector::add(const FaultSpec& fault) {
 }
 
 void FaultInjector::begin_tick(double t_s) {
+  now_s_ = t_s;
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const bool now = faults_[i].active_at(t_s);
     if (now && !active_[i]) {
@@ -68,10 +69,16 @@ double FaultInjector::solve_extra_ms(GraphComponent component) const noexcept {
 }
 
 bool FaultInjector::crashed(GraphComponent component) const noexcept {
+  bool earlier = false;
+  bool starting = false;
   for (std::size_t i = 0; i < faults_.size(); ++i) {
-    if (active_[i] && faults_[i].kind == FaultKind::kComponentCrash && faults_[i].component == component) return true;
+    if (!active_[i] || faults_[i].kind != FaultKind::kComponentCrash || faults_[i].component != component) continue;
+    (started_at_s_[i] == now_s_ ? starting : earlier) = true;
   }
-  return false;
+  // A crash that begins while an earlier one of the same component lasts (the vehicle may have
+  // restarted the component meanwhile) is one tick up first, so that it is a crash of its own.
+  if (earlier && starting) return false;
+  return earlier || starting;
 }
 
 }  // namespace hitch::hil

@@ -66,6 +66,7 @@ class FaultInjector {
   std::vector<FaultSpec> faults_;
   std::vector<char> active_;
   std::vector<double> started_at_s_;
+  double now_s_ = 0.0;  // of the tick begun last
   std::vector<double> held_value_;
   std::vector<InjectionEvent> events_;
 };

@@ -93,6 +93,9 @@ INSTANTIATE_TEST_SUITE_P(
         EdgeCase{"degraded-dgps-0_3m",
                  "{kind: gps_degraded, at_s: 6, duration_s: 15, antenna: both, fix: dgps, sigma_m: 0.3}", true},
         EdgeCase{"crash-trailer", "{kind: component_crash, at_s: 8, component: trailer}", true},
+        EdgeCase{"crash-trailer-twice",
+                 "{kind: component_crash, at_s: 6, component: trailer}\n  - {kind: component_crash, at_s: 12, component: trailer}",
+                 true},
         EdgeCase{"crash-estimator", "{kind: component_crash, at_s: 8, component: estimator}", false}),
     [](const ::testing::TestParamInfo<EdgeCase>& param_info) {
       std::string name = param_info.param.name;
