@@ -14,6 +14,7 @@ constexpr double kMovedAngleRad = 2.0 * kDegree;  // spec: "by 2 deg, or 0.1 m/s
 constexpr double kMovedSpeedMps = 0.1;
 constexpr double kShortDropout_s = 0.2;            // spec: a GPS dropout under 0.2 s need not be detected
 constexpr double kSmallJump_m = 0.5;               // a jump inside half the corridor is noise-like
+constexpr double kJumpSigmas = 3.0;                // a jump inside 3 reported sigma is noise-like
 constexpr int kOverrunSamples = 3;                 // spec: 3 control samples
 constexpr double kDetectionAfterEnd_s = 1.0;
 constexpr double kResponseWindow_s = 1.0;
@@ -97,6 +98,19 @@ double FaultJudge::deadline_s(GraphComponent component) const noexcept {
   return ms * 1e-3;
 }
 
+double FaultJudge::degraded_sigma_m(const FaultSpec& jump) const noexcept {
+  // The largest sigma a gps_degraded fault reports on the jump's antenna while the jump starts.
+  double sigma_m = 0.0;
+  for (const FaultSpec& d : faults_) {
+    if (d.kind != FaultKind::kGpsDegraded) continue;
+    const bool same_antenna = d.antenna == Antenna::kBoth || jump.antenna == Antenna::kBoth || d.antenna == jump.antenna;
+    const double end_s = d.duration_s ? d.at_s + *d.duration_s : std::numeric_limits<double>::infinity();
+    if (!same_antenna || jump.at_s < d.at_s || jump.at_s >= end_s) continue;
+    sigma_m = std::max(sigma_m, d.sigma_m > 0.0 ? d.sigma_m : typical_sigma_m(d.fix));
+  }
+  return sigma_m;
+}
+
 double FaultJudge::budget_s(const FaultSpec& f) const noexcept {
   switch (f.kind) {
     case FaultKind::kGpsDropout:
@@ -177,7 +191,14 @@ std::vector<FaultOutcome> FaultJudge::judge(const FaultInjector& injector,
         if (f.duration_s && *f.duration_s < kShortDropout_s) o.why_not_required = "a dropout under 0.2 s";
         break;
       case FaultKind::kGpsJump:
-        if (std::abs(f.offset_m) < kSmallJump_m) o.why_not_required = "a jump under 0.5 m";
+        if (std::abs(f.offset_m) < kSmallJump_m) {
+          o.why_not_required = "a jump under 0.5 m";
+        } else if (std::abs(f.offset_m) < kJumpSigmas * degraded_sigma_m(f)) {
+          // The receiver itself reports the fix that far uncertain (its GST sigma): a shift
+          // within it is a plausible fix, weighted by that sigma, not a detectable jump. The
+          // corridor still judges what it does to the tracking.
+          o.why_not_required = "a jump within 3 sigma of the degraded fix the receiver reports";
+        }
         break;
       case FaultKind::kSolverOverrun:
         // The budget counts control samples, so it starts with the first sample the fault slows.

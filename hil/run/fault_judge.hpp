@@ -86,6 +86,7 @@ class FaultJudge {
   };
   double budget_s(const FaultSpec& f) const noexcept;
   double deadline_s(GraphComponent component) const noexcept;
+  double degraded_sigma_m(const FaultSpec& jump) const noexcept;
 
   std::vector<FaultSpec> faults_;
   JudgeTiming timing_;

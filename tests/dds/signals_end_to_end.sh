@@ -1,7 +1,7 @@
 #!/bin/sh
 # SIGINT and SIGTERM sent to the long-running processes of the bench, as a terminal or a
 # service manager sends them: hitch supervisor, hitch monitor (live view), hitch distributed
-# trailer and tractor. Each stops its loop, closes what it writes and exits 128 + the signal (130, 143);
+# trailer and tractor, hitch run (the vehicle graph). Each stops its loop, closes what it writes and exits 128 + the signal (130, 143);
 # a second signal while it winds down changes nothing. And hitch supervisor --io-base finds the
 # HIL's CAN socket in the HIL's out directory.
 # Usage: signals_end_to_end.sh HITCH HITCH_DDS_NODE DBC
@@ -102,6 +102,15 @@ echo "tractor after INT: exit $rc, $(grep -o 'single-process [0-9]*,' "$dir/trac
 run_and_signal tractor_waiting_term 143 TERM "$hitch" distributed tractor --domain "$domain" \
   --partition "nobody-$$" --samples 2 --period-s 0 --external-trailer
 grep -q "interrupted by a signal" "$dir/tractor_waiting_term.out" || fail "tractor_waiting_term: $(cat "$dir/tractor_waiting_term.out")"
+
+# hitch run: the vehicle graph on the HIL's CAN socket (no receivers: their lines stay down),
+# its DDS on a partition of its own; it stops, writes run-summary.json and exits 128 + signal.
+deployments=$(dirname "$dbc")/../deployments
+sed "s|partition: hitch$|partition: run-$$|; s|domain_id: 0|domain_id: $domain|" "$deployments/hil-realtime.yaml" > "$dir/graph.yaml"
+run_and_signal run_term 143 TERM "$hitch" run --deployment "$dir/graph.yaml" --io-base "$dir" --dbc "$dbc" --out "$dir/run"
+/usr/bin/python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["ticks"] > 50, s' "$dir/run/run-summary.json" \
+  || fail "hitch run wrote no whole run-summary.json: $(cat "$dir/run_term.err")"
+run_and_signal run_int_twice 130 "INT INT" "$hitch" run --deployment "$dir/graph.yaml" --io-base "$dir" --dbc "$dbc" --out "$dir/run2"
 
 kill $broker 2>/dev/null
 wait $broker 2>/dev/null

@@ -138,5 +138,44 @@ TEST(FaultJudgeTest, OverrunBudgetCountsSamplesFromTheFirstSampleTheFaultSlows) 
   EXPECT_TRUE(judge_overrun_detected_at(1.80).missed);
 }
 
+// A 1.4 m jump of both antennas while their receivers report a single fix of sigma 1.33 m is
+// inside what they say of themselves: not required. Without the degraded fix it is.
+FaultOutcome judge_jump(bool degraded) {
+  std::vector<FaultSpec> faults;
+  FaultSpec jump;
+  jump.kind = FaultKind::kGpsJump;
+  jump.antenna = Antenna::kBoth;
+  jump.at_s = 2.0;
+  jump.duration_s = 2.0;
+  jump.offset_m = 1.4;
+  faults.push_back(jump);
+  if (degraded) {
+    FaultSpec d;
+    d.kind = FaultKind::kGpsDegraded;
+    d.antenna = Antenna::kBoth;
+    d.at_s = 1.0;
+    d.duration_s = 5.0;
+    d.fix = FixQuality::kSingle;
+    d.sigma_m = 1.33;
+    faults.push_back(d);
+  }
+  FaultInjector injector(faults);
+  FaultJudge judge(faults, JudgeTiming{});
+  for (int tick = 0; tick <= 600; ++tick) {
+    injector.begin_tick(tick * kTick_s);
+    judge.observe_tick(tick * kTick_s, injector, PlantState{}, ActuatorCommand{}, {});
+  }
+  return judge.judge(injector, {}, {}, 6.0).front();
+}
+
+TEST(FaultJudgeTest, AJumpWithinThreeSigmaOfAReportedDegradedFixNeedNotBeDetected) {
+  const FaultOutcome within = judge_jump(true);
+  EXPECT_FALSE(within.detection_required);
+  EXPECT_FALSE(within.missed);
+  const FaultOutcome alone = judge_jump(false);
+  EXPECT_TRUE(alone.detection_required);
+  EXPECT_TRUE(alone.missed);  // nothing detected it
+}
+
 }  // namespace
 }  // namespace hitch::hil

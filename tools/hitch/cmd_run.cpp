@@ -23,13 +23,17 @@
 #include "framework/runtime/realtime.hpp"
 #include "framework/runtime/runtime.hpp"
 #include "tools/hitch/command_registry.hpp"
+#include "tools/hitch/stop_signals.hpp"
 
 namespace {
 
 namespace vg = hitch::vehicle_graph;
 
+// The first signal is recorded as for every long-running command (stop_signals.hpp: exit 128 +
+// its number) and stops the graph; request_stop() is one atomic store, safe in a handler.
 std::atomic<hitch::rt::Runtime*> g_running_graph{nullptr};
-void on_run_stop_signal(int) {
+extern "C" void on_run_stop_signal(int signal_number) {
+  hitch::cli::detail::on_stop_signal(signal_number);
   if (hitch::rt::Runtime* runtime = g_running_graph.load()) runtime->request_stop();
 }
 
@@ -119,8 +123,11 @@ int run_graph(const RunOptions& options) {
              deployment.dds.partition);
   std::fflush(stdout);
   g_running_graph.store(&runtime);
-  std::signal(SIGINT, on_run_stop_signal);
-  std::signal(SIGTERM, on_run_stop_signal);
+  struct sigaction action {};
+  action.sa_handler = on_run_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   hitch::rt::LatenessStats lateness(static_cast<std::size_t>(std::min(options.run_for_s > 0 ? options.run_for_s : 3600.0, 3600.0) * 100.0) + 16);
   // Applied again by run_realtime (already in place): its warnings were printed above.
   (void)runtime.run_realtime(options.run_for_s > 0 ? options.run_for_s : 1e9, &lateness);
@@ -140,7 +147,7 @@ int run_graph(const RunOptions& options) {
       gateway->counts().refused.load(), telemetry.supervisor_events_dropped.load());
   fmt::print("hitch run: stopped {}\n", summary);
   std::ofstream(options.out + "/run-summary.json") << summary << "\n";
-  return 0;
+  return hitch::cli::exit_code_after_signals(0);
 }
 
 const bool registered = hitch::cli::register_command(
