@@ -32,7 +32,7 @@ const SupervisorEvent* last_mode_change(const SimVehicle& sim, Mode to) {
   return nullptr;
 }
 
-std::vector<RideThroughCase> cases() {
+std::vector<RideThroughCase> ride_through_cases() {
   const auto nan_speed = [](SupervisorInputs& in) { in.measured.speed_mps = NAN; };
   const auto nan_hitch = [](SupervisorInputs& in) { in.measured.hitch_angle_rad = NAN; };
   const auto bus_off = [](SupervisorInputs& in) { in.can.bus_off = true; };
@@ -119,7 +119,7 @@ TEST_P(RideThroughTest, DegradesThenRecoversWithoutAnOperatorOrStopsPastTheRange
   RecordProperty("recovered_after_s", std::to_string(back_s - (t0_s + c.duration_s)));
 }
 
-INSTANTIATE_TEST_SUITE_P(Table, RideThroughTest, ::testing::ValuesIn(cases()),
+INSTANTIATE_TEST_SUITE_P(Table, RideThroughTest, ::testing::ValuesIn(ride_through_cases()),
                          [](const ::testing::TestParamInfo<RideThroughCase>& param_info) { return param_info.param.name; });
 
 // A fault's speed cap holds while it is held and lifts with its release.
