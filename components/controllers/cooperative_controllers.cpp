@@ -3,6 +3,7 @@
 // planned steering through ports (controller_set.hpp describes the exchange and its delay).
 #include "components/controllers/cooperative_controllers.hpp"
 
+#include <cstddef>
 #include <algorithm>
 
 namespace hitch::controllers {
@@ -26,7 +27,14 @@ template <class Nmpc>
 CooperativeHalf<Nmpc>::CooperativeHalf(const vehicle_ports::VehicleSetup& setup, bool tractor)
     : ControllerComponent(setup, supervisor::ControllerSet::kCooperative,
                           tractor ? vehicle_ports::kControlsTractor : vehicle_ports::kControlsTrailer),
-      tractor_(tractor) {}
+      tractor_(tractor) {
+  // The plan sample has padding after `valid`: replay compares its fields.
+  using P = vehicle_ports::PlanSample;
+  plan.replay_compares(offsetof(P, valid), sizeof(P::valid));
+  plan.replay_compares(offsetof(P, steps), sizeof(P::steps));
+  plan.replay_compares(offsetof(P, reset_ns), sizeof(P::reset_ns));
+  plan.replay_compares(offsetof(P, steering_rad), sizeof(P::steering_rad));
+}
 
 template <class Nmpc>
 rt::ReturnCode CooperativeHalf<Nmpc>::create_controller(std::string& error) {
