@@ -1,6 +1,7 @@
 #include "app/vehicle_components/graph_replay.hpp"
 
 #include <map>
+#include <set>
 
 namespace hitch::app {
 
@@ -21,12 +22,10 @@ const ComponentReplay* GraphReplay::first_mismatch() const {
   return first;
 }
 
-const std::set<std::string>& io_component_types() {
-  static const std::set<std::string> types = {
-      "gps_receiver", "can_sensor_input", "actuator_output", "operator_commands", "graph_events",
-      "dds_publish_control_command", "dds_publish_vehicle_state", "dds_publish_supervisor_status",
-      "dds_publish_plan", "dds_publish_health_report", "dds_subscribe_plan", "dds_subscribe_operator_command"};
-  return types;
+bool is_io_component_type(const std::string& type) {
+  static const std::set<std::string> devices_and_processes = {"gps_receiver", "can_sensor_input", "actuator_output",
+                                                              "operator_commands", "graph_events"};
+  return devices_and_processes.count(type) > 0 || type.rfind("dds_", 0) == 0;
 }
 
 GraphReplay replay_graph(const rt::RecordedLog& log, const rt::Deployment& deployment,
@@ -60,7 +59,7 @@ GraphReplay replay_graph(const rt::RecordedLog& log, const rt::Deployment& deplo
     }
   }
   for (const rt::ComponentSpec& spec : deployment.components) {
-    if (io_component_types().count(spec.type) > 0 || spec.type.rfind("dds_", 0) == 0) {
+    if (is_io_component_type(spec.type)) {
       out.not_replayed.push_back(spec.name);
       continue;
     }

@@ -6,7 +6,6 @@
 // drivers (their inputs are devices, not ports), the DDS components and the operator's are
 // not replayed: their recorded outputs are what the others receive.
 #include <cstdint>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -32,8 +31,9 @@ struct GraphReplay {
   const ComponentReplay* first_mismatch() const;
 };
 
-// The component types whose inputs are devices or other processes (never replayed).
-const std::set<std::string>& io_component_types();
+// Whether a component type's inputs are devices or other processes (never replayed): the
+// drivers, the actuator output, the operator's and every DDS bridge component ("dds_...").
+bool is_io_component_type(const std::string& type);
 
 GraphReplay replay_graph(const rt::RecordedLog& log, const rt::Deployment& deployment,
                          const rt::ComponentRegistry& registry);
