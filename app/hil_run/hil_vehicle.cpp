@@ -32,15 +32,6 @@ control_stack::ControllerSetKind stack_kind(hil::ControllerKind kind) {
   return control_stack::ControllerSetKind::kCooperative;
 }
 
-supervisor::Mode nominal_mode(hil::ControllerKind kind) {
-  switch (kind) {
-    case hil::ControllerKind::kCentralized: return supervisor::Mode::kCentralized;
-    case hil::ControllerKind::kDecentralized: return supervisor::Mode::kDecentralized;
-    case hil::ControllerKind::kCooperative: break;
-  }
-  return supervisor::Mode::kCooperative;
-}
-
 // The HIL's lines-written counter of one pseudo-terminal, for the lockstep receivers.
 class PtyLines final : public gps_receiver::LineCounter {
  public:
@@ -454,7 +445,8 @@ std::unique_ptr<hil::VehicleUnderTest> make_hil_vehicle(const hil::VehicleContex
 void install_hil_vehicle() { hil::set_default_vehicle_factory(&make_hil_vehicle); }
 
 bool supervisor_config_for(const hil::Scenario& scenario, supervisor::SupervisorConfig& config, std::string& error) {
-  const auto hil = default_supervisor_config(nominal_mode(scenario.controller), scenario.speed_mps, scenario.corridor_m);
+  const auto hil =
+      default_supervisor_config(nominal_mode(stack_kind(scenario.controller)), scenario.speed_mps, scenario.corridor_m);
   config = hil;
   const YAML::Node node = scenario.supervisor_config;
   if (!node.IsDefined() || node.IsNull()) return true;

@@ -5,6 +5,7 @@
 // actuator_output. The composition hands each its configuration (VehicleSetup) and its
 // devices (the serial lines, the CAN bus); both must outlive every component created.
 #include "components/can_sensor_input/can_sensor_input.hpp"
+#include "components/control_stack/controller_set.hpp"
 #include "components/gps_receiver/gps_receiver.hpp"
 #include "components/vehicle_ports/vehicle_setup.hpp"
 #include "framework/runtime/registry.hpp"
@@ -19,6 +20,9 @@ struct VehicleDevices {
 
 void register_vehicle_components(rt::ComponentRegistry& registry, const vehicle_ports::VehicleSetup& setup,
                                  const VehicleDevices& devices);
+
+// The supervisor's nominal mode for the controller set a mission runs.
+supervisor::Mode nominal_mode(control_stack::ControllerSetKind kind) noexcept;
 
 // The supervisor for this graph: nominal mode and speed, a corridor, the health components
 // whose heartbeats it reads (estimator, reference, controller, lowlevel) and the four

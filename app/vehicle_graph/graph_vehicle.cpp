@@ -4,18 +4,6 @@
 #include "components/vehicle_io/io_settings.hpp"
 
 namespace hitch::vehicle_graph {
-namespace {
-
-supervisor::Mode nominal_mode(control_stack::ControllerSetKind kind) {
-  switch (kind) {
-    case control_stack::ControllerSetKind::kCentralized: return supervisor::Mode::kCentralized;
-    case control_stack::ControllerSetKind::kDecentralized: return supervisor::Mode::kDecentralized;
-    case control_stack::ControllerSetKind::kCooperative: break;
-  }
-  return supervisor::Mode::kCooperative;
-}
-
-}  // namespace
 
 GraphVehicle::GraphVehicle(const GraphDeployment& deployment)
     : deployment_(deployment), path_(deployment.mission.start, deployment.mission.segments) {}
@@ -42,7 +30,7 @@ std::unique_ptr<GraphVehicle> GraphVehicle::create(const GraphDeployment& deploy
   s.stack.planned_speed_mps = m.speed_mps;
   s.stack.lowlevel_sample_s = static_cast<double>(deployment.runtime.base_period_ns) * 1e-9;
   s.planned_speed_mps = m.speed_mps;
-  s.supervisor = app::default_supervisor_config(nominal_mode(m.controller), m.speed_mps, m.corridor_m);
+  s.supervisor = app::default_supervisor_config(app::nominal_mode(m.controller), m.speed_mps, m.corridor_m);
 
   auto& d = g->devices_;
   d.gps.serial = {deployment.io.gps.tractor, deployment.io.gps.trailer};
