@@ -197,7 +197,7 @@ std::vector<foxglove::Point2> DdsTelemetry::predict(const hitch_msg_VehicleState
 
 bool DdsTelemetry::open(const dds::DdsSettings& settings, const SceneSettings& scene, std::string& error) {
   scene_ = scene;
-  auto opened = dds::Participant::open(settings, "foxglove");
+  auto opened = dds::Participant::open(settings, "bridge");
   if (!opened.participant) {
     error = opened.error;
     return false;

@@ -4,6 +4,7 @@
 
 #include "app/vehicle_graph/operator_request.hpp"
 #include "framework/dds/topics.hpp"
+#include "framework/dds/writer_identity.hpp"
 #include "framework/runtime/clock.hpp"
 
 namespace hitch::vehicle_graph {
@@ -92,7 +93,7 @@ void OperatorGateway::run() noexcept {
       if (dds_take(reader_, samples, &info, 1, 1) != 1) break;
       if (!info.valid_data) continue;
       try {
-        handle(command);
+        handle(command, info.publication_handle);
       } catch (const std::exception&) {
         counts_.refused.fetch_add(1, std::memory_order_relaxed);  // out of memory formatting the verdict
       }
@@ -100,12 +101,22 @@ void OperatorGateway::run() noexcept {
   }
 }
 
-void OperatorGateway::handle(hitch_msg_OperatorCommand& command) {
+void OperatorGateway::handle(hitch_msg_OperatorCommand& command, dds_instance_handle_t publication) {
   using operator_io::CommandVerdict;
-  const CommandVerdict verdict = verifier_ ? verifier_->verify(command, operator_io::unix_time_ns()) : CommandVerdict::kBadTag;
+  // With DDS Security, who wrote it comes first, as in the standby supervisor: the operator
+  // whose certificate's grant allowed the writer's operator partition.
+  const dds::OperatorWriter writer = dds::check_operator_writer(reader_, publication, participant_->partition(),
+                                                                participant_->subject(), command.operator_id,
+                                                                sizeof(command.operator_id));
+  const CommandVerdict verdict = !writer.refusal.empty() ? CommandVerdict::kAccepted
+                                 : verifier_              ? verifier_->verify(command, operator_io::unix_time_ns())
+                                                          : CommandVerdict::kBadTag;
   command.operator_id[sizeof(command.operator_id) - 1] = '\0';
   command.mode[sizeof(command.mode) - 1] = '\0';
-  std::string refusal = verdict == CommandVerdict::kAccepted ? "" : verifier_ ? to_string(verdict) : "no key_file configured";
+  std::string refusal = !writer.refusal.empty()              ? writer.refusal
+                        : verdict == CommandVerdict::kAccepted ? ""
+                        : verifier_                           ? to_string(verdict)
+                                                              : "no key_file configured";
   supervisor::OperatorInput request;
   if (refusal.empty()) refusal = operator_request(command, request);
   if (refusal.empty() && !accepted_.try_push(request)) {
@@ -119,9 +130,10 @@ void OperatorGateway::handle(hitch_msg_OperatorCommand& command) {
   dds::copy_bounded(event.source, "graph");
   event.severity = accepted ? hitch_msg_EVENT_INFO : hitch_msg_EVENT_WARNING;
   event.code = accepted ? 10 : 11;
-  const std::string text =
-      fmt::format("command {} #{} from {} {}{}", operator_io::kind_name(operator_io::raw_kind(command)),
-                  command.sequence_number, command.operator_id, accepted ? "accepted" : "refused: ", refusal);
+  const std::string who =
+      writer.subject.empty() ? std::string(command.operator_id) : fmt::format("{} ({})", command.operator_id, writer.subject);
+  const std::string text = fmt::format("command {} #{} from {} {}{}", operator_io::kind_name(operator_io::raw_kind(command)),
+                                       command.sequence_number, who, accepted ? "accepted" : "refused: ", refusal);
   dds::copy_bounded(event.text, text.c_str());
   dds_write(event_writer_, &event);
 }

@@ -1,10 +1,12 @@
 #pragma once
-// Operator commands for the vehicle graph. Checking a command (HMAC-SHA256, sequence, age,
-// range: components/operator/command_auth.hpp) may allocate and takes OpenSSL, so it runs on
+// Operator commands for the vehicle graph. Checking a command (with DDS Security, its writer's
+// certificate first, framework/dds/writer_identity.hpp; then HMAC-SHA256, sequence, age, range:
+// components/operator/command_auth.hpp) may allocate and takes OpenSSL, so it runs on
 // the gateway's own thread, never the real-time one: the thread waits on the DDS reader,
-// verifies, answers every command with a verdict Event ("command stop #N from operator
-// accepted" / "refused: bad_tag", as the supervisor process does, so `hitch command` reads it),
-// and queues what each accepted command asks of the supervisor (operator_request.hpp) for the
+// verifies, answers every command with a verdict Event naming the writer's certificate
+// subject when there is one ("command stop #N from alice (CN=alice,OU=operator,O=tractor-7)
+// accepted" / "refused: bad_tag"), as the supervisor process does, so `hitch command` reads
+// it, and queues what each accepted command asks of the supervisor (operator_request.hpp) for the
 // operator_commands component (lock-free, bounded). A command that verifies but cannot be
 // applied (a mode the operator may not choose, a full queue) is refused with that reason.
 //
@@ -53,7 +55,7 @@ class OperatorGateway {
  private:
   OperatorGateway() = default;
   void run() noexcept;
-  void handle(hitch_msg_OperatorCommand& command);
+  void handle(hitch_msg_OperatorCommand& command, dds_instance_handle_t publication);
 
   dds::Participant* participant_ = nullptr;
   dds_entity_t reader_ = 0;

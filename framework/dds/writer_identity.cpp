@@ -1,5 +1,7 @@
 #include "framework/dds/writer_identity.hpp"
 
+#include <cstring>
+
 namespace hitch::dds {
 
 std::string operator_partition(const std::string& partition, const std::string& name) {
@@ -30,6 +32,20 @@ std::string operator_subject(const std::string& name, const std::string& own_sub
   const auto comma = own_subject.find(",O=");
   const std::string organisation = comma == std::string::npos ? std::string() : own_subject.substr(comma + 1);
   return "CN=" + name + ",OU=operator" + (organisation.empty() ? "" : "," + organisation);
+}
+
+OperatorWriter check_operator_writer(dds_entity_t reader, dds_instance_handle_t publication, const std::string& partition,
+                                     const std::string& own_subject, const char* claimed, std::size_t claimed_size) {
+  OperatorWriter out;
+  if (own_subject.empty()) return out;
+  const auto writer = writer_operator(reader, publication, partition);
+  if (!writer) {
+    out.refusal = "not_an_operator: the writer is in no operator partition";
+    return out;
+  }
+  out.subject = operator_subject(*writer, own_subject);
+  if (*writer != std::string(claimed, strnlen(claimed, claimed_size))) out.refusal = "operator_mismatch: the certificate is " + out.subject;
+  return out;
 }
 
 }  // namespace hitch::dds

@@ -9,6 +9,7 @@
 // written there was written by the holder of that certificate.
 #include <dds/dds.h>
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -26,5 +27,17 @@ std::optional<std::string> writer_operator(dds_entity_t reader, dds_instance_han
 // The subject of operator `name` on the vehicle whose own identity is `own_subject`
 // ("CN=standby,OU=process,O=tractor-7" gives "CN=name,OU=operator,O=tractor-7").
 std::string operator_subject(const std::string& name, const std::string& own_subject);
+
+// Who wrote an operator command, checked against the operator the command names. Every reader
+// of OperatorCommand (the standby supervisor, the vehicle graph's gateway) asks this first.
+struct OperatorWriter {
+  std::string subject;   // the writer's certificate subject; empty without security or when unknown
+  std::string refusal;   // empty when the writer is the operator the command names
+};
+// `own_subject`: the reader's participant's subject (Participant::subject()); empty means
+// DDS Security is off, and the writer is not checked (both fields empty). `claimed`: the
+// command's operator_id, at most `claimed_size` characters.
+OperatorWriter check_operator_writer(dds_entity_t reader, dds_instance_handle_t publication, const std::string& partition,
+                                     const std::string& own_subject, const char* claimed, std::size_t claimed_size);
 
 }  // namespace hitch::dds

@@ -289,18 +289,11 @@ void SupervisorLoop::handle_commands() {
     if (!info.valid_data) continue;
     // With DDS Security, who wrote it comes first: the operator whose certificate's grant
     // allowed the writer's operator partition (framework/dds/writer_identity.hpp).
-    std::string identity_refusal;
-    std::string subject;
-    if (!participant_->subject().empty()) {
-      const auto writer = dds::writer_operator(operator_reader_, info.publication_handle, config_.dds.partition);
-      const std::string claimed(command.operator_id, strnlen(command.operator_id, sizeof(command.operator_id)));
-      if (!writer) {
-        identity_refusal = "not_an_operator: the writer is in no operator partition";
-      } else {
-        subject = dds::operator_subject(*writer, participant_->subject());
-        if (*writer != claimed) identity_refusal = "operator_mismatch: the certificate is " + subject;
-      }
-    }
+    const dds::OperatorWriter writer =
+        dds::check_operator_writer(operator_reader_, info.publication_handle, config_.dds.partition, participant_->subject(),
+                                   command.operator_id, sizeof(command.operator_id));
+    const std::string& identity_refusal = writer.refusal;
+    const std::string& subject = writer.subject;
     const CommandVerdict verdict = !identity_refusal.empty() ? CommandVerdict::kAccepted
                                    : verifier_               ? verifier_->verify(command, unix_time_ns())
                                                              : CommandVerdict::kBadTag;

@@ -5,8 +5,9 @@
 // The spoofing attack: while the graph drives, a participant without a certificate of this
 // vehicle writes ControlCommand at 50 Hz and one with the monitor's identity tries to; the
 // graph is killed with SIGKILL; the standby must still see the controller stop and stop the
-// vehicle within 500 ms. Then operators: a granted one is accepted and named by subject, a
-// revoked one is refused at the handshake and named by subject in the standby's log.
+// vehicle within 500 ms. Operators: a granted one is accepted (by the graph before the kill,
+// by the standby after it) and named by subject, one signing with another key is refused by
+// the graph and named by subject, a revoked one is refused at the handshake and named by subject in the standby's log.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -35,6 +36,16 @@ nlohmann::json first_event(const std::string& log, const std::string& name) {
   return nullptr;
 }
 
+// The line of `said` (hitch command's verdicts, "source: text") from `source`; empty if none.
+std::string verdict_from(const std::string& said, const std::string& source) {
+  std::istringstream lines(said);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind(source + ": ", 0) == 0) return line;
+  }
+  return {};
+}
+
 TEST(SecureGraphTest, SpooferCannotHideTheGraphsKillAndOperatorsAreNamedByTheirCertificates) {
   const SystemRun run = make_system_run("secure");
   const std::string security = run.dir + "/security";
@@ -46,6 +57,7 @@ TEST(SecureGraphTest, SpooferCannotHideTheGraphsKillAndOperatorsAreNamedByTheirC
   std::filesystem::copy(security + "/operator-carol", run.dir + "/carol-laptop/operator-carol");  // what carol keeps
   ASSERT_EQ(run_cli({"security", "revoke", "carol", "--dir", security}, out, 30), 0) << out;
   ASSERT_EQ(run_cli({"command", "keygen", "--key", run.key_path}, out, 10), 0) << out;
+  ASSERT_EQ(run_cli({"command", "keygen", "--key", run.wrong_key_path}, out, 10), 0) << out;
   // Every hitch process started from here on takes its role's identity under `security`.
   ::setenv("HITCH_DDS_SECURITY_DIR", security.c_str(), 1);
 
@@ -70,6 +82,26 @@ TEST(SecureGraphTest, SpooferCannotHideTheGraphsKillAndOperatorsAreNamedByTheirC
   ASSERT_EQ(run_cli({"monitor", "--once", "--json", "--config", run.system_yaml}, monitor, 15), 0) << monitor;
   const auto snapshot = nlohmann::json::parse(monitor.substr(monitor.find('{')), nullptr, false);
   EXPECT_EQ(snapshot["supervisor"]["mode"], "COOPERATIVE") << monitor;
+  EXPECT_EQ(snapshot["standby"]["state"], "watching") << monitor;
+
+  // The graph's operator gateway names each command's writer by its certificate, whether it
+  // accepts the command or refuses it (here: signed with another key).
+  std::string to_graph;
+  EXPECT_EQ(run_cli({"command", "mode", "cooperative", "--operator", "alice", "--key", run.key_path, "--config",
+                     run.system_yaml},
+                    to_graph, 20),
+            0)
+      << to_graph;
+  EXPECT_NE(verdict_from(to_graph, "graph").find("from alice (CN=alice,OU=operator,O=tractor-7) accepted"), std::string::npos)
+      << to_graph;
+  EXPECT_EQ(run_cli({"command", "mode", "centralized", "--operator", "alice", "--key", run.wrong_key_path, "--config",
+                     run.system_yaml},
+                    to_graph, 20),
+            1)
+      << to_graph;
+  EXPECT_NE(verdict_from(to_graph, "graph").find("from alice (CN=alice,OU=operator,O=tractor-7) refused: bad_tag"),
+            std::string::npos)
+      << to_graph;
 
   // The spoofers, on the vehicle's domain and partition, from before the kill until after it.
   Child open_spoofer(HITCH_SECURE_NODE, {"-", "0", run.partition, "write", "hitch_control_command", "6", "50"},
