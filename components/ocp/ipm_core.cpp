@@ -26,6 +26,12 @@ constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 bool absent(double bound) noexcept { return std::abs(bound) >= kInfinity; }
 
+// Zero when every coefficient is finite, NaN otherwise.
+template <typename Derived>
+double zero_sum(const Eigen::DenseBase<Derived>& m) noexcept {
+  return (m.derived().array() * 0.0).sum();
+}
+
 template <typename Derived>
 double max_abs(const Eigen::DenseBase<Derived>& v) noexcept {
   return v.size() == 0 ? 0.0 : v.derived().cwiseAbs().maxCoeff();
@@ -70,20 +76,22 @@ SolveStatus IpmCore<NX, NU>::check_input(const OcpQp<NX, NU>& qp,
     return SolveStatus::kNonFiniteInput;  // a problem of another shape is not solvable input
   }
   if (qp.initial_state_fixed && !qp.initial_state.allFinite()) return SolveStatus::kNonFiniteInput;
+  // One pass over each stage's data: the sum of every coefficient times zero is zero exactly
+  // when all are finite (inf * 0 and NaN * 0 are NaN), a branch-free reduction where
+  // allFinite() is a test per matrix. Bounds may be infinite (absent): only NaN is rejected.
+  double non_finite = 0.0;
+  bool bound_nan = false;
   bool infeasible = false;
   for (int k = 0; k <= horizon_; ++k) {
     const auto& s = qp.stages[static_cast<std::size_t>(k)];
-    if (!s.Q.allFinite() || !s.q.allFinite() || s.lbx.hasNaN() || s.ubx.hasNaN() ||
-        !s.slack_linear.allFinite() || !s.slack_quadratic.allFinite()) {
-      return SolveStatus::kNonFiniteInput;
-    }
+    non_finite += zero_sum(s.Q) + zero_sum(s.q) + zero_sum(s.slack_linear) + zero_sum(s.slack_quadratic);
+    bound_nan = bound_nan || s.lbx.hasNaN() || s.ubx.hasNaN();
     if (k == horizon_) break;
-    if (!s.R.allFinite() || !s.S.allFinite() || !s.r.allFinite() || !s.A.allFinite() ||
-        !s.B.allFinite() || !s.b.allFinite() || s.lbu.hasNaN() || s.ubu.hasNaN()) {
-      return SolveStatus::kNonFiniteInput;
-    }
+    non_finite += zero_sum(s.R) + zero_sum(s.S) + zero_sum(s.r) + zero_sum(s.A) + zero_sum(s.B) + zero_sum(s.b);
+    bound_nan = bound_nan || s.lbu.hasNaN() || s.ubu.hasNaN();
     infeasible = infeasible || (s.lbu.array() > s.ubu.array()).any();
   }
+  if (non_finite != 0.0 || bound_nan) return SolveStatus::kNonFiniteInput;
   return infeasible ? SolveStatus::kInfeasible : SolveStatus::kSuccess;
 }
 
@@ -113,10 +121,11 @@ void IpmCore<NX, NU>::set_masks(const OcpQp<NX, NU>& qp) noexcept {
     }
     present_inequalities_ += static_cast<int>(mask.sum());
     const bool bounded = mask.template tail<4 * NX>().any();
+    const bool was_bounded = state_bounded_[kk] != 0;
     state_bounded_[kk] = bounded ? 1 : 0;
-    if (!bounded) {
-      // Never written while the stage stays unbounded: zero once, so that full-width reads
-      // (the feedback's active-set check, the solution) see absent rows.
+    if (!bounded && was_bounded) {
+      // Never written while the stage stays unbounded: zero once, when it becomes unbounded,
+      // so that full-width reads (the feedback's active-set check, the solution) see absent rows.
       for (auto* v : {&res_sl_, &res_su_, &inv_diag_sl_, &inv_diag_su_, &grad_sl_, &grad_su_, &hess_x_diag_,
                       &dsl_, &dsu_}) {
         (*v)[kk].setZero();
