@@ -206,11 +206,12 @@ bool DdsTelemetry::open(const dds::DdsSettings& settings, const SceneSettings& s
   state_ = open_reader<hitch_msg_VehicleState>(*participant_, settings, "monitor.state", error);
   command_ = open_reader<hitch_msg_ControlCommand>(*participant_, settings, "monitor.command", error);
   status_ = open_reader<hitch_msg_SupervisorStatus>(*participant_, settings, "monitor.status", error);
+  standby_status_ = open_reader<hitch_msg_SupervisorStatus>(*participant_, settings, "monitor.standby_status", error);
   health_ = open_reader<hitch_msg_HealthReport>(*participant_, settings, "monitor.health", error);
   events_ = open_reader<hitch_msg_Event>(*participant_, settings, "monitor.events", error);
   tractor_plan_ = open_reader<hitch_msg_Plan>(*participant_, settings, "trailer.tractor_plan", error);
   trailer_plan_ = open_reader<hitch_msg_Plan>(*participant_, settings, "tractor.trailer_plan", error);
-  const dds_entity_t readers[] = {state_, command_, status_, health_, events_, tractor_plan_, trailer_plan_};
+  const dds_entity_t readers[] = {state_, command_, status_, standby_status_, health_, events_, tractor_plan_, trailer_plan_};
   bool any = false;
   for (const dds_entity_t reader : readers) {
     if (reader < 0) return false;
@@ -218,7 +219,7 @@ bool DdsTelemetry::open(const dds::DdsSettings& settings, const SceneSettings& s
   }
   if (!any) {
     error = "foxglove: the dds section subscribes none of monitor.state, monitor.command, monitor.status, "
-            "monitor.health, monitor.events, trailer.tractor_plan, tractor.trailer_plan";
+            "monitor.standby_status, monitor.health, monitor.events, trailer.tractor_plan, tractor.trailer_plan";
     return false;
   }
   return true;
@@ -258,9 +259,12 @@ std::size_t DdsTelemetry::poll(const ChannelSink& sink) {
   taken += take_all<hitch_msg_ControlCommand>(command_, [&](const hitch_msg_ControlCommand& c) {
     sink(kControlCommand, wall_ns(), command_json(c).dump(), false);
   });
-  taken += take_all<hitch_msg_SupervisorStatus>(status_, [&](const hitch_msg_SupervisorStatus& s) {
-    sink(kSupervisorStatus, wall_ns(), status_json(s).dump(), true);
-  });
+  // Both supervisors' statuses on the one channel, told apart by their source field.
+  for (const dds_entity_t reader : {status_, standby_status_}) {
+    taken += take_all<hitch_msg_SupervisorStatus>(reader, [&](const hitch_msg_SupervisorStatus& s) {
+      sink(kSupervisorStatus, wall_ns(), status_json(s).dump(), true);
+    });
+  }
   taken += take_all<hitch_msg_HealthReport>(health_, [&](const hitch_msg_HealthReport& h) {
     sink(kHealth, wall_ns(), health_json(h).dump(), false);
   });

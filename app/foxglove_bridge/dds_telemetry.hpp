@@ -8,7 +8,7 @@
 // model (paper eq. 1, components/model, speed, hitch angle and slips held as the NMPC holds
 // them); each Event a /log line.
 // Readers are the dds section's subscribe ports monitor.state, monitor.command, monitor.status,
-// monitor.health, monitor.events and the plan ports trailer.tractor_plan, tractor.trailer_plan
+// monitor.standby_status (both statuses go to /hitch/supervisor_status, by source), monitor.health, monitor.events and the plan ports trailer.tractor_plan, tractor.trailer_plan
 // (each optional; at least one).
 #include <cstdint>
 #include <functional>
@@ -50,7 +50,8 @@ class DdsTelemetry {
 
   SceneSettings scene_;
   PlanSteps tractor_steps_, trailer_steps_;
-  dds_entity_t state_ = 0, command_ = 0, status_ = 0, health_ = 0, events_ = 0, tractor_plan_ = 0, trailer_plan_ = 0;
+  dds_entity_t state_ = 0, command_ = 0, status_ = 0, standby_status_ = 0, health_ = 0, events_ = 0, tractor_plan_ = 0,
+               trailer_plan_ = 0;
 };
 
 }  // namespace hitch::foxglove_bridge

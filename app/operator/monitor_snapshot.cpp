@@ -64,14 +64,17 @@ bool MonitorView::open(const dds::DdsSettings& settings, std::string& error) {
   state_reader_ = open_reader<hitch_msg_VehicleState>(*participant_, settings, "monitor.state", error);
   command_reader_ = open_reader<hitch_msg_ControlCommand>(*participant_, settings, "monitor.command", error);
   status_reader_ = open_reader<hitch_msg_SupervisorStatus>(*participant_, settings, "monitor.status", error);
+  standby_reader_ = open_reader<hitch_msg_SupervisorStatus>(*participant_, settings, "monitor.standby_status", error);
   health_reader_ = open_reader<hitch_msg_HealthReport>(*participant_, settings, "monitor.health", error);
   event_reader_ = open_reader<hitch_msg_Event>(*participant_, settings, "monitor.events", error);
-  for (const dds_entity_t reader : {state_reader_, command_reader_, status_reader_, health_reader_, event_reader_}) {
+  for (const dds_entity_t reader :
+       {state_reader_, command_reader_, status_reader_, standby_reader_, health_reader_, event_reader_}) {
     if (reader < 0) return false;
   }
-  if (state_reader_ == 0 && command_reader_ == 0 && status_reader_ == 0 && health_reader_ == 0 && event_reader_ == 0) {
+  if (state_reader_ == 0 && command_reader_ == 0 && status_reader_ == 0 && standby_reader_ == 0 && health_reader_ == 0 &&
+      event_reader_ == 0) {
     error = "monitor: the dds section subscribes none of monitor.state, monitor.command, monitor.status, "
-            "monitor.health, monitor.events";
+            "monitor.standby_status, monitor.health, monitor.events";
     return false;
   }
   return true;
@@ -80,13 +83,17 @@ bool MonitorView::open(const dds::DdsSettings& settings, std::string& error) {
 bool MonitorView::poll() {
   bool any = take_all<hitch_msg_VehicleState>(state_reader_, [&](const auto& s) { state_ = s; });
   any |= take_all<hitch_msg_ControlCommand>(command_reader_, [&](const auto& s) { command_ = s; });
-  any |= take_all<hitch_msg_SupervisorStatus>(status_reader_, [&](const auto& s) {
+  // Each status by its source, whichever topic it came on (a deployment may still bind both
+  // supervisors to one topic when DDS Security is off).
+  const auto keep_status = [&](const hitch_msg_SupervisorStatus& s) {
     if (s.source == hitch_msg_SUPERVISOR_STANDBY) {
       standby_ = s;
     } else {
       status_ = s;
     }
-  });
+  };
+  any |= take_all<hitch_msg_SupervisorStatus>(status_reader_, keep_status);
+  any |= take_all<hitch_msg_SupervisorStatus>(standby_reader_, keep_status);
   any |= take_all<hitch_msg_HealthReport>(health_reader_, [&](const auto& s) { health_[text(s.component)] = s; });
   any |= take_all<hitch_msg_Event>(event_reader_, [&](const auto& s) {
     events_.push_back(s);

@@ -1,8 +1,9 @@
 #pragma once
 // What `hitch monitor` shows: the newest vehicle state, control command, supervisor statuses and
-// component health seen on DDS, and the last events, as JSON or as a terminal page. The status
-// topic is keyed by source: the graph's supervisor (the vehicle's mode) is "supervisor", the
-// standby supervisor process is "standby" (watching the controller, or stopping the vehicle).
+// component health seen on DDS, and the last events, as JSON or as a terminal page. Each
+// supervisor has its status topic: the graph's supervisor (the vehicle's mode,
+// hitch_supervisor_status) is "supervisor", the standby supervisor process
+// (hitch_standby_status) is "standby" (watching the controller, or stopping the vehicle).
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -20,8 +21,9 @@ namespace hitch::operator_io {
 
 class MonitorView {
  public:
-  // Subscribes the ports monitor.state, monitor.command, monitor.status, monitor.health and
-  // monitor.events of the dds section (each optional; at least one).
+  // Subscribes the ports monitor.state, monitor.command, monitor.status (the graph's),
+  // monitor.standby_status, monitor.health and monitor.events of the dds section (each
+  // optional; at least one).
   bool open(const dds::DdsSettings& settings, std::string& error);
   // Takes everything received since the last call; true if anything new arrived.
   bool poll();
@@ -34,7 +36,8 @@ class MonitorView {
 
  private:
   std::unique_ptr<dds::Participant> participant_;
-  dds_entity_t state_reader_ = 0, command_reader_ = 0, status_reader_ = 0, health_reader_ = 0, event_reader_ = 0;
+  dds_entity_t state_reader_ = 0, command_reader_ = 0, status_reader_ = 0, standby_reader_ = 0, health_reader_ = 0,
+               event_reader_ = 0;
   std::optional<hitch_msg_VehicleState> state_;
   std::optional<hitch_msg_ControlCommand> command_;
   std::optional<hitch_msg_SupervisorStatus> status_;   // source SUPERVISOR_GRAPH

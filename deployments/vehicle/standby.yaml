@@ -19,9 +19,10 @@ dds:
     - {port: controller.health, topic: hitch_health_report, qos: telemetry}
     - {port: tractor.plan, topic: hitch_plan_tractor, qos: plan}
     - {port: trailer.plan, topic: hitch_plan_trailer, qos: plan}
-    # The standby supervisor's status shares the graph's topic (graph.status in the vehicle
-    # graph's deployment): SupervisorStatus is keyed by source, one instance each.
-    - {port: supervisor.status, topic: hitch_supervisor_status, qos: status}
+    # The standby supervisor's status has a topic of its own (the graph's is
+    # hitch_supervisor_status, graph.status in the vehicle graph's deployment), so that DDS
+    # access control lets only each one's identity write it.
+    - {port: supervisor.status, topic: hitch_standby_status, qos: status}
     - {port: supervisor.events, topic: hitch_event, qos: stream}
     - {port: operator.command, topic: hitch_operator_command, qos: stream}
   subscribe:
@@ -33,6 +34,7 @@ dds:
     - {port: monitor.state, topic: hitch_vehicle_state, qos: telemetry}
     - {port: monitor.command, topic: hitch_control_command, qos: controller}
     - {port: monitor.status, topic: hitch_supervisor_status, qos: status}
+    - {port: monitor.standby_status, topic: hitch_standby_status, qos: status}
     - {port: monitor.health, topic: hitch_health_report, qos: telemetry}
     - {port: monitor.events, topic: hitch_event, qos: stream}
 

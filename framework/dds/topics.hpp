@@ -37,6 +37,11 @@ HITCH_DDS_TOPIC(TrailerPlan, "hitch_distributed_trailer_plan")
 
 #undef HITCH_DDS_TOPIC
 
+// The standby supervisor's SupervisorStatus has a topic of its own, so that DDS access control
+// (per topic, not per key) lets only the standby's identity write it and only the graph's write
+// the graph's (hitch_supervisor_status, TopicType<hitch_msg_SupervisorStatus>::kName).
+inline constexpr const char* kStandbyStatusTopic = "hitch_standby_status";
+
 // Copies text into a bounded IDL string (char[N]), cutting it to N-1 characters.
 template <std::size_t N>
 void copy_bounded(char (&out)[N], const char* text) noexcept {

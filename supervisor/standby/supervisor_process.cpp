@@ -207,6 +207,11 @@ bool SupervisorLoop::setup(std::string& error) {
   const auto* status_port = need(dds.find_publish("supervisor.status"), "supervisor.status", error);
   const auto* event_port = need(dds.find_publish("supervisor.events"), "supervisor.events", error);
   if (!controller_port || !operator_port || !status_port || !event_port) return false;
+  if (status_port->topic == dds::TopicType<hitch_msg_SupervisorStatus>::kName) {
+    error = std::string("supervisor: supervisor.status: the topic ") + status_port->topic +
+            " is the vehicle graph's status; the standby writes its own (" + dds::kStandbyStatusTopic + ")";
+    return false;
+  }
   if (!watch_.open(*participant_, controller_port->topic, dds.profile(*controller_port), error)) return false;
   dds::Participant& participant = *participant_;
   const dds_entity_t operator_topic =

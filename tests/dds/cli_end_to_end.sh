@@ -17,7 +17,7 @@ dds:
     status: {reliability: reliable, depth: 1, durability: transient_local}
     stream: {reliability: reliable, history: keep_all}
   publish:
-    - {port: supervisor.status, topic: hitch_supervisor_status, qos: status}
+    - {port: supervisor.status, topic: hitch_standby_status, qos: status}
     - {port: supervisor.events, topic: hitch_event, qos: stream}
     - {port: operator.command, topic: hitch_operator_command, qos: stream}
   subscribe:
@@ -25,6 +25,7 @@ dds:
     - {port: supervisor.operator_command, topic: hitch_operator_command, qos: stream}
     - {port: operator.events, topic: hitch_event, qos: stream}
     - {port: monitor.status, topic: hitch_supervisor_status, qos: status}
+    - {port: monitor.standby_status, topic: hitch_standby_status, qos: status}
     - {port: monitor.events, topic: hitch_event, qos: stream}
 supervisor:
   can: {transport: userspace, socket: $dir/can.sock, node: supervisor}

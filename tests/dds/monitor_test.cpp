@@ -55,10 +55,10 @@ TEST(DdsMonitorTest, SnapshotShowsModeControllerFiguresAndStandbyStop) {
   EXPECT_DOUBLE_EQ(snapshot["command"]["tractor_steer_rad"].get<double>(), 0.15);
   EXPECT_TRUE(snapshot.contains("solver"));
 
-  // A graph's status on the same topic: its own instance (key source), shown as "supervisor".
+  // A graph's status on the graph's topic (the standby's has its own), shown as "supervisor".
   auto opened = dds::Participant::open(settings->domain_id, settings->partition);
   ASSERT_TRUE(opened.participant) << opened.error;
-  const auto* binding = settings->find_publish("supervisor.status");
+  const auto* binding = settings->find_subscribe("monitor.status");
   ASSERT_NE(binding, nullptr);
   const dds_entity_t topic =
       opened.participant->topic(dds::TopicType<hitch_msg_SupervisorStatus>::descriptor(), binding->topic, error);

@@ -87,6 +87,30 @@ TEST_F(SecureDdsTest, MonitorMayReadControlCommandButItsWriterIsRefused) {
   EXPECT_GT(count_after(reader->output(), "read"), 60) << reader->output();
 }
 
+TEST_F(SecureDdsTest, OnlyTheStandbyWritesItsStatusTopicAndOnlyTheGraphWritesTheGraphs) {
+  // Neither is granted the other's topic at all: Cyclone refuses the topic before the writer.
+  auto graph_as_standby = node(identity("vehicle", "graph"), "write", "hitch_standby_status", 1);
+  EXPECT_EQ(graph_as_standby->wait(), 3);
+  EXPECT_THAT(graph_as_standby->output(), HasSubstr("hitch_standby_status: Not Allowed By Security"));
+  auto standby_as_graph = node(identity("vehicle", "standby"), "write", "hitch_supervisor_status", 1);
+  EXPECT_EQ(standby_as_graph->wait(), 3);
+  EXPECT_THAT(standby_as_graph->output(), HasSubstr("hitch_supervisor_status: Not Allowed By Security"));
+  auto monitor_as_standby = node(identity("vehicle", "monitor"), "write", "hitch_standby_status", 1);
+  EXPECT_EQ(monitor_as_standby->wait(), 3);
+
+  // Each supervisor's own status reaches the monitor.
+  auto standby_reader = node(identity("vehicle", "monitor"), "read", "hitch_standby_status", 4);
+  auto graph_reader = node(identity("vehicle", "monitor"), "read", "hitch_supervisor_status", 4);
+  auto standby = node(identity("vehicle", "standby"), "write", "hitch_standby_status", 3);
+  auto graph = node(identity("vehicle", "graph"), "write", "hitch_supervisor_status", 3);
+  ASSERT_EQ(standby->wait(), 0) << standby->output();
+  ASSERT_EQ(graph->wait(), 0) << graph->output();
+  ASSERT_EQ(standby_reader->wait(), 0) << standby_reader->output();
+  ASSERT_EQ(graph_reader->wait(), 0) << graph_reader->output();
+  EXPECT_GT(count_after(standby_reader->output(), "read"), 60) << standby_reader->output();
+  EXPECT_GT(count_after(graph_reader->output(), "read"), 60) << graph_reader->output();
+}
+
 TEST_F(SecureDdsTest, ParticipantWithACertificateFromAnotherCaReadsNothingAndIsHeardByNoOne) {
   // Our graph writes; the stranger's monitor (its own CA) and a participant without security listen.
   auto foreign_reader = node(identity("foreign", "monitor"), "read", "hitch_control_command", 4);

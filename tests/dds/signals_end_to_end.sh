@@ -20,12 +20,13 @@ dds:
     status: {reliability: reliable, depth: 1, durability: transient_local}
     stream: {reliability: reliable, history: keep_all}
   publish:
-    - {port: supervisor.status, topic: hitch_supervisor_status, qos: status}
+    - {port: supervisor.status, topic: hitch_standby_status, qos: status}
     - {port: supervisor.events, topic: hitch_event, qos: stream}
   subscribe:
     - {port: supervisor.controller_command, topic: hitch_control_command, qos: controller}
     - {port: supervisor.operator_command, topic: hitch_operator_command, qos: stream}
     - {port: monitor.status, topic: hitch_supervisor_status, qos: status}
+    - {port: monitor.standby_status, topic: hitch_standby_status, qos: status}
     - {port: monitor.events, topic: hitch_event, qos: stream}
 supervisor:
   can: {transport: userspace, socket: $dir/can.sock, node: supervisor}

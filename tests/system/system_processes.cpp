@@ -130,7 +130,7 @@ SystemRun make_system_run(const std::string& name) {
       << "    stream: {reliability: reliable, history: keep_all}\n"
       << "  publish:\n"
       // The standby supervisor's status shares the graph's topic: the key `source` keeps them apart.
-      << "    - {port: supervisor.status, topic: hitch_supervisor_status, qos: status}\n"
+      << "    - {port: supervisor.status, topic: hitch_standby_status, qos: status}\n"
       << "    - {port: supervisor.events, topic: hitch_event, qos: stream}\n"
       << "    - {port: operator.command, topic: hitch_operator_command, qos: stream}\n"
       << "  subscribe:\n"
@@ -140,6 +140,7 @@ SystemRun make_system_run(const std::string& name) {
       << "    - {port: monitor.state, topic: hitch_vehicle_state, qos: telemetry}\n"
       << "    - {port: monitor.command, topic: hitch_control_command, qos: controller}\n"
       << "    - {port: monitor.status, topic: hitch_supervisor_status, qos: status}\n"
+      << "    - {port: monitor.standby_status, topic: hitch_standby_status, qos: status}\n"
       << "    - {port: monitor.health, topic: hitch_health_report, qos: telemetry}\n"
       << "    - {port: monitor.events, topic: hitch_event, qos: stream}\n"
       << "supervisor:\n"

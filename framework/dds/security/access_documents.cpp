@@ -11,7 +11,8 @@ constexpr const char* kControlCommand = "hitch_control_command";
 constexpr const char* kVehicleState = "hitch_vehicle_state";
 constexpr const char* kPlanTractor = "hitch_plan_tractor";
 constexpr const char* kPlanTrailer = "hitch_plan_trailer";
-constexpr const char* kSupervisorStatus = "hitch_supervisor_status";
+constexpr const char* kSupervisorStatus = "hitch_supervisor_status";  // the graph's
+constexpr const char* kStandbyStatus = "hitch_standby_status";
 constexpr const char* kHealthReport = "hitch_health_report";
 constexpr const char* kEvent = "hitch_event";
 constexpr const char* kOperatorCommand = "hitch_operator_command";
@@ -19,7 +20,7 @@ constexpr const char* kTrailerRequest = "hitch_distributed_request";
 constexpr const char* kTrailerPlan = "hitch_distributed_trailer_plan";
 
 std::vector<std::string> telemetry_topics() {
-  return {kControlCommand, kVehicleState, kPlanTractor, kPlanTrailer, kSupervisorStatus, kHealthReport, kEvent};
+  return {kControlCommand, kVehicleState, kPlanTractor, kPlanTrailer, kSupervisorStatus, kStandbyStatus, kHealthReport, kEvent};
 }
 
 std::string topic_rule(const std::string& expression, const char* metadata, const char* data) {
@@ -76,11 +77,12 @@ TopicGrant role_topics(const std::string& role) {
   if (role == "graph") {
     // The controller graph: the only writer of commands, state, plans and the graph's status.
     return {{kControlCommand, kVehicleState, kPlanTractor, kPlanTrailer, kSupervisorStatus, kHealthReport, kEvent},
-            {kOperatorCommand, kSupervisorStatus}, {}, {}};
+            {kOperatorCommand}, {}, {}};
   }
   if (role == "standby") {
-    // The standby supervisor watches the controller's commands and takes operator commands.
-    return {{kSupervisorStatus, kEvent}, {kControlCommand, kOperatorCommand, kSupervisorStatus}, {}, {}};
+    // The standby supervisor watches the controller's commands, takes operator commands and
+    // is the only writer of its own status.
+    return {{kStandbyStatus, kEvent}, {kControlCommand, kOperatorCommand}, {}, {}};
   }
   if (role == "tractor") {
     return {{kTrailerRequest, kPlanTractor, kHealthReport, kEvent}, {kTrailerPlan, kPlanTrailer}, {}, {}};
@@ -103,7 +105,7 @@ TopicGrant role_grant(const std::string& role, const std::string& partition) {
 
 TopicGrant operator_grant(const std::string& name, const std::string& partition) {
   // The deployment's partition as well, because a writer's partitions must all be granted.
-  return {{kOperatorCommand}, {kEvent, kSupervisorStatus}, {partition, partition + ".operator." + name}, {partition}};
+  return {{kOperatorCommand}, {kEvent, kSupervisorStatus, kStandbyStatus}, {partition, partition + ".operator." + name}, {partition}};
 }
 
 std::string subject_name(const std::string& vehicle, const std::string& unit, const std::string& name) {

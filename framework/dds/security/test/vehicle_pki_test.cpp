@@ -62,7 +62,7 @@ TEST_F(VehiclePkiTest, EveryProcessRoleGetsAVerifiableIdentityNamedByItsSubject)
   }
 }
 
-TEST_F(VehiclePkiTest, LeastPrivilegeOnlyTheGraphWritesControlCommandAndMonitorWritesNothing) {
+TEST_F(VehiclePkiTest, LeastPrivilegeOnlyTheGraphWritesControlCommandEachSupervisorItsStatusAndMonitorWritesNothing) {
   const std::string graph = read(root_ + "/vehicle/graph/permissions.xml");
   const std::string standby = read(root_ + "/vehicle/standby/permissions.xml");
   const std::string monitor = read(root_ + "/vehicle/monitor/permissions.xml");
@@ -73,6 +73,12 @@ TEST_F(VehiclePkiTest, LeastPrivilegeOnlyTheGraphWritesControlCommandAndMonitorW
   EXPECT_THAT(publish_block(graph), HasSubstr("<topic>hitch_control_command</topic>"));
   EXPECT_THAT(publish_block(standby), Not(HasSubstr("hitch_control_command")));
   EXPECT_THAT(publish_block(standby), Not(HasSubstr("hitch_operator_command")));
+  // Each supervisor writes its own status topic only.
+  EXPECT_THAT(publish_block(graph), HasSubstr("<topic>hitch_supervisor_status</topic>"));
+  EXPECT_THAT(publish_block(graph), Not(HasSubstr("hitch_standby_status")));
+  EXPECT_THAT(publish_block(standby), HasSubstr("<topic>hitch_standby_status</topic>"));
+  EXPECT_THAT(publish_block(standby), Not(HasSubstr("hitch_supervisor_status")));
+  EXPECT_THAT(monitor, HasSubstr("<topic>hitch_standby_status</topic>"));
   EXPECT_EQ(publish_block(monitor), "");
   EXPECT_THAT(graph, HasSubstr("<subject_name>CN=graph,OU=process,O=tractor-7</subject_name>"));
   // Every grant is for the deployment's partition only.
