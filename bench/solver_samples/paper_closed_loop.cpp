@@ -1,5 +1,6 @@
 #include "bench/solver_samples/paper_closed_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -13,6 +14,13 @@ constexpr double kSteeringLag_s = 0.1;
 constexpr double kPatchFrom_m = 40.0;
 constexpr double kPatchTo_m = 60.0;
 constexpr double kAfterEnd_s = 5.0;
+// The stop at the path's end as the vehicle supervisor makes it (supervisor_component.cpp):
+// requested when the tractor is a braking distance from the end (0.5 s of reaction at speed,
+// then 0.5 m/s^2), so the vehicle stands at the end instead of driving past it with every node
+// of its reference on the end point.
+constexpr double kStopReaction_s = 0.5;
+constexpr double kStopDecel_mps2 = 0.5;
+constexpr double kBrakingDistance_m = kSpeed_mps * kStopReaction_s + kSpeed_mps * kSpeed_mps / (2.0 * kStopDecel_mps2);
 constexpr double kMaxDuration_s = 240.0;
 // The tractor's start along the path ahead of the trailer's (the bodies' spacing in eq. 1).
 constexpr double kTractorAhead_m = 2.4;
@@ -73,7 +81,13 @@ void PaperClosedLoop::advance(const control_stack::SteeringCommands& commands) n
   const Pose before = pose_;
   pose_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   odometer_m_ += std::hypot(pose_(0) - before(0), pose_(1) - before(1));
-  if (end_time_s_ < 0.0 && path_.closest(pose_(0), pose_(1)).point.s_m >= path_.length_m() - 0.05) end_time_s_ = time_s();
+  if (end_time_s_ < 0.0 && path_.closest(pose_(0), pose_(1)).point.s_m >= path_.length_m() - kBrakingDistance_m) {
+    end_time_s_ = time_s();
+    stack_->set_speed_setpoint(0.0);
+  }
+  if (end_time_s_ >= 0.0 && time_s() >= end_time_s_ + kStopReaction_s) {
+    speed_mps_ = std::max(0.0, speed_mps_ - kStopDecel_mps2 * kTick_s);
+  }
 }
 
 }  // namespace hitch::bench

@@ -27,7 +27,8 @@ class PaperClosedLoop {
 
   bool ready() const noexcept { return stack_ != nullptr; }
   nmhe::NmheStatus start();
-  // Past the path's end (plus the scenario's 5 s) or 240 s, whichever comes first.
+  // The stop at the path's end requested (the tractor a braking distance from it) plus the
+  // scenario's 5 s, or 240 s, whichever comes first.
   bool finished() const noexcept;
   bool past_end() const noexcept { return end_time_s_ >= 0.0; }
 
