@@ -9,7 +9,8 @@ controller switch, its reset included) and the histogram of IPM iterations per s
   solver_budgets.py BINARY [--json OUT] [--write-budgets FILE] [--check FILE] [--keep DIR]
 
 --check FILE fails (exit 1) when a solver's maximum is more than FILE's `tolerance` (0.10)
-above its budget. --write-budgets FILE writes the measured maxima as the budgets. Instruction
+above its budget, or its maximum over its median above FILE's `max_over_median` (the
+deterministic worst-case target, 1.6). --write-budgets FILE writes the measured maxima as the budgets. Instruction
 counts depend on the compiler and flags: the budgets hold for the build FILE names.
 """
 import argparse
@@ -162,6 +163,12 @@ def check(report, budgets_file):
         verdict = "ok" if measured <= limit else "FAIL"
         failed = failed or measured > limit
         print(f"{verdict} {solver}: max {measured} Ir against budget {budget['max_ir']} (+{tolerance:.0%}: {int(limit)})")
+        ratio_limit = budgets.get("max_over_median")
+        if ratio_limit is not None and solver in report:
+            ratio = report[solver]["max_ir"] / report[solver]["median_ir"]
+            verdict = "ok" if ratio <= ratio_limit else "FAIL"
+            failed = failed or ratio > ratio_limit
+            print(f"{verdict} {solver}: max / median {ratio:.3f} against {ratio_limit}")
     return not failed
 
 
@@ -193,10 +200,11 @@ def main():
         budgets = {
             "doc": "Instructions (callgrind Ir) per sample of each solver over the paper scenario in closed loop "
                    "(bench/solver_budgets.py on hitch_solver_samples): the measured maximum is the budget; "
-                   "the CI fails when a maximum grows more than `tolerance` past it. Valid for the build named "
-                   "in `build`.",
+                   "the CI fails when a maximum grows more than `tolerance` past it, or a maximum exceeds "
+                   "`max_over_median` times its median. Valid for the build named in `build`.",
             "build": "Release, g++ 12, -march=x86-64-v3 (HITCH_NATIVE=OFF; valgrind 3.19 has no AVX-512)",
             "tolerance": 0.10,
+            "max_over_median": 1.6,
             "solvers": {s: {"max_ir": r["max_ir"], "median_ir": r["median_ir"]} for s, r in report.items()},
         }
         with open(args.write_budgets, "w", encoding="utf-8") as f:
