@@ -24,3 +24,10 @@ hitch_add_test(distributed_test
 target_compile_definitions(distributed_test PRIVATE
   HITCH_DISTRIBUTED_TRAILER_NODE="$<TARGET_FILE:hitch_distributed_trailer_node>")
 add_dependencies(distributed_test hitch_distributed_trailer_node)
+# The two-process tests with DDS Security on: the tractor and trailer identities, plans encrypted.
+gtest_discover_tests(distributed_test
+  DISCOVERY_MODE PRE_TEST
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  TEST_FILTER "DistributedTwoProcessTest.*"
+  TEST_SUFFIX .security_on
+  PROPERTIES TIMEOUT 120 LABELS dds ENVIRONMENT HITCH_TEST_DDS_SECURITY=1)

@@ -9,9 +9,16 @@ target_link_libraries(hitch_dds_node PRIVATE hitch_warnings hitch_operator hitch
 
 hitch_add_test(dds_process_test
   SOURCES telemetry_round_trip_test.cpp supervisor_watch_test.cpp operator_command_test.cpp plan_exchange_test.cpp monitor_test.cpp
-  DEPS hitch_dds hitch_operator hitch_operator_station hitch_standby_supervisor
+  DEPS hitch_dds hitch_dds_security hitch_operator hitch_operator_station hitch_standby_supervisor
   LABELS dds
   TIMEOUT 60)
+# The same tests with DDS Security on: each test makes a vehicle for its partition, and every
+# process (this one, hitch_dds_node, the supervisor) opens with its role's identity.
+gtest_discover_tests(dds_process_test
+  DISCOVERY_MODE PRE_TEST
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  TEST_SUFFIX .security_on
+  PROPERTIES TIMEOUT 90 LABELS dds ENVIRONMENT HITCH_TEST_DDS_SECURITY=1)
 target_compile_definitions(dds_process_test PRIVATE
   HITCH_DDS_NODE="$<TARGET_FILE:hitch_dds_node>" HITCH_DBC_PATH="${CMAKE_SOURCE_DIR}/schemas/hitch.dbc")
 add_dependencies(dds_process_test hitch_dds_node)

@@ -5,6 +5,9 @@
 //                                             fall silent (alive, not writing) after SILENT_AFTER_S
 //   hitch_dds_node supervisor FILE SECONDS    run the supervisor process for SECONDS
 //   hitch_dds_node state-echo FILE SECONDS    echo VehicleState samples back, sample + 1000
+//   hitch_dds_node graph-status FILE MODE SECONDS
+//                                             publish the graph's SupervisorStatus (engaged,
+//                                             MODE) on graph.status every 50 ms
 //   hitch_dds_node plan-peer FILE SECONDS     answer each tractor plan with a trailer plan
 //   hitch_dds_node can-broker SOCKET SECONDS  run a userspace CAN broker (the HIL's side)
 //   hitch_dds_node plan-latency FILE SAMPLES bridge|direct
@@ -130,6 +133,24 @@ int run_state_echo(const char* file, double seconds) {
     if (!take_one(waitset, reader, state, DDS_MSECS(50))) continue;
     state.sample += 1000;
     dds_write(writer, &state);
+  }
+  return 0;
+}
+
+int run_graph_status(const char* file, const char* mode, double seconds) {
+  Node node;
+  if (!open_node(file, node, "graph")) return 2;
+  const dds_entity_t writer = endpoint<hitch_msg_SupervisorStatus>(node, "graph.status", true);
+  if (writer < 0) return 2;
+  hitch_msg_SupervisorStatus status{};
+  status.source = hitch_msg_SUPERVISOR_GRAPH;
+  dds::copy_bounded(status.mode, mode);
+  status.engaged = true;
+  const std::int64_t end = monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9);
+  while (!g_stop.load() && monotonic_ns() < end) {
+    status.stamp_ns = monotonic_ns();
+    dds_write(writer, &status);
+    std::this_thread::sleep_for(50ms);
   }
   return 0;
 }
@@ -266,6 +287,7 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "controller" && (argc == 3 || argc == 4)) return run_controller(argv[2], argc == 4 ? std::atof(argv[3]) : 0);
   if (mode == "state-echo" && argc == 4) return run_state_echo(argv[2], std::atof(argv[3]));
+  if (mode == "graph-status" && argc == 5) return run_graph_status(argv[2], argv[3], std::atof(argv[4]));
   if (mode == "plan-peer" && argc == 4) return run_plan_peer(argv[2], std::atof(argv[3]));
   if (mode == "plan-latency" && argc == 5) {
     return run_plan_latency(argv[0], argv[2], std::atoi(argv[3]), std::string(argv[4]) != "direct");
@@ -280,6 +302,6 @@ int main(int argc, char** argv) {
     }
     return operator_io::run_supervisor_process(*config, g_stop, std::atof(argv[3]));
   }
-  std::fprintf(stderr, "usage: hitch_dds_node controller|state-echo|plan-peer|plan-latency|can-broker|supervisor FILE [ARG...]\n");
+  std::fprintf(stderr, "usage: hitch_dds_node controller|state-echo|graph-status|plan-peer|plan-latency|can-broker|supervisor FILE [ARG...]\n");
   return 2;
 }

@@ -9,13 +9,30 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 extern char** environ;
 
+#include "framework/dds/security/vehicle_pki.hpp"
+
 namespace hitch::dds_test {
+
+// The operator every test's commands come from (the identity operator-test-operator).
+inline constexpr const char* kTestOperator = "test-operator";
+
+// The same tests with DDS Security on (ctest's *.security_on): every process of the test,
+// this one included, opens its participant with the identity of the role it stands in for,
+// from a vehicle made for the test's partition as `hitch security init` makes one.
+inline bool security_on() {
+  const char* on = std::getenv("HITCH_TEST_DDS_SECURITY");
+  return on != nullptr && on[0] == '1';
+}
 
 inline std::int64_t monotonic_ns() {
   timespec now{};
@@ -29,6 +46,7 @@ struct TestSystem {
   std::string can_socket;
   std::string key_path;
   std::string log_path;
+  std::string security_dir;  // empty with security off
   std::uint32_t domain_id = 0;
 };
 
@@ -44,10 +62,26 @@ inline TestSystem make_test_system(const std::string& name) {
   system.key_path = system.dir + "/operator.key";
   system.log_path = system.dir + "/supervisor.log";
   system.domain_id = 1 + static_cast<std::uint32_t>(::getpid()) % 200;
+  const std::string partition = "test-" + name + "-" + id;
+  if (security_on()) {
+    system.security_dir = system.dir + "/security";
+    std::filesystem::remove_all(system.security_dir);  // a second test in the same process makes its own
+    dds::security::InitOptions options;
+    options.vehicle = "test-vehicle";
+    options.partition = partition;
+    std::string error;
+    const std::time_t now = std::time(nullptr);
+    if (!dds::security::init_vehicle(system.security_dir, options, error) ||
+        !dds::security::add_operator(system.security_dir, kTestOperator, now - 60, now + 3600, error)) {
+      std::fprintf(stderr, "make_test_system: the test vehicle's security: %s\n", error.c_str());
+      std::abort();  // no test may run with security half set up
+    }
+  }
   std::ofstream out(system.config_path);
   out << "dds:\n"
       << "  domain_id: " << system.domain_id << "\n"
-      << "  partition: test-" << name << "-" << id << "\n"
+      << "  partition: " << partition << "\n"
+      << (system.security_dir.empty() ? std::string() : "  security_dir: " + system.security_dir + "\n")
       << "  qos:\n"
       << "    controller: {reliability: reliable, depth: 1, deadline_s: 0.25, liveliness: automatic, lease_s: 0.3}\n"
       << "    reliable_all: {reliability: reliable, history: keep_all}\n"
@@ -55,6 +89,7 @@ inline TestSystem make_test_system(const std::string& name) {
       << "  publish:\n"
       << "    - {port: controller.command, topic: hitch_control_command, qos: controller}\n"
       << "    - {port: supervisor.status, topic: hitch_standby_status, qos: latest}\n"
+      << "    - {port: graph.status, topic: hitch_supervisor_status, qos: latest}\n"
       << "    - {port: supervisor.events, topic: hitch_event, qos: reliable_all}\n"
       << "    - {port: operator.command, topic: hitch_operator_command, qos: reliable_all}\n"
       << "    - {port: echo.state_out, topic: hitch_vehicle_state_echo, qos: reliable_all}\n"
@@ -84,6 +119,7 @@ inline TestSystem make_test_system(const std::string& name) {
 
 inline void remove_test_system(const TestSystem& system) {
   for (const std::string& file : {system.config_path, system.can_socket, system.key_path, system.log_path}) ::unlink(file.c_str());
+  if (!system.security_dir.empty()) std::filesystem::remove_all(system.security_dir);
   ::rmdir(system.dir.c_str());
 }
 

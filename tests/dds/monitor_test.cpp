@@ -1,7 +1,7 @@
 // hitch monitor's view of a running system: the standby supervisor and a controller in
 // processes of their own, the monitor here. Its snapshot shows the standby's state, the
 // controller's figures and, after the controller is killed, the standby stop with its fault;
-// the graph's status on the same keyed topic stays apart from the standby's.
+// the graph's status (on its own topic, from another process) stays apart from the standby's.
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -55,21 +55,10 @@ TEST(DdsMonitorTest, SnapshotShowsModeControllerFiguresAndStandbyStop) {
   EXPECT_DOUBLE_EQ(snapshot["command"]["tractor_steer_rad"].get<double>(), 0.15);
   EXPECT_TRUE(snapshot.contains("solver"));
 
-  // A graph's status on the graph's topic (the standby's has its own), shown as "supervisor".
-  auto opened = dds::Participant::open(settings->domain_id, settings->partition);
-  ASSERT_TRUE(opened.participant) << opened.error;
-  const auto* binding = settings->find_subscribe("monitor.status");
-  ASSERT_NE(binding, nullptr);
-  const dds_entity_t topic =
-      opened.participant->topic(dds::TopicType<hitch_msg_SupervisorStatus>::descriptor(), binding->topic, error);
-  const dds_entity_t writer = opened.participant->writer(topic, settings->profile(*binding), error);
-  ASSERT_GT(writer, 0) << error;
-  hitch_msg_SupervisorStatus graph{};
-  graph.source = hitch_msg_SUPERVISOR_GRAPH;
-  dds::copy_bounded(graph.mode, "DECENTRALIZED");
-  graph.engaged = true;
+  // A graph's status on the graph's topic (the standby's has its own), from a process with the
+  // graph's identity, shown as "supervisor".
+  ChildProcess graph({"graph-status", system.config_path, "DECENTRALIZED", "10"});
   EXPECT_TRUE(wait_for([&](const nlohmann::json& s) {
-    dds_write(writer, &graph);  // until the monitor's reader has matched and taken it
     return s["supervisor"].is_object() && s["supervisor"]["mode"] == "DECENTRALIZED";
   })) << view.snapshot().dump();
   EXPECT_EQ(view.snapshot()["standby"]["mode"], "IDLE");

@@ -11,6 +11,7 @@
 #include "framework/can/userspace_can_bus.hpp"
 #include "framework/dds/participant.hpp"
 #include "framework/dds/topics.hpp"
+#include "framework/dds/writer_identity.hpp"
 #include "tests/dds/dds_test_system.hpp"
 
 namespace hitch::dds_test {
@@ -52,7 +53,7 @@ class OperatorCommandTest : public ::testing::Test {
     operator_io::CommandRequest request;
     request.kind = kind;
     request.mode = mode;
-    request.operator_id = "test-operator";
+    request.operator_id = kTestOperator;
     return operator_io::send_operator_command(settings_, key, request);
   }
   std::string log_text() {
@@ -93,26 +94,42 @@ TEST_F(OperatorCommandTest, UnknownModeIsRefusedAsOutOfRange) {
 }
 
 TEST_F(OperatorCommandTest, ReplayedCommandIsRefusedAsStaleSequence) {
-  // An eavesdropper on the domain records a valid command and sends it again, unchanged.
-  auto opened = dds::Participant::open(settings_.domain_id, settings_.partition);
+  // Without DDS Security: an eavesdropper on the domain records a valid command and sends it
+  // again, unchanged. With it no stranger reads or writes commands; what is left is the
+  // operator's own writer sending an accepted sequence number again (a recording replayed from
+  // the operator's laptop), signed with the key.
+  auto opened = security_on() ? dds::Participant::open(settings_, std::string("operator-") + kTestOperator)
+                              : dds::Participant::open(settings_.domain_id, settings_.partition);
   ASSERT_TRUE(opened.participant) << opened.error;
   std::string error;
   const auto* port = settings_.find_publish("operator.command");
   const dds_entity_t topic = opened.participant->topic(dds::TopicType<hitch_msg_OperatorCommand>::descriptor(), port->topic, error);
-  const dds_entity_t recorder = opened.participant->reader(topic, settings_.profile(*port), error);
-  const dds_entity_t writer = opened.participant->writer(topic, settings_.profile(*port), error);
-  ASSERT_GT(recorder, 0) << error;
+  const dds_entity_t recorder = security_on() ? 0 : opened.participant->reader(topic, settings_.profile(*port), error);
+  const dds_entity_t writer =
+      security_on() ? opened.participant->writer(topic, settings_.profile(*port),
+                                                 dds::operator_partition(settings_.partition, kTestOperator), error)
+                    : opened.participant->writer(topic, settings_.profile(*port), error);
+  ASSERT_GE(recorder, 0) << error;
   ASSERT_GT(writer, 0) << error;
-  ASSERT_EQ(send(hitch_msg_COMMAND_STOP, key_).result, CommandOutcome::Result::kAccepted);
+  const CommandOutcome first = send(hitch_msg_COMMAND_STOP, key_);
+  ASSERT_EQ(first.result, CommandOutcome::Result::kAccepted) << first.text;
   hitch_msg_OperatorCommand recorded{};
-  bool got = false;
-  for (int i = 0; i < 200 && !got; ++i) {
-    void* samples[1] = {&recorded};
-    dds_sample_info_t info{};
-    got = dds_take(recorder, samples, &info, 1, 1) == 1 && info.valid_data;
-    if (!got) std::this_thread::sleep_for(10ms);
+  if (security_on()) {
+    dds::copy_bounded(recorded.operator_id, kTestOperator);
+    recorded.sequence_number = first.sequence_number;
+    recorded.issued_unix_ns = operator_io::unix_time_ns();
+    recorded.kind = hitch_msg_COMMAND_STOP;
+    operator_io::sign_command(key_, recorded);
+  } else {
+    bool got = false;
+    for (int i = 0; i < 200 && !got; ++i) {
+      void* samples[1] = {&recorded};
+      dds_sample_info_t info{};
+      got = dds_take(recorder, samples, &info, 1, 1) == 1 && info.valid_data;
+      if (!got) std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(got) << "the recorder saw no command";
   }
-  ASSERT_TRUE(got) << "the recorder saw no command";
   ASSERT_EQ(dds_write(writer, &recorded), DDS_RETCODE_OK);
   std::string log;
   for (int i = 0; i < 200 && log.find("stale_sequence") == std::string::npos; ++i) {
@@ -120,6 +137,10 @@ TEST_F(OperatorCommandTest, ReplayedCommandIsRefusedAsStaleSequence) {
     log = log_text();
   }
   EXPECT_NE(log.find("\"reason\":\"stale_sequence\""), std::string::npos) << log;
+  if (security_on()) {
+    // The standby names the writer's certificate in the refusal too.
+    EXPECT_NE(log.find("\"subject\":\"CN=test-operator,OU=operator,O=test-vehicle\""), std::string::npos) << log;
+  }
 }
 
 TEST_F(OperatorCommandTest, ResumeAfterOperatorStopIsAcceptedOnlyWithLiveController) {

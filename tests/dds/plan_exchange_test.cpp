@@ -19,7 +19,7 @@ TEST(DdsPlanExchangeTest, TrailerProcessAnswersEveryTractorPlanOfTheSameSample) 
   std::string error;
   const auto settings = dds::load_dds_settings(system.config_path, error);
   ASSERT_TRUE(settings) << error;
-  auto opened = dds::Participant::open(settings->domain_id, settings->partition);
+  auto opened = dds::Participant::open(*settings, "tractor");  // the tractor's identity with security on
   ASSERT_TRUE(opened.participant) << opened.error;
   dds::Participant& participant = *opened.participant;
   const auto* out = settings->find_publish("tractor.plan");

@@ -119,7 +119,8 @@ TEST_F(SupervisorWatchTest, SilentButLiveControllerIsCaughtByTheDeadline) {
   std::string error;
   const auto settings = dds::load_dds_settings(system_.config_path, error);
   ASSERT_TRUE(settings) << error;
-  auto opened = dds::Participant::open(settings->domain_id, settings->partition);
+  // Listens as the standby does (with security on, the standby's identity may read commands).
+  auto opened = dds::Participant::open(*settings, "standby");
   ASSERT_TRUE(opened.participant) << opened.error;
   const auto* port = settings->find_subscribe("supervisor.controller_command");
   const dds_entity_t listener = opened.participant->reader(

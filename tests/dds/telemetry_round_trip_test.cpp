@@ -16,6 +16,10 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(DdsTelemetryTest, VehicleStateRoundTripsThroughAnotherProcess) {
+  if (security_on()) {
+    GTEST_SKIP() << "a round trip needs one identity that reads and writes VehicleState, and the vehicle's "
+                    "permissions grant none (the graph writes it, the monitor reads it: DdsMonitorTest)";
+  }
   const TestSystem system = make_test_system("telemetry");
   std::string error;
   const auto settings = dds::load_dds_settings(system.config_path, error);

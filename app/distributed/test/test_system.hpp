@@ -6,12 +6,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "app/distributed/paper_loop.hpp"
 #include "components/reference/paper_path.hpp"
+#include "framework/dds/security/vehicle_pki.hpp"
 
 namespace hitch::distributed::test {
 
@@ -45,7 +50,16 @@ inline std::vector<LoopSample> single_process_run(const reference::Path& path, c
 struct Deployment {
   std::string dir;
   std::string path;
+  std::string security_dir;  // empty with security off
 };
+
+// The same tests with DDS Security on (ctest's *.security_on): the tractor (this process) and
+// the trailer process each open with their identity, from a vehicle made for the test's
+// partition as `hitch security init` makes one, on the topics its permissions grant.
+inline bool security_on() {
+  const char* on = std::getenv("HITCH_TEST_DDS_SECURITY");
+  return on != nullptr && on[0] == '1';
+}
 
 inline Deployment make_deployment(const std::string& name) {
   const std::string id = std::to_string(::getpid());
@@ -53,20 +67,36 @@ inline Deployment make_deployment(const std::string& name) {
   d.dir = "/tmp/hitch-distributed-" + name + "-" + id;
   ::mkdir(d.dir.c_str(), 0700);
   d.path = d.dir + "/deployment.yaml";
+  const std::string partition = "test-distributed-" + name + "-" + id;
+  const std::string topics = security_on() ? "hitch" : "test";
+  if (security_on()) {
+    d.security_dir = d.dir + "/security";
+    std::filesystem::remove_all(d.security_dir);
+    dds::security::InitOptions options;
+    options.vehicle = "test-vehicle";
+    options.partition = partition;
+    std::string error;
+    if (!dds::security::init_vehicle(d.security_dir, options, error)) {
+      std::fprintf(stderr, "make_deployment: the test vehicle's security: %s\n", error.c_str());
+      std::abort();  // no test may run with security half set up
+    }
+  }
   std::ofstream out(d.path);
   out << "dds:\n"
       << "  domain_id: " << 1 + ::getpid() % 200 << "\n"
-      << "  partition: test-distributed-" << name << "-" << id << "\n"
+      << "  partition: " << partition << "\n"
+      << (d.security_dir.empty() ? std::string() : "  security_dir: " + d.security_dir + "\n")
       << "  qos:\n"
       << "    plan: {reliability: reliable, depth: 4}\n"
       << "  publish:\n"
-      << "    - {port: distributed.request, topic: test_distributed_request, qos: plan}\n"
-      << "    - {port: distributed.trailer_plan, topic: test_distributed_trailer_plan, qos: plan}\n";
+      << "    - {port: distributed.request, topic: " << topics << "_distributed_request, qos: plan}\n"
+      << "    - {port: distributed.trailer_plan, topic: " << topics << "_distributed_trailer_plan, qos: plan}\n";
   return d;
 }
 
 inline void remove_deployment(const Deployment& d) {
   ::unlink(d.path.c_str());
+  if (!d.security_dir.empty()) std::filesystem::remove_all(d.security_dir);
   ::rmdir(d.dir.c_str());
 }
 

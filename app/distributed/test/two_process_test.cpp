@@ -36,7 +36,7 @@ void start(TwoProcesses& p, const std::string& name, const LoopOptions& options)
   std::string error;
   const auto settings = load_link_settings(p.deployment.path, error);
   ASSERT_TRUE(settings) << error;
-  EXPECT_EQ(settings->request_topic, "test_distributed_request");
+  EXPECT_EQ(settings->request_topic, test::security_on() ? "hitch_distributed_request" : "test_distributed_request");
   p.side = TractorSide::create(options.nmpc, error);
   ASSERT_TRUE(p.side) << error;
   p.link = open_tractor_link(*settings, error);
