@@ -13,5 +13,6 @@ endif()
 
 hitch_add_test(nmhe_test
   SOURCES test/nmhe_estimation_test.cpp test/nmhe_bad_input_test.cpp test/nmhe_model_test.cpp
+          test/nmhe_integrator_test.cpp
   DEPS hitch_nmhe hitch_test_support)
 target_compile_options(nmhe_test PRIVATE ${hitch_nmhe_gcc12_flags})

@@ -80,6 +80,7 @@ class NmheModel {
   NmheModel() = default;
   NmheModel(const model::VehicleGeometry& geometry, const SlipMap& slips) : base_(geometry), slips_(slips) {}
   const SlipMap& slip_map() const noexcept { return slips_; }
+  const model::VehicleGeometry& geometry() const noexcept { return base_.geometry(); }
 
   State flow(const State& x, const Input& u, const Parameters& p) const noexcept {
     State f;
@@ -158,3 +159,7 @@ struct NmheProblem {
 };
 
 }  // namespace hitch::nmhe
+
+// The closed-form RK4 of this model (ocp::Rk4Integrator's specialization for NmheModel): every
+// translation unit that instantiates the OCP solver on NmheProblem sees it through this header.
+#include "components/nmhe/nmhe_integrator.hpp"
