@@ -357,9 +357,13 @@ void HilVehicle::observe() noexcept {
     o.est_mu = e.state[6];
     o.est_kappa = e.state[7];
     o.est_eta = e.state[8];
+    o.est_mu_std = e.std_dev[6];
+    o.est_kappa_std = e.std_dev[7];
+    o.est_eta_std = e.std_dev[8];
     o.est_tractor_drms_m = e.tractor_position_drms_m;
     o.est_trailer_drms_m = e.trailer_position_drms_m;
   }
+  o.est_prior_resets = e.prior_resets;
   o.estimator_updated = e.updates != estimate_updates_seen_;
   estimate_updates_seen_ = e.updates;
   o.estimator_solve_us = e.solve_time_s * 1e6;

@@ -156,6 +156,7 @@ void EstimatorComponent::publish(bool jump_tractor, bool jump_trailer) noexcept 
   sample_.gps_outlier_rejected = e.gps_outlier_rejected;
   sample_.jump_rejected = {jump_tractor, jump_trailer};
   sample_.rejected_total = e.rejected_total.total();
+  sample_.prior_resets = e.prior_resets;
   // Wall-clock time of the update: statistics only, nothing downstream depends on it.
   sample_.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start_).count();
   estimate.write(sample_);

@@ -167,15 +167,14 @@ void MovingHorizonEstimator::load_window() noexcept {
       solver_.set_terminal_reference(reference.head<kPositionResiduals>());
     }
   }
-  // The arrival cost weighs x_0's deviation from the prior by the inverse marginal variances
-  // of the smoothed EKF covariance, once that covariance is checked usable (sdd.md,
-  // "Arrival cost" and "Open items": the full inverse is what OcpSolver::set_full_prior takes).
+  // The arrival cost weighs x_0's deviation from the prior by the inverse of the smoothed EKF
+  // covariance, once that covariance is checked usable (sdd.md, "Arrival cost").
   Covariance weight;
   if (!prior_mean_.allFinite() || !prior_weight(weight)) {
     reset_prior();
     if (!prior_weight(weight)) weight = prior_covariance_.diagonal().cwiseMax(1e-12).cwiseInverse().asDiagonal();
   }
-  solver_.set_prior(prior_mean_, weight.diagonal());
+  solver_.set_full_prior(prior_mean_, weight);
 }
 
 bool MovingHorizonEstimator::prior_weight(Covariance& weight) const noexcept {
@@ -189,7 +188,8 @@ bool MovingHorizonEstimator::prior_weight(Covariance& weight) const noexcept {
   // the round-off of the largest variance (below it the inverse is noise).
   const auto pivots = llt.matrixLLT().diagonal().array();
   if (!((pivots * pivots).minCoeff() > 1e-14 * scale)) return false;
-  weight = prior_covariance_.diagonal().cwiseMax(1e-12).cwiseInverse().asDiagonal();
+  weight = llt.solve(Covariance::Identity());
+  weight = 0.5 * (weight + weight.transpose()).eval();
   return weight.allFinite();
 }
 

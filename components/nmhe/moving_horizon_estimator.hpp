@@ -60,8 +60,8 @@ class MovingHorizonEstimator {
   bool start_window(const NmheVector& state, const Covariance& covariance, const MeasurementFrame& frame,
                     double time_s) noexcept;
   void load_window() noexcept;
-  // The arrival cost's weight, the inverse marginal variances of prior_covariance_ (as a
-  // diagonal matrix); false when that covariance is not finite and symmetric positive definite.
+  // The arrival cost's weight, the inverse of prior_covariance_ (symmetrised); false when that
+  // covariance is not finite and symmetric positive definite in floating point.
   bool prior_weight(Covariance& weight) const noexcept;
   void reset_prior() noexcept;
   void publish(double time_s) noexcept;

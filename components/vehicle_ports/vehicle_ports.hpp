@@ -100,6 +100,7 @@ struct EstimateSample {
   bool gps_outlier_rejected = false;         // this update rejected a fix as a jump
   std::array<bool, 2> jump_rejected{};       // which antenna's fix it was
   std::uint64_t rejected_total = 0;
+  std::uint64_t prior_resets = 0;  // arrival-cost resets so far (a prior not usable, a failed QP)
   double solve_time_s = 0.0;  // of the newest update, on the wall clock (statistics only)
 };
 

@@ -25,7 +25,7 @@ REQUIRED_COLUMNS = [
 ]
 TEXT_COLUMNS = {"mode"}
 OPTIONAL_NUMERIC_COLUMNS = ["ref_x_t_m", "ref_y_t_m", "ref_x_i_m", "ref_y_i_m", "ref_delta_t_rad", "ref_delta_i_rad",
-                            "error_tractor_m", "error_trailer_m"]
+                            "error_tractor_m", "error_trailer_m", "est_mu_std", "est_kappa_std", "est_eta_std"]
 # Ordered by severity (the supervisor's modes, specs/hil-interface.md).
 MODE_ORDER = ["IDLE", "COOPERATIVE", "CENTRALIZED", "DECENTRALIZED", "SAFE_STOP", "STOPPED"]
 DEG = 180.0 / math.pi
@@ -227,7 +227,12 @@ def plot_slip(trace, out_dir):
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     for ax, name in zip(axes, ("mu", "kappa", "eta")):
         ax.plot(t, trace[f"true_{name}"], lw=1.5, color="0.4", label="true")
-        ax.plot(t, trace[f"est_{name}"], lw=1, color="tab:green", label="estimate")
+        est = trace[f"est_{name}"]
+        if f"est_{name}_std" in trace:  # the estimator's own 2-sigma interval, when the trace has it
+            std = trace[f"est_{name}_std"]
+            ax.fill_between(t, [e - 2.0 * s for e, s in zip(est, std)], [e + 2.0 * s for e, s in zip(est, std)],
+                            color="tab:green", alpha=0.2, lw=0, label="estimate \u00b1 2\u03c3")
+        ax.plot(t, est, lw=1, color="tab:green", label="estimate")
         ax.set_ylabel(name)
         ax.set_ylim(0.2, 1.05)
         ax.grid(True, alpha=0.3)

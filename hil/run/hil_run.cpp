@@ -89,6 +89,9 @@ TraceRow trace_row(double t_s, const char* mode, const VehicleObservation* v, co
     row.solve_status = ocp::to_string(v->ref_status);
     row.est_drms_t_m = v->est_tractor_drms_m;
     row.est_drms_i_m = v->est_trailer_drms_m;
+    row.est_mu_std = v->est_mu_std;
+    row.est_kappa_std = v->est_kappa_std;
+    row.est_eta_std = v->est_eta_std;
   } else {
     for (double& e : row.est_pose) e = kNaN;
     row.est_mu = row.est_kappa = row.est_eta = kNaN;
@@ -96,6 +99,7 @@ TraceRow trace_row(double t_s, const char* mode, const VehicleObservation* v, co
     row.ref_delta_t_rad = row.ref_delta_i_rad = kNaN;
     row.solve_status = "external";
     row.est_drms_t_m = row.est_drms_i_m = kNaN;
+    row.est_mu_std = row.est_kappa_std = row.est_eta_std = kNaN;
   }
   const auto tractor = path.closest(truth.pose(0), truth.pose(1));
   const auto trailer = path.closest(truth.pose(3), truth.pose(4));
@@ -332,6 +336,10 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
           sum_sq_yaw_t += et * et;
           sum_sq_yaw_i += ei * ei;
           ++yaw_samples;
+          record.estimation.observe(t_s, tractor_closest.point.kind == reference::SegmentKind::kCurve,
+                                    {SlipObservation{est.est_mu, est.est_mu_std, truth.mu},
+                                     SlipObservation{est.est_kappa, est.est_kappa_std, truth.kappa},
+                                     SlipObservation{est.est_eta, est.est_eta_std, truth.eta}});
         }
       }
       record.availability.observe_progress(tractor_closest.point.s_m);
@@ -390,7 +398,8 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   record.trace_sha256 = *digest;
   record.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  if (!write_events_jsonl(options.out_dir + "/events.jsonl", supervisor_log.events(), faults, record.faults)) {
+  if (!write_events_jsonl(options.out_dir + "/events.jsonl", supervisor_log.events(), faults, record.faults,
+                          record.estimator_events)) {
     outcome.error = "cannot write events.jsonl";
     return outcome;
   }

@@ -45,9 +45,18 @@ nlohmann::json supervisor_json(const supervisor::SupervisorEvent& e) {
 }  // namespace
 
 bool write_events_jsonl(const std::string& path, const std::vector<supervisor::SupervisorEvent>& events,
-                        const FaultInjector& injector, const std::vector<FaultOutcome>& outcomes) {
+                        const FaultInjector& injector, const std::vector<FaultOutcome>& outcomes,
+                        const std::vector<EstimatorEvent>& estimator_events) {
   std::vector<Line> lines;
-  lines.reserve(events.size() + injector.events().size() + outcomes.size());
+  lines.reserve(events.size() + injector.events().size() + outcomes.size() + estimator_events.size());
+  for (const auto& e : estimator_events) {
+    lines.push_back({e.t_s,
+                     {{"t_s", e.t_s},
+                      {"source", "estimator"},
+                      {"event", "prior_reset"},
+                      {"reason", "arrival cost not usable (covariance not finite or not positive definite, or the QP failed)"},
+                      {"prior_resets", e.prior_resets}}});
+  }
   for (const auto& e : events) lines.push_back({e.t_s, supervisor_json(e)});
   for (const auto& e : injector.events()) {
     const FaultSpec& f = injector.faults()[e.fault_index];

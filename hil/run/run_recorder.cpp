@@ -59,6 +59,8 @@ void RunRecorder::vehicle_notices(const VehicleObservation& vehicle, double t_s,
     rejected_before_[c] = n;
   }
   if (vehicle.estimator_rejected_gps) judge.notice({t_s, "estimator", "gps"});
+  if (vehicle.est_prior_resets > prior_resets_before_) record_.estimator_events.push_back({t_s, vehicle.est_prior_resets});
+  prior_resets_before_ = vehicle.est_prior_resets;
 }
 
 void RunRecorder::observe_stop(const supervisor::SupervisorOutput& out, double t_s, double ground_speed_mps,

@@ -36,6 +36,7 @@ class RunRecorder {
   std::size_t expected_samples_;
   std::array<std::uint64_t, 4> rejected_before_{};
   double last_request_s_ = -1.0;
+  std::uint64_t prior_resets_before_ = 0;
 };
 
 // Drains the supervisor's events after each step; mode changes become summary.json's `modes`.

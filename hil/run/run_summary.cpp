@@ -96,7 +96,9 @@ nlohmann::json summary_json(const RunRecord& r) {
   j["estimation"] = {{"estimator", "nmhe"},
                      {"yaw_rms_deg", {{"tractor", r.yaw_rms_deg_tractor}, {"trailer", r.yaw_rms_deg_trailer}}},
                      {"slip_final", slips_json(r.slip_final)},
-                     {"slip_true_final", slips_json(r.slip_true_final)}};
+                     {"slip_true_final", slips_json(r.slip_true_final)},
+                     {"prior_resets", r.estimator_events.empty() ? 0 : r.estimator_events.back().prior_resets}};
+  j["estimation"].update(r.estimation.json());
   j["solver"] = nlohmann::json::object();
   for (const auto& s : r.solvers) j["solver"][s.component] = solver_json(s);
   j["modes"] = nlohmann::json::array();

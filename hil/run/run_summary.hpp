@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hil/run/estimation_statistics.hpp"
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/mode_change.hpp"
 #include "hil/run/run_availability.hpp"
@@ -40,6 +41,12 @@ struct StopRecord {
   bool late = false;  // standstill not reached within speed / 0.5 + 2 s
 };
 
+// An arrival-cost reset of the estimator (its prior covariance was not usable or its QP failed).
+struct EstimatorEvent {
+  double t_s = 0.0;
+  std::uint64_t prior_resets = 0;  // the estimator's count after this one
+};
+
 struct RunRecord {
   const Scenario* scenario = nullptr;
   std::uint64_t seed = 0;
@@ -53,6 +60,8 @@ struct RunRecord {
   double yaw_rms_deg_trailer = 0.0;
   Slips slip_final;
   Slips slip_true_final;
+  EstimationStatistics estimation;
+  std::vector<EstimatorEvent> estimator_events;
   std::vector<SolverTimes> solvers;
   std::vector<ModeChange> modes;
   std::string final_mode = "IDLE";

@@ -27,6 +27,8 @@ struct TraceRow {
   // The estimator's own position uncertainty (drms) of each antenna: 3 drms should cover the
   // true position, also while it dead-reckons through a GPS dropout.
   double est_drms_t_m = 0.0, est_drms_i_m = 0.0;
+  // The estimator's standard deviations of the slips (its 2-sigma interval is est +- 2 std).
+  double est_mu_std = 0.0, est_kappa_std = 0.0, est_eta_std = 0.0;
 };
 
 class TraceCsv {

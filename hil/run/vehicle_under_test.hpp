@@ -39,6 +39,8 @@ struct VehicleObservation {
   bool started = false;                    // the estimator has started
   std::array<double, 6> est_pose{};        // x_t, y_t, theta, x_i, y_i, psi
   double est_mu = 1.0, est_kappa = 1.0, est_eta = 1.0;
+  double est_mu_std = 0.0, est_kappa_std = 0.0, est_eta_std = 0.0;  // the estimator's own deviations
+  std::uint64_t est_prior_resets = 0;      // arrival-cost resets of the estimator so far
   double est_tractor_drms_m = 0.0;        // the estimator's own position uncertainty per antenna
   double est_trailer_drms_m = 0.0;
   supervisor::MeasuredSignals measured{};  // the newest raw measurements (NaN: invalid)

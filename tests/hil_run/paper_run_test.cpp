@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -126,6 +127,25 @@ TEST_F(PaperRunTest, EstimatorTracksYawAndTheExcitedSlips) {
   }
   EXPECT_NEAR(est_mu, true_mu, 0.03);
   EXPECT_DOUBLE_EQ(true_mu, e["slip_true_final"]["mu"].get<double>());
+}
+
+// The estimator knows its uncertainty: kappa within 0.03 RMS on the curves once settled, the
+// reported 2-sigma interval holding the truth of every slip in >= 90 % of the samples after
+// 20 s (eta, barely excited on this path, by a wide interval), mu following both edges of the
+// slip patch within 3 s; no arrival-cost reset on a clean run.
+TEST_F(PaperRunTest, EstimatorReportsSlipsWithIntervalsThatHoldTheTruth) {
+  const auto& e = (*summary_)["estimation"];
+  EXPECT_LE(e["kappa_rms_curve"].get<double>(), 0.03);
+  EXPECT_GT(e["kappa_rms_curve_samples"].get<int>(), 250);
+  for (const char* slip : {"mu", "kappa", "eta"}) EXPECT_GE(e["coverage_2sigma"][slip].get<double>(), 0.9) << slip;
+  EXPECT_GT(e["coverage_2sigma"]["samples"].get<int>(), 600);
+  ASSERT_EQ(e["mu_steps"].size(), 2u);  // into the patch and out of it
+  for (const auto& step : e["mu_steps"]) {
+    EXPECT_GT(std::abs(step["to"].get<double>() - step["from"].get<double>()), 0.08);
+    ASSERT_TRUE(step["followed_after_s"].is_number());
+    EXPECT_LE(step["followed_after_s"].get<double>(), 3.0);
+  }
+  EXPECT_EQ(e["prior_resets"], 0);
 }
 
 // Behind the drawbar, beta and delta_i read as eq. (1)'s angles bent the side slips to fit the
