@@ -181,7 +181,8 @@ std::string SupervisorConfig::validate() const {
   const StuckSensorMonitorConfig& s = stuck_sensor;
   if (!positive(s.hitch_residual_rad) || !positive(s.speed_residual_mps) || !non_negative(s.speed_residual_ratio) ||
       !non_negative(s.residual_s) || !positive(s.ground_speed_window_s) || !positive(s.frozen_min_s) ||
-      !positive(s.frozen_angle_rad) || !positive(s.frozen_speed_mps)) {
+      !positive(s.frozen_angle_rad) || !positive(s.frozen_speed_mps) || !positive(s.frozen_model_angle_rad) ||
+      !positive(s.frozen_model_min_s) || !positive(s.trailer_length_m) || !non_negative(s.drawbar_length_m)) {
     return "stuck_sensor: thresholds and windows must be > 0 (ratio and residual_s >= 0)";
   }
   if (!non_negative(health.watchdog_margin_s)) return "health.watchdog_margin_s must be >= 0";

@@ -114,6 +114,16 @@ struct StuckSensorMonitorConfig {
   double frozen_min_s = 0.5;
   double frozen_angle_rad = 0.035;   // 2 deg, the HIL's "moved away" threshold
   double frozen_speed_mps = 0.1;     // 0.1 m/s, likewise
+  // Frozen hitch reading against the hitch angle predicted from where it froze by the
+  // kinematic model (eq. 1: the tractor's yaw increments, the trailer's yaw rate, the trailer
+  // steering), which has neither the estimated trailer heading's bias nor its noise. The
+  // threshold is the sensor's quantisation (0.5 deg either side) plus the prediction's own
+  // error over a frozen interval (the trailer steering's 1 deg quantisation and the estimated
+  // tractor yaw's noise, about 0.5 deg each); it must stay below the 2 deg that matter.
+  double frozen_model_angle_rad = 0.026;  // 1.5 deg
+  double frozen_model_min_s = 0.5;
+  double trailer_length_m = 1.3;   // L_i: RJ2 to the trailer axle
+  double drawbar_length_m = 1.1;   // l: RJ1 to RJ2
 };
 
 struct HealthComponentConfig {

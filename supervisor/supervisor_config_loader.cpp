@@ -111,6 +111,10 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "frozen_min_s", s.frozen_min_s);
     read(n, "frozen_angle_rad", s.frozen_angle_rad);
     read(n, "frozen_speed_mps", s.frozen_speed_mps);
+    read(n, "frozen_model_angle_rad", s.frozen_model_angle_rad);
+    read(n, "frozen_model_min_s", s.frozen_model_min_s);
+    read(n, "trailer_length_m", s.trailer_length_m);
+    read(n, "drawbar_length_m", s.drawbar_length_m);
   }
   if (const YAML::Node n = root["restart"]) {
     read(n, "max_restarts", c.restart.max_restarts);

@@ -45,6 +45,7 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
     speed_frozen_.away = false;
     hitch_residual_.reset();
     speed_residual_.reset();
+    hitch_prediction_.anchored = false;
     anchored_ = false;
     speed_residual_high_ = false;
     return;
@@ -78,6 +79,12 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
     out.report(Fault::kSensorStuck, "hitch_angle", hitch_moved_rad, config_.frozen_angle_rad);
   }
 
+  const double predicted_away_rad = predict_hitch(in, ctx, hitch_usable);
+  if (hitch_prediction_.away.update(predicted_away_rad > config_.frozen_model_angle_rad, ctx.t_s,
+                                    config_.frozen_model_min_s)) {
+    out.report(Fault::kSensorStuck, "hitch_angle", predicted_away_rad, config_.frozen_model_angle_rad);
+  }
+
   evaluate_speed_residual(in, ctx, usable);
   if (speed_residual_.update(speed_residual_high_, ctx.t_s, config_.residual_s)) {
     out.report(Fault::kSensorStuck, "speed", speed_residual_mps_, speed_residual_limit_mps_);
@@ -87,6 +94,50 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
   if (ctx.engaged() && speed_moved_mps > config_.frozen_speed_mps) {
     out.report(Fault::kSensorStuck, "speed", speed_moved_mps, config_.frozen_speed_mps);
   }
+}
+
+double StuckSensorMonitor::hitch_step_rad(double hitch_rad, const SupervisorInputs& in, const MonitorContext& ctx,
+                                          double tractor_yaw_step_rad, double steering_step_rad) const noexcept {
+  // Eq. 1: psi' = mu v / L_i sin(joint) - l / L_i theta' cos(joint), the joint angle being
+  // eta delta_i + theta - psi; the drawbar's potentiometer reads the joint angle itself, the
+  // paper model's reading theta - psi.
+  const EstimatorInput& est = in.estimator;
+  const double eta = std::isfinite(est.trailer_slip_eta) ? est.trailer_slip_eta : 1.0;
+  const double mu = std::isfinite(est.tractor_slip_mu) ? est.tractor_slip_mu : 1.0;
+  const bool drawbar = config_.hitch_geometry == HitchGeometry::kDrawbar;
+  const double joint_rad = drawbar ? hitch_rad : hitch_rad + eta * ctx.filtered.trailer_steering_rad;
+  const double trailer_yaw_step_rad =
+      (mu * ctx.filtered.speed_mps * std::sin(joint_rad) * ctx.dt_s -
+       config_.drawbar_length_m * std::cos(joint_rad) * tractor_yaw_step_rad) /
+      config_.trailer_length_m;
+  return tractor_yaw_step_rad - trailer_yaw_step_rad + (drawbar ? eta * steering_step_rad : 0.0);
+}
+
+double StuckSensorMonitor::predict_hitch(const SupervisorInputs& in, const MonitorContext& ctx,
+                                         bool hitch_usable) noexcept {
+  HitchPrediction& p = hitch_prediction_;
+  const EstimatorInput& est = in.estimator;
+  const double reading = in.measured.hitch_angle_rad;
+  const double steering_rad = ctx.filtered.trailer_steering_rad;
+  if (!hitch_usable || !std::isfinite(est.tractor_yaw_rad) || !std::isfinite(steering_rad) ||
+      !std::isfinite(ctx.filtered.speed_mps)) {
+    p.anchored = false;
+    return 0.0;
+  }
+  if (!p.anchored || reading != p.reading) {
+    p.anchored = true;
+    p.reading = reading;
+    p.predicted_rad = reading;
+    p.tractor_yaw_rad = est.tractor_yaw_rad;
+    p.trailer_steering_rad = steering_rad;
+    return 0.0;
+  }
+  const double tractor_yaw_step_rad = wrap_angle_rad(est.tractor_yaw_rad - p.tractor_yaw_rad);
+  const double steering_step_rad = steering_rad - p.trailer_steering_rad;
+  p.tractor_yaw_rad = est.tractor_yaw_rad;
+  p.trailer_steering_rad = steering_rad;
+  p.predicted_rad += hitch_step_rad(p.predicted_rad, in, ctx, tractor_yaw_step_rad, steering_step_rad);
+  return std::abs(wrap_angle_rad(p.predicted_rad - reading));
 }
 
 void StuckSensorMonitor::evaluate_speed_residual(const SupervisorInputs& in, const MonitorContext& ctx,

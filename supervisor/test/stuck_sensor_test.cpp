@@ -2,6 +2,7 @@
 // away from the stuck value (hil-interface.md), whether the stuck reading is frozen or noisy.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <random>
 #include <string>
 
@@ -44,6 +45,46 @@ TEST(StuckSensorTest, FrozenHitchAngleIsDetectedWithin3sOfTheTruthMoving2Degrees
   EXPECT_LE(run.raised_s - run.moved_s, 3.0);
   RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
   EXPECT_STREQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck)->subject, "hitch_angle");
+}
+
+// A hitch reading quantised to 1 degree that freezes while the angle is near the edge of its
+// step, an estimated trailer heading biased by 1.5 degrees against the way the angle then goes,
+// and an angle that leaves the frozen value by little more than the 2 degrees that matter, for
+// about 1.5 s. The tests against the estimate cannot see it (the bias eats the departure); the
+// model's prediction from where the reading froze can.
+StuckRun run_short_departure_with_biased_estimate(const SupervisorConfig& config) {
+  SimVehicle sim(config);
+  sim.angle_noise = false;
+  sim.engage();
+  sim.run(3.0);
+  const double t0 = sim.t_s;
+  sim.fault = [](SupervisorInputs& in, double) { in.commands.trailer_steering_rad = 0.055; };  // beta swings negative
+  sim.run(2.0, [&](const SupervisorOutput&) { return sim.plant.beta_rad() < -0.45 * kDeg; });
+  const double stuck = sim.inputs.measured.hitch_angle_rad;  // 0: the angle is half a step away
+  auto heartbeat = std::make_shared<std::uint64_t>(0);
+  sim.fault = [stuck, t0, heartbeat](SupervisorInputs& in, double t) {
+    in.measured.hitch_angle_rad = stuck;
+    if (in.estimator.heartbeat != *heartbeat) {
+      *heartbeat = in.estimator.heartbeat;
+      in.estimator.trailer_yaw_rad -= 1.5 * kDeg;  // implied beta 1.5 deg high
+    }
+    in.commands.trailer_steering_rad = t - t0 < 2.5 ? 0.055 : 0.0;
+  };
+  return run_until_stuck(sim, [](const Plant& p) { return p.beta_rad(); }, stuck, 2 * kDeg, 8.0);
+}
+
+TEST(StuckSensorTest, FrozenHitchAngleLeavingBy2DegreesBrieflyIsFoundDespiteABiasedEstimate) {
+  const StuckRun run = run_short_departure_with_biased_estimate(SupervisorConfig{});
+  ASSERT_GE(run.moved_s, 0.0);
+  ASSERT_GE(run.raised_s, 0.0);
+  EXPECT_LE(run.raised_s - run.moved_s, 3.0);
+  RecordProperty("latency_after_moving_away_s", std::to_string(run.raised_s - run.moved_s));
+
+  SupervisorConfig estimate_only;  // the same run judged by the tests against the estimate alone
+  estimate_only.stuck_sensor.frozen_model_angle_rad = 1.0;
+  const StuckRun blind = run_short_departure_with_biased_estimate(estimate_only);
+  ASSERT_GE(blind.moved_s, 0.0);
+  EXPECT_TRUE(blind.raised_s < 0.0 || blind.raised_s - blind.moved_s > 3.0);
 }
 
 TEST(StuckSensorTest, NoisyStuckHitchAngleIsDetectedByItsResidual) {
