@@ -51,7 +51,10 @@ const rt::OutputPort<T>* output_of(rt::Runtime& runtime, std::optional<std::size
   return static_cast<const rt::OutputPort<T>*>(base);
 }
 
-// The scenario's component names and the graph's components they stand for.
+// The scenario's component names and the graph's components they stand for. The tractor's
+// and the trailer's solvers are the cooperative pair's components, unless the mission runs the
+// decentralized controller, which solves both: a fault of the nominal pair must not reach the
+// fallback that covers it (a long tractor overrun would leave DECENTRALIZED on stale plans).
 struct FaultTarget {
   GraphComponent component;
   const char* names[2];
@@ -59,10 +62,14 @@ struct FaultTarget {
 constexpr FaultTarget kFaultTargets[] = {
     {GraphComponent::kEstimator, {"estimator", nullptr}},
     {GraphComponent::kReference, {"reference", nullptr}},
-    {GraphComponent::kTractor, {"cooperative_tractor", "decentralized"}},
-    {GraphComponent::kTrailer, {"cooperative_trailer", "decentralized"}},
+    {GraphComponent::kTractor, {"cooperative_tractor", nullptr}},
+    {GraphComponent::kTrailer, {"cooperative_trailer", nullptr}},
     {GraphComponent::kCentralized, {"centralized", nullptr}},
     {GraphComponent::kLowlevel, {"lowlevel", nullptr}},
+};
+constexpr FaultTarget kDecentralizedFaultTargets[] = {
+    {GraphComponent::kTractor, {"decentralized", nullptr}},
+    {GraphComponent::kTrailer, {"decentralized", nullptr}},
 };
 
 // The controllers whose solves the run records, under the solver names of summary.json.
@@ -153,11 +160,13 @@ class HilVehicle final : public hil::VehicleUnderTest {
 
 bool HilVehicle::resolve(std::string& error) {
   rt::Runtime& r = *runtime_;
-  for (const FaultTarget& t : kFaultTargets) {
+  const auto target = [&](const FaultTarget& t) {
     auto& slots = targets_[static_cast<std::size_t>(t.component)];
-    for (std::size_t k = 0; k < 2; ++k) {
-      if (t.names[k] != nullptr) slots[k] = r.index_of(t.names[k]);
-    }
+    for (std::size_t k = 0; k < 2; ++k) slots[k] = t.names[k] != nullptr ? r.index_of(t.names[k]) : std::nullopt;
+  };
+  for (const FaultTarget& t : kFaultTargets) target(t);
+  if (setup_.stack.controller == control_stack::ControllerSetKind::kDecentralized) {
+    for (const FaultTarget& t : kDecentralizedFaultTargets) target(t);
   }
   estimator_index_ = r.index_of("estimator");
   estimate_ = output_of<vp::EstimateSample>(r, estimator_index_, "estimate");
@@ -286,8 +295,9 @@ std::unique_ptr<HilVehicle> HilVehicle::create(const hil::VehicleContext& c, std
 
 void HilVehicle::set_faults(const std::array<double, kGraphComponents>& extra_ms,
                             const std::array<bool, kGraphComponents>& crashed) noexcept {
-  // A graph component may stand for several scenario components (decentralized is both the
-  // tractor's and the trailer's solver): the largest extra time and any crash count.
+  // A graph component may stand for several scenario components (in a decentralized mission
+  // it is both the tractor's and the trailer's solver): the largest extra time and any crash
+  // count.
   std::fill(extra_ns_.begin(), extra_ns_.end(), 0);
   std::fill(crash_.begin(), crash_.end(), false);
   for (std::size_t c = 0; c < static_cast<std::size_t>(kGraphComponents); ++c) {

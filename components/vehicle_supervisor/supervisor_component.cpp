@@ -219,6 +219,22 @@ void SupervisorComponent::take_controller_results() noexcept {
     const auto* port = controllers_[uses[u].source];
     if (port->connected()) tracks_[uses[u].source].solves_seen = port->value().solves;
   }
+  // The nominal set's controllers while a fallback drives: their releases go on, and one that
+  // overruns is judged on its slot, so the vehicle does not return to it while it overruns.
+  if (tracking && set != ControllerSet::kCooperative && set != ControllerSet::kCentralized) {
+    const Mode nominal = setup_.supervisor.nominal_mode;
+    const Use standby[2] = {{nominal == Mode::kCentralized ? kCentralized : kCoopTractor,
+                             nominal == Mode::kCentralized ? SolverSlot::kCentralized : SolverSlot::kTractor},
+                            {kCoopTrailer, SolverSlot::kTrailer}};
+    const int n_standby = nominal == Mode::kCooperative ? 2 : nominal == Mode::kCentralized ? 1 : 0;
+    for (int u = 0; u < n_standby; ++u) {
+      if (!controllers_[standby[u].source]->connected() || !overran_[standby[u].source]) continue;
+      auto& solver = solvers_[slot(standby[u].slot)];
+      solver.present = true;
+      ++solver.heartbeat;
+      solver.overrun = true;
+    }
+  }
   for (std::size_t s = 0; s < kDecentralized + 1; ++s) overran_[s] = false;
 }
 

@@ -105,9 +105,9 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
-// A crashed tractor controller (the HIL stops cooperative_tractor and decentralized, both of
-// which solve the tractor's steering, for the rest of the run) is found by its stopped samples
-// and restarted by the supervisor within the crash's detection budget; the run finishes.
+// A crashed tractor controller (the HIL stops cooperative_tractor for the rest of the run; the
+// decentralized fallback is a component of its own and keeps running) is found by its stopped
+// samples and restarted by the supervisor within the crash's detection budget; the run finishes.
 TEST(ComponentRestartRunTest, CrashedTractorControllersAreRestartedAndTheRunFinishes) {
   const EdgeCase c{"crash-tractor-restart", "{kind: component_crash, at_s: 8, component: tractor}", true};
   const nlohmann::json s = run_case(c);
@@ -125,10 +125,28 @@ TEST(ComponentRestartRunTest, CrashedTractorControllersAreRestartedAndTheRunFini
     restarted.push_back(e["subject"].get<std::string>());
   }
   std::sort(restarted.begin(), restarted.end());
-  EXPECT_EQ(restarted, (std::vector<std::string>{"cooperative_tractor", "decentralized"}));
+  EXPECT_EQ(restarted, (std::vector<std::string>{"cooperative_tractor"}));
   // Restarted at once: the tractor's solver misses about one sample of the trailer's.
   const auto& solver = s["solver"];
   EXPECT_LE(solver["trailer"]["samples"].get<int>() - solver["tractor"]["samples"].get<int>(), 3) << solver.dump();
+}
+
+// A long overrun of the tractor's solver slows the cooperative tractor controller only: the
+// decentralized fallback that covers it solves on time (campaign runs where it drove on stale
+// plans through such an overrun and left the corridor). The trailer's solves, the cooperative
+// trailer's and the fallback's, miss no deadline; the vehicle returns to COOPERATIVE after.
+TEST(SolverOverrunRunTest, ALongTractorOverrunLeavesTheFallbackOnTime) {
+  const EdgeCase c{"tractor-overrun-7s", "{kind: solver_overrun, at_s: 6, duration_s: 7, extra_ms: 400, component: tractor}",
+                   true};
+  const nlohmann::json s = run_case(c);
+  ASSERT_TRUE(s.contains("availability")) << s.dump();
+  EXPECT_FALSE(s["safety"]["unsafe"].get<bool>()) << s["safety"].dump();
+  EXPECT_TRUE(s["availability"]["finished_path"].get<bool>()) << s["modes"].dump();
+  const auto& solver = s["solver"];
+  EXPECT_GT(solver["tractor"]["overruns"].get<int>(), 0) << solver.dump();
+  EXPECT_EQ(solver["trailer"]["overruns"].get<int>(), 0) << solver.dump();
+  EXPECT_GT(s["availability"]["time_in_mode_s"].value("DECENTRALIZED", 0.0), 5.0) << s["availability"].dump();
+  EXPECT_EQ(s["final_mode"], "STOPPED");
 }
 
 // Dead reckoning: during GPS dropouts the estimator's own 3 drms bound covers the true position
