@@ -59,8 +59,15 @@ json=$("$hitch" monitor --once --json --config "$dir/deployment.yaml" --wait-s 3
 echo "$json" | grep -q '"mode":"STOPPED"' || fail "monitor snapshot: $json"
 echo "$json" | grep -q '"fault":"operator_stop"' || fail "monitor snapshot: $json"
 
-kill $supervisor $broker 2>/dev/null
+kill $supervisor 2>/dev/null
 wait $supervisor 2>/dev/null
 grep -q '"event":"command_refused"' "$dir/supervisor.log" || fail "no refusal in the log"
+# The standby's status on the graph's topic is a setup error, not a silent mix of the two.
+sed 's/{port: supervisor.status, topic: hitch_standby_status/{port: supervisor.status, topic: hitch_supervisor_status/' \
+  "$dir/deployment.yaml" > "$dir/graph-topic.yaml"
+out=$("$hitch" supervisor --config "$dir/graph-topic.yaml" --run-for-s 2 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "standby status on the graph's topic: exit $rc, want 2: $out"
+echo "$out" | grep -q "the topic hitch_supervisor_status is the vehicle graph's status" || fail "standby status on the graph's topic: $out"
+kill $broker 2>/dev/null
 rm -rf "$dir"
 echo "PASS"
