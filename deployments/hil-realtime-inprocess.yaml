@@ -23,6 +23,7 @@ components:
   - {name: centralized, type: centralized, rate_group: control_5hz, budget_ms: 100, worker: true, publish: on_completion}
   - {name: decentralized, type: decentralized, rate_group: control_5hz, budget_ms: 100, worker: true, publish: on_completion}
   - {name: supervisor, type: vehicle_supervisor, rate_group: every_tick, budget_ms: 2, events: true}
+  - {name: restarter, type: controller_restarter, rate_group: every_tick, budget_ms: 1}  # applies the supervisor's restarts
   - {name: actuators, type: actuator_output, rate_group: every_tick, budget_ms: 1}
 connections:
   - {from: can_input.sensors, to: lowlevel.sensors}
@@ -56,3 +57,4 @@ connections:
   - {from: centralized.references, to: supervisor.centralized}
   - {from: decentralized.references, to: supervisor.decentralized}
   - {from: supervisor.command, to: actuators.command}
+  - {from: supervisor.restart, to: restarter.restart}

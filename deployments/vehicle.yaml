@@ -29,6 +29,7 @@ components:
   # Accepted operator commands, into the supervisor's step of the same tick.
   - {name: operator, type: operator_commands, rate_group: every_tick, budget_ms: 1}
   - {name: supervisor, type: vehicle_supervisor, rate_group: every_tick, budget_ms: 2, events: true}
+  - {name: restarter, type: controller_restarter, rate_group: every_tick, budget_ms: 1}  # applies the supervisor's restarts
   - {name: actuators, type: actuator_output, rate_group: every_tick, budget_ms: 1}
   # Telemetry (app/vehicle_graph/telemetry_components.hpp) and what crosses to DDS
   # (framework/dds/dds_port_components.hpp, off the real-time thread).
@@ -80,6 +81,7 @@ connections:
   - {from: centralized.references, to: supervisor.centralized}
   - {from: decentralized.references, to: supervisor.decentralized}
   - {from: supervisor.command, to: actuators.command}
+  - {from: supervisor.restart, to: restarter.restart}
   - {from: operator.request, to: supervisor.operator_request}   # accepted operator commands
   - {from: estimator.estimate, to: telemetry.estimate}
   - {from: tractor_gps.fix, to: telemetry.tractor_fix}

@@ -104,7 +104,6 @@ class HilVehicle final : public hil::VehicleUnderTest {
   HilVehicle() = default;
   bool resolve(std::string& error);
   void observe() noexcept;
-  void apply_restarts() noexcept;
   std::uint64_t misses(std::size_t index) const noexcept {
     const auto& h = runtime_->health(index);
     return h.overruns + h.cycle_slips;
@@ -137,9 +136,7 @@ class HilVehicle final : public hil::VehicleUnderTest {
   const rt::OutputPort<vp::ActuatorCommandSample>* sent_ = nullptr;
   const rt::OutputPort<supervisor::SupervisorOutput>* status_ = nullptr;
   const rt::OutputPort<vp::SupervisorEventsSample>* events_ = nullptr;
-  const rt::OutputPort<vp::RestartSample>* restart_ = nullptr;
-  std::array<std::optional<std::size_t>, vp::kControllerComponents> restartable_{};
-  vp::RestartSample restarts_applied_{};
+  RuntimeLifecycle lifecycle_;  // controller_restarter's: the supervisor's restarts
   struct Controller {
     const rt::OutputPort<vp::ReferencesSample>* references = nullptr;
     const SolverSource* source = nullptr;
@@ -175,8 +172,6 @@ bool HilVehicle::resolve(std::string& error) {
   command_ = output_of<vp::ActuatorCommandSample>(r, r.index_of("supervisor"), "command");
   status_ = output_of<supervisor::SupervisorOutput>(r, r.index_of("supervisor"), "status");
   events_ = output_of<vp::SupervisorEventsSample>(r, r.index_of("supervisor"), "events");
-  restart_ = output_of<vp::RestartSample>(r, r.index_of("supervisor"), "restart");
-  for (std::size_t s = 0; s < restartable_.size(); ++s) restartable_[s] = r.index_of(vp::kControllerComponentNames[s]);
   sent_ = output_of<vp::ActuatorCommandSample>(r, r.index_of("actuators"), "sent");
   if (!estimate_ || !sensors_ || !lowlevel_ || !command_ || !status_ || !events_ || !sent_) {
     error = "the HIL reads estimator.estimate, can_input.sensors, lowlevel.state, supervisor.command, "
@@ -241,6 +236,7 @@ std::unique_ptr<HilVehicle> HilVehicle::create(const hil::VehicleContext& c, std
   }
   d.can.database = c.database;
   d.can.transport = &c.hil->vehicle_transport();
+  d.lifecycle = &v->lifecycle_;
 
   rt::DeploymentResult loaded =
       !c.deployment.empty()
@@ -279,6 +275,7 @@ std::unique_ptr<HilVehicle> HilVehicle::create(const hil::VehicleContext& c, std
     return nullptr;
   }
   v->runtime_ = std::move(built.runtime);
+  v->lifecycle_.runtime.store(v->runtime_.get(), std::memory_order_release);
   const std::size_t n = v->runtime_->component_names().size();
   v->extra_ns_.assign(n, 0);
   v->crash_.assign(n, false);
@@ -331,28 +328,7 @@ void HilVehicle::step(std::int64_t now_ns) noexcept {
     clock_offset_known_ = true;
   }
   runtime_->tick();
-  apply_restarts();
   observe();
-}
-
-// The supervisor's restart of a crashed controller, through the runtime's lifecycle (applied
-// at the next tick): a stopped component is activated, a failed one recovered and activated.
-// Its state is kept; the controller warm-starts when the mode next selects it.
-void HilVehicle::apply_restarts() noexcept {
-  if (restart_ == nullptr) return;
-  vp::RestartSample requested;
-  restart_->read_latest(requested);
-  for (std::size_t s = 0; s < restartable_.size(); ++s) {
-    if (requested.requests[s] == restarts_applied_.requests[s]) continue;
-    restarts_applied_.requests[s] = requested.requests[s];
-    if (!restartable_[s]) continue;
-    const rt::LifecycleState state = runtime_->health(*restartable_[s]).state;
-    if (state == rt::LifecycleState::error) {
-      runtime_->request_recover(*restartable_[s]);
-    } else if (state == rt::LifecycleState::inactive) {
-      runtime_->request_activate(*restartable_[s]);
-    }
-  }
 }
 
 void HilVehicle::observe() noexcept {

@@ -31,6 +31,7 @@ void register_vehicle_components(rt::ComponentRegistry& registry, const vehicle_
   registry.add("vehicle_supervisor",
                [&setup] { return std::make_unique<vehicle_supervisor::SupervisorComponent>(setup); });
   controllers::register_controllers(registry, setup);
+  register_controller_restarter(registry, devices.lifecycle);
 }
 
 supervisor::Mode nominal_mode(control_stack::ControllerSetKind kind) noexcept {

@@ -37,6 +37,7 @@ std::unique_ptr<GraphVehicle> GraphVehicle::create(const GraphDeployment& deploy
   d.gps.datum = deployment.io.gps.datum;
   d.can.database = &g->database_;
   d.can.transport = transport;
+  d.lifecycle = &g->lifecycle_;
   return g;
 }
 

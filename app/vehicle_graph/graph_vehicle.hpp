@@ -27,6 +27,9 @@ class GraphVehicle {
   const app::VehicleDevices& devices() const noexcept { return devices_; }
   const reference::Path& path() const noexcept { return path_; }
   const GraphDeployment& deployment() const noexcept { return deployment_; }
+  // The runtime built from these devices: controller_restarter applies the supervisor's
+  // restarts on it. Call after Runtime::build, before the graph runs.
+  void attach(rt::Runtime& runtime) noexcept { lifecycle_.runtime.store(&runtime, std::memory_order_release); }
 
  private:
   explicit GraphVehicle(const GraphDeployment& deployment);
@@ -37,6 +40,7 @@ class GraphVehicle {
   std::unique_ptr<can::CanTransport> owned_transport_;
   vehicle_ports::VehicleSetup setup_;
   app::VehicleDevices devices_;
+  app::RuntimeLifecycle lifecycle_;
 };
 
 }  // namespace hitch::vehicle_graph

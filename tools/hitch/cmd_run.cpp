@@ -97,6 +97,7 @@ int run_graph(const RunOptions& options) {
     return 2;
   }
   hitch::rt::Runtime& runtime = *built.runtime;
+  vehicle->attach(runtime);
   telemetry.component_names = runtime.component_names();
 
   // The bridge and the gateway first, at their own priority; then the cyclic thread takes

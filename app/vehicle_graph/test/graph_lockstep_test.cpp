@@ -83,6 +83,7 @@ class GraphRig {
     auto built = rt::Runtime::build(deployment_.runtime, registry_);
     EXPECT_NE(built.runtime, nullptr) << (built.errors.empty() ? "" : built.errors.front().to_string());
     runtime_ = std::move(built.runtime);
+    if (runtime_ && vehicle_) vehicle_->attach(*runtime_);
     telemetry_.component_names = runtime_->component_names();
     EXPECT_TRUE(bridge_->start(error)) << error;
     EXPECT_TRUE(runtime_->activate());
@@ -191,6 +192,44 @@ TEST(VehicleGraphLockstepTest, ComponentStepsDoNotAllocateAfterStart) {
 
 // The operator's request reaches the supervisor in the tick it is taken, and the telemetry
 // reports what the actuators sent in that same tick, before the DDS components take it.
+// hitch run restarts a crashed controller as the HIL does (controller_restarter applies the
+// supervisor's restart): the stopped cooperative trailer controller is found by its missing
+// samples, restarted within its crash budget (one control period + 0.2 s after it went
+// quiet, plus the tick the request takes), with a component_restart event that names it and
+// the cause; the vehicle keeps tracking meanwhile and returns to COOPERATIVE.
+TEST(VehicleGraphLockstepTest, ACrashedControllerIsRestartedWithItsCauseAsAnEvent) {
+  GraphRig rig;
+  ASSERT_NE(rig.runtime_, nullptr);
+  for (int k = 0; k < 300; ++k) rig.tick();
+  ASSERT_EQ(rig.mode(), supervisor::Mode::kCooperative);
+  const auto trailer = rig.runtime_->index_of("cooperative_trailer");
+  ASSERT_TRUE(trailer.has_value());
+  rig.runtime_->request_deactivate(*trailer);
+  rig.tick();
+  ASSERT_EQ(rig.runtime_->health(*trailer).state, rt::LifecycleState::inactive);
+  int restart_events = 0;
+  int active_again_tick = -1;
+  for (int k = 1; k <= 300; ++k) {
+    rig.tick();
+    const auto events = latest<vehicle_ports::SupervisorEventsSample>(*rig.runtime_, "supervisor", "events");
+    for (int i = 0; i < events.count; ++i) {
+      const auto& e = events.events[static_cast<std::size_t>(i)];
+      if (e.kind != supervisor::SupervisorEventKind::kComponentRestart) continue;
+      ++restart_events;
+      EXPECT_STREQ(e.subject, "cooperative_trailer");
+      EXPECT_STREQ(e.reason, "watchdog");
+    }
+    if (active_again_tick < 0 && rig.runtime_->health(*trailer).state == rt::LifecycleState::active) {
+      active_again_tick = k;
+    }
+  }
+  EXPECT_EQ(restart_events, 1);
+  ASSERT_GT(active_again_tick, 0);
+  EXPECT_LE(active_again_tick, 20 + 20 + 20 + 2);  // the period it missed, 0.2 s, a period's phase, the request
+  EXPECT_EQ(rig.mode(), supervisor::Mode::kCooperative);
+  EXPECT_LT(std::abs(rig.plant_->state().y_t_m), 0.1);
+}
+
 TEST(VehicleGraphLockstepTest, ExecutionOrderRunsOperatorThenSupervisorThenTelemetryThenDds) {
   GraphRig rig;
   ASSERT_NE(rig.runtime_, nullptr);
