@@ -225,7 +225,7 @@ bool MovingHorizonEstimator::start_window(const NmheVector& state, const Covaria
   load_window();
   const NmheModel::Input steering(held_tractor_steering_rad_, held_trailer_steering_rad_);
   if (solver_.initialize(state, steering) != ocp::SolveStatus::kSuccess) return false;
-  current_covariance_ = covariance;
+  current_covariance_ = prior_covariance_;  // as load_window checked it (or reset it)
   update_with_fixes(nodes_[n], current_covariance_);
   initialized_ = true;
   large_step_ticks_ = 0;
@@ -255,6 +255,28 @@ bool MovingHorizonEstimator::initialize(const NmheVector& state, const NmheVecto
   if (!start_window(window_state, to_window_covariance(window_state, std_dev), screened, time_s)) {
     return false;
   }
+  have_time_ = true;
+  last_time_s_ = time_s;
+  estimate_.rejected_this_frame = counts;
+  publish(time_s);
+  return true;
+}
+
+bool MovingHorizonEstimator::initialize(const NmheVector& state, const Covariance& covariance, double time_s,
+                                        const MeasurementFrame& at_start) noexcept {
+  if (!state.allFinite() || !std::isfinite(time_s)) return false;
+  RejectionCounts counts;
+  estimate_.prior_reset = false;
+  const MeasurementFrame screened = screen_measurements(at_start, settings_, counts);
+  const NmheVector window_state = to_window(state);
+  // Slips as slips to logits: the covariance scaled by the inverse of the logit's derivative.
+  NmheVector to_logit = NmheVector::Ones();
+  for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) {
+    to_logit(i) = 1.0 / std::max(model_.slip_map().derivative(window_state(i)), 1e-6);
+  }
+  const Covariance window_covariance = to_logit.asDiagonal() * covariance * to_logit.asDiagonal();
+  // load_window checks it and restarts it from the start covariance when it is not usable.
+  if (!start_window(window_state, window_covariance, screened, time_s)) return false;
   have_time_ = true;
   last_time_s_ = time_s;
   estimate_.rejected_this_frame = counts;

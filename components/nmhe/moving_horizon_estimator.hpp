@@ -38,6 +38,13 @@ class MovingHorizonEstimator {
   // ages. False, and nothing changed, on non-finite or non-positive input.
   bool initialize(const NmheVector& state, const NmheVector& std_dev, double time_s,
                   const MeasurementFrame& at_start = {}) noexcept;
+  // The same from a full covariance of states and slips (slips as slips, as Estimate::covariance
+  // reports it: a restart from a saved or another estimator's estimate). A covariance that is
+  // not finite, symmetric and positive definite in floating point is not used: the window starts
+  // from the start covariance around `state` and the estimate reports the reset (prior_reset).
+  // False, and nothing changed, on a non-finite state or time.
+  bool initialize(const NmheVector& state, const Covariance& covariance, double time_s,
+                  const MeasurementFrame& at_start = {}) noexcept;
 
   const Estimate& update(const MeasurementFrame& frame, double time_s) noexcept;
 

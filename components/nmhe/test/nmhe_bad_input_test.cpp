@@ -182,6 +182,79 @@ TEST(NmheBadInputTest, APriorCovarianceThatIsNotPositiveDefiniteInFloatingPointI
   }
 }
 
+// A restart from a full covariance that cannot be an arrival cost: the window starts from the
+// start covariance instead, the estimate says so (prior_reset, counted: the HIL writes it to
+// events.jsonl), and every later estimate and steering estimate is finite with status ok.
+void expect_reset_and_finite_estimates(const NmheMatrix& covariance, unsigned seed) {
+  Lockstep run(TrueSlips{}, seed);
+  NmheVector x;
+  x << run.sim.state(), 0.9, 0.9, 0.9;
+  ASSERT_TRUE(run.nmhe.initialize(x, covariance, 0.0));
+  EXPECT_TRUE(run.nmhe.estimate().prior_reset);
+  EXPECT_EQ(run.nmhe.estimate().prior_resets, 1u);
+  EXPECT_TRUE(run.nmhe.estimate().covariance.allFinite());  // the start covariance, not the bad one
+  EXPECT_EQ(run.nmhe.estimate().status, NmheStatus::kOk);
+  for (int i = 0; i < 40; ++i) {
+    const Estimate& e = run.tick(kStraightDrive);
+    ASSERT_EQ(e.status, NmheStatus::kOk) << "tick " << i;
+    EXPECT_EQ(e.prior_resets, 1u);
+    EXPECT_TRUE(e.state.allFinite());
+    EXPECT_TRUE(e.covariance.allFinite());
+    EXPECT_TRUE(std::isfinite(e.tractor_steering_rad) && std::isfinite(e.trailer_steering_rad));
+  }
+  EXPECT_LT(run.tractor_position_error_m(), 0.1);
+}
+
+NmheMatrix usable_covariance() {
+  NmheVector std_dev;
+  std_dev << 0.03, 0.03, 0.1, 0.03, 0.03, 0.1, 0.05, 0.05, 0.05;
+  return std_dev.cwiseProduct(std_dev).asDiagonal();
+}
+
+TEST(NmheBadInputTest, ARestartCovarianceThatIsNotSymmetricIsResetWithAnEvent) {
+  NmheMatrix p = usable_covariance();
+  p(kTractorYaw, kTractorSideSlip) = 0.004;  // its transpose entry stays 0
+  expect_reset_and_finite_estimates(p, 41);
+}
+
+TEST(NmheBadInputTest, ARestartCovarianceWithANegativeEigenvalueIsResetWithAnEvent) {
+  NmheMatrix p = usable_covariance();
+  p(kTractorYaw, kTractorSideSlip) = p(kTractorSideSlip, kTractorYaw) = 0.01;  // |rho| > 1
+  ASSERT_NE(Eigen::LLT<NmheMatrix>(p).info(), Eigen::Success);
+  expect_reset_and_finite_estimates(p, 42);
+}
+
+TEST(NmheBadInputTest, NanInTheArrivalCostIsResetWithAnEvent) {
+  for (const double bad : {kNan, kInf}) {
+    NmheMatrix p = usable_covariance();
+    p(kTrailerSideSlip, kTrailerSideSlip) = bad;
+    expect_reset_and_finite_estimates(p, 43);
+  }
+}
+
+TEST(NmheBadInputTest, AnArrivalCostThatWouldMakeTheKktSystemSingularIsResetWithAnEvent) {
+  // A variance of 1e300 on kappa: its prior weight 1e-300 is round-off beside the others, and on
+  // a straight line little else observes kappa (tan(kappa delta_t) at delta_t near 0): the KKT
+  // system would be singular to working precision.
+  NmheMatrix p = usable_covariance();
+  p(kTractorSideSlip, kTractorSideSlip) = 1e300;
+  expect_reset_and_finite_estimates(p, 44);
+}
+
+TEST(NmheBadInputTest, AUsableRestartCovarianceIsKeptAndItsDeviationsReported) {
+  Lockstep run(TrueSlips{}, 45);
+  NmheVector x;
+  x << run.sim.state(), 0.9, 0.9, 0.9;
+  NmheMatrix p = usable_covariance();
+  p(kTractorYaw, kTractorSideSlip) = p(kTractorSideSlip, kTractorYaw) = 0.002;  // correlated, SPD
+  ASSERT_TRUE(run.nmhe.initialize(x, p, 0.0));
+  const Estimate& e = run.nmhe.estimate();
+  EXPECT_FALSE(e.prior_reset);
+  EXPECT_EQ(e.prior_resets, 0u);
+  EXPECT_LT(e.std_dev(kTractorSideSlip), 0.051);  // not the start deviation 0.2
+  EXPECT_FALSE(run.nmhe.initialize(NmheVector::Constant(kNan), p, 1.0));
+}
+
 TEST(NmheBadInputTest, ReportedCovarianceIsSymmetricPositiveDefiniteAndMatchesTheStandardDeviations) {
   Lockstep run(TrueSlips{}, 27);
   converge(run);
