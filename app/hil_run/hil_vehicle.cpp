@@ -421,6 +421,9 @@ bool vehicle_setup_for(const hil::Scenario& scenario, const reference::Path& pat
   setup.path = &path;
   setup.stack.controller = stack_kind(scenario.controller);
   setup.stack.reference_mode = scenario.reference;
+  setup.stack.nmpc.cooperative_tractor_model = scenario.cooperative_tractor_coupled
+                                                   ? nmpc::CooperativeTractorModel::kCoupled
+                                                   : nmpc::CooperativeTractorModel::kKinematic;
   setup.stack.planned_speed_mps = scenario.speed_mps;
   setup.stack.lowlevel_sample_s = 0.01;
   setup.planned_speed_mps = scenario.speed_mps;

@@ -16,6 +16,10 @@ ocp::SolveStatus worse(ocp::SolveStatus a, ocp::SolveStatus b) noexcept {
   return a != ocp::SolveStatus::kSuccess ? a : b;
 }
 
+// The halves that predict the whole vehicle (nx 6) and take its whole state.
+template <class Nmpc>
+constexpr bool kWholeVehicle = Nmpc::NX == 6;
+
 template <class Plan>
 double next_of(const Plan& plan) noexcept {
   return plan[plan.size() > 1 ? 1 : 0](0);
@@ -65,7 +69,7 @@ ocp::SolveStatus CooperativeHalf<Nmpc>::reset(const State& x0, std::int64_t now_
   have_partner_ = false;
   const auto& m = nodes.value();
   controller_->hold_partner_input(tractor_ ? m.measured_trailer_steering_rad : m.measured_tractor_steering_rad);
-  if constexpr (std::is_same_v<Nmpc, nmpc::CooperativeTractorNmpc>) {
+  if constexpr (kWholeVehicle<Nmpc>) {
     return controller_->reset(x0);
   } else {
     return controller_->reset(x0.tail<3>());
@@ -83,7 +87,7 @@ ocp::SolveStatus CooperativeHalf<Nmpc>::solve(const State& x0, vehicle_ports::Re
   const auto prepared = controller_->prepare(kBudget);
   ocp::SolveStatus status;
   double input = 0.0;
-  if constexpr (std::is_same_v<Nmpc, nmpc::CooperativeTractorNmpc>) {
+  if constexpr (kWholeVehicle<Nmpc>) {
     const auto feedback = controller_->feedback(x0, kBudget);
     input = feedback.input(0);
     status = worse(prepared, feedback.status);
@@ -107,5 +111,6 @@ ocp::SolveStatus CooperativeHalf<Nmpc>::solve(const State& x0, vehicle_ports::Re
 
 template class CooperativeHalf<nmpc::CooperativeTractorNmpc>;
 template class CooperativeHalf<nmpc::IndependentTrailerNmpc>;
+template class CooperativeHalf<nmpc::CoupledTractorNmpc>;
 
 }  // namespace hitch::controllers

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "components/controllers/controller_component.hpp"
+#include "components/nmpc/coupled_tractor_problem.hpp"
 
 namespace hitch::controllers {
 
@@ -35,6 +36,8 @@ class CooperativeHalf final : public ControllerComponent {
 };
 
 using CooperativeTractor = CooperativeHalf<nmpc::CooperativeTractorNmpc>;
+// The same half predicting with the drawbar's reaction (nmpc.cooperative_tractor_model: coupled).
+using CoupledCooperativeTractor = CooperativeHalf<nmpc::CoupledTractorNmpc>;
 using CooperativeTrailer = CooperativeHalf<nmpc::IndependentTrailerNmpc>;
 
 }  // namespace hitch::controllers

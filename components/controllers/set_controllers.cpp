@@ -27,7 +27,12 @@ ocp::SolveStatus SetController::solve(const State& x0, vehicle_ports::References
 }
 
 void register_controllers(rt::ComponentRegistry& registry, const vehicle_ports::VehicleSetup& setup) {
-  registry.add("cooperative_tractor", [&setup] { return std::make_unique<CooperativeTractor>(setup, true); });
+  registry.add("cooperative_tractor", [&setup]() -> std::unique_ptr<rt::Component> {
+    if (setup.stack.nmpc.cooperative_tractor_model == nmpc::CooperativeTractorModel::kCoupled) {
+      return std::make_unique<CoupledCooperativeTractor>(setup, true);
+    }
+    return std::make_unique<CooperativeTractor>(setup, true);
+  });
   registry.add("cooperative_trailer", [&setup] { return std::make_unique<CooperativeTrailer>(setup, false); });
   registry.add("centralized", [&setup] {
     return std::make_unique<SetController>(setup, control_stack::ControllerSetKind::kCentralized);

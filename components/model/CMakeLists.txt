@@ -2,5 +2,5 @@
 hitch_add_library(hitch_model HEADER_ONLY DEPS Eigen3::Eigen AGGREGATE)
 
 hitch_add_test(model_test
-  SOURCES test/model_jacobian_test.cpp test/model_kinematics_test.cpp
+  SOURCES test/model_jacobian_test.cpp test/model_kinematics_test.cpp test/coupled_tractor_model_test.cpp
   DEPS hitch_model)

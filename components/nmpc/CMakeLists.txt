@@ -2,7 +2,7 @@
 # trailer, decentralized) over hitch_ocp; one translation unit per problem instantiation.
 hitch_add_library(hitch_nmpc
   SOURCES nmpc_config.cpp centralized_nmpc.cpp cooperative_tractor_nmpc.cpp trailer_nmpc.cpp
-          tractor_nmpc.cpp decentralized_nmpc.cpp
+          tractor_nmpc.cpp decentralized_nmpc.cpp coupled_tractor_nmpc.cpp
   DEPS hitch_ocp
   AGGREGATE)
 # GCC 12 flags its own AVX-512 intrinsics as uninitialized (and masked loads as out of bounds) when Eigen's reductions are inlined
@@ -13,6 +13,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 hitch_add_test(nmpc_test
-  SOURCES test/nmpc_config_test.cpp test/nmpc_closed_loop_test.cpp
+  SOURCES test/nmpc_config_test.cpp test/nmpc_closed_loop_test.cpp test/coupled_tractor_nmpc_test.cpp
   DEPS hitch_nmpc hitch_test_support)
 target_compile_options(nmpc_test PRIVATE ${hitch_nmpc_gcc12_flags})

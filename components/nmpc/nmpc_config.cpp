@@ -30,6 +30,12 @@ std::string validate(const NmpcConfig& c) {
       !nonnegative(c.geometry.drawbar_length_m)) {
     return "vehicle lengths must be positive and finite";
   }
+  const auto& d = c.drawbar;
+  if (!nonnegative(d.rj1_behind_rear_axle_m) || !positive(d.rj1_to_trailer_axle_m) || !nonnegative(d.trailer_mass_kg) ||
+      !nonnegative(d.trailer_cg_ahead_of_axle_m) || !positive(d.front_cornering_stiffness_n_per_rad) ||
+      !positive(d.rear_cornering_stiffness_n_per_rad) || !nonnegative(d.trailer_rolling_resistance_n)) {
+    return "drawbar coupling: lengths, mass and rolling resistance must be finite and >= 0, cornering stiffnesses > 0";
+  }
   return {};
 }
 

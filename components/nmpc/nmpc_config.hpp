@@ -6,11 +6,16 @@
 #include <numbers>
 #include <string>
 
+#include "components/model/drawbar_coupling.hpp"
 #include "components/model/vehicle_parameters.hpp"
 
 namespace hitch::nmpc {
 
 inline constexpr double kDegree = std::numbers::pi / 180.0;
+
+// The cooperative tractor's prediction model: eq. (1) (kinematic), or eq. (1) with the drawbar's
+// reaction from the trailer's plan on the tractor (coupled, components/model/coupled_tractor_model.hpp).
+enum class CooperativeTractorModel : unsigned char { kKinematic, kCoupled };
 
 struct NmpcConfig {
   int intervals = 15;
@@ -28,6 +33,8 @@ struct NmpcConfig {
   double tractor_steer_limit_rad = 35.0 * kDegree;
   double trailer_steer_limit_rad = 25.0 * kDegree;
   model::VehicleGeometry geometry{};
+  CooperativeTractorModel cooperative_tractor_model = CooperativeTractorModel::kCoupled;
+  model::DrawbarCoupling drawbar{};
 };
 
 // An empty string if usable, else what is wrong.

@@ -7,6 +7,16 @@
 
 namespace hitch::nmpc {
 
+// A problem whose model needs more of the configuration than the geometry says so with model().
+template <class Problem>
+typename Problem::Model model_for(const NmpcConfig& config) {
+  if constexpr (requires { Problem::model(config); }) {
+    return Problem::model(config);
+  } else {
+    return typename Problem::Model(config.geometry);
+  }
+}
+
 template <class Problem>
 SetupResult<NmpcController<Problem>> NmpcController<Problem>::create(const NmpcConfig& config) {
   SetupResult<NmpcController> result;
@@ -22,7 +32,7 @@ SetupResult<NmpcController<Problem>> NmpcController<Problem>::create(const NmpcC
 template <class Problem>
 NmpcController<Problem>::NmpcController(const NmpcConfig& config, const typename Solver::Settings& settings)
     : config_(config),
-      solver_(typename Problem::Model(config.geometry), settings),
+      solver_(model_for<Problem>(config), settings),
       references_(static_cast<std::size_t>(config.intervals) + 1),
       signals_(static_cast<std::size_t>(config.intervals) + 1),
       held_input_rad_(static_cast<std::size_t>(config.intervals) + 1, 0.0) {

@@ -156,6 +156,9 @@ class ScenarioReader {
       s.reference = r.as<std::string>() == "lookahead" ? reference::ReferenceMode::kLookahead
                                                        : reference::ReferenceMode::kPreview;
     }
+    if (const YAML::Node m = root_["cooperative_tractor_model"]; m.IsDefined()) {
+      s.cooperative_tractor_coupled = m.as<std::string>() != "kinematic";
+    }
   }
 
   void read_initial(Scenario& s) {

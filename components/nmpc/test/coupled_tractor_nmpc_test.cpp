@@ -1,0 +1,83 @@
+// The cooperative tractor on the coupled model (CoupledTractorProblem): it closes the loop with
+// the independent trailer, never allocates, and predicts the tractor's reaction to the trailer's
+// plan that the kinematic cooperative tractor does not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "components/nmpc/coupled_tractor_problem.hpp"
+#include "components/nmpc/nmpc_controller.hpp"
+#include "components/nmpc/test/nmpc_scenario.hpp"
+#include "tests/support/allocation_counter.hpp"
+
+namespace hitch::nmpc {
+namespace {
+
+using ocp::SolveBudget;
+using ocp::SolveStatus;
+using testing::FullState;
+using testing::NominalPlant;
+using testing::offset_start;
+using testing::set_line_references;
+
+TEST(CoupledTractorNmpcTest, WithTheIndependentTrailerReachesTheLineWithoutAllocating) {
+  auto tractor = CoupledTractorNmpc::create(NmpcConfig{});
+  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{});
+  ASSERT_TRUE(tractor && trailer) << tractor.error << trailer.error;
+  const NominalPlant plant(0.2);
+  FullState x = offset_start();
+  MeasuredSteering measured;
+  set_line_references(*tractor.controller, x);
+  set_line_references(*trailer.controller, x);
+  tractor.controller->reset(x);
+  trailer.controller->set_partner_plan(tractor.controller->plan());
+  trailer.controller->reset(x.tail<3>());
+  std::size_t allocations = 0;
+  for (int sample = 0; sample < 150; ++sample) {
+    set_line_references(*tractor.controller, x);
+    set_line_references(*trailer.controller, x);
+    tractor.controller->set_measured_steering(measured);
+    trailer.controller->set_measured_steering(measured);
+    hitch::testing::AllocationCounter counter;
+    tractor.controller->set_partner_plan(trailer.controller->plan(), 1);
+    trailer.controller->set_partner_plan(tractor.controller->plan(), 1);
+    ASSERT_EQ(tractor.controller->prepare(SolveBudget{}), SolveStatus::kSuccess);
+    ASSERT_EQ(trailer.controller->prepare(SolveBudget{}), SolveStatus::kSuccess);
+    const auto u1 = tractor.controller->feedback(x, SolveBudget{});
+    const auto u2 = trailer.controller->feedback(x.tail<3>(), SolveBudget{});
+    if (sample > 0) allocations += counter.allocations();
+    ASSERT_EQ(u1.status, SolveStatus::kSuccess);
+    ASSERT_EQ(u2.status, SolveStatus::kSuccess);
+    measured = {u1.input(0), u2.input(0)};
+    x = plant.step(x, u1.input(0), u2.input(0));
+  }
+  EXPECT_EQ(allocations, 0u);
+  // The nominal plant has no drawbar reaction: the coupled model's small bias still settles on the line.
+  EXPECT_LT(std::abs(x(1)), 1e-2);  // after 30 s
+  EXPECT_LT(std::abs(x(4)), 1e-2);
+}
+
+TEST(CoupledTractorNmpcTest, ATrailerPlanTurningLeftTurnsThePredictedTractorLeftOfTheKinematicPrediction) {
+  auto coupled = CoupledTractorNmpc::create(NmpcConfig{});
+  auto kinematic = CooperativeTractorNmpc::create(NmpcConfig{});
+  ASSERT_TRUE(coupled && kinematic);
+  FullState x = FullState::Zero();
+  x(3) = -2.4;  // both bodies on the x axis heading east
+  set_line_references(*coupled.controller, x);
+  set_line_references(*kinematic.controller, x);
+  coupled.controller->hold_partner_input(0.3);  // the trailer plans to turn left
+  kinematic.controller->hold_partner_input(0.3);
+  coupled.controller->reset(x);
+  kinematic.controller->reset(x);
+  // Both roll out the same (zero) steering from the same state: only the model differs.
+  const auto a = coupled.controller->predicted_states();
+  const auto b = kinematic.controller->predicted_states();
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t end = a.size() - 1;
+  EXPECT_NEAR(b[end](2), 0.0, 1e-12);  // eq. (1): the trailer never reaches the tractor
+  EXPECT_GT(a[end](2), 1e-3);          // the drawbar's push on the tractor's tail turns it left
+}
+
+}  // namespace
+}  // namespace hitch::nmpc
