@@ -9,7 +9,7 @@ hitch_add_library(hitch_hil_campaign
   SOURCES campaign_spec.cpp scenario_draw.cpp process_pool.cpp campaign_report.cpp campaign_markdown.cpp campaign.cpp
           controller_comparison.cpp campaign_identity.cpp campaign_shard.cpp campaign_files.cpp campaign_merge.cpp
           campaign_status.cpp campaign_slurm.cpp
-          campaign_availability.cpp ride_through_class.cpp
+          campaign_availability.cpp ride_through_class.cpp suite_comparison.cpp
   DEPS hitch_config hitch_hil_scenario hitch_hil_report hitch_reference yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
        OpenSSL::Crypto
   AGGREGATE)
@@ -19,7 +19,7 @@ target_compile_definitions(hitch_hil_campaign PRIVATE HITCH_CAMPAIGN_SOURCE_ROOT
 hitch_add_test(hil_campaign_test
   SOURCES test/campaign_spec_test.cpp test/scenario_draw_test.cpp test/process_pool_test.cpp test/campaign_report_test.cpp
           test/shard_parse_test.cpp
-          test/campaign_availability_test.cpp
+          test/campaign_availability_test.cpp test/suite_comparison_test.cpp
   DEPS hitch_hil_campaign)
 
 # These tests start real runs: they need the hitch binary, whose path they are given.

@@ -1,16 +1,21 @@
 // `hitch demo`: the paper's experiment in the HIL (hil/scenarios/paper-default.yaml) with the
 // cooperative, centralized and decentralized controllers, three runs in parallel, printed beside
-// the paper's figures, plots in out/demo/<controller>/ (hil/campaign/controller_comparison.hpp).
+// the paper's figures, plots in out/demo/<controller>/ (hil/campaign/controller_comparison.hpp);
+// then a representative subset of the scenario suite on the dynamic plant, cooperative against
+// decentralized, and where that reproduces the paper's cooperation gap
+// (hil/campaign/suite_comparison.hpp; --suite full for the whole suite on both plants, none to skip).
 // `hitch demo --nominal`: the paper's path in closed loop on the nominal model instead, tracking
 // errors per body and solver times per controller (app/demo/). docs/demo.md.
 #include <fmt/core.h>
 
 #include <chrono>
+#include <filesystem>
 #include <string>
 
 #include "app/demo/closed_loop.hpp"
 #include "components/reference/paper_path.hpp"
 #include "hil/campaign/controller_comparison.hpp"
+#include "hil/campaign/suite_comparison.hpp"
 #include "tools/hitch/command_registry.hpp"
 
 namespace {
@@ -38,6 +43,7 @@ struct DemoArguments {
   std::string scenario;
   std::string out = "out/demo";
   bool no_plots = false;
+  std::string suite = "subset";
 };
 
 int run_hil(const DemoArguments& args) {
@@ -55,7 +61,24 @@ int run_hil(const DemoArguments& args) {
   }
   fmt::print("{}", hitch::hil::campaign::comparison_table(outcome, options.scenario_file));
   for (const auto& e : outcome.errors) fmt::print(stderr, "hitch demo: {}\n", e);
-  return outcome.exit_code;
+  if (args.suite == "none") return outcome.exit_code;
+
+  namespace campaign = hitch::hil::campaign;
+  campaign::SuiteOptions suite;
+  suite.suite_dir = (std::filesystem::path(campaign::default_paper_scenario()).parent_path() / "suite").string();
+  suite.out_dir = (std::filesystem::path(args.out) / "suite").string();
+  const bool full = args.suite == "full";
+  suite.scenarios = full ? campaign::all_suite_scenarios() : campaign::representative_suite_scenarios();
+  if (full) suite.plants = {"kinematic", "dynamic"};
+  fmt::print("\nhitch demo: running {} suite scenario(s) x {} plant(s) x 2 controller sets ...\n", suite.scenarios.size(),
+             suite.plants.size());
+  std::fflush(stdout);
+  const auto compared = campaign::compare_on_suite(suite);
+  for (const auto& e : compared.errors) fmt::print(stderr, "hitch demo: {}\n", e);
+  if (compared.exit_code == 2) return 2;
+  if (!compared.rows.empty()) fmt::print("{}", campaign::suite_table(compared, suite));
+  fmt::print("Suite campaign: {}/campaign.md\n", compared.campaign_dir);
+  return outcome.exit_code != 0 ? outcome.exit_code : compared.exit_code;
 }
 
 int run_nominal(const DemoArguments& args) {
@@ -119,6 +142,11 @@ const bool registered = hitch::cli::register_command(
       sub.add_option("--scenario", args->scenario, "HIL scenario (default hil/scenarios/paper-default.yaml)");
       sub.add_option("--out", args->out, "HIL output folder, one subfolder per controller")->capture_default_str();
       sub.add_flag("--no-plots", args->no_plots, "HIL: skip the PNG plots");
+      sub.add_option("--suite", args->suite,
+                     "HIL: the scenario suite after the paper's scenario: subset (5 scenarios, dynamic plant), full "
+                     "(all 10 on both plants) or none")
+          ->check(CLI::IsMember({"subset", "full", "none"}))
+          ->capture_default_str();
       sub.add_option("--controller", args->controller, "--nominal: cooperative | centralized | decentralized")
           ->capture_default_str();
       sub.add_option("--reference", args->reference, "--nominal: preview | lookahead")->capture_default_str();

@@ -6,6 +6,9 @@ settle_s: 5
 path:
   preset: paper
 controller: cooperative
+# The check compares the plants: the cooperative tractor predicts with eq. (1) alone, so that its
+# model carries no drawbar reaction that one plant has and the other has not.
+cooperative_tractor_model: kinematic
 reference: preview
 plant:
   model: kinematic
