@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <system_error>
+#include <tuple>
 
 #include "hil/campaign/campaign.hpp"
 
@@ -49,6 +50,17 @@ BodyFigures body_figures(const json& tracking) {
   b.curve_mean_m = tracking["curve"]["mean_m"].get<double>();
   b.curve_max_m = tracking["curve"]["max_m"].get<double>();
   return b;
+}
+
+// The first safe stop for another reason than the path's end, from a run's summary modes.
+std::string early_stop(const json& summary) {
+  if (!summary.is_object() || !summary.contains("modes")) return {};
+  for (const auto& m : summary["modes"]) {
+    if (m.value("mode", "") == "SAFE_STOP" && m.value("reason", "") != "path_complete") {
+      return fmt::format("{} at {:.1f} s", m.value("reason", "?"), m.value("t_s", 0.0));
+    }
+  }
+  return {};
 }
 
 std::string cm(double m) { return fmt::format("{:.1f}", 100.0 * m); }
@@ -120,6 +132,16 @@ SuiteComparison compare_on_suite(const SuiteOptions& options) {
     out.errors.push_back(outcome.json_path + ": unreadable campaign");
     return out;
   }
+  // Runs that stopped before the path's end, by their grid point.
+  std::map<std::tuple<std::string, std::string, std::string>, std::string> stopped;
+  for (const auto& run : c["runs"]) {
+    const json& p = run["grid_point"];
+    if (!p.is_object() || !run.contains("summary")) continue;
+    const std::string why = early_stop(run["summary"]);
+    if (!why.empty()) {
+      stopped[{p.value("base", ""), p.value("scenario.plant.model", ""), p.value("scenario.controller", "")}] = why;
+    }
+  }
   for (const auto& combination : c["grid"]["combinations"]) {
     const json& v = combination["values"];
     if (!combination.contains("tracking")) {
@@ -135,6 +157,9 @@ SuiteComparison compare_on_suite(const SuiteOptions& options) {
     row.controller = v["scenario.controller"].get<std::string>();
     row.tractor = body_figures(combination["tracking"]["tractor"]);
     row.trailer = body_figures(combination["tracking"]["trailer"]);
+    if (const auto it = stopped.find({v["base"].get<std::string>(), row.plant, row.controller}); it != stopped.end()) {
+      row.stopped_early = it->second;
+    }
     out.rows.push_back(row);
   }
   if (outcome.completed != outcome.runs) out.exit_code = 1;
@@ -177,7 +202,10 @@ std::string suite_table(const SuiteComparison& s, const SuiteOptions& o) {
         const double ct = cooperation_gain(r.tractor.curve_mean_m, d.tractor.curve_mean_m);
         const double ci = cooperation_gain(r.trailer.curve_mean_m, d.trailer.curve_mean_m);
         gains = fmt::format("{:>4.0f} {:>4.0f}  {:>4.0f} {:>4.0f}", 100 * st, 100 * si, 100 * ct, 100 * ci);
-        const std::string verdict = cooperation_verdict(st, si, ct, ci);
+        const std::string verdict =
+            !r.stopped_early.empty() ? "not compared: the cooperative run stopped early (" + r.stopped_early + ")"
+            : !d.stopped_early.empty() ? "not compared: the decentralized run stopped early (" + d.stopped_early + ")"
+                                       : cooperation_verdict(st, si, ct, ci);
         reproduced += verdict.rfind("yes", 0) == 0 ? 1 : 0;
         ++pairs;
         verdicts += fmt::format("  {:<17} {:<9} {}\n", r.scenario, r.plant, verdict);

@@ -37,6 +37,9 @@ struct SuiteRow {
   std::string controller;
   BodyFigures tractor;
   BodyFigures trailer;
+  // Empty when the run drove the whole path; else why and when it stopped before the end
+  // ("jackknife at 14.6 s"), and the row is not compared.
+  std::string stopped_early;
 };
 
 struct SuiteComparison {

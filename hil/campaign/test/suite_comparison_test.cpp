@@ -23,8 +23,8 @@ TEST(SuiteComparisonTest, VerdictFollowsThePapersBarOnBothBodies) {
 
 TEST(SuiteComparisonTest, TablePairsEachCooperativeRowWithItsDecentralizedRow) {
   SuiteComparison s;
-  SuiteRow cooperative{"s-bend", "dynamic", "cooperative", {0.01, 0.1, 0.02, 0.2}, {0.01, 0.1, 0.02, 0.2}};
-  SuiteRow decentralized{"s-bend", "dynamic", "decentralized", {0.01, 0.1, 0.04, 0.2}, {0.01, 0.1, 0.04, 0.2}};
+  SuiteRow cooperative{"s-bend", "dynamic", "cooperative", {0.01, 0.1, 0.02, 0.2}, {0.01, 0.1, 0.02, 0.2}, ""};
+  SuiteRow decentralized{"s-bend", "dynamic", "decentralized", {0.01, 0.1, 0.04, 0.2}, {0.01, 0.1, 0.04, 0.2}, ""};
   s.rows = {cooperative, decentralized};
   s.runs = 2;
   SuiteOptions o;
@@ -35,6 +35,20 @@ TEST(SuiteComparisonTest, TablePairsEachCooperativeRowWithItsDecentralizedRow) {
   EXPECT_NE(table.find("s-bend            dynamic   yes: 50 % better on both bodies"), std::string::npos) << table;
   EXPECT_NE(table.find("Reproduced on 1 of 1 scenario(s)"), std::string::npos) << table;
   EXPECT_NE(table.find("7.95"), std::string::npos);  // the paper's decentralized figure beside
+}
+
+TEST(SuiteComparisonTest, ARunThatStoppedBeforeThePathsEndIsNotCompared) {
+  SuiteComparison s;
+  SuiteRow cooperative{"cross-slope-10", "dynamic", "cooperative", {0.01, 0.1, 0.02, 0.2}, {0.01, 0.1, 0.02, 0.2}, ""};
+  SuiteRow decentralized{"cross-slope-10", "dynamic", "decentralized", {0.1, 0.3, 0.0, 0.0}, {0.1, 0.3, 0.0, 0.0},
+                         "jackknife at 14.6 s"};
+  s.rows = {cooperative, decentralized};
+  SuiteOptions o;
+  o.scenarios = {"cross-slope-10"};
+  const std::string table = suite_table(s, o);
+  EXPECT_NE(table.find("not compared: the decentralized run stopped early (jackknife at 14.6 s)"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("Reproduced on 0 of 1 scenario(s)"), std::string::npos) << table;
 }
 
 }  // namespace
