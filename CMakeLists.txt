@@ -47,6 +47,7 @@ enable_testing()
 # Aggregate of every hitch library, for the CLI and the benchmarks.
 add_library(hitch_all INTERFACE)
 
+add_subdirectory(contracts)
 add_subdirectory(framework)
 add_subdirectory(components)
 add_subdirectory(supervisor)

@@ -105,10 +105,8 @@ ALLOWED = [
     ("hil/pxi/gps_receiver_emulator.hpp", "components/gps/"),
     ("hil/pxi/nmea_sentence_writer.cpp", "components/gps/"),
     ("hil/pxi/nmea_sentence_writer.hpp", "components/gps/"),
-    # The supervisor's inputs name the solver's status, the GGA quality and the reference
-    # path; the estimator adapter converts the NMHE's status.
-    ("supervisor/supervisor_inputs.hpp", "components/gps/"),
-    ("supervisor/supervisor_inputs.hpp", "components/ocp/"),
+    # The estimator adapter converts the NMHE's status; the safe-stop controller follows the
+    # reference path.
     ("supervisor/estimate_adapter.hpp", "components/nmhe/"),
     ("supervisor/safe_stop_controller.hpp", "components/reference/"),
     ("supervisor/supervisor.hpp", "components/reference/"),

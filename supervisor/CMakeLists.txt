@@ -11,7 +11,7 @@ hitch_add_library(hitch_supervisor
     monitors/actuator_monitor.cpp monitors/can_monitor.cpp monitors/constraint_monitor.cpp
     monitors/estimator_monitor.cpp monitors/gps_monitor.cpp monitors/health_monitor.cpp
     monitors/input_monitor.cpp monitors/solver_monitor.cpp monitors/stuck_sensor_monitor.cpp
-  DEPS hitch_reference hitch_config yaml-cpp
+  DEPS hitch_contracts hitch_reference hitch_config yaml-cpp
   AGGREGATE)
 
 hitch_add_test(supervisor_test

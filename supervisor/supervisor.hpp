@@ -17,6 +17,7 @@
 
 #include "components/reference/path.hpp"
 #include "supervisor/fault.hpp"
+#include "contracts/controller_set.hpp"
 #include "supervisor/mode.hpp"
 #include "supervisor/safe_stop_controller.hpp"
 #include "supervisor/supervisor_config.hpp"
@@ -25,17 +26,10 @@
 
 namespace hitch::supervisor {
 
-// Which controllers the mode runs (as ros2_control's controller manager selects a set).
-enum class ControllerSet : std::uint8_t {
-  kNone = 0,       // IDLE
-  kCooperative,    // cDiNMPC tractor + iDiNMPC trailer
-  kCentralized,    // CeNMPC
-  kDecentralized,  // decentralized MPC pair
-  kSafeStop,       // SafeStopController (pure pursuit or emergency straight)
-  kHold,           // STOPPED: steering held, speed setpoint zero, valve closed
-};
-const char* to_string(ControllerSet set) noexcept;
-ControllerSet controller_set_of(Mode mode) noexcept;
+// Which controllers the mode runs: the shared contract's one mapping.
+using contracts::ControllerSet;
+using contracts::controller_set_of;
+using contracts::to_string;
 
 inline constexpr double kNotYet = std::numeric_limits<double>::quiet_NaN();
 

@@ -7,33 +7,6 @@
 
 namespace hitch::supervisor {
 
-FixRank rank_of(gps::FixQuality quality) noexcept {
-  switch (quality) {
-    case gps::FixQuality::kRtkFixed: return FixRank::kRtkFixed;
-    case gps::FixQuality::kRtkFloat: return FixRank::kRtkFloat;
-    case gps::FixQuality::kDgps: return FixRank::kDgps;
-    case gps::FixQuality::kGps:
-    case gps::FixQuality::kPps: return FixRank::kSingle;
-    // Estimated (dead reckoning), manual and simulation fixes are not measurements.
-    case gps::FixQuality::kInvalid:
-    case gps::FixQuality::kEstimated:
-    case gps::FixQuality::kManual:
-    case gps::FixQuality::kSimulation: return FixRank::kNone;
-  }
-  return FixRank::kNone;
-}
-
-const char* to_string(FixRank rank) noexcept {
-  switch (rank) {
-    case FixRank::kNone: return "none";
-    case FixRank::kSingle: return "single";
-    case FixRank::kDgps: return "dgps";
-    case FixRank::kRtkFloat: return "rtk_float";
-    case FixRank::kRtkFixed: return "rtk_fixed";
-  }
-  return "unknown";
-}
-
 // The fail-operational policy (docs/supervisor.md, "Responses", says why each is safe): a
 // fault in the availability contract's ride-through column degrades the mode or the speed and
 // recovers by itself; one in its may-stop column stops, and the ones an operator must look at

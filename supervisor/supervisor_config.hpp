@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "contracts/fix_quality.hpp"
 #include "supervisor/fault.hpp"
 #include "supervisor/fault_policy.hpp"
 #include "supervisor/mode.hpp"
@@ -17,10 +18,10 @@
 
 namespace hitch::supervisor {
 
-// GGA qualities in order of goodness (the GGA codes are not: float is 5, fixed 4).
-enum class FixRank : std::uint8_t { kNone = 0, kSingle, kDgps, kRtkFloat, kRtkFixed };
-FixRank rank_of(gps::FixQuality quality) noexcept;
-const char* to_string(FixRank rank) noexcept;  // "none", "single", "dgps", "rtk_float", "rtk_fixed"
+// GGA qualities in order of goodness (contracts/fix_quality.hpp).
+using contracts::FixRank;
+using contracts::rank_of;
+using contracts::to_string;
 
 struct GpsMonitorConfig {
   double dropout_s = 0.25;  // 4 missing fixes at 20 Hz; a dropout under 0.2 s is not a fault

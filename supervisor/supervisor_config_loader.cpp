@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "contracts/controller_set.hpp"
 #include "framework/config/schema_validator.hpp"
 #include "supervisor/supervisor_schema.hpp"
 
@@ -37,18 +38,12 @@ void read(const YAML::Node& node, FaultResponse& r) {
   read(node, "speed_limit_mps", r.speed_limit_mps);
 }
 
+// The schema names the allowed values; these defaults are never reached for a validated file.
 Mode parse_mode(const std::string& name) {
-  if (name == "centralized") return Mode::kCentralized;
-  if (name == "decentralized") return Mode::kDecentralized;
-  return Mode::kCooperative;
+  return contracts::tracking_mode(contracts::parse_tracking_set(name).value_or(contracts::TrackingSet::kCooperative));
 }
 
-FixRank parse_rank(const std::string& name) {
-  if (name == "single") return FixRank::kSingle;
-  if (name == "dgps") return FixRank::kDgps;
-  if (name == "rtk_float") return FixRank::kRtkFloat;
-  return FixRank::kRtkFixed;
-}
+FixRank parse_rank(const std::string& name) { return contracts::parse_fix_rank(name).value_or(FixRank::kRtkFixed); }
 
 void read_config(const YAML::Node& root, SupervisorConfig& c) {
   if (root["nominal_mode"]) c.nominal_mode = parse_mode(root["nominal_mode"].as<std::string>());

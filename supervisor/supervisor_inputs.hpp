@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "components/gps/nmea_types.hpp"
-#include "components/ocp/solve_status.hpp"
+#include "contracts/fix_quality.hpp"
+#include "contracts/solve_status.hpp"
 #include "framework/runtime/health.hpp"
 #include "supervisor/mode.hpp"
 
@@ -30,7 +30,7 @@ inline constexpr int kMaxCanMessages = 16;
 struct GpsInput {
   bool has_fix = false;        // a valid fix arrived at least once
   double fix_age_s = kNever;   // since the newest valid fix (ReceiverFixTracker::fix_age_s)
-  gps::FixQuality quality = gps::FixQuality::kInvalid;  // of the newest GGA
+  contracts::FixQuality quality = contracts::FixQuality::kInvalid;  // of the newest GGA
   bool jump_rejected = false;  // the estimator rejected this antenna's fix as a jump this tick
 };
 
@@ -66,7 +66,7 @@ struct EstimatorInput {
 struct SolverInput {
   bool present = false;          // the solver is part of the graph (it ran at least once)
   std::uint64_t heartbeat = 0;   // solve count: a new value is a new sample to judge
-  ocp::SolveStatus status = ocp::SolveStatus::kSuccess;  // of the newest sample
+  contracts::SolveStatus status = contracts::SolveStatus::kSuccess;  // of the newest sample
   bool overrun = false;          // the newest sample missed its deadline
   double solve_time_s = 0.0;     // of the newest sample (reported, not judged)
 };

@@ -45,28 +45,4 @@ const char* to_string(SupervisorEventKind kind) noexcept {
   return "unknown";
 }
 
-const char* to_string(ControllerSet set) noexcept {
-  switch (set) {
-    case ControllerSet::kNone: return "none";
-    case ControllerSet::kCooperative: return "cooperative";
-    case ControllerSet::kCentralized: return "centralized";
-    case ControllerSet::kDecentralized: return "decentralized";
-    case ControllerSet::kSafeStop: return "safe_stop";
-    case ControllerSet::kHold: return "hold";
-  }
-  return "unknown";
-}
-
-ControllerSet controller_set_of(Mode mode) noexcept {
-  switch (mode) {
-    case Mode::kIdle: return ControllerSet::kNone;
-    case Mode::kCooperative: return ControllerSet::kCooperative;
-    case Mode::kCentralized: return ControllerSet::kCentralized;
-    case Mode::kDecentralized: return ControllerSet::kDecentralized;
-    case Mode::kSafeStop: return ControllerSet::kSafeStop;
-    case Mode::kStopped: return ControllerSet::kHold;
-  }
-  return ControllerSet::kNone;
-}
-
 }  // namespace hitch::supervisor

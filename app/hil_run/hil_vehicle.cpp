@@ -23,15 +23,6 @@ using hil::GraphComponent;
 using hil::kGraphComponents;
 namespace vp = vehicle_ports;
 
-control_stack::ControllerSetKind stack_kind(hil::ControllerKind kind) {
-  switch (kind) {
-    case hil::ControllerKind::kCentralized: return control_stack::ControllerSetKind::kCentralized;
-    case hil::ControllerKind::kDecentralized: return control_stack::ControllerSetKind::kDecentralized;
-    case hil::ControllerKind::kCooperative: break;
-  }
-  return control_stack::ControllerSetKind::kCooperative;
-}
-
 // The HIL's lines-written counter of one pseudo-terminal, for the lockstep receivers.
 class PtyLines final : public gps_receiver::LineCounter {
  public:
@@ -419,7 +410,7 @@ void HilVehicle::observe() noexcept {
 bool vehicle_setup_for(const hil::Scenario& scenario, const reference::Path& path, double speed_at_full_valve_mps,
                        vehicle_ports::VehicleSetup& setup, std::string& error) {
   setup.path = &path;
-  setup.stack.controller = stack_kind(scenario.controller);
+  setup.stack.controller = scenario.controller;
   setup.stack.reference_mode = scenario.reference;
   setup.stack.nmpc.cooperative_tractor_model = scenario.cooperative_tractor_coupled
                                                    ? nmpc::CooperativeTractorModel::kCoupled
@@ -439,7 +430,7 @@ void install_hil_vehicle() { hil::set_default_vehicle_factory(&make_hil_vehicle)
 
 bool supervisor_config_for(const hil::Scenario& scenario, supervisor::SupervisorConfig& config, std::string& error) {
   const auto hil =
-      default_supervisor_config(nominal_mode(stack_kind(scenario.controller)), scenario.speed_mps, scenario.corridor_m);
+      default_supervisor_config(contracts::tracking_mode(scenario.controller), scenario.speed_mps, scenario.corridor_m);
   config = hil;
   const YAML::Node node = scenario.supervisor_config;
   if (!node.IsDefined() || node.IsNull()) return true;

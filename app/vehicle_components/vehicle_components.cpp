@@ -34,15 +34,6 @@ void register_vehicle_components(rt::ComponentRegistry& registry, const vehicle_
   register_controller_restarter(registry, devices.lifecycle);
 }
 
-supervisor::Mode nominal_mode(control_stack::ControllerSetKind kind) noexcept {
-  switch (kind) {
-    case control_stack::ControllerSetKind::kCentralized: return supervisor::Mode::kCentralized;
-    case control_stack::ControllerSetKind::kDecentralized: return supervisor::Mode::kDecentralized;
-    case control_stack::ControllerSetKind::kCooperative: break;
-  }
-  return supervisor::Mode::kCooperative;
-}
-
 supervisor::SupervisorConfig default_supervisor_config(supervisor::Mode nominal_mode, double planned_speed_mps,
                                                        double corridor_m) {
   supervisor::SupervisorConfig c;

@@ -23,9 +23,6 @@ struct VehicleDevices {
 void register_vehicle_components(rt::ComponentRegistry& registry, const vehicle_ports::VehicleSetup& setup,
                                  const VehicleDevices& devices);
 
-// The supervisor's nominal mode for the controller set a mission runs.
-supervisor::Mode nominal_mode(control_stack::ControllerSetKind kind) noexcept;
-
 // The supervisor for this graph: nominal mode and speed, a corridor, the health components
 // whose heartbeats it reads (estimator, reference, controller, lowlevel) and the four
 // received CAN messages.

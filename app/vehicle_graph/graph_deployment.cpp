@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "components/reference/paper_path.hpp"
+#include "contracts/controller_set.hpp"
 
 namespace hitch::vehicle_graph {
 namespace {
@@ -57,10 +58,8 @@ void read_mission(const YAML::Node& m, const std::string& file, Mission& out, st
   };
   out.speed_mps = m["speed_mps"].as<double>();
   out.corridor_m = m["corridor_m"].as<double>();
-  const std::string controller = m["controller"].as<std::string>();
-  out.controller = controller == "centralized"     ? control_stack::ControllerSetKind::kCentralized
-                   : controller == "decentralized" ? control_stack::ControllerSetKind::kDecentralized
-                                                   : control_stack::ControllerSetKind::kCooperative;
+  out.controller = contracts::parse_tracking_set(m["controller"].as<std::string>())
+                       .value_or(contracts::TrackingSet::kCooperative);
   out.reference = m["reference"].as<std::string>() == "lookahead" ? reference::ReferenceMode::kLookahead
                                                                    : reference::ReferenceMode::kPreview;
   const YAML::Node path = m["path"];

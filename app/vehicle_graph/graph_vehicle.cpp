@@ -5,6 +5,18 @@
 
 namespace hitch::vehicle_graph {
 
+void vehicle_setup_for(const GraphDeployment& deployment, const reference::Path& path,
+                       vehicle_ports::VehicleSetup& s) {
+  const Mission& m = deployment.mission;
+  s.path = &path;
+  s.stack.controller = m.controller;
+  s.stack.reference_mode = m.reference;
+  s.stack.planned_speed_mps = m.speed_mps;
+  s.stack.lowlevel_sample_s = static_cast<double>(deployment.runtime.base_period_ns) * 1e-9;
+  s.planned_speed_mps = m.speed_mps;
+  s.supervisor = app::default_supervisor_config(contracts::tracking_mode(m.controller), m.speed_mps, m.corridor_m);
+}
+
 GraphVehicle::GraphVehicle(const GraphDeployment& deployment)
     : deployment_(deployment), path_(deployment.mission.start, deployment.mission.segments) {}
 
@@ -22,15 +34,7 @@ std::unique_ptr<GraphVehicle> GraphVehicle::create(const GraphDeployment& deploy
     if (!g->owned_transport_) return nullptr;
     transport = g->owned_transport_.get();
   }
-  const Mission& m = deployment.mission;
-  auto& s = g->setup_;
-  s.path = &g->path_;
-  s.stack.controller = m.controller;
-  s.stack.reference_mode = m.reference;
-  s.stack.planned_speed_mps = m.speed_mps;
-  s.stack.lowlevel_sample_s = static_cast<double>(deployment.runtime.base_period_ns) * 1e-9;
-  s.planned_speed_mps = m.speed_mps;
-  s.supervisor = app::default_supervisor_config(app::nominal_mode(m.controller), m.speed_mps, m.corridor_m);
+  vehicle_setup_for(deployment, g->path_, g->setup_);
 
   auto& d = g->devices_;
   d.gps.serial = {deployment.io.gps.tractor, deployment.io.gps.trailer};

@@ -16,6 +16,11 @@
 
 namespace hitch::vehicle_graph {
 
+// The components' configuration for a deployment's mission on `path` (which must outlive
+// `setup`): what create() builds and what a replay of the graph's record rebuilds.
+void vehicle_setup_for(const GraphDeployment& deployment, const reference::Path& path,
+                       vehicle_ports::VehicleSetup& setup);
+
 class GraphVehicle {
  public:
   // transport: null opens the deployment's CAN backend (io.can); a test passes a HIL's endpoint.

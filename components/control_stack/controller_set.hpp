@@ -24,11 +24,13 @@
 #include <string>
 
 #include "components/nmpc/nmpc_config.hpp"
+#include "contracts/controller_set.hpp"
 #include "components/ocp/solve_status.hpp"
 
 namespace hitch::control_stack {
 
-enum class ControllerSetKind : std::uint8_t { kCooperative, kCentralized, kDecentralized };
+// The tracking sets of the shared contract (contracts/controller_set.hpp).
+using ControllerSetKind = contracts::TrackingSet;
 
 struct SteeringReferences {
   double tractor_rad = 0.0;

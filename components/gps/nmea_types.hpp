@@ -7,6 +7,8 @@
 #include <string_view>
 #include <variant>
 
+#include "contracts/fix_quality.hpp"
+
 namespace hitch::gps {
 
 // Why a line was refused; kOk means it was decoded. Order is stable: counters index by it.
@@ -83,18 +85,8 @@ std::string_view talker_code(Talker talker) noexcept;  // "GP", ...; "??" for kO
 enum class SentenceType : std::uint8_t { kGga, kRmc, kVtg, kGst, kGsa, kHdt, kGns, kGll, kZda, kGsv };
 std::string_view sentence_code(SentenceType type) noexcept;  // "GGA", ...
 
-// GGA field 6.
-enum class FixQuality : std::uint8_t {
-  kInvalid = 0,
-  kGps = 1,
-  kDgps = 2,
-  kPps = 3,
-  kRtkFixed = 4,
-  kRtkFloat = 5,
-  kEstimated = 6,
-  kManual = 7,
-  kSimulation = 8,
-};
+// GGA field 6 (contracts/fix_quality.hpp).
+using contracts::FixQuality;
 
 // RMC field 12 / VTG field 9 (NMEA 2.3 and later), kept as the letter the receiver sent.
 enum class ModeIndicator : char {

@@ -3,7 +3,7 @@
 hitch_add_library(hitch_qp
   SOURCES ipm_core.cpp riccati_ipm_recursion.cpp riccati_ipm.cpp sparse_ldl_ipm_kkt.cpp
           sparse_ldl_ipm.cpp qp_json.cpp
-  DEPS Eigen3::Eigen SuiteSparse::ldl SuiteSparse::amd nlohmann_json::nlohmann_json
+  DEPS hitch_contracts Eigen3::Eigen SuiteSparse::ldl SuiteSparse::amd nlohmann_json::nlohmann_json
   AGGREGATE)
 # GCC 12 flags its own AVX-512 intrinsics (_mm256_undefined_pd) as uninitialized when Eigen's
 # 8-wide reductions are inlined under -march=native (GCC bug 105593, fixed in GCC 13).

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "supervisor/mode.hpp"
+#include "contracts/mode.hpp"
 
 namespace hitch::operator_io {
 
@@ -88,8 +88,8 @@ void sign_command(const CommandKey& key, OperatorCommand& command) {
 }
 
 bool is_requestable_mode(const char* name) noexcept {
-  for (int i = 0; i < supervisor::kModeCount; ++i) {
-    if (std::strcmp(name, supervisor::to_string(static_cast<supervisor::Mode>(i))) == 0) return true;
+  for (int i = 0; i < contracts::kModeCount; ++i) {
+    if (std::strcmp(name, contracts::to_string(static_cast<contracts::Mode>(i))) == 0) return true;
   }
   return false;
 }

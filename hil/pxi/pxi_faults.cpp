@@ -6,15 +6,6 @@
 namespace hitch::hil::pxi {
 namespace {
 
-gps::FixQuality nmea_quality(FixQuality fix) noexcept {
-  switch (fix) {
-    case FixQuality::kRtkFloat: return gps::FixQuality::kRtkFloat;
-    case FixQuality::kDgps: return gps::FixQuality::kDgps;
-    case FixQuality::kSingle: return gps::FixQuality::kGps;
-  }
-  return gps::FixQuality::kGps;
-}
-
 bool names(Antenna a, GpsAntenna which) noexcept {
   return a == Antenna::kBoth || (a == Antenna::kTractor) == (which == GpsAntenna::kTractor);
 }
@@ -122,7 +113,7 @@ void PxiFaults::apply(double t_s, std::int64_t now_ns, PxiHil& hil, const Tracto
       if (f.kind == FaultKind::kGpsDropout) stopped = true;
       if (f.kind == FaultKind::kGpsDegraded && !degradation) {
         GpsDegradation d;
-        d.quality = nmea_quality(f.fix);
+        d.quality = contracts::gga_quality_of(f.fix);
         d.sigma_m = f.sigma_m > 0.0 ? f.sigma_m : typical_sigma_m(f.fix);
         degradation = d;
       }

@@ -80,7 +80,7 @@ class FaultReader {
   // The schema has checked each enum; the parsers cannot fail on a validated document.
   void read_fields(FaultSpec& f) const {
     if (has("antenna")) f.antenna = antenna_from_string(text("antenna")).value_or(Antenna::kBoth);
-    if (has("fix")) f.fix = fix_quality_from_string(text("fix")).value_or(FixQuality::kRtkFloat);
+    if (has("fix")) f.fix = fix_quality_from_string(text("fix")).value_or(contracts::FixRank::kRtkFloat);
     if (has("sigma_m")) f.sigma_m = node_["sigma_m"].as<double>();
     if (f.kind == FaultKind::kGpsDegraded && f.sigma_m <= 0.0) f.sigma_m = typical_sigma_m(f.fix);
     if (has("offset_m")) f.offset_m = node_["offset_m"].as<double>();

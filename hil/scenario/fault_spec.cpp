@@ -42,8 +42,8 @@ constexpr NameTable<FaultKind, kFaultKindCount> kKinds{{{
 constexpr NameTable<Antenna, 3> kAntennas{{{
     {Antenna::kTractor, "tractor"}, {Antenna::kTrailer, "trailer"}, {Antenna::kBoth, "both"}}}};
 
-constexpr NameTable<FixQuality, 3> kFixes{{{
-    {FixQuality::kRtkFloat, "rtk_float"}, {FixQuality::kDgps, "dgps"}, {FixQuality::kSingle, "single"}}}};
+constexpr NameTable<contracts::FixRank, 3> kFixes{{{
+    {contracts::FixRank::kRtkFloat, "rtk_float"}, {contracts::FixRank::kDgps, "dgps"}, {contracts::FixRank::kSingle, "single"}}}};
 
 constexpr NameTable<SensorSignal, 4> kSensors{{{
     {SensorSignal::kHitchAngle, "hitch_angle"},
@@ -110,18 +110,19 @@ std::string number(double value) {
 
 }  // namespace
 
-double typical_sigma_m(FixQuality fix) noexcept {
+double typical_sigma_m(contracts::FixRank fix) noexcept {
   switch (fix) {
-    case FixQuality::kRtkFloat: return 0.3;
-    case FixQuality::kDgps: return 0.7;
-    case FixQuality::kSingle: return 2.0;
+    case contracts::FixRank::kRtkFloat: return 0.3;
+    case contracts::FixRank::kDgps: return 0.7;
+    case contracts::FixRank::kSingle:
+    case contracts::FixRank::kNone:
+    case contracts::FixRank::kRtkFixed: break;
   }
   return 2.0;
 }
 
 const char* to_string(FaultKind kind) noexcept { return kKinds.name(kind); }
 const char* to_string(Antenna antenna) noexcept { return kAntennas.name(antenna); }
-const char* to_string(FixQuality fix) noexcept { return kFixes.name(fix); }
 const char* to_string(SensorSignal sensor) noexcept { return kSensors.name(sensor); }
 const char* to_string(MeasuredSignal signal) noexcept { return kSignals.name(signal); }
 const char* to_string(ActuatorName actuator) noexcept { return kActuators.name(actuator); }
@@ -129,7 +130,7 @@ const char* to_string(GraphComponent component) noexcept { return kComponents.na
 
 std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept { return kKinds.parse(name); }
 std::optional<Antenna> antenna_from_string(std::string_view name) noexcept { return kAntennas.parse(name); }
-std::optional<FixQuality> fix_quality_from_string(std::string_view name) noexcept { return kFixes.parse(name); }
+std::optional<contracts::FixRank> fix_quality_from_string(std::string_view name) noexcept { return kFixes.parse(name); }
 std::optional<SensorSignal> sensor_from_string(std::string_view name) noexcept { return kSensors.parse(name); }
 std::optional<MeasuredSignal> measured_signal_from_string(std::string_view name) noexcept {
   return kSignals.parse(name);

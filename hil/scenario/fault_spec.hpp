@@ -11,6 +11,8 @@
 #include <string>
 #include <string_view>
 
+#include "contracts/fix_quality.hpp"
+
 namespace hitch::hil {
 
 enum class FaultKind : std::uint8_t {
@@ -31,8 +33,7 @@ inline constexpr int kFaultKindCount = 12;
 
 enum class Antenna : std::uint8_t { kTractor, kTrailer, kBoth };
 
-// The fix quality a degraded receiver reports (NMEA GGA quality 5, 2, 1).
-enum class FixQuality : std::uint8_t { kRtkFloat, kDgps, kSingle };
+// A degraded receiver reports RTK float, DGPS or single (contracts::FixRank, GGA 5, 2, 1).
 
 // A measured signal of the angle and speed sensors (the sensor_* kinds).
 enum class SensorSignal : std::uint8_t { kHitchAngle, kTractorSteering, kTrailerSteering, kSpeed };
@@ -60,7 +61,7 @@ struct FaultSpec {
   int line = 0;  // where the scenario declares it (0 when built in code)
 
   Antenna antenna = Antenna::kBoth;                    // gps_*
-  FixQuality fix = FixQuality::kRtkFloat;              // gps_degraded
+  contracts::FixRank fix = contracts::FixRank::kRtkFloat;              // gps_degraded
   double sigma_m = 0.0;                                // gps_degraded; 0: the fix quality's typical sigma
   double offset_m = 0.0;                               // gps_jump: to the left of the body's heading
   GraphComponent component = GraphComponent::kTractor;  // solver_overrun, component_crash
@@ -79,11 +80,10 @@ struct FaultSpec {
 };
 
 // The typical one-axis position sigma of a fix quality when a gps_degraded fault gives none.
-double typical_sigma_m(FixQuality fix) noexcept;
+double typical_sigma_m(contracts::FixRank fix) noexcept;
 
 const char* to_string(FaultKind kind) noexcept;
 const char* to_string(Antenna antenna) noexcept;
-const char* to_string(FixQuality fix) noexcept;
 const char* to_string(SensorSignal sensor) noexcept;
 const char* to_string(MeasuredSignal signal) noexcept;
 const char* to_string(ActuatorName actuator) noexcept;
@@ -92,7 +92,8 @@ const char* to_string(GraphComponent component) noexcept;
 // Parsers of the scenario's names; nullopt for a name the spec does not have.
 std::optional<FaultKind> fault_kind_from_string(std::string_view name) noexcept;
 std::optional<Antenna> antenna_from_string(std::string_view name) noexcept;
-std::optional<FixQuality> fix_quality_from_string(std::string_view name) noexcept;
+// rtk_float, dgps or single: the ranks a degraded receiver may report.
+std::optional<contracts::FixRank> fix_quality_from_string(std::string_view name) noexcept;
 std::optional<SensorSignal> sensor_from_string(std::string_view name) noexcept;
 std::optional<MeasuredSignal> measured_signal_from_string(std::string_view name) noexcept;
 std::optional<ActuatorName> actuator_from_string(std::string_view name) noexcept;

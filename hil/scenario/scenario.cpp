@@ -147,10 +147,7 @@ class ScenarioReader {
 
   void read_modes(Scenario& s) {
     if (const YAML::Node c = root_["controller"]; c.IsDefined()) {
-      const std::string name = c.as<std::string>();
-      s.controller = name == "centralized"     ? ControllerKind::kCentralized
-                     : name == "decentralized" ? ControllerKind::kDecentralized
-                                               : ControllerKind::kCooperative;
+      s.controller = contracts::parse_tracking_set(c.as<std::string>()).value_or(ControllerKind::kCooperative);
     }
     if (const YAML::Node r = root_["reference"]; r.IsDefined()) {
       s.reference = r.as<std::string>() == "lookahead" ? reference::ReferenceMode::kLookahead
@@ -297,15 +294,6 @@ ScenarioLoad from_loaded(const config::LoadedDocument& loaded, const std::string
 }
 
 }  // namespace
-
-const char* to_string(ControllerKind kind) noexcept {
-  switch (kind) {
-    case ControllerKind::kCooperative: return "cooperative";
-    case ControllerKind::kCentralized: return "centralized";
-    case ControllerKind::kDecentralized: return "decentralized";
-  }
-  return "unknown";
-}
 
 const char* to_string(reference::ReferenceMode mode) noexcept {
   return mode == reference::ReferenceMode::kLookahead ? "lookahead" : "preview";

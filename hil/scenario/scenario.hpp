@@ -11,15 +11,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include "components/reference/path.hpp"
+#include "contracts/controller_set.hpp"
 #include "components/reference/tracking_reference.hpp"
 #include "hil/scenario/fault_spec.hpp"
 #include "hil/scenario/utc_time.hpp"
 
 namespace hitch::hil {
 
-enum class ControllerKind : std::uint8_t { kCooperative, kCentralized, kDecentralized };
+// The tracking set the scenario drives with (contracts/controller_set.hpp).
+using ControllerKind = contracts::TrackingSet;
+using contracts::to_string;
 
-const char* to_string(ControllerKind kind) noexcept;
 const char* to_string(reference::ReferenceMode mode) noexcept;
 
 // The slips inside [from_m, to_m) of distance travelled; an absent slip keeps the field's value.

@@ -5,12 +5,12 @@
 namespace hitch::supervisor {
 namespace {
 
-bool is_severe(ocp::SolveStatus s) noexcept {
-  return s == ocp::SolveStatus::kNonFiniteInput || s == ocp::SolveStatus::kNonFiniteResult ||
-         s == ocp::SolveStatus::kInfeasible;
+bool is_severe(contracts::SolveStatus s) noexcept {
+  return s == contracts::SolveStatus::kNonFiniteInput || s == contracts::SolveStatus::kNonFiniteResult ||
+         s == contracts::SolveStatus::kInfeasible;
 }
-bool is_mild(ocp::SolveStatus s) noexcept {
-  return s == ocp::SolveStatus::kMaxIterations || s == ocp::SolveStatus::kMinStep;
+bool is_mild(contracts::SolveStatus s) noexcept {
+  return s == contracts::SolveStatus::kMaxIterations || s == contracts::SolveStatus::kMinStep;
 }
 
 }  // namespace
@@ -37,12 +37,12 @@ void SolverMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& c
     slot.heartbeat = solver.heartbeat;
     if (new_sample) {
       // A timeout is the solver's own deadline check: an overrun that it caught.
-      const bool overrun = solver.overrun || solver.status == ocp::SolveStatus::kTimeout;
+      const bool overrun = solver.overrun || solver.status == contracts::SolveStatus::kTimeout;
       slot.overrun_bits = ((slot.overrun_bits << 1) | (overrun ? 1u : 0u)) & mask;
       slot.mild_bits = ((slot.mild_bits << 1) | (is_mild(solver.status) ? 1u : 0u)) & mask;
       slot.severe = is_severe(solver.status);
       if (slot.samples < window) ++slot.samples;
-      if (solver.status != ocp::SolveStatus::kSuccess && solver.status != ocp::SolveStatus::kTimeout) {
+      if (solver.status != contracts::SolveStatus::kSuccess && solver.status != contracts::SolveStatus::kTimeout) {
         slot.last_bad = solver.status;
       }
     }

@@ -24,7 +24,7 @@ class SolverMonitor {
     std::uint64_t mild_bits = 0;
     int samples = 0;
     bool severe = false;             // the newest sample's status was severe
-    ocp::SolveStatus last_bad = ocp::SolveStatus::kSuccess;
+    contracts::SolveStatus last_bad = contracts::SolveStatus::kSuccess;
   };
   void restart_windows() noexcept;
 

@@ -18,7 +18,7 @@ SupervisorInputs healthy_inputs() {
   for (auto& gps : in.gps) {
     gps.has_fix = true;
     gps.fix_age_s = 0.02;
-    gps.quality = gps::FixQuality::kRtkFixed;
+    gps.quality = contracts::FixQuality::kRtkFixed;
   }
   in.estimator.present = true;
   in.estimator.status = EstimatorStatus::kOk;

@@ -42,7 +42,7 @@ class SimVehicle {
     told.stuck_sensor.hitch_geometry = hitch_sensor;
     supervisor_ = Supervisor::create(told, path, error);
     plant.speed_mps = initial_speed_mps;
-    for (auto& gps : inputs.gps) gps.quality = gps::FixQuality::kRtkFixed;
+    for (auto& gps : inputs.gps) gps.quality = contracts::FixQuality::kRtkFixed;
     for (auto& solver : inputs.solvers) solver.present = false;
     inputs.solvers[0].present = true;
     inputs.solvers[1].present = true;
@@ -168,7 +168,7 @@ class SimVehicle {
       if (gps_tick && !gps_silent[a]) {
         gps.has_fix = true;
         gps.fix_age_s = 0.0;
-        gps.quality = gps::FixQuality::kRtkFixed;
+        gps.quality = contracts::FixQuality::kRtkFixed;
       } else {
         gps.fix_age_s += kDt;
       }
@@ -193,7 +193,7 @@ class SimVehicle {
       for (auto& solver : in.solvers) {
         if (!solver.present) continue;
         ++solver.heartbeat;
-        solver.status = ocp::SolveStatus::kSuccess;
+        solver.status = contracts::SolveStatus::kSuccess;
         solver.overrun = false;
         solver.solve_time_s = 0.007;
       }

@@ -42,7 +42,7 @@ std::vector<TransitionCase> cases() {
        Mode::kSafeStop, Fault::kPositionUncertainty, 0.05},
       {"GpsFloatFixDecentralizes", none,
        [](SimVehicle& s, double) {
-         s.fault = [](SupervisorInputs& in, double) { in.gps[1].quality = gps::FixQuality::kRtkFloat; };
+         s.fault = [](SupervisorInputs& in, double) { in.gps[1].quality = contracts::FixQuality::kRtkFloat; };
        },
        Mode::kDecentralized, Fault::kGpsDegraded, 0.3},
       {"GpsJumpRejectedDecentralizesWhenThePolicySaysSo",
@@ -56,7 +56,7 @@ std::vector<TransitionCase> cases() {
        Mode::kDecentralized, Fault::kSolverOverrun, 3 * SimVehicle::kControlPeriod},
       {"SolverTimeoutsCountAsOverruns", none,
        [](SimVehicle& s, double) {
-         s.fault = [](SupervisorInputs& in, double) { in.solvers[1].status = ocp::SolveStatus::kTimeout; };
+         s.fault = [](SupervisorInputs& in, double) { in.solvers[1].status = contracts::SolveStatus::kTimeout; };
        },
        Mode::kDecentralized, Fault::kSolverOverrun, 3 * SimVehicle::kControlPeriod},
       {"PersistentOverrunsEscalatedByPolicySafeStopInDecentralized",
@@ -65,18 +65,18 @@ std::vector<TransitionCase> cases() {
        Mode::kSafeStop, Fault::kSolverOverrun, 7 * SimVehicle::kControlPeriod},
       {"SolverNonFiniteResultDecentralizesInOneSample", none,
        [](SimVehicle& s, double) {
-         s.fault = [](SupervisorInputs& in, double) { in.solvers[0].status = ocp::SolveStatus::kNonFiniteResult; };
+         s.fault = [](SupervisorInputs& in, double) { in.solvers[0].status = contracts::SolveStatus::kNonFiniteResult; };
        },
        Mode::kDecentralized, Fault::kSolverStatus, SimVehicle::kControlPeriod},
       {"SolverMaxIterations3In10Decentralizes", none,
        [](SimVehicle& s, double) {
-         s.fault = [](SupervisorInputs& in, double) { in.solvers[1].status = ocp::SolveStatus::kMaxIterations; };
+         s.fault = [](SupervisorInputs& in, double) { in.solvers[1].status = contracts::SolveStatus::kMaxIterations; };
        },
        Mode::kDecentralized, Fault::kSolverStatus, 3 * SimVehicle::kControlPeriod},
       {"InfeasibleSolveInDecentralizedSafeStops",
        [](SupervisorConfig& c) { c.nominal_mode = Mode::kDecentralized; },
        [](SimVehicle& s, double) {
-         s.fault = [](SupervisorInputs& in, double) { in.solvers[0].status = ocp::SolveStatus::kInfeasible; };
+         s.fault = [](SupervisorInputs& in, double) { in.solvers[0].status = contracts::SolveStatus::kInfeasible; };
        },
        Mode::kSafeStop, Fault::kSolverStatus, SimVehicle::kControlPeriod},
       {"NanSpeedDecentralizesWithinOneControlSample", none,

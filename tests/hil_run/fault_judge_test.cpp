@@ -155,7 +155,7 @@ FaultOutcome judge_jump(bool degraded) {
     d.antenna = Antenna::kBoth;
     d.at_s = 1.0;
     d.duration_s = 5.0;
-    d.fix = FixQuality::kSingle;
+    d.fix = contracts::FixRank::kSingle;
     d.sigma_m = 1.33;
     faults.push_back(d);
   }

@@ -39,7 +39,7 @@ TEST(FaultSpecTest, LoadsTheSpecsExampleWithEveryKindAndField) {
   EXPECT_DOUBLE_EQ(f[0].at_s, 30.0);
   EXPECT_DOUBLE_EQ(*f[0].duration_s, 3.0);
   EXPECT_EQ(f[0].line, 9);
-  EXPECT_EQ(f[1].fix, FixQuality::kRtkFloat);
+  EXPECT_EQ(f[1].fix, contracts::FixRank::kRtkFloat);
   EXPECT_DOUBLE_EQ(f[1].sigma_m, 0.3);
   EXPECT_DOUBLE_EQ(f[2].offset_m, 5.0);
   EXPECT_EQ(f[3].component, GraphComponent::kTractor);
@@ -94,7 +94,7 @@ TEST(FaultSpecTest, FaultWithDurationEndsAtItsEnd) {
 TEST(FaultSpecTest, DegradedFixWithoutSigmaTakesTheFixQualitysTypicalSigma) {
   const auto f = faults_of("name: x\nfaults:\n  - {kind: gps_degraded, at_s: 2, fix: single}\n");
   ASSERT_EQ(f.size(), 1u);
-  EXPECT_DOUBLE_EQ(f[0].sigma_m, typical_sigma_m(FixQuality::kSingle));
+  EXPECT_DOUBLE_EQ(f[0].sigma_m, typical_sigma_m(contracts::FixRank::kSingle));
 }
 
 TEST(FaultSpecTest, RejectsUnknownKindWithItsLine) {

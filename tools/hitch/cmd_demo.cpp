@@ -14,6 +14,7 @@
 
 #include "app/demo/closed_loop.hpp"
 #include "components/reference/paper_path.hpp"
+#include "contracts/controller_set.hpp"
 #include "hil/campaign/controller_comparison.hpp"
 #include "hil/campaign/suite_comparison.hpp"
 #include "tools/hitch/command_registry.hpp"
@@ -82,14 +83,9 @@ int run_hil(const DemoArguments& args) {
 }
 
 int run_nominal(const DemoArguments& args) {
-  using hitch::control_stack::ControllerSetKind;
   hitch::demo::DemoOptions options;
-  if (args.controller == "cooperative") {
-    options.controller = ControllerSetKind::kCooperative;
-  } else if (args.controller == "centralized") {
-    options.controller = ControllerSetKind::kCentralized;
-  } else if (args.controller == "decentralized") {
-    options.controller = ControllerSetKind::kDecentralized;
+  if (const auto set = hitch::contracts::parse_tracking_set(args.controller)) {
+    options.controller = *set;
   } else {
     fmt::print(stderr, "hitch demo: --controller must be cooperative, centralized or decentralized\n");
     return 2;

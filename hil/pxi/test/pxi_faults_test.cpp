@@ -100,11 +100,11 @@ TEST_F(PxiFaultsTest, GpsJumpMovesTheFixToTheLeftOfTheHeading) {
 TEST_F(PxiFaultsTest, GpsDegradedReportsTheFixQualityAndTypicalSigma) {
   FaultSpec f = fault(FaultKind::kGpsDegraded, 0.5, 1.0);
   f.antenna = hil::Antenna::kBoth;
-  f.fix = FixQuality::kDgps;
+  f.fix = contracts::FixRank::kDgps;
   start({f});
   run_until(1.0);
   EXPECT_EQ(gps_.fix(Antenna::kTrailer).quality, gps::FixQuality::kDgps);
-  EXPECT_DOUBLE_EQ(gps_.fix(Antenna::kTrailer).sigma_m, typical_sigma_m(FixQuality::kDgps));
+  EXPECT_DOUBLE_EQ(gps_.fix(Antenna::kTrailer).sigma_m, typical_sigma_m(contracts::FixRank::kDgps));
   run_until(2.0);
   EXPECT_EQ(gps_.fix(Antenna::kTrailer).quality, gps::FixQuality::kRtkFixed);
 }
