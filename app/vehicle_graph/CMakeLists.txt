@@ -6,7 +6,7 @@ endif()
 
 hitch_add_library(hitch_vehicle_graph
   SOURCES graph_deployment.cpp graph_vehicle.cpp telemetry.cpp telemetry_components.cpp operator_gateway.cpp
-          operator_request.cpp
+          operator_request.cpp vehicle_replay.cpp
   DEPS hitch_vehicle_components hitch_runtime hitch_dds hitch_vehicle_io hitch_reference hitch_control_stack hitch_operator
        fmt::fmt yaml-cpp Threads::Threads
   AGGREGATE)

@@ -23,7 +23,9 @@ namespace hitch::rt {
 
 inline constexpr std::uint32_t kRecordSchemaVersion = 2;
 inline constexpr std::uint32_t kMaxRecordMetadataBytes = 16u << 20;
-inline constexpr std::size_t kMaxRecordBytes = 1024;  // the largest port sample that can be recorded
+// The largest port sample that can be recorded: the DDS SupervisorStatus sample (about 2.1 KB)
+// is the largest a deployment records.
+inline constexpr std::size_t kMaxRecordBytes = 4096;
 
 enum class RecordKind : std::uint8_t {
   step = 0,       // a release of component id: tick, stamp (release time), step number, StepTiming

@@ -40,3 +40,11 @@ target_compile_definitions(system_security_test PRIVATE
   HITCH_GRAPH_DEPLOYMENT="${CMAKE_SOURCE_DIR}/deployments/hil-realtime.yaml"
   HITCH_SYSTEM_SCENARIO="${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml")
 add_dependencies(system_security_test hitch hitch_secure_node)
+
+# hitch run --record FILE against the real-time HIL, stopped by SIGTERM, then hitch replay FILE:
+# identical, and a truncated record refused. Serial: it uses the shipped deployment's DDS domain.
+add_test(NAME system.vehicle_record_replays_identically
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vehicle_record_replay.py ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hitch>
+          ${CMAKE_CURRENT_BINARY_DIR}/vehicle_record_replay)
+set_tests_properties(system.vehicle_record_replays_identically PROPERTIES
+  TIMEOUT 240 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "PASS")

@@ -1,8 +1,8 @@
-// `hitch replay FILE`: re-runs a recorded vehicle graph (`hitch hil run --record FILE`) from
-// its record log and says whether every output of every replayed component (the supervisor's
-// actuator commands and modes among them) matched the record bit for bit: exit 0 if so, 1 with
-// the first tick and port that differ, 2 for a record that cannot be read (truncated, corrupt,
-// of another schema) or does not fit this build.
+// `hitch replay FILE`: re-runs a recorded vehicle graph (`hitch hil run --record FILE` or
+// `hitch run --record FILE`) from its record log and says whether every output of every
+// replayed component (the supervisor's actuator commands and modes among them) matched the
+// record bit for bit: exit 0 if so, 1 with the first tick and port that differ, 2 for a record
+// that cannot be read (truncated, corrupt, of another schema) or does not fit this build.
 #include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
 
@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/hil_run/hil_replay.hpp"
+#include "app/vehicle_graph/vehicle_replay.hpp"
 #include "framework/runtime/record_log.hpp"
 #include "tools/hitch/command_registry.hpp"
 
@@ -30,12 +31,18 @@ int replay(const std::string& path) {
     return 2;
   }
   const std::string source = metadata.IsMap() && metadata["source"] ? metadata["source"].as<std::string>() : "";
-  if (source != "hil") {
-    fmt::print(stderr, "hitch replay: {}: a record of source '{}'; this build replays HIL runs' records (source: hil)\n",
+  hitch::app::GraphReplay result;
+  if (source == "hil") {
+    result = hitch::app::replay_hil_record(*log, metadata);
+  } else if (source == "vehicle") {
+    result = hitch::vehicle_graph::replay_vehicle_record(*log, metadata);
+  } else {
+    fmt::print(stderr,
+               "hitch replay: {}: a record of source '{}'; this build replays the records of HIL runs (source: hil) "
+               "and of the vehicle graph (source: vehicle)\n",
                path, source);
     return 2;
   }
-  const hitch::app::GraphReplay result = hitch::app::replay_hil_record(*log, metadata);
   if (!result.error.empty()) {
     fmt::print(stderr, "hitch replay: {}: {}\n", path, result.error);
     return 2;
@@ -66,7 +73,7 @@ int replay(const std::string& path) {
 }
 
 const bool registered = hitch::cli::register_command(
-    "replay", "Re-run a recorded vehicle graph (hitch hil run --record FILE) and compare every output with the record",
+    "replay", "Re-run a recorded vehicle graph (hitch hil run or hitch run --record FILE) and compare every output with the record",
     [](CLI::App& sub) {
       auto path = std::make_shared<std::string>();
       sub.add_option("FILE", *path, "the record log")->required();

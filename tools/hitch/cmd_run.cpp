@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "components/operator/key_file.hpp"
@@ -18,6 +19,7 @@
 #include "app/vehicle_graph/graph_vehicle.hpp"
 #include "app/vehicle_graph/operator_gateway.hpp"
 #include "app/vehicle_graph/telemetry_components.hpp"
+#include "app/vehicle_graph/vehicle_replay.hpp"
 #include "supervisor/mode.hpp"
 #include "framework/dds/dds_port_components.hpp"
 #include "framework/runtime/realtime.hpp"
@@ -43,6 +45,7 @@ struct RunOptions {
   std::string io_base;
   std::string dbc = "schemas/hitch.dbc";
   std::string key_file;
+  std::string record_path;
   double run_for_s = 0;
   int bridge_priority = 0;  // 0: the control thread's priority minus 10
 };
@@ -91,6 +94,19 @@ int run_graph(const RunOptions& options) {
   vg::register_operator_component(registry, *gateway);
   hitch::rt::RuntimeOptions runtime_options;
   runtime_options.event_sink = hitch::rt::EventLog::file_sink(options.out + "/runtime-events.log");
+  if (!options.record_path.empty()) {
+    // The deployment as this run read it, so that a replay at a desk rebuilds the same graph
+    // whatever happens to the file on the vehicle afterwards.
+    std::ifstream in(options.deployment);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) return fail("--record: cannot read " + options.deployment + " back for the record");
+    runtime_options.record_path = options.record_path;
+    // In real time a full queue drops (counted in run-summary.json) rather than wait: 8192
+    // slots (about 34 MB) hold about a second of the graph's records if the disk stalls.
+    runtime_options.record_capacity = 8192;
+    runtime_options.record_metadata = vg::vehicle_record_metadata(options.deployment, options.io_base, text.str());
+  }
   auto built = hitch::rt::Runtime::build(deployment.runtime, registry, runtime_options);
   if (!built.runtime) {
     for (const auto& e : built.errors) fmt::print(stderr, "{}\n", e.to_string());
@@ -140,12 +156,12 @@ int run_graph(const RunOptions& options) {
   const std::string summary = fmt::format(
       "{{\"ticks\":{},\"late_ticks\":{},\"max_tick_us\":{:.1f},\"wake_p50_us\":{:.1f},\"wake_p99_us\":{:.1f},"
       "\"control_samples\":{},\"started\":{},\"mode\":\"{}\",\"operator_accepted\":{},"
-      "\"operator_refused\":{},\"supervisor_events_dropped\":{}}}",
+      "\"operator_refused\":{},\"supervisor_events_dropped\":{},\"records_dropped\":{}}}",
       stats.ticks, stats.late_ticks, static_cast<double>(stats.max_tick_ns) * 1e-3,
       static_cast<double>(lateness.percentile_ns(50)) * 1e-3, static_cast<double>(lateness.percentile_ns(99)) * 1e-3,
       telemetry.control_samples.load(), telemetry.estimator_started.load(),
       hitch::supervisor::to_string(telemetry.mode.load()), gateway->counts().accepted.load(),
-      gateway->counts().refused.load(), telemetry.supervisor_events_dropped.load());
+      gateway->counts().refused.load(), telemetry.supervisor_events_dropped.load(), stats.records_dropped);
   fmt::print("hitch run: stopped {}\n", summary);
   std::ofstream(options.out + "/run-summary.json") << summary << "\n";
   return hitch::cli::exit_code_after_signals(0);
@@ -163,6 +179,8 @@ const bool registered = hitch::cli::register_command(
                      "directory the deployment's relative io paths are resolved against (the HIL's out directory)");
       sub.add_option("--dbc", options->dbc, "the CAN database")->check(CLI::ExistingFile);
       sub.add_option("--key", options->key_file, "operator key file (owner-only); without it every command is refused");
+      sub.add_option("--record", options->record_path,
+                     "write the runtime's record log of every component input to FILE (for hitch replay)");
       sub.add_option("--run-for-s", options->run_for_s, "stop after this many seconds (0: until SIGINT/SIGTERM)")
           ->check(CLI::NonNegativeNumber);
       sub.add_option("--bridge-priority", options->bridge_priority,
