@@ -33,7 +33,9 @@ struct NmpcConfig {
   double tractor_steer_limit_rad = 35.0 * kDegree;
   double trailer_steer_limit_rad = 25.0 * kDegree;
   model::VehicleGeometry geometry{};
-  CooperativeTractorModel cooperative_tractor_model = CooperativeTractorModel::kCoupled;
+  // Kinematic by default: on the kinematic plant there is no drawbar force to predict, and on
+  // the dynamic plant the coupled prediction tracked curves 7-20 % worse (docs/results.md).
+  CooperativeTractorModel cooperative_tractor_model = CooperativeTractorModel::kKinematic;
   model::DrawbarCoupling drawbar{};
 };
 

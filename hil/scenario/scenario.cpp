@@ -154,7 +154,7 @@ class ScenarioReader {
                                                        : reference::ReferenceMode::kPreview;
     }
     if (const YAML::Node m = root_["cooperative_tractor_model"]; m.IsDefined()) {
-      s.cooperative_tractor_coupled = m.as<std::string>() != "kinematic";
+      s.cooperative_tractor_coupled = m.as<std::string>() == "coupled";
     }
   }
 

@@ -83,9 +83,9 @@ struct Scenario {
   std::vector<reference::SegmentSpec> segments;
   ControllerKind controller = ControllerKind::kCooperative;
   reference::ReferenceMode reference = reference::ReferenceMode::kPreview;
-  // cooperative_tractor_model: coupled (the drawbar's reaction in the cooperative tractor's
-  // prediction) or kinematic (eq. 1 alone).
-  bool cooperative_tractor_coupled = true;
+  // cooperative_tractor_model: kinematic (eq. 1 alone, the default) or coupled (the drawbar's
+  // reaction in the cooperative tractor's prediction).
+  bool cooperative_tractor_coupled = false;
   double initial_lateral_offset_m = 0.0;
   double initial_heading_offset_deg = 0.0;
   PlantSpec plant;
