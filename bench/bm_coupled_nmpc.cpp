@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench/lane_change_road.hpp"
 #include "components/nmpc/coupled_tractor_problem.hpp"
 #include "components/nmpc/nmpc_controller.hpp"
 #include "components/nmpc/test/nmpc_scenario.hpp"
@@ -32,33 +33,11 @@ using hitch::nmpc::testing::NominalPlant;
 using hitch::nmpc::testing::nominal_signals;
 using hitch::nmpc::testing::offset_start;
 using hitch::ocp::SolveBudget;
-using Clock = std::chrono::steady_clock;
+using hitch::bench::Clock;
+using hitch::bench::kWarmupSamples;
+using hitch::bench::seconds;
+using hitch::bench::set_lane_references;
 
-constexpr int kWarmupSamples = 50;
-constexpr double kLaneLength_m = 5.0;
-constexpr double kLaneShift_m = 1.5;
-
-double seconds(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double>(to - from).count();
-}
-
-double lane_y_m(double x_m) { return std::fmod(std::floor(x_m / kLaneLength_m), 2.0) != 0.0 ? kLaneShift_m : 0.0; }
-
-template <class Controller>
-void set_lane_references(Controller& controller, const FullState& x) {
-  const auto signals = nominal_signals();
-  const double interval_s = controller.config().interval_s;
-  const double lane_m = lane_y_m(x(0));
-  for (int k = 0; k <= controller.horizon(); ++k) {
-    const double ahead_m = signals.longitudinal_slip * signals.speed_mps * interval_s * k;
-    NodeReference r;
-    r.tractor_x_m = x(0) + ahead_m;
-    r.tractor_y_m = lane_m;
-    r.trailer_x_m = x(3) + ahead_m;
-    r.trailer_y_m = lane_m;
-    controller.set_node(k, r, signals);
-  }
-}
 
 class CoupledLoop {
  public:

@@ -22,6 +22,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench/lane_change_road.hpp"
 #include "components/nmpc/decentralized_nmpc.hpp"
 #include "components/nmpc/nmpc_controller.hpp"
 #include "components/nmpc/test/nmpc_scenario.hpp"
@@ -40,38 +41,12 @@ using hitch::nmpc::testing::NominalPlant;
 using hitch::nmpc::testing::nominal_signals;
 using hitch::nmpc::testing::offset_start;
 using hitch::ocp::SolveBudget;
-using Clock = std::chrono::steady_clock;
-
-constexpr int kWarmupSamples = 50;     // 10 s: the cold start has settled into the lane changes
-constexpr double kLaneLength_m = 5.0;  // travel between two lane shifts
-constexpr double kLaneShift_m = 1.5;
-
-double seconds(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double>(to - from).count();
-}
+using hitch::bench::Clock;
+using hitch::bench::kWarmupSamples;
+using hitch::bench::seconds;
+using hitch::bench::set_lane_references;
 
 bool on_bound(double steering_rad, double limit_rad) { return std::abs(steering_rad) >= limit_rad - 1e-6; }
-
-// The lateral position of the lane at distance x_m along the road.
-double lane_y_m(double x_m) { return std::fmod(std::floor(x_m / kLaneLength_m), 2.0) != 0.0 ? kLaneShift_m : 0.0; }
-
-// Node k's reference: each body's projection on the road, advanced by mu v dt per node, on
-// the lane at the tractor's current position.
-template <class Controller>
-void set_lane_references(Controller& controller, const FullState& x) {
-  const auto signals = nominal_signals();
-  const double interval_s = controller.config().interval_s;
-  const double lane_m = lane_y_m(x(0));
-  for (int k = 0; k <= controller.horizon(); ++k) {
-    const double ahead_m = signals.longitudinal_slip * signals.speed_mps * interval_s * k;
-    NodeReference r;
-    r.tractor_x_m = x(0) + ahead_m;
-    r.tractor_y_m = lane_m;
-    r.trailer_x_m = x(3) + ahead_m;
-    r.trailer_y_m = lane_m;
-    controller.set_node(k, r, signals);
-  }
-}
 
 struct Sample {
   double time_s = 0.0;
