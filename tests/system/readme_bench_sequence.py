@@ -18,6 +18,8 @@ import subprocess
 import sys
 import time
 
+from hil_endpoints import wait_for_hil_endpoints
+
 
 def readme_lines(source):
     with open(os.path.join(source, "README.md")) as f:
@@ -63,11 +65,7 @@ def main():
 
     try:
         start("hil")
-        deadline = time.monotonic() + 30
-        while not all(os.path.exists(os.path.join(out, p)) for p in ("can.sock", "gps-tractor", "gps-trailer")):
-            assert processes["hil"].poll() is None, "the HIL exited: " + open(os.path.join(work, "hil.log")).read()
-            assert time.monotonic() < deadline, "the HIL published no endpoints in OUT"
-            time.sleep(0.1)
+        wait_for_hil_endpoints(processes["hil"], out, os.path.join(work, "hil.log"))
         start("vehicle")
         start("supervisor")
         time.sleep(6)

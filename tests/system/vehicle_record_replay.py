@@ -16,6 +16,8 @@ import subprocess
 import sys
 import time
 
+from hil_endpoints import wait_for_hil_endpoints
+
 
 def main():
     source, hitch, work = sys.argv[1], sys.argv[2], sys.argv[3]
@@ -34,11 +36,7 @@ def main():
 
     try:
         start("hil", ["hil", "run", "--realtime", "--vehicle", "external", "--scenario", scenario, "--out", out])
-        deadline = time.monotonic() + 30
-        while not all(os.path.exists(os.path.join(out, p)) for p in ("can.sock", "gps-tractor", "gps-trailer")):
-            assert processes["hil"].poll() is None, "the HIL exited: " + open(os.path.join(work, "hil.log")).read()
-            assert time.monotonic() < deadline, "the HIL published no endpoints in OUT"
-            time.sleep(0.1)
+        wait_for_hil_endpoints(processes["hil"], out, os.path.join(work, "hil.log"))
         start("vehicle", ["run", "--deployment", "deployments/hil-realtime.yaml", "--io-base", out, "--out",
                           os.path.join(work, "run"), "--record", record])
         time.sleep(8)
