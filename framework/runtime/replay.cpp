@@ -1,5 +1,6 @@
 #include "framework/runtime/replay.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <optional>
@@ -54,7 +55,9 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
 
   std::map<std::uint64_t, RecordedStep> steps;
   std::uint64_t current = 0;
+  std::int64_t record_end_ns = 0;  // the last tick the record reached, of any component
   for (const Record& record : log.records) {
+    if (record.kind == RecordKind::step) record_end_ns = std::max(record_end_ns, record.stamp_ns);
     const bool by_component =
         record.kind == RecordKind::step || record.kind == RecordKind::discarded || record.kind == RecordKind::event;
     if (by_component && record.id != *index) continue;
@@ -91,7 +94,11 @@ ReplayResult replay_component(const RecordedLog& log, const std::string& name, C
     component.run_step(context);
     ++result.steps;
     const auto outputs = component.outputs();
-    if (!step.discarded) {
+    // A worker publishes at its deadline or later; a record that ends before a release's
+    // deadline (the run was stopped while it solved) holds neither its outputs nor a discard.
+    const bool never_resolved = !step.discarded && step.outputs.empty() && record_end_ns < step.timing.deadline_ns;
+    if (never_resolved) ++result.unresolved_steps;
+    if (!step.discarded && !never_resolved) {
       std::vector<bool> recorded(outputs.size(), false);
       for (const Record* output : step.outputs) {
         const std::size_t p = output_of[output->id];

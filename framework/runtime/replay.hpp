@@ -3,7 +3,9 @@
 // the step is run with the recorded tick and time, and every output it writes is compared
 // byte for byte with the recorded one. Steps whose result the runtime discarded (overrun,
 // timed out, error) are run, so the component's state follows the original, but not compared.
-// An event subscriber gets the runtime events recorded for each of its steps.
+// An event subscriber gets the runtime events recorded for each of its steps. A step whose
+// deadline lies past the record's last tick and whose outputs the record lacks is run but not
+// compared: the record ended before the runtime published or discarded it.
 #include <cstdint>
 #include <string>
 
@@ -16,6 +18,7 @@ struct ReplayResult {
   std::uint64_t steps = 0;
   std::uint64_t compared_outputs = 0;
   std::uint64_t mismatches = 0;
+  std::uint64_t unresolved_steps = 0;  // released before the record ended, resolved after it
   std::string first_mismatch;  // "tick 1203 (step 12): filter.out differs from the record"
   std::uint64_t first_mismatch_tick = 0;
   std::string error;           // the log does not fit the component

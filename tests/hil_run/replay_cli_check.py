@@ -33,7 +33,7 @@ assert code == 0, out
 code, out = run("replay", record)
 assert code == 0, out
 assert "identical" in out, out
-steps = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s+\d+\s+0$", out, re.M)}
+steps = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s+\d+\s+0\s+0$", out, re.M)}
 for name in ("lowlevel", "estimator", "reference", "cooperative_tractor", "cooperative_trailer", "supervisor"):
     assert steps.get(name, 0) > 0, (name, out)
 assert steps["supervisor"] == 801, out  # every tick of 8 s

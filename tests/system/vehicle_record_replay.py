@@ -53,11 +53,13 @@ def main():
         replay = subprocess.run([hitch, "replay", record], cwd=source, capture_output=True, text=True, timeout=300)
         assert replay.returncode == 0, f"replay exit {replay.returncode}\n{replay.stdout}\n{replay.stderr}"
         assert "identical" in replay.stdout, replay.stdout
-        rows = {m.group(1): (int(m.group(2)), int(m.group(3)), int(m.group(4)))
-                for m in re.finditer(r"^(\S+)\s+(\d+)\s+(\d+)\s+(\d+)$", replay.stdout, re.M)}
+        rows = {m.group(1): (int(m.group(2)), int(m.group(3)), int(m.group(4)), int(m.group(5)))
+                for m in re.finditer(r"^(\S+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)$", replay.stdout, re.M)}
         # The supervisor steps every 10 ms tick: 8 s of engaged running gives hundreds of steps.
-        steps, outputs, mismatches = rows["supervisor"]
+        steps, outputs, mismatches, unresolved = rows["supervisor"]
         assert steps > 300 and outputs > steps and mismatches == 0, rows["supervisor"]
+        # Only a worker's release the signal landed in may be left unresolved, one per worker.
+        assert all(row[3] <= 1 for row in rows.values()), rows
         for name in ("estimator", "reference", "lowlevel"):
             assert name in rows and rows[name][0] > 0 and rows[name][2] == 0, (name, rows.get(name))
         skipped = re.search(r"^not replayed.*$", replay.stdout, re.M)

@@ -47,9 +47,11 @@ int replay(const std::string& path) {
     fmt::print(stderr, "hitch replay: {}: {}\n", path, result.error);
     return 2;
   }
-  fmt::print("{:<22} {:>8} {:>10} {:>10}\n", "component", "steps", "outputs", "mismatches");
+  // unresolved: steps released before the record ended whose results it never reached.
+  fmt::print("{:<22} {:>8} {:>10} {:>10} {:>10}\n", "component", "steps", "outputs", "mismatches", "unresolved");
   for (const auto& c : result.components) {
-    fmt::print("{:<22} {:>8} {:>10} {:>10}\n", c.name, c.result.steps, c.result.compared_outputs, c.result.mismatches);
+    fmt::print("{:<22} {:>8} {:>10} {:>10} {:>10}\n", c.name, c.result.steps, c.result.compared_outputs,
+               c.result.mismatches, c.result.unresolved_steps);
   }
   std::string skipped;
   for (const auto& name : result.not_replayed) skipped += (skipped.empty() ? "" : ", ") + name;

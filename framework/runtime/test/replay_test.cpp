@@ -21,14 +21,14 @@ connections:
 )";
 }
 
-// Runs 300 lockstep ticks with one injected overrun and returns the record's path.
-std::string record_run(int seed, const std::string& file) {
+// Runs `ticks` lockstep ticks with one injected overrun and returns the record's path.
+std::string record_run(int seed, const std::string& file, std::uint64_t ticks = 300) {
   RuntimeOptions options;
   options.record_path = ::testing::TempDir() + file;
   auto runtime = make_runtime(graph(seed), options);
   EXPECT_TRUE(runtime && runtime->activate());
   runtime->inject_extra_execution_time(*runtime->index_of("planner"), 150'000'000, 1);
-  runtime->run_lockstep(300);
+  runtime->run_lockstep(ticks);
   return options.record_path;  // the runtime's destructor flushed the record
 }
 
@@ -78,6 +78,20 @@ TEST(ReplayTest, ReplayOfAWorkerSkipsTheDiscardedStepButFollowsItsState) {
   EXPECT_TRUE(result.identical()) << result.first_mismatch << result.error;
   EXPECT_EQ(result.steps, 15u);
   EXPECT_EQ(result.compared_outputs, 14u);  // the overrun step's result was never published
+}
+
+TEST(ReplayTest, AWorkerReleaseTheRecordEndsBeforeIsRunButNotCompared) {
+  // The planner releases at tick 280 with a 10-tick budget; the record stops at tick 284, as
+  // when the run is stopped by a signal while the planner solves.
+  const RecordedLog log = read(record_run(5, "replay_cut.hlog", 285));
+  Planner planner;
+  planner.configure(YAML::Node(), 5);
+  planner.activate();
+  const ReplayResult result = replay_component(log, "planner", planner);
+  EXPECT_TRUE(result.identical()) << result.first_mismatch << result.error;
+  EXPECT_EQ(result.steps, 15u);
+  EXPECT_EQ(result.unresolved_steps, 1u);
+  EXPECT_EQ(result.compared_outputs, 13u);  // less the overrun step and the unresolved one
 }
 
 TEST(ReplayTest, ReplayWithAnotherSeedIsDetected) {
