@@ -66,12 +66,12 @@ add_test(NAME hil_run.live_inject_into_a_realtime_run
           ${CMAKE_SOURCE_DIR}/tests/system/data/short-drive.yaml ${CMAKE_CURRENT_BINARY_DIR}/live_inject)
 set_tests_properties(hil_run.live_inject_into_a_realtime_run PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS")
 
-# The dynamic plant reduces to the kinematic one with slips: the paper path at 0.5 m/s through
-# `hitch hil run` on both plants (firm, high-friction ground for the dynamic one), the true
-# antenna positions within 2 cm at every sample. The whole stack is in the loop: the estimator
-# learns the dynamic plant's effective kappa, 0.010-0.015 below the kinematic one's on the
-# stiff tyres, and the controllers steer for it (measured gap 15.6 mm, 8.4 mm with a diagonal
-# arrival cost that learns kappa more slowly). About 10 s.
+# The whole stack drives both plants alike: the paper path at 0.5 m/s through `hitch hil run`
+# on the kinematic plant and on the dynamic one (firm, high-friction ground), the true antenna
+# positions within 2 cm at every sample. The plants' own reduction, open loop at 1 cm, is
+# PlantReductionTest (hil/plant); here the estimator learns the dynamic plant's effective kappa,
+# 0.010-0.015 below the kinematic one's (the trailer's drag), and the controllers steer for it
+# (measured gap 15.6 mm). About 10 s.
 add_test(NAME hil_run.dynamic_plant_reduces_to_the_kinematic
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plant_reduction_check.py $<TARGET_FILE:hitch>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/reduction-kinematic.yaml
