@@ -15,6 +15,7 @@
 #include "hil/pxi/pxi_faults.hpp"
 #include "hil/pxi/pxi_hil.hpp"
 #include "hil/report/path_csv.hpp"
+#include "hil/run/external_modes.hpp"
 #include "hil/run/fault_injector.hpp"
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/run_events.hpp"
@@ -216,6 +217,15 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     outcome.error = error;
     return outcome;
   }
+  // An external vehicle's modes, from what it publishes.
+  std::optional<ExternalModes> external_modes;
+  if (options.external_vehicle && options.vehicle_dds) {
+    external_modes.emplace();
+    if (!external_modes->open(*options.vehicle_dds, error)) {
+      outcome.error = "the external vehicle's DDS: " + error;
+      return outcome;
+    }
+  }
   // The control period is the vehicle's (its deployment's control rate group).
   const int control_ticks = vehicle ? vehicle->control_every_ticks() : kControlTicks;
   FaultJudge judge(scenario.faults,
@@ -298,6 +308,8 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
       recorder.solves(std::span<const SolveReport>(r.solves.data(), static_cast<std::size_t>(r.solve_count)));
       supervisor_log.drain(r.events, record);
       mcap.events(r.events);
+    } else if (external_modes) {
+      external_modes->poll(t_s, record.modes);
     }
     const PlantInputs acting = hil->actuate(now_ns, plant);
     const PlantState truth = plant.paper_view();
@@ -345,7 +357,10 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
       record.availability.observe_progress(tractor_closest.point.s_m);
       record.observe_corridor(tractor_closest.distance_m, trailer_closest.distance_m,
                               std::abs(ground_speed_mps) > kMovingMps, scenario.corridor_m);
-      const TraceRow row = trace_row(t_s, supervisor::to_string(output.mode),
+      const char* mode = vehicle           ? supervisor::to_string(output.mode)
+                         : external_modes ? contracts::to_string(external_modes->mode())
+                                          : "IDLE";
+      const TraceRow row = trace_row(t_s, mode,
                                      vehicle ? &vehicle->observation() : nullptr, truth, acting, path);
       trace.write(row);
       mcap.sample(row, output, vehicle != nullptr);
@@ -378,7 +393,9 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
   const PlantState truth = plant.paper_view();
   record.completed = !interrupted;
   record.interrupted = interrupted;
-  record.final_mode = vehicle ? supervisor::to_string(vehicle->observation().output.mode) : "IDLE";
+  record.final_mode = vehicle           ? supervisor::to_string(vehicle->observation().output.mode)
+                      : external_modes ? contracts::to_string(external_modes->mode())
+                                       : "IDLE";
   record.yaw_rms_deg_tractor = yaw_samples ? std::sqrt(sum_sq_yaw_t / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
   record.yaw_rms_deg_trailer = yaw_samples ? std::sqrt(sum_sq_yaw_i / yaw_samples) * 180.0 / std::numbers::pi : 0.0;
   if (yaw_samples == 0) {  // never tracked: the end of the run

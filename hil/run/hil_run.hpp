@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "framework/dds/dds_settings.hpp"
 #include "hil/run/run_logs.hpp"
 #include "hil/run/vehicle_under_test.hpp"
 #include "hil/scenario/scenario.hpp"
@@ -25,6 +26,9 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;  // overrides the scenario's
   bool realtime = false;              // wall clock, CAN broker on out_dir/can.sock
   bool external_vehicle = false;      // realtime only: no vehicle in this process
+  // An external vehicle's DDS (the dds section with monitor.events and monitor.status): its
+  // supervisor's modes are read from it (external_modes.hpp). Empty: not recorded.
+  std::optional<dds::DdsSettings> vehicle_dds;
   std::string deployment;             // the vehicle's deployment file; empty: the default
   std::string record_path;            // non-empty: the vehicle graph's record log (hitch replay)
   VehicleFactory make_vehicle;        // empty: default_vehicle_factory()

@@ -2,7 +2,7 @@
 hitch_add_test(hil_run_test
   SOURCES scenario_test.cpp fault_spec_test.cpp paper_run_test.cpp fault_run_test.cpp pxi_run_test.cpp fault_judge_test.cpp
           graph_run_test.cpp install_vehicle.cpp ride_through_run_test.cpp
-          dynamic_scenario_test.cpp estimation_statistics_test.cpp
+          dynamic_scenario_test.cpp estimation_statistics_test.cpp external_modes_test.cpp
   DEPS hitch_hil_run hitch_app_hil_run hitch_can_bus hitch_test_support nlohmann_json::nlohmann_json
   TIMEOUT 300)
 

@@ -3,7 +3,9 @@
 // plots (hil/report) unless --no-plots, then the bulky logs removed as --keep-logs says (default
 // all; a campaign passes its spec's keep_logs, default failed). With --vehicle external the HIL
 // runs alone on the wall clock and prints `hil ready: OUT` once OUT/can.sock, OUT/gps-tractor and
-// OUT/gps-trailer exist; they are removed when the run ends.
+// OUT/gps-trailer exist; they are removed when the run ends. It reads the vehicle's supervisor
+// modes from DDS (--dds-config, default framework/dds/hitch-dds.yaml as hitch monitor's; without
+// the default file it says so and records none).
 // Exit 0 when the run completed (an unsafe run is data, not an error), 2 with
 // file:line: key: message for an invalid scenario, 1 when hitch itself failed (a plot that
 // cannot be drawn included: the run's files are written before). SIGINT or SIGTERM stops the
@@ -12,11 +14,13 @@
 #include <fmt/core.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "framework/dds/dds_settings.hpp"
 #include "hil/report/plots.hpp"
 #include "hil/run/hil_run.hpp"
 #include "hil/run/live_faults.hpp"
@@ -36,7 +40,10 @@ struct HilRunArguments {
   std::string keep_logs = "all";
   std::string deployment;
   std::string record;
+  std::string dds_config;
 };
+
+constexpr const char* kDefaultDdsConfig = "framework/dds/hitch-dds.yaml";
 
 int run(const HilRunArguments& args) {
   const auto loaded = hitch::hil::load_scenario_file(args.scenario);
@@ -55,6 +62,23 @@ int run(const HilRunArguments& args) {
   if (options.external_vehicle && !options.realtime) {
     fmt::print(stderr, "hitch hil run: --vehicle external needs --realtime\n");
     return 2;
+  }
+  if (!args.dds_config.empty() && !options.external_vehicle) {
+    fmt::print(stderr, "hitch hil run: --dds-config is for --vehicle external (an internal vehicle's modes are the HIL's own)\n");
+    return 2;
+  }
+  if (options.external_vehicle) {
+    const std::string file = args.dds_config.empty() ? kDefaultDdsConfig : args.dds_config;
+    if (args.dds_config.empty() && !std::filesystem::exists(file)) {
+      fmt::print(stderr, "hitch hil run: {} not found: the external vehicle's modes are not recorded (--dds-config FILE)\n", file);
+    } else {
+      std::string error;
+      options.vehicle_dds = hitch::dds::load_dds_settings(file, error);
+      if (!options.vehicle_dds) {
+        fmt::print(stderr, "hitch hil run: {}\n", error);
+        return 2;
+      }
+    }
   }
   if (options.realtime) {
     options.on_ready = [](const std::string& out) {
@@ -103,6 +127,9 @@ const bool registered = hitch::cli::register_command(
                           "with --realtime deployments/hil-realtime-inprocess.yaml)");
       run_cmd->add_option("--vehicle", args->vehicle, "internal (the vehicle graph in this process) or external")
           ->check(CLI::IsMember({"internal", "external"}));
+      run_cmd->add_option("--dds-config", args->dds_config,
+                          "With --vehicle external: the deployment file whose dds section the vehicle's supervisor "
+                          "modes are read with (monitor.events, monitor.status; default framework/dds/hitch-dds.yaml)");
       run_cmd->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
       run_cmd->add_option("--record", args->record,
                           "Write the vehicle graph's record log of every component input here (hitch replay FILE)");

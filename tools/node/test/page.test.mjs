@@ -1,8 +1,9 @@
 // The bench page in headless Chromium (Debian's chromium, driven by puppeteer-core) during a
 // real-time HIL run: it draws the path and the vehicle, a screenshot is saved; its GPS dropout
 // button (with the token hitch foxglove printed) injects the fault into the HIL: the page shows
-// the mode change and the HIL's summary.json the fault; its stop button stops the vehicle: the
-// page shows STOPPED and the HIL's trace the vehicle come to rest.
+// the mode change and the HIL's summary.json the fault and the same mode change (the HIL reads the
+// external vehicle's modes from DDS); its stop button stops the vehicle: the page shows STOPPED,
+// the summary ends in STOPPED and the HIL's trace shows the vehicle come to rest.
 //
 // HITCH_BIN, HITCH_SOURCE_DIR; HITCH_SCREENSHOT: where to save the screenshot (default: the
 // test's temporary folder). Skips when /usr/bin/chromium is missing.
@@ -112,10 +113,24 @@ test("the page draws the vehicle, its fault button injects a GPS dropout, its st
   const injected = summary.faults.filter((f) => f.kind === "gps_dropout");
   assert.equal(injected.length, 1, JSON.stringify(summary.faults));
   assert.ok(injected[0].injected && injected[0].at_s > 5, JSON.stringify(injected[0]));
+  // The mode timeline the vehicle published: engaged COOPERATIVE, DECENTRALIZED after the
+  // dropout (within a second of it), then the operator's stop to STOPPED; the trace agrees.
+  const modes = summary.modes.map((m) => m.mode);
+  assert.equal(modes[0], "COOPERATIVE", JSON.stringify(summary.modes));
+  const degraded = summary.modes.find((m) => m.mode === "DECENTRALIZED");
+  assert.ok(degraded && degraded.t_s >= injected[0].at_s && degraded.t_s < injected[0].at_s + 1.0,
+            `DECENTRALIZED after the dropout at ${injected[0].at_s} s: ${JSON.stringify(summary.modes)}`);
+  assert.match(degraded.reason, /gps/i, JSON.stringify(degraded));
+  assert.ok(modes.indexOf("SAFE_STOP") > modes.indexOf("DECENTRALIZED"), JSON.stringify(summary.modes));
+  assert.equal(modes.at(-1), "STOPPED", JSON.stringify(summary.modes));
+  assert.equal(summary.final_mode, "STOPPED");
   const rows = readFileSync(join(out, "trace.csv"), "utf8").trim().split("\n");
   const header = rows[0].split(",");
   const xi = header.indexOf("true_x_t_m"), yi = header.indexOf("true_y_t_m"), ti = header.indexOf("t_s");
-  const pts = rows.slice(1).map((l) => l.split(",")).map((c) => [Number(c[ti]), Number(c[xi]), Number(c[yi])]);
+  const mi = header.indexOf("mode");
+  const cells = rows.slice(1).map((l) => l.split(","));
+  assert.ok(cells.some((c) => c[mi] === "DECENTRALIZED") && cells.at(-1)[mi] === "STOPPED", "the trace's mode column");
+  const pts = cells.map((c) => [Number(c[ti]), Number(c[xi]), Number(c[yi])]);
   const speed = (a, b) => Math.hypot(b[1] - a[1], b[2] - a[2]) / (b[0] - a[0]);
   const speeds = pts.slice(1).map((p, i) => speed(pts[i], p));
   assert.ok(Math.max(...speeds) > 0.5, `the vehicle drove (max ${Math.max(...speeds)} m/s)`);
