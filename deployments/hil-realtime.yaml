@@ -55,6 +55,8 @@ components:
 connections:
   - {from: can_input.sensors, to: lowlevel.sensors}
   - {from: supervisor.command, to: lowlevel.command, delayed: true}
+  - {from: supervisor.status, to: lowlevel.supervision, delayed: true}
+  - {from: supervisor.status, to: estimator.supervision, delayed: true}
   - {from: tractor_gps.fix, to: estimator.tractor_fix}
   - {from: trailer_gps.fix, to: estimator.trailer_fix}
   - {from: lowlevel.state, to: estimator.lowlevel}

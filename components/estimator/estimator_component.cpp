@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
 #include "components/control_stack/sensor_window.hpp"
 
@@ -113,6 +114,33 @@ void EstimatorComponent::drain_window(nmhe::MeasurementFrame& frame) noexcept {
   frame.speed_mps = mean(Signal::kSpeed);
 }
 
+// A reading the supervisor has found stuck and rides through is not fused: the estimator
+// would hold its last value (the frozen one) as the model's exogenous beta or v. The hitch
+// angle comes from the estimate's own yaws, so eq. (1)'s trailer yaw rate follows the
+// estimated pose and the trailer's fixes correct it; the speed from the supervisor's
+// estimated_speed_mps (rear-axle displacement along the estimated heading over mu). The
+// supervisor still judges the raw reading, so the flag clears when the reading is good again.
+void EstimatorComponent::take_flagged_signals(nmhe::MeasurementFrame& frame) const noexcept {
+  if (!supervision.connected() || !supervision.has_value()) return;
+  const auto& response = supervision.value();
+  if (response.hitch_angle_from_estimate) frame.hitch_angle_rad = estimated_hitch_angle_rad(frame);
+  if (response.speed_from_estimate && std::isfinite(response.estimated_speed_mps)) {
+    frame.speed_mps = response.estimated_speed_mps;
+  }
+}
+
+// beta from the newest estimate: theta - psi, and behind a drawbar (psi the track heading
+// chi = theta - beta + eta delta_i) theta - chi + eta delta_i, with this frame's trailer
+// steering where it has one (eq. 1's joint eta u_i + beta is then theta - chi exactly).
+double EstimatorComponent::estimated_hitch_angle_rad(const nmhe::MeasurementFrame& frame) const noexcept {
+  const auto& e = estimator_.estimate();
+  const double yaw_difference = std::remainder(e.state(nmhe::kTractorYaw) - e.state(nmhe::kTrailerYaw),
+                                               2.0 * std::numbers::pi);
+  if (!drawbar()) return yaw_difference;
+  const double u_i = frame.trailer_steering_rad.value_or(e.trailer_steering_rad);
+  return yaw_difference - e.state(nmhe::kTrailerSideSlip) * u_i;
+}
+
 void EstimatorComponent::update(std::int64_t now_ns) noexcept {
   const vehicle_ports::GpsFixSample* fixes[2] = {&tractor_fix.value(), &trailer_fix.value()};
   nmhe::MeasurementFrame frame;
@@ -125,6 +153,7 @@ void EstimatorComponent::update(std::int64_t now_ns) noexcept {
         nmhe::PlanarFix{fixes[b]->east_m, fixes[b]->north_m, fixes[b]->sigma_m};
   }
   drain_window(frame);
+  take_flagged_signals(frame);
   // A non-finite or non-positive interval gives a time the NMHE rejects (kRejectedFrame); the
   // estimator's clock only moves with accepted frames.
   const double time_s = time_s_ + static_cast<double>(now_ns - last_ns_) * 1e-9;

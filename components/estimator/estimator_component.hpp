@@ -5,7 +5,14 @@
 //                             `fixes` count has moved);
 //   lowlevel                  the screened low-level samples: their mean since the previous
 //                             step is the frame's steering, hitch angle and speed;
-//   sensors                   the newest valid measurements, for the start.
+//   sensors                   the newest valid measurements, for the start;
+//   supervision               the supervisor's status (delayed; optional): while it takes a
+//                             stuck hitch-angle or speed reading from the estimate, the
+//                             estimator does too. The hitch angle then comes from the
+//                             estimate's own two yaws (the low-level loops have dropped the
+//                             reading), the speed from the supervisor's GPS-anchored
+//                             estimated_speed_mps; the measured signal returns when the flag
+//                             clears.
 // It starts on the first fix of both antennas with a valid hitch angle (yaw from the path
 // heading at the tractor's closest point: the vehicle starts aligned with the path), then
 // updates once per release; `estimate` carries each result and which antenna's fix, if any,
@@ -28,6 +35,7 @@ class EstimatorComponent final : public rt::Component {
   rt::InputPort<vehicle_ports::GpsFixSample> trailer_fix{*this, "trailer_fix"};
   rt::InputPort<vehicle_ports::LowlevelSample> lowlevel{*this, "lowlevel"};
   rt::InputPort<vehicle_ports::SensorSample> sensors{*this, "sensors"};
+  rt::InputPort<supervisor::SupervisorOutput> supervision{*this, "supervision"};
   rt::OutputPort<vehicle_ports::EstimateSample> estimate{*this, "estimate"};
 
   const nmhe::MovingHorizonEstimator& estimator() const noexcept { return estimator_; }
@@ -41,6 +49,8 @@ class EstimatorComponent final : public rt::Component {
   void try_start(std::int64_t now_ns) noexcept;
   void update(std::int64_t now_ns) noexcept;
   void drain_window(nmhe::MeasurementFrame& frame) noexcept;
+  void take_flagged_signals(nmhe::MeasurementFrame& frame) const noexcept;
+  double estimated_hitch_angle_rad(const nmhe::MeasurementFrame& frame) const noexcept;
   void publish(bool jump_tractor, bool jump_trailer) noexcept;
 
   const vehicle_ports::VehicleSetup& setup_;

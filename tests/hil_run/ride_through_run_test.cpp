@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +54,38 @@ nlohmann::json run_case(const EdgeCase& c) {
   if (!outcome.completed) return {};
   std::ifstream in(dir / "summary.json");
   return nlohmann::json::parse(in);
+}
+
+// trace.csv's header and rows, split at commas (rows with another number of cells are left out).
+struct Trace {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const char* name) const {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  }
+};
+
+std::vector<std::string> split_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  for (std::size_t begin = 0; begin <= line.size();) {
+    const std::size_t end = std::min(line.find(',', begin), line.size());
+    cells.push_back(line.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return cells;
+}
+
+Trace read_trace(const std::filesystem::path& path) {
+  Trace trace;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return trace;
+  trace.header = split_cells(line);
+  while (std::getline(in, line)) {
+    auto cells = split_cells(line);
+    if (cells.size() == trace.header.size()) trace.rows.push_back(std::move(cells));
+  }
+  return trace;
 }
 
 class RideThroughRunTest : public ::testing::TestWithParam<EdgeCase> {};
@@ -169,32 +202,17 @@ TEST(DeadReckoningCoverageTest, ThreeDrmsCoversTheTruePositionThroughDropouts) {
   const auto outcome = run_scenario(*loaded.scenario, options);
   ASSERT_TRUE(outcome.completed) << outcome.error;
 
-  std::ifstream trace(dir / "trace.csv");
-  std::string line;
-  ASSERT_TRUE(std::getline(trace, line));
-  std::vector<std::string> header;
-  for (std::size_t begin = 0; begin <= line.size();) {
-    const std::size_t end = std::min(line.find(',', begin), line.size());
-    header.push_back(line.substr(begin, end - begin));
-    begin = end + 1;
-  }
-  const auto column = [&header](const char* name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  };
-  const std::size_t t = column("t_s"), mode = column("mode"), drms_t = column("est_drms_t_m"), drms_i = column("est_drms_i_m");
-  const std::size_t tx = column("true_x_t_m"), ty = column("true_y_t_m"), ex = column("est_x_t_m"), ey = column("est_y_t_m");
-  const std::size_t ix = column("true_x_i_m"), iy = column("true_y_i_m"), jx = column("est_x_i_m"), jy = column("est_y_i_m");
-  ASSERT_LT(drms_i, header.size()) << "trace.csv has no est_drms_ columns";
+  const Trace trace = read_trace(dir / "trace.csv");
+  const std::size_t t = trace.column("t_s"), mode = trace.column("mode"), drms_t = trace.column("est_drms_t_m"),
+                    drms_i = trace.column("est_drms_i_m");
+  const std::size_t tx = trace.column("true_x_t_m"), ty = trace.column("true_y_t_m"), ex = trace.column("est_x_t_m"),
+                    ey = trace.column("est_y_t_m");
+  const std::size_t ix = trace.column("true_x_i_m"), iy = trace.column("true_y_i_m"), jx = trace.column("est_x_i_m"),
+                    jy = trace.column("est_y_i_m");
+  ASSERT_LT(drms_i, trace.header.size()) << "trace.csv has no est_drms_ columns";
   int samples = 0, covered = 0;
   double worst_ratio = 0.0;
-  while (std::getline(trace, line)) {
-    std::vector<std::string> cell;
-    for (std::size_t begin = 0; begin <= line.size();) {
-      const std::size_t end = std::min(line.find(',', begin), line.size());
-      cell.push_back(line.substr(begin, end - begin));
-      begin = end + 1;
-    }
-    if (cell.size() != header.size()) continue;
+  for (const auto& cell : trace.rows) {
     const double time_s = std::stod(cell[t]);
     bool in_dropout = false;
     for (const auto& [from, to] : windows) in_dropout = in_dropout || (time_s > from + 0.2 && time_s <= to);
@@ -213,6 +231,58 @@ TEST(DeadReckoningCoverageTest, ThreeDrmsCoversTheTruePositionThroughDropouts) {
   RecordProperty("coverage_3drms", std::to_string(coverage));
   RecordProperty("worst_error_over_3drms", std::to_string(worst_ratio));
   EXPECT_GE(coverage, 0.95) << covered << " of " << samples << " samples; worst error / 3 drms " << worst_ratio;
+}
+
+// A hitch-angle reading stuck for 15 s through the paper path's first arc (ride-through
+// campaign run 14): once the supervisor has found it stuck, the estimator takes beta from its
+// own two yaws instead of holding the frozen reading as eq. (1)'s exogenous beta. Holding it
+// pulled the trailer's slip eta to its 0.25 bound and the tractor's yaw 6.9 deg off while the
+// trailer swung out; when the reading came back the fallback's correction jackknifed the
+// vehicle. Taken from the estimate, eta stays near the truth (0.9), the yaw within a few
+// degrees, and the run finishes the path.
+TEST(StuckHitchSensorRunTest, ALongStuckReadingIsTakenFromTheEstimateAndTheRunFinishes) {
+  constexpr const char* kRun14 =
+      "name: stuck-hitch-15s\nseed: 3810379200311094814\nspeed_mps: 1.0\nsettle_s: 5\npath: {preset: paper}\n"
+      "controller: cooperative\nreference: preview\n"
+      "plant:\n  mu: 0.9\n  kappa: 0.85\n  eta: 0.9\n  gps_sigma_m: 0.02\n"
+      "  slip_patches:\n    - {from_m: 40, to_m: 60, mu: 0.8, kappa: 0.75, eta: 0.8}\n"
+      "supervisor:\n  corridor_m: 1.0\n"
+      "faults:\n  - {kind: sensor_stuck, at_s: 29.547, duration_s: 14.964, sensor: hitch_angle}\n";
+  const auto loaded = load_scenario_text(kRun14, "stuck-hitch-15s.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.errors.front().to_string();
+  const auto dir = scratch_root() / "stuck-hitch-15s";
+  RunOptions options;
+  options.out_dir = dir.string();
+  const auto outcome = run_scenario(*loaded.scenario, options);
+  ASSERT_TRUE(outcome.completed) << outcome.error;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_FALSE(s["safety"]["unsafe"].get<bool>()) << s["safety"].dump();
+  const auto& f = s["faults"][0];
+  ASSERT_FALSE(f["detected_at_s"].is_null()) << f.dump();
+  EXPECT_EQ(f["response"], "DECENTRALIZED") << f.dump();
+  EXPECT_TRUE(s["availability"]["finished_path"].get<bool>()) << s["availability"].dump() << s["modes"].dump();
+
+  const Trace trace = read_trace(dir / "trace.csv");
+  const std::size_t t = trace.column("t_s"), eta = trace.column("est_eta"), yaw = trace.column("est_theta_rad"),
+                    true_yaw = trace.column("true_theta_rad");
+  ASSERT_LT(true_yaw, trace.header.size()) << "trace.csv has no est_eta / yaw columns";
+  const double detected_s = f["detected_at_s"].get<double>();
+  double lowest_eta = 1.0, worst_yaw_deg = 0.0;
+  int samples = 0;
+  for (const auto& cell : trace.rows) {
+    const double time_s = std::stod(cell[t]);
+    if (time_s < detected_s || time_s > 29.547 + 14.964) continue;
+    ++samples;
+    lowest_eta = std::min(lowest_eta, std::stod(cell[eta]));
+    const double yaw_error = std::remainder(std::stod(cell[yaw]) - std::stod(cell[true_yaw]), 2.0 * std::numbers::pi);
+    worst_yaw_deg = std::max(worst_yaw_deg, std::abs(yaw_error) * 180.0 / std::numbers::pi);
+  }
+  ASSERT_GE(samples, 50) << "too few samples while the reading was stuck";
+  RecordProperty("lowest_eta_while_stuck", std::to_string(lowest_eta));
+  RecordProperty("worst_tractor_yaw_error_deg", std::to_string(worst_yaw_deg));
+  EXPECT_GT(lowest_eta, 0.7) << "eta pulled towards its bound: the frozen beta is still in the model";
+  EXPECT_LT(worst_yaw_deg, 3.5);
 }
 
 }  // namespace ride_through_run
