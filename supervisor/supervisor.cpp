@@ -128,6 +128,9 @@ const SupervisorOutput& Supervisor::State::step(const SupervisorInputs& in, doub
   ctx.filtered.hitch_angle_rad = filters[1].update(in.measured.hitch_angle_rad, dt_s, tau_s);
   ctx.filtered.tractor_steering_rad = filters[2].update(in.measured.tractor_steering_rad, dt_s, tau_s);
   ctx.filtered.trailer_steering_rad = filters[3].update(in.measured.trailer_steering_rad, dt_s, tau_s);
+  ctx.speed_in_use_mps = output.speed_from_estimate && std::isfinite(output.estimated_speed_mps)
+                             ? output.estimated_speed_mps
+                             : ctx.filtered.speed_mps;
 
   reporter.begin_tick();
   ctx.estimate_valid = estimator.evaluate(in, ctx, reporter);
@@ -148,8 +151,8 @@ const SupervisorOutput& Supervisor::State::step(const SupervisorInputs& in, doub
   arbiter.step(t_s, in.operator_input, faults, events);
   Mode mode = arbiter.mode();
 
-  const double speed_now_mps = std::isfinite(ctx.filtered.speed_mps) && filters[0].initialised()
-                                   ? ctx.filtered.speed_mps
+  const double speed_now_mps = std::isfinite(ctx.speed_in_use_mps) && filters[0].initialised()
+                                   ? ctx.speed_in_use_mps
                                    : applied.speed_setpoint_mps;
   if (mode == Mode::kSafeStop && before != Mode::kSafeStop) {
     enter_safe_stop(in, t_s, ctx.estimate_valid, std::abs(speed_now_mps));
@@ -165,11 +168,11 @@ const SupervisorOutput& Supervisor::State::step(const SupervisorInputs& in, doub
   out.safe_stop_active = false;
   out.speed_valve_closed = false;
   if (mode == Mode::kSafeStop) {
-    out.safe_stop = safe_stop.step(t_s, ctx.filtered.speed_mps, ctx.estimate_valid, pose_of(in.estimator));
+    out.safe_stop = safe_stop.step(t_s, ctx.speed_in_use_mps, ctx.estimate_valid, pose_of(in.estimator));
     out.stop_distance_m += std::abs(speed_now_mps) * dt_s;
     if (out.safe_stop.standstill) {
       out.standstill_at_s = t_s;
-      arbiter.standstill(t_s, ctx.filtered.speed_mps, config.safe_stop.standstill_mps, events);
+      arbiter.standstill(t_s, ctx.speed_in_use_mps, config.safe_stop.standstill_mps, events);
       mode = arbiter.mode();
     }
   }

@@ -27,7 +27,7 @@ void ConstraintMonitor::evaluate(const SupervisorInputs& in, const MonitorContex
     out.report(Fault::kJackknife, "hitch_angle", beta, config_.jackknife_limit_rad);
   }
   const double limit = ctx.speed_limit_mps + config_.overspeed_margin_mps;
-  const double speed = std::abs(ctx.filtered.speed_mps);
+  const double speed = std::abs(ctx.speed_in_use_mps);
   if (overspeed_.update(speed > limit, ctx.t_s, config_.overspeed_s)) {
     out.report(Fault::kOverspeed, "speed", speed, limit);
   }

@@ -29,6 +29,10 @@ struct MonitorContext {
   double speed_limit_mps = 0.0; // the previous tick's
   AppliedCommand applied;       // the previous tick's command in force
   FilteredSignals filtered;     // this tick's, low-passed
+  // The speed the vehicle runs on: the filtered reading, or the estimated speed while a speed
+  // sensor found stuck is ridden through (the previous tick's speed_from_estimate). The
+  // limits and the stop judge it; the stuck-sensor tests keep judging the raw reading.
+  double speed_in_use_mps = 0.0;
   bool estimate_valid = false;  // this tick's (EstimatorMonitor decides it first)
   // A needed CAN message is lost or the bus is off (CanMonitor decides it first): the drivers
   // then hold their last values, so a reading that does not move is no evidence of a stuck

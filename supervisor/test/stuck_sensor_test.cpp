@@ -120,6 +120,31 @@ TEST(StuckSensorTest, FrozenSpeedIsDetectedWithin3sOfTheTruthMoving0_1mps) {
   EXPECT_STREQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck)->subject, "speed");
 }
 
+// A speed reading frozen at cruise while the vehicle slows: once it is found stuck the
+// vehicle runs on the estimated speed, and so do the limits. Judged on the frozen 1 m/s, the
+// degraded mode's 0.5 m/s limit read as an overspeed and stopped a ride-through fault.
+TEST(StuckSensorTest, AFrozenSpeedRiddenThroughIsJudgedAgainstTheLimitsOnTheEstimatedSpeed) {
+  SimVehicle sim(SupervisorConfig{});
+  sim.engage();
+  sim.run(3.0);
+  const double stuck = sim.inputs.measured.speed_mps;
+  ASSERT_GT(stuck, 0.9);
+  sim.fault = [stuck](SupervisorInputs& in, double) { in.measured.speed_mps = stuck; };
+  sim.speed_setpoint_mps = 0.3;
+  bool from_estimate = false;
+  sim.run(10.0, [&](const SupervisorOutput& out) {
+    from_estimate = from_estimate || out.speed_from_estimate;
+    return false;
+  });
+  const SupervisorEvent* stuck_event = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kSensorStuck);
+  ASSERT_NE(stuck_event, nullptr);
+  EXPECT_STREQ(stuck_event->subject, "speed");
+  EXPECT_TRUE(from_estimate);
+  EXPECT_EQ(sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kOverspeed), nullptr);
+  EXPECT_TRUE(is_tracking(sim.output.mode)) << to_string(sim.output.mode);
+  EXPECT_LT(sim.plant.speed_mps, 0.5);
+}
+
 TEST(StuckSensorTest, NoisyStuckSpeedIsDetectedAgainstTheEstimatesGroundSpeed) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();
