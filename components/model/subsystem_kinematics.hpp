@@ -9,6 +9,7 @@
 // interval; the one-shot functions tractor_rates() and trailer_rates() do both.
 #include <Eigen/Core>
 
+#include <array>
 #include <cmath>
 
 #include "components/model/vehicle_parameters.hpp"
@@ -91,6 +92,85 @@ inline TrailerTerms trailer_terms(const VehicleGeometry& geometry, double tracto
   t.dg_djoint = cos_joint + ratio * tan_steer * sin_joint;
   t.dg_dsteer = -ratio * cos_joint * sec2_steer;
   return t;
+}
+
+// One body's motion over an integration interval, as the closed-form RK4
+// (components/ocp/rk4.hpp) takes it: the ground speed and yaw rate, constant over the interval
+// (in eq. (1) they depend on the inputs, parameters and slips, never on a pose), and their
+// derivatives: row 0 of d_x, d_u, d_p is d(speed), row 1 d(yaw rate), with respect to the
+// view's states (zero in every pose), inputs and parameters.
+template <int NX, int NU, int NP>
+struct ConstantRateBody {
+  int first_state = 0;  // the body's x; y and yaw follow
+  double speed = 0.0;
+  double yaw_rate = 0.0;
+  Eigen::Matrix<double, 2, NX> d_x = Eigen::Matrix<double, 2, NX>::Zero();
+  Eigen::Matrix<double, 2, NU> d_u = Eigen::Matrix<double, 2, NU>::Zero();
+  Eigen::Matrix<double, 2, NP> d_p = Eigen::Matrix<double, 2, NP>::Zero();
+};
+
+// A body's speed and yaw rate with their derivatives in the common terms: d(yaw rate) with
+// respect to (delta_t, delta_i), and d(speed), d(yaw rate) with respect to the common parameters.
+struct BodyMotion {
+  double speed = 0.0;
+  double yaw_rate = 0.0;
+  Eigen::Vector2d rate_steer = Eigen::Vector2d::Zero();
+  CommonParameters speed_p = CommonParameters::Zero();
+  CommonParameters rate_p = CommonParameters::Zero();
+};
+
+inline BodyMotion tractor_motion(const TractorTerms& t) noexcept {
+  BodyMotion m;
+  m.speed = t.speed;
+  m.yaw_rate = t.speed * t.steer_rate;
+  m.rate_steer(0) = t.speed * t.d_steer_rate * t.kappa;
+  m.speed_p(kSpeed) = t.mu;
+  m.speed_p(kLongitudinalSlip) = t.v;
+  m.rate_p(kSpeed) = t.mu * t.steer_rate;
+  m.rate_p(kLongitudinalSlip) = t.v * t.steer_rate;
+  m.rate_p(kTractorSideSlip) = t.speed * t.d_steer_rate * t.steer_rad;
+  return m;
+}
+
+inline BodyMotion trailer_motion(const TrailerTerms& t) noexcept {
+  BodyMotion m;
+  const double rate_per_g = t.speed * t.inv_length;
+  m.speed = t.speed;
+  m.yaw_rate = rate_per_g * t.g;
+  m.rate_steer << rate_per_g * t.dg_dsteer * t.kappa, rate_per_g * t.dg_djoint * t.eta;
+  m.speed_p(kSpeed) = t.mu;
+  m.speed_p(kLongitudinalSlip) = t.v;
+  m.rate_p(kSpeed) = t.mu * t.inv_length * t.g;
+  m.rate_p(kLongitudinalSlip) = t.v * t.inv_length * t.g;
+  m.rate_p(kHitchAngle) = rate_per_g * t.dg_djoint;
+  m.rate_p(kTractorSideSlip) = rate_per_g * t.dg_dsteer * t.tractor_steer_rad;
+  m.rate_p(kTrailerSideSlip) = rate_per_g * t.dg_djoint * t.trailer_steer_rad;
+  return m;
+}
+
+// Where a steering angle enters a model view: as the input or the parameter at `index`, or not
+// at all (a view without it).
+struct SteerSlot {
+  enum Kind { kAbsent, kInput, kParameter } kind = kAbsent;
+  int index = 0;
+};
+
+// A body of a view whose parameters start with the common ones.
+template <int NX, int NU, int NP>
+ConstantRateBody<NX, NU, NP> constant_rate_body(int first_state, const BodyMotion& m, SteerSlot tractor_steer,
+                                                SteerSlot trailer_steer) noexcept {
+  ConstantRateBody<NX, NU, NP> body;
+  body.first_state = first_state;
+  body.speed = m.speed;
+  body.yaw_rate = m.yaw_rate;
+  body.d_p.row(0).template head<kCommonParameters>() = m.speed_p.transpose();
+  body.d_p.row(1).template head<kCommonParameters>() = m.rate_p.transpose();
+  const SteerSlot slots[2] = {tractor_steer, trailer_steer};
+  for (int j = 0; j < 2; ++j) {
+    if (slots[j].kind == SteerSlot::kInput) body.d_u(1, slots[j].index) = m.rate_steer(j);
+    if (slots[j].kind == SteerSlot::kParameter) body.d_p(1, slots[j].index) = m.rate_steer(j);
+  }
+  return body;
 }
 
 // x_t' = mu v cos(theta), y_t' = mu v sin(theta), theta' = mu v tan(kappa delta_t) / L_t.

@@ -5,7 +5,7 @@
 //                        the exogenous p(kHeldInput) (the tractor's plan, or its measured steering)
 //   TractorInputModel:   the whole system with u = delta_t only and delta_i held as p(kHeldInput)
 //                        (the cooperative tractor controller, eq. 8, holds the trailer's plan u2*)
-// Same interface as TractorTrailerModel (including the Frozen input terms).
+// Same interface as TractorTrailerModel (including the Frozen input terms and body_rates).
 #include <Eigen/Core>
 
 #include "components/model/subsystem_kinematics.hpp"
@@ -49,6 +49,12 @@ class TractorModel : public ModelTypes<3, 1, kCommonParameters> {
     linearize(x, freeze(u, p), f, f_x, f_u, f_p);
   }
 
+  std::array<ConstantRateBody<kStates, kInputs, kParameters>, 1> body_rates(const State&, const Input& u,
+                                                                            const Parameters& p) const noexcept {
+    return {constant_rate_body<kStates, kInputs, kParameters>(0, tractor_motion(freeze(u, p)),
+                                                              {SteerSlot::kInput, 0}, {})};
+  }
+
  private:
   VehicleGeometry geometry_{};
 };
@@ -77,6 +83,13 @@ class TrailerModel : public ModelTypes<3, 1, kCommonParameters + 1> {
   void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
                  InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
     linearize(x, freeze(u, p), f, f_x, f_u, f_p);
+  }
+
+  std::array<ConstantRateBody<kStates, kInputs, kParameters>, 1> body_rates(const State&, const Input& u,
+                                                                            const Parameters& p) const noexcept {
+    return {constant_rate_body<kStates, kInputs, kParameters>(0, trailer_motion(freeze(u, p)),
+                                                              {SteerSlot::kParameter, kHeldInput},
+                                                              {SteerSlot::kInput, 0})};
   }
 
  private:
@@ -121,6 +134,16 @@ class TractorInputModel : public ModelTypes<6, 1, kCommonParameters + 1> {
   void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
                  InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
     linearize(x, freeze(u, p), f, f_x, f_u, f_p);
+  }
+
+  std::array<ConstantRateBody<kStates, kInputs, kParameters>, 2> body_rates(const State&, const Input& u,
+                                                                            const Parameters& p) const noexcept {
+    const Frozen frozen = freeze(u, p);
+    const SteerSlot tractor_steer{SteerSlot::kInput, 0}, trailer_steer{SteerSlot::kParameter, kHeldInput};
+    return {constant_rate_body<kStates, kInputs, kParameters>(0, tractor_motion(frozen.tractor), tractor_steer,
+                                                              trailer_steer),
+            constant_rate_body<kStates, kInputs, kParameters>(3, trailer_motion(frozen.trailer), tractor_steer,
+                                                              trailer_steer)};
   }
 
  private:

@@ -7,7 +7,8 @@
 //   kStates, kInputs, kParameters, the State/Input/Parameters/...Jacobian types,
 //   State flow(x, u, p) const, and linearize(x, u, p, f, f_x, f_u, f_p) const.
 // Optionally (rk4.hpp uses it when present) a Frozen type with freeze(u, p), flow(x, frozen)
-// and linearize(x, frozen, ...): the input-only terms evaluated once per interval.
+// and linearize(x, frozen, ...): the input-only terms evaluated once per interval; and
+// body_rates(x, u, p): the bodies' constant speeds and yaw rates, for the closed-form RK4.
 #include <Eigen/Core>
 
 #include "components/model/subsystem_kinematics.hpp"
@@ -64,6 +65,17 @@ class TractorTrailerModel {
   void linearize(const State& x, const Input& u, const Parameters& p, State& f, StateJacobian& f_x,
                  InputJacobian& f_u, ParameterJacobian& f_p) const noexcept {
     linearize(x, freeze(u, p), f, f_x, f_u, f_p);
+  }
+
+  // Both bodies at constant speed and yaw rate over an interval (the closed-form RK4).
+  using Body = ConstantRateBody<kStates, kInputs, kParameters>;
+  std::array<Body, 2> body_rates(const State&, const Input& u, const Parameters& p) const noexcept {
+    const Frozen frozen = freeze(u, p);
+    const SteerSlot tractor_steer{SteerSlot::kInput, 0}, trailer_steer{SteerSlot::kInput, 1};
+    return {constant_rate_body<kStates, kInputs, kParameters>(0, tractor_motion(frozen.tractor), tractor_steer,
+                                                              trailer_steer),
+            constant_rate_body<kStates, kInputs, kParameters>(3, trailer_motion(frozen.trailer), tractor_steer,
+                                                              trailer_steer)};
   }
 
  private:

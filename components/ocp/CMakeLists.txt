@@ -23,7 +23,7 @@ target_compile_options(qp_test PRIVATE ${hitch_qp_gcc12_flags})
 hitch_add_library(hitch_ocp HEADER_ONLY DEPS hitch_model hitch_qp Eigen3::Eigen AGGREGATE)
 
 hitch_add_test(rk4_test
-  SOURCES test/rk4_sensitivity_test.cpp
+  SOURCES test/rk4_sensitivity_test.cpp test/rk4_closed_form_test.cpp
   DEPS hitch_ocp hitch_test_support)
 hitch_add_test(ocp_solver_test
   SOURCES test/ocp_solver_test.cpp
