@@ -26,3 +26,10 @@ hitch_add_library(hitch_foxglove_bridge
   DEPS hitch_foxglove_ws hitch_foxglove_messages hitch_operator_station hitch_dds hitch_gps hitch_model fmt::fmt
        nlohmann_json::nlohmann_json OpenSSL::Crypto
   AGGREGATE)
+
+# The protocol layer byte by byte and the slow-client limit, over loopback sockets.
+hitch_add_test(foxglove_bridge_test
+  SOURCES test/foxglove_protocol_test.cpp
+  DEPS hitch_foxglove_bridge nlohmann_json::nlohmann_json
+  LABELS foxglove
+  TIMEOUT 60)
