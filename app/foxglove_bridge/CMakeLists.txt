@@ -29,7 +29,7 @@ hitch_add_library(hitch_foxglove_bridge
 
 # The protocol layer byte by byte and the slow-client limit, over loopback sockets.
 hitch_add_test(foxglove_bridge_test
-  SOURCES test/foxglove_protocol_test.cpp
+  SOURCES test/foxglove_protocol_test.cpp test/slow_client_test.cpp
   DEPS hitch_foxglove_bridge nlohmann_json::nlohmann_json
   LABELS foxglove
   TIMEOUT 60)

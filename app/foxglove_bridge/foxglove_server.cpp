@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cstring>
 
 namespace hitch::foxglove_bridge {
@@ -48,6 +49,7 @@ bool FoxgloveServer::start(const WsServerOptions& options, std::string name, std
                            std::vector<ServiceAdvert> services,
                            std::function<HttpResponse(const std::string&, const std::string&)> http, std::string& error) {
   name_ = std::move(name);
+  queue_limit_bytes_ = options.max_buffered_bytes;
   channels_ = std::move(channels);
   services_ = std::move(services);
   WsHandlers handlers;
@@ -241,11 +243,22 @@ void FoxgloveServer::send_message_data(ClientId id, std::uint32_t subscription, 
   switch (ws_.send(id, frame, true)) {
     case SendResult::kSent:
       ++counters_.messages_sent;
-      client.backed_up = false;
+      // Back once its queue is down to half the limit, so that a client hovering at the
+      // limit is not logged at every message.
+      if (client.backed_up && ws_.buffered_bytes(id) <= queue_limit_bytes_ / 2) {
+        fmt::print(stderr, "hitch foxglove: client {} reads again; {} messages were dropped for it\n", id, client.dropped);
+        client.backed_up = false;
+        client.dropped = 0;
+      }
       break;
     case SendResult::kBackedUp:
       ++counters_.messages_dropped;
+      if (!client.backed_up) {
+        fmt::print(stderr, "hitch foxglove: client {} is not reading: {} bytes wait for it; its messages are dropped\n",
+                   id, ws_.buffered_bytes(id));
+      }
       client.backed_up = true;
+      ++client.dropped;
       break;
     case SendResult::kGone:
       break;
@@ -259,6 +272,12 @@ void FoxgloveServer::publish(std::size_t channel_index, std::uint64_t time_ns, c
       if (index == channel_index) send_message_data(id, sub, time_ns, payload);
     }
   }
+}
+
+std::size_t FoxgloveServer::largest_queue_bytes() const {
+  std::size_t largest = 0;
+  for (const auto& [id, client] : clients_) largest = std::max(largest, ws_.buffered_bytes(id));
+  return largest;
 }
 
 bool FoxgloveServer::has_subscribers(std::size_t channel_index) const {

@@ -3,7 +3,9 @@
 // and advertiseServices on connect, subscribe/unsubscribe, message data frames, service calls.
 // Every client's mistakes are answered on its own connection (a status message of level
 // ERROR, or serviceCallFailure for a call) and touch no one else; a client that keeps sending
-// garbage (kMaxProtocolErrors) is closed with 1008. Single-threaded: everything runs inside
+// garbage (kMaxProtocolErrors) is closed with 1008. A client that does not read has its
+// messages dropped once its queue is full (WsServerOptions::max_buffered_bytes), logged on
+// stderr when it starts and when it reads again; the others are served as before. Single-threaded: everything runs inside
 // run_for, on the caller's thread; a service call's handler runs on a thread of its own so a
 // slow command never holds up the messages.
 #include <chrono>
@@ -65,13 +67,16 @@ class FoxgloveServer {
   void shut_down();
 
   const ServerCounters& counters() const noexcept { return counters_; }
+  // The longest queue of bytes waiting for one client (at most WsServerOptions::max_buffered_bytes).
+  std::size_t largest_queue_bytes() const;
   std::size_t clients() const noexcept { return clients_.size(); }
 
  private:
   struct Client {
     std::map<std::uint32_t, std::size_t> subscriptions;  // subscription id -> channel index
     int errors = 0;
-    bool backed_up = false;  // told it is dropping messages; reset when a send goes through
+    bool backed_up = false;        // its queue is full: messages to it are dropped (and logged once)
+    std::uint64_t dropped = 0;     // while backed up
   };
   struct PendingCall {
     ClientId client;
@@ -91,6 +96,7 @@ class FoxgloveServer {
 
   WsServer ws_;
   std::string name_;
+  std::size_t queue_limit_bytes_ = 0;
   std::vector<ChannelAdvert> channels_;
   std::vector<ServiceAdvert> services_;
   std::map<ClientId, Client> clients_;

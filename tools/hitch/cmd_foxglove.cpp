@@ -30,6 +30,7 @@ struct FoxgloveOptions {
   std::string config = "framework/dds/hitch-dds.yaml";
   std::string bind = "127.0.0.1";
   unsigned port = 8765;
+  std::size_t client_queue_kib = 4096;
   bool allow_commands = false;
   std::string key;
   std::string operator_id = "foxglove";
@@ -139,6 +140,7 @@ int run_foxglove(const FoxgloveOptions& options) {
   fb::WsServerOptions ws;
   ws.bind_address = options.bind;
   ws.port = static_cast<unsigned short>(options.port);
+  ws.max_buffered_bytes = options.client_queue_kib * 1024;
   fb::FoxgloveServer server;
   if (!server.start(ws, "hitch", channels, std::move(services), fb::serve_bench_page, error)) {
     fmt::print(stderr, "hitch foxglove: {}\n", error);
@@ -174,6 +176,10 @@ const bool registered = hitch::cli::register_command(
       sub.add_option("--bind", options->bind, "address to listen on")->capture_default_str();
       sub.add_option("--port", options->port, "TCP port (0: any free port, printed)")
           ->check(CLI::Range(0, 65535))
+          ->capture_default_str();
+      sub.add_option("--client-queue-kib", options->client_queue_kib,
+                     "bytes [KiB] queued for a client that does not read before its messages are dropped")
+          ->check(CLI::Range(std::size_t{64}, std::size_t{1024 * 1024}))
           ->capture_default_str();
       sub.add_flag("--allow-commands", options->allow_commands,
                    "offer the operator commands as a service (needs --key; calls carry the printed token)");

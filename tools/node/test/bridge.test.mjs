@@ -3,7 +3,7 @@
 // message valid against its schema (and Foxglove's own for the well-known types), values
 // against the run (positions on the run's path, the mode), the operator service refusing a
 // call without the token, bad input answered on its own connection only, a client that never
-// reads not slowing the others, the page and 404s over HTTP, and SIGTERM.
+// reads dropped at the bridge's 4 MiB limit without slowing the others or the vehicle, the page and 404s over HTTP, and SIGTERM.
 //
 // HITCH_BIN: the hitch executable; HITCH_SOURCE_DIR: the repository (deployments, scenario).
 import { test, after } from "node:test";
@@ -29,7 +29,7 @@ assert.ok(hitch && source, "HITCH_BIN and HITCH_SOURCE_DIR must be set");
 const dir = mkdtempSync(join(tmpdir(), "hitch-foxglove-"));
 const out = join(dir, "out");
 const scenarioFile = join(dir, "drive.yaml");
-writeFileSync(scenarioFile, readFileSync(join(source, "tests/system/data/short-drive.yaml"), "utf8").replace("duration_s: 12", "duration_s: 60"));
+writeFileSync(scenarioFile, readFileSync(join(source, "tests/system/data/short-drive.yaml"), "utf8").replace("duration_s: 12", "duration_s: 120"));
 const keyFile = join(dir, "operator.key");
 execFileSync(hitch, ["command", "keygen", "--key", keyFile], { stdio: "ignore" });
 
@@ -64,7 +64,10 @@ async function until(what, check, timeoutMs = 30000) {
 const hil = start("hil", ["hil", "run", "--realtime", "--vehicle", "external", "--scenario", scenarioFile, "--out", out, "--no-plots"]);
 await until("the HIL's endpoints", () => ["can.sock", "gps-tractor", "gps-trailer"].every((f) => existsSync(join(out, f))));
 start("vehicle", ["run", "--deployment", "deployments/hil-realtime.yaml", "--io-base", out]);
-const bridge = start("bridge", ["foxglove", "--port", "0", "--scenario", scenarioFile, "--allow-commands", "--key", keyFile]);
+// A client queue of 256 KiB (default 4 MiB: foxglove_bridge_test's SlowClientTest), so that the
+// vehicle's telemetry (about 70 kB/s per client) fills a stalled client's in seconds.
+const bridge = start("bridge", ["foxglove", "--port", "0", "--scenario", scenarioFile, "--allow-commands", "--key", keyFile,
+                                "--client-queue-kib", "256"]);
 const banner = await until("the bridge's banner", () => /ws:\/\/127\.0\.0\.1:(\d+)[\s\S]*token ([0-9a-f]{32})/.exec(bridge.output));
 const port = Number(banner[1]);
 const token = banner[2];
@@ -238,27 +241,84 @@ test("HTTP: the page at /, 404 elsewhere, 405 for other methods", async () => {
   assert.equal((await fetch(`http://127.0.0.1:${port}/`, { method: "POST", body: "x" })).status, 405);
 });
 
-test("a client that never reads does not slow the others", async () => {
-  const rate = async (ms) => {
-    const n0 = good.received["/hitch/vehicle_state"].length;
+// A WebSocket client that subscribes to every channel and then never reads (argv: port, the
+// channel ids as JSON): raw sockets, so that its receive buffer can be small.
+const stalledClient = `
+import json, socket, sys, time
+port, ids = int(sys.argv[1]), json.loads(sys.argv[2])
+s = socket.socket()
+s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+s.connect(("127.0.0.1", port))
+s.sendall(b"GET / HTTP/1.1\\r\\nHost: 127.0.0.1\\r\\nUpgrade: websocket\\r\\nConnection: Upgrade\\r\\n"
+          b"Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\\r\\nSec-WebSocket-Version: 13\\r\\n"
+          b"Sec-WebSocket-Protocol: foxglove.websocket.v1\\r\\n\\r\\n")
+head = b""
+while b"\\r\\n\\r\\n" not in head:
+    head += s.recv(1)
+assert head.startswith(b"HTTP/1.1 101"), head
+text = json.dumps({"op": "subscribe", "subscriptions": [{"id": i, "channelId": i} for i in ids]}).encode()
+mask = b"\\x01\\x02\\x03\\x04"
+frame = bytes([0x81, 0x80 | 126]) + len(text).to_bytes(2, "big") + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(text))
+s.sendall(frame)
+print("subscribed", flush=True)
+while True:
+    time.sleep(1)
+`;
+
+test("a client that never reads has its messages dropped at the queue limit; the others and the vehicle are not slowed", async () => {
+  const count = (topic) => good.received[topic]?.length ?? 0;
+  const rates = async (ms) => {
+    const n0 = { state: count("/hitch/vehicle_state"), command: count("/hitch/control_command") };
     await sleep(ms);
-    return (good.received["/hitch/vehicle_state"].length - n0) / (ms / 1000);
+    return { state: (count("/hitch/vehicle_state") - n0.state) / (ms / 1000), command: (count("/hitch/control_command") - n0.command) / (ms / 1000) };
   };
-  const alone = await rate(3000);
-  // Subscribes to everything, then stops reading its socket.
-  const stalled = new WebSocket(`ws://127.0.0.1:${port}`, ["foxglove.websocket.v1"]);
-  await new Promise((resolve) => stalled.on("message", (d, binary) => {
-    if (binary) return;
-    const m = JSON.parse(d);
-    if (m.op !== "advertise") return;
-    stalled.send(JSON.stringify({ op: "subscribe", subscriptions: m.channels.map((c) => ({ id: c.id, channelId: c.id })) }));
-    stalled._socket.pause();
-    resolve();
-  }));
-  const withStalled = await rate(4000);
-  assert.ok(alone > 10, `${alone} states/s alone (the estimator publishes at 20 Hz)`);
-  assert.ok(withStalled > 0.8 * alone, `${withStalled} states/s with a stalled client, ${alone} alone`);
-  stalled.terminate();
+  // The vehicle's own figures from its health reports, per component.
+  const health = () => {
+    const by = {};
+    for (const { value: h } of good.received["/hitch/health"] ?? []) by[h.component] = h;
+    return by;
+  };
+  const alone = await rates(3000);
+  const healthBefore = health();
+  // Subscribes to everything and never reads, on a socket whose kernel receive buffer is 4 KiB
+  // (Node cannot set SO_RCVBUF; the kernel's autotuned buffers would hold megabytes first).
+  const stalled = spawn("python3", ["-c", stalledClient, String(port), JSON.stringify(good.channels.map((c) => c.id))], { stdio: ["ignore", "pipe", "inherit"] });
+  processes.push(stalled);
+  stalled.exited = new Promise((resolve) => stalled.on("exit", resolve));
+  await new Promise((resolve) => stalled.stdout.once("data", resolve));  // "subscribed"
+  const stalledAt = Date.now();
+  const n0 = { state: count("/hitch/vehicle_state"), command: count("/hitch/control_command") };
+  // The kernel's buffers, then the bridge's queue for it fill; then the bridge drops.
+  const dropping = await until("the bridge dropping the stalled client's messages",
+                               () => /client (\d+) is not reading: (\d+) bytes wait for it/.exec(bridge.output), 60000);
+  const stalledS = (Date.now() - stalledAt) / 1000;
+  const during = { state: (count("/hitch/vehicle_state") - n0.state) / stalledS, command: (count("/hitch/control_command") - n0.command) / stalledS };
+  const withStalled = await rates(3000);
+  const healthAfter = health();
+  const overruns = (by) => Object.fromEntries(Object.entries(by).map(([c, h]) => [c, [h.overruns + h.cycle_slips, h.watchdog_expiries]]));
+  console.log(`# stalled client dropped after ${stalledS.toFixed(1)} s with ${dropping[2]} bytes queued; states/s alone ${alone.state.toFixed(1)}, ` +
+              `while it filled ${during.state.toFixed(1)}, while dropped ${withStalled.state.toFixed(1)}; commands/s ${alone.command.toFixed(1)}, ` +
+              `${during.command.toFixed(1)}, ${withStalled.command.toFixed(1)}; [overruns + cycle slips, watchdog expiries] ${JSON.stringify(overruns(healthBefore))} ` +
+              `then ${JSON.stringify(overruns(healthAfter))}`);
+  assert.ok(Number(dropping[2]) > 256 * 1024 - 64 * 1024 && Number(dropping[2]) <= 256 * 1024, dropping[0]);
+  assert.ok(alone.state > 10, `${alone.state} states/s alone (the estimator publishes at 20 Hz)`);
+  for (const [what, r] of [["while its queue filled", during], ["while its messages are dropped", withStalled]]) {
+    assert.ok(r.state > 0.8 * alone.state, `${r.state} states/s ${what}, ${alone.state} alone`);
+    assert.ok(r.command > 0.8 * alone.command, `${r.command} commands/s ${what}, ${alone.command} alone`);
+  }
+  // The vehicle: every component still stepping and none in persistent overrun, still driving
+  // in COOPERATIVE at its command rate (above). Single overruns and watchdog expiries come and
+  // go on a shared 2-core VM with other load, with or without the bridge; they are printed.
+  assert.ok(Object.keys(healthBefore).length >= 3, JSON.stringify(healthBefore));
+  for (const [component, h] of Object.entries(healthBefore)) {
+    const a = healthAfter[component];
+    assert.ok(a.heartbeat > h.heartbeat, `${component} steps`);
+    assert.equal(a.persistent_overrun, false, `${component} persistent overrun`);
+  }
+  const status = good.received["/hitch/supervisor_status"].map((m) => m.value).filter((s) => s.source === "SUPERVISOR_GRAPH").at(-1);
+  assert.equal(status.mode, "COOPERATIVE");
+  stalled.kill("SIGKILL");
+  await stalled.exited;
 });
 
 test("SIGTERM stops the bridge cleanly (exit 143) and closes its clients", async () => {
