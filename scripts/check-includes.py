@@ -89,8 +89,6 @@ ALLOWED = [
     ("hil/scenario/scenario.cpp", "supervisor/"),
     ("hil/scenario/scenario.cpp", "components/reference/"),
     ("hil/scenario/scenario.hpp", "components/reference/"),
-    # The scenario's start time is written as the receivers' UTC date.
-    ("hil/scenario/utc_time.hpp", "components/gps/"),
     # The path geometry the scenario drives and the judge measures against.
     ("hil/run/tracking_statistics.hpp", "components/reference/"),
     ("hil/report/path_csv.hpp", "components/reference/"),
@@ -99,12 +97,9 @@ ALLOWED = [
     ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
     ("hil/pxi/pxi_faults.hpp", "components/can_bus/"),
     ("hil/pxi/pxi_hil.hpp", "components/can_bus/"),
-    # The emulated devices reuse the vehicle's NMEA, geodetic and cyclic sender code.
+    # The emulated CAN nodes send with the vehicle's cyclic frame sender.
     ("hil/pxi/can_actuator_nodes.hpp", "components/vehicle_io/"),
     ("hil/pxi/can_sensor_nodes.hpp", "components/vehicle_io/"),
-    ("hil/pxi/gps_receiver_emulator.hpp", "components/gps/"),
-    ("hil/pxi/nmea_sentence_writer.cpp", "components/gps/"),
-    ("hil/pxi/nmea_sentence_writer.hpp", "components/gps/"),
     # The estimator adapter converts the NMHE's status; the safe-stop controller follows the
     # reference path.
     ("supervisor/estimate_adapter.hpp", "components/nmhe/"),

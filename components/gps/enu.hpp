@@ -2,17 +2,15 @@
 // WGS-84 geodetic coordinates, Earth-centred Earth-fixed (ECEF) coordinates and a local
 // east-north-up (ENU) frame at a configured origin. The ENU frame is the exact rotation of
 // ECEF differences (no flat-Earth approximation), so it holds to well under 1 mm over 1 km.
+#include "contracts/geodetic_point.hpp"
+
 namespace hitch::gps {
 
 // WGS-84 defining constants (NIMA TR8350.2).
 inline constexpr double kWgs84SemiMajorAxis_m = 6378137.0;
 inline constexpr double kWgs84Flattening = 1.0 / 298.257223563;
 
-struct Geodetic {
-  double lat_deg = 0.0;
-  double lon_deg = 0.0;
-  double height_m = 0.0;  // above the ellipsoid: GGA's alt_msl_m + geoid_separation_m
-};
+using Geodetic = contracts::GeodeticPoint;
 
 struct Ecef {
   double x_m = 0.0;

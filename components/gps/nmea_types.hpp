@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "contracts/fix_quality.hpp"
+#include "contracts/utc_date.hpp"
 
 namespace hitch::gps {
 
@@ -109,12 +110,7 @@ struct UtcTime {
   friend bool operator==(const UtcTime&, const UtcTime&) = default;
 };
 
-struct UtcDate {
-  std::uint16_t year = 0;  // two-digit years: 80..99 -> 19xx, 00..79 -> 20xx
-  std::uint8_t month = 0;
-  std::uint8_t day = 0;
-  friend bool operator==(const UtcDate&, const UtcDate&) = default;
-};
+using contracts::UtcDate;  // contracts/utc_date.hpp
 
 struct GgaData {
   std::optional<UtcTime> time;

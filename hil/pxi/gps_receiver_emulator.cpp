@@ -44,15 +44,15 @@ void GpsReceiverEmulator::measure(std::int64_t epoch_ns, double east_m, double n
   const UtcInstant utc = utc_instant_of(config_.unix_time_at_zero_s, epoch_ns);
   e.utc_seconds_of_day = utc.seconds_of_day;
   e.date = utc.date;
-  const gps::Enu measured{east_m + offset_east_m_ + noise_state_[0], north_m + offset_north_m_ + noise_state_[1],
-                          config_.antenna_height_m + noise_state_[2]};
-  const gps::Geodetic g = frame_.to_geodetic(measured);
+  const GeodeticPoint g = frame_.to_geodetic(east_m + offset_east_m_ + noise_state_[0],
+                                             north_m + offset_north_m_ + noise_state_[1],
+                                             config_.antenna_height_m + noise_state_[2]);
   e.lat_deg = g.lat_deg;
   e.lon_deg = g.lon_deg;
   e.alt_msl_m = g.height_m - config_.geoid_separation_m;
   e.geoid_separation_m = config_.geoid_separation_m;
   e.quality = degradation_ ? degradation_->quality : config_.quality;
-  e.has_position = e.quality != gps::FixQuality::kInvalid;
+  e.has_position = e.quality != contracts::FixQuality::kInvalid;
   e.satellites = degradation_ ? degradation_->satellites : config_.satellites;
   e.hdop = degradation_ ? degradation_->hdop : config_.hdop;
   e.correction_age_s = config_.correction_age_s;

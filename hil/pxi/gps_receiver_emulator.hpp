@@ -10,23 +10,24 @@
 #include <cstdint>
 #include <optional>
 
-#include "components/gps/enu.hpp"
+#include "contracts/fix_quality.hpp"
 #include "hil/plant/normal_sampler.hpp"
 #include "hil/pxi/byte_sink.hpp"
 #include "hil/pxi/nmea_sentence_writer.hpp"
 #include "hil/scenario/utc_time.hpp"
+#include "hil/pxi/wgs84_frame.hpp"
 
 namespace hitch::hil::pxi {
 
 struct GpsReceiverConfig {
-  gps::Geodetic datum{50.8640, 4.6790, 60.0};  // the local frame's origin (ENU), ellipsoidal height
+  GeodeticPoint datum{50.8640, 4.6790, 60.0};  // the local frame's origin (ENU), ellipsoidal height
   double geoid_separation_m = 47.0;             // GGA altitude = ellipsoidal height - this
   double antenna_height_m = 2.0;                // above the ground plane of the local frame
   double rate_hz = 20.0;
   double latency_s = 0.03;
   double sigma_m = 0.02;           // RTK noise per horizontal axis; vertical twice that
   double correlation_s = 0.0;      // 0: white noise
-  gps::FixQuality quality = gps::FixQuality::kRtkFixed;
+  contracts::FixQuality quality = contracts::FixQuality::kRtkFixed;
   std::uint8_t satellites = 16;
   double hdop = 0.7;
   double correction_age_s = 1.0;
@@ -37,7 +38,7 @@ struct GpsReceiverConfig {
 
 // A degraded fix: what the receiver reports instead (rtk_float, dgps, single), with its noise.
 struct GpsDegradation {
-  gps::FixQuality quality = gps::FixQuality::kRtkFloat;
+  contracts::FixQuality quality = contracts::FixQuality::kRtkFloat;
   double sigma_m = 0.3;
   std::uint8_t satellites = 9;
   double hdop = 1.6;
@@ -85,7 +86,7 @@ class GpsReceiverEmulator {
   GpsReceiverConfig config_;
   ByteSink* sink_;
   ByteSink* log_;
-  gps::LocalEnuFrame frame_;
+  Wgs84Frame frame_;
   NormalSampler noise_;
   std::int64_t period_ns_;
   std::int64_t latency_ns_;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "components/gps/nmea_parser.hpp"
 
 namespace hitch::hil::pxi {
 namespace {
@@ -35,23 +34,30 @@ Clock split_time(double seconds_of_day) noexcept {
           static_cast<int>(cs % 100)};
 }
 
-char rmc_mode(gps::FixQuality quality) noexcept {
+char rmc_mode(contracts::FixQuality quality) noexcept {
   switch (quality) {
-    case gps::FixQuality::kRtkFixed: return 'R';
-    case gps::FixQuality::kRtkFloat: return 'F';
-    case gps::FixQuality::kDgps: return 'D';
-    case gps::FixQuality::kGps:
-    case gps::FixQuality::kPps: return 'A';
-    case gps::FixQuality::kEstimated: return 'E';
+    case contracts::FixQuality::kRtkFixed: return 'R';
+    case contracts::FixQuality::kRtkFloat: return 'F';
+    case contracts::FixQuality::kDgps: return 'D';
+    case contracts::FixQuality::kGps:
+    case contracts::FixQuality::kPps: return 'A';
+    case contracts::FixQuality::kEstimated: return 'E';
     default: return 'N';
   }
+}
+
+// NMEA 0183: the XOR of every byte between '$' and '*'.
+std::uint8_t checksum(const char* body, std::size_t length) noexcept {
+  std::uint8_t sum = 0;
+  for (std::size_t i = 0; i < length; ++i) sum = static_cast<std::uint8_t>(sum ^ static_cast<unsigned char>(body[i]));
+  return sum;
 }
 
 // Appends "*hh\r\n" over the body after '$'; 0 if it does not fit.
 std::size_t finish(std::span<char> out, int body_length) noexcept {
   if (body_length <= 0 || static_cast<std::size_t>(body_length) + 5 >= out.size()) return 0;
   const auto length = static_cast<std::size_t>(body_length);
-  const std::uint8_t sum = gps::nmea_checksum(std::string_view(out.data() + 1, length - 1));
+  const std::uint8_t sum = checksum(out.data() + 1, length - 1);
   const int tail = std::snprintf(out.data() + length, out.size() - length, "*%02X\r\n", sum);
   return tail == 5 ? length + 5 : 0;
 }
@@ -65,15 +71,15 @@ int fits(int written, std::span<char> out) noexcept {
 std::size_t write_gga(const ReceiverEpoch& e, std::span<char> out) noexcept {
   const Clock t = split_time(e.utc_seconds_of_day);
   int n = 0;
-  if (!e.has_position || e.quality == gps::FixQuality::kInvalid) {
+  if (!e.has_position || e.quality == contracts::FixQuality::kInvalid) {
     n = std::snprintf(out.data(), out.size(), "$GNGGA,%02d%02d%02d.%02d,,,,,0,%02u,,,,,,,", t.hour, t.minute, t.second,
                       t.centisecond, static_cast<unsigned>(e.satellites));
     return finish(out, fits(n, out));
   }
   const Angle lat = split(e.lat_deg, 'N', 'S');
   const Angle lon = split(e.lon_deg, 'E', 'W');
-  const bool corrected = e.quality == gps::FixQuality::kDgps || e.quality == gps::FixQuality::kRtkFixed ||
-                         e.quality == gps::FixQuality::kRtkFloat;
+  const bool corrected = e.quality == contracts::FixQuality::kDgps || e.quality == contracts::FixQuality::kRtkFixed ||
+                         e.quality == contracts::FixQuality::kRtkFloat;
   char age[16] = "";
   if (corrected) std::snprintf(age, sizeof age, "%.1f,0000", e.correction_age_s);
   else std::snprintf(age, sizeof age, ",");
@@ -88,7 +94,7 @@ std::size_t write_gga(const ReceiverEpoch& e, std::span<char> out) noexcept {
 std::size_t write_rmc(const ReceiverEpoch& e, std::span<char> out) noexcept {
   const Clock t = split_time(e.utc_seconds_of_day);
   int n = 0;
-  if (!e.has_position || e.quality == gps::FixQuality::kInvalid) {
+  if (!e.has_position || e.quality == contracts::FixQuality::kInvalid) {
     n = std::snprintf(out.data(), out.size(), "$GNRMC,%02d%02d%02d.%02d,V,,,,,,,%02u%02u%02u,,,N", t.hour, t.minute,
                       t.second, t.centisecond, static_cast<unsigned>(e.date.day), static_cast<unsigned>(e.date.month),
                       static_cast<unsigned>(e.date.year % 100));

@@ -1,25 +1,29 @@
 #pragma once
 // Writes the NMEA 0183 sentences a serial RTK receiver sends (GGA, RMC, GST) into a caller's
-// buffer, with the '*hh' checksum and "\r\n". Latitude and longitude in minutes with 8 decimals
+// buffer, with the '*hh' checksum and "\r\n". Written apart from the vehicle's NMEA parser
+// (components/gps), checksum included, so that a parser bug shows up in the HIL. Latitude and longitude in minutes with 8 decimals
 // (about 0.02 mm), as Trimble's high-precision GGA; formatted from integers so that rounding
 // never writes 60 minutes and the bytes are the same on every platform. No allocation.
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
-#include "components/gps/nmea_types.hpp"
+#include "contracts/fix_quality.hpp"
+#include "contracts/utc_date.hpp"
 
 namespace hitch::hil::pxi {
 
+using contracts::UtcDate;
+
 struct ReceiverEpoch {
   double utc_seconds_of_day = 0.0;  // the measurement epoch, centiseconds are written
-  gps::UtcDate date{};
+  UtcDate date{};
   bool has_position = true;        // false: a receiver without a fix (empty fields, quality 0)
   double lat_deg = 0.0;
   double lon_deg = 0.0;
   double alt_msl_m = 0.0;
   double geoid_separation_m = 0.0;
-  gps::FixQuality quality = gps::FixQuality::kRtkFixed;
+  contracts::FixQuality quality = contracts::FixQuality::kRtkFixed;
   std::uint8_t satellites = 0;
   double hdop = 0.0;
   double correction_age_s = 0.0;   // written for DGPS and RTK fixes

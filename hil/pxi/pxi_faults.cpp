@@ -108,7 +108,7 @@ void PxiFaults::apply(double t_s, std::int64_t now_ns, PxiHil& hil, const Tracto
     for (const Entry& e : entries_) {
       if (!e.active) continue;
       const auto& f = e.spec;
-      if (poisons_gps(f, which)) degradation = GpsDegradation{gps::FixQuality::kInvalid, 0.0, 3, 99.0};
+      if (poisons_gps(f, which)) degradation = GpsDegradation{contracts::FixQuality::kInvalid, 0.0, 3, 99.0};
       if (f.kind == FaultKind::kNan || !names(f.antenna, which)) continue;
       if (f.kind == FaultKind::kGpsDropout) stopped = true;
       if (f.kind == FaultKind::kGpsDegraded && !degradation) {

@@ -5,7 +5,7 @@ namespace {
 constexpr std::int64_t kNsPerDay = 86'400LL * 1'000'000'000LL;
 }
 
-gps::UtcDate utc_date_of_day(std::int64_t days_since_epoch) noexcept {
+contracts::UtcDate utc_date_of_day(std::int64_t days_since_epoch) noexcept {
   const std::int64_t z = days_since_epoch + 719468;
   const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
   const std::int64_t day_of_era = z - era * 146097;
@@ -18,7 +18,7 @@ gps::UtcDate utc_date_of_day(std::int64_t days_since_epoch) noexcept {
   return {static_cast<std::uint16_t>(year), static_cast<std::uint8_t>(month), static_cast<std::uint8_t>(day)};
 }
 
-std::int64_t days_since_epoch_of(const gps::UtcDate& date) noexcept {
+std::int64_t days_since_epoch_of(const contracts::UtcDate& date) noexcept {
   const std::int64_t year = static_cast<std::int64_t>(date.year) - (date.month <= 2 ? 1 : 0);
   const std::int64_t era = (year >= 0 ? year : year - 399) / 400;
   const std::int64_t year_of_era = year - era * 400;
@@ -67,7 +67,7 @@ std::optional<std::uint64_t> parse_start_utc(std::string_view text) noexcept {
   if (year < 1980 || year > 2079 || month < 1 || month > 12 || day < 1 || hour > 23 || minute > 59 || second > 59) {
     return std::nullopt;
   }
-  const gps::UtcDate date{static_cast<std::uint16_t>(year), static_cast<std::uint8_t>(month), static_cast<std::uint8_t>(day)};
+  const contracts::UtcDate date{static_cast<std::uint16_t>(year), static_cast<std::uint8_t>(month), static_cast<std::uint8_t>(day)};
   const std::int64_t days = days_since_epoch_of(date);
   if (utc_date_of_day(days) != date) return std::nullopt;  // 31 April, 29 February of 2023, ...
   return static_cast<std::uint64_t>(days * 86400 + hour * 3600 + minute * 60 + second);

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string_view>
 
-#include "components/gps/nmea_types.hpp"
+#include "contracts/utc_date.hpp"
 
 namespace hitch::hil {
 
@@ -16,12 +16,12 @@ namespace hitch::hil {
 inline constexpr std::uint64_t kDefaultStartUtcUnixS = 1718186400;
 
 // Days since 1970-01-01 to the proleptic Gregorian date (H. Hinnant's civil_from_days).
-gps::UtcDate utc_date_of_day(std::int64_t days_since_epoch) noexcept;
+contracts::UtcDate utc_date_of_day(std::int64_t days_since_epoch) noexcept;
 // The inverse; month 1..12, day 1..31 (not checked here).
-std::int64_t days_since_epoch_of(const gps::UtcDate& date) noexcept;
+std::int64_t days_since_epoch_of(const contracts::UtcDate& date) noexcept;
 
 struct UtcInstant {
-  gps::UtcDate date;
+  contracts::UtcDate date;
   double seconds_of_day = 0.0;
 };
 UtcInstant utc_instant_of(std::uint64_t unix_time_at_zero_s, std::int64_t simulated_ns) noexcept;

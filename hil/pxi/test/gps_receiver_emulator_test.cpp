@@ -5,6 +5,7 @@
 #include <string>
 #include <variant>
 
+#include "components/gps/enu.hpp"
 #include "components/gps/nmea_framer.hpp"
 #include "components/gps/nmea_parser.hpp"
 #include "hil/pxi/test/memory_sink.hpp"
