@@ -97,9 +97,8 @@ ALLOWED = [
     ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
     ("hil/pxi/pxi_faults.hpp", "components/can_bus/"),
     ("hil/pxi/pxi_hil.hpp", "components/can_bus/"),
-    # The emulated CAN nodes send with the vehicle's cyclic frame sender.
-    ("hil/pxi/can_actuator_nodes.hpp", "components/vehicle_io/"),
-    ("hil/pxi/can_sensor_nodes.hpp", "components/vehicle_io/"),
+    ("hil/pxi/node_frame_sender.hpp", "components/can_bus/"),
+    ("hil/pxi/node_frame_sender.cpp", "components/can_bus/"),
     # The estimator adapter converts the NMHE's status; the safe-stop controller follows the
     # reference path.
     ("supervisor/estimate_adapter.hpp", "components/nmhe/"),

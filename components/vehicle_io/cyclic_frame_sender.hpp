@@ -2,11 +2,12 @@
 // One periodic DBC message as a sender keeps it: the physical values to send, the alive
 // counter (+1 mod 16 per frame sent), the cycle time from the DBC's GenMsgCycleTime, and the
 // CRC the codec computes. Values outside the DBC range are clamped (and counted), as a sensor
-// or a command saturates; a non-finite value is not sent at all (and counted). Shared by the
-// vehicle's actuator link and the HIL's emulated nodes. The first frame is due at the first
-// tick unless configure() names a time: on CLOCK_MONOTONIC "0" is the boot, and a late tick
-// skips the missed cycles in one step rather than one per period. No allocation after
-// configure().
+// or a command saturates; a non-finite value is not sent at all (and counted). The vehicle's
+// actuator link sends with it; the HIL's emulated nodes have their own
+// (hil/pxi/node_frame_sender.hpp), so that the two are tested against each other. The first
+// frame is due at the first tick unless configure() names a time: on CLOCK_MONOTONIC "0" is
+// the boot, and a late tick skips the missed cycles in one step rather than one per period.
+// No allocation after configure().
 #include <array>
 #include <cstdint>
 #include <string>

@@ -15,7 +15,7 @@
 #include <string>
 
 #include "components/can_bus/can_receiver.hpp"
-#include "components/vehicle_io/cyclic_frame_sender.hpp"
+#include "hil/pxi/node_frame_sender.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 
 namespace hitch::hil::pxi {
@@ -67,7 +67,7 @@ class CanActuatorNodes {
     std::uint32_t standby_id = 0;
     can_bus::MessageReceiver standby;  // the same signals as the command (the DBC says so)
     bool following_standby = false;
-    vehicle_io::CyclicFrameSender heartbeat;
+    NodeFrameSender heartbeat;
     int node_state_signal = -1;
     ActuatorState state = ActuatorState::kReady;
     double held_value = 0.0;

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "components/vehicle_io/cyclic_frame_sender.hpp"
+#include "hil/pxi/node_frame_sender.hpp"
 #include "hil/plant/normal_sampler.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 #include "hil/pxi/can_actuator_nodes.hpp"
@@ -71,8 +71,8 @@ class CanSensorNodes {
   NormalSampler noise_{1};
   std::array<SensorFault, 4> faults_{};
   std::array<double, 4> last_sent_{};  // per channel, for the stuck fault
-  std::array<vehicle_io::CyclicFrameSender, 2> steering_;  // tractor, trailer
-  vehicle_io::CyclicFrameSender hitch_, encoders_, hitch_heartbeat_, encoder_heartbeat_;
+  std::array<NodeFrameSender, 2> steering_;  // tractor, trailer
+  NodeFrameSender hitch_, encoders_, hitch_heartbeat_, encoder_heartbeat_;
   std::array<int, 2> steer_angle_{}, steer_rate_{}, steer_state_{};
   int hitch_angle_ = -1, hitch_state_ = -1;
   int left_ = -1, right_ = -1, vehicle_ = -1, encoder_state_ = -1;
