@@ -75,11 +75,10 @@ ALLOWED = [
     ("hil/run/vehicle_under_test.hpp", "components/reference/"),
     ("hil/run/vehicle_under_test.hpp", "supervisor/"),
     ("hil/run/run_recorder.hpp", "supervisor/"),
-    # run.mcap records the supervisor's output and events, the path, and the receivers' datum.
+    # run.mcap records the supervisor's output and events, and the path.
     ("hil/run/run_mcap.hpp", "supervisor/"),
     ("hil/run/run_mcap.cpp", "supervisor/"),
     ("hil/run/run_mcap.cpp", "components/reference/"),
-    ("hil/run/run_mcap.cpp", "components/gps/"),
     # The HIL's judge reads the supervisor's events and modes; they move to contracts/ with
     # the graph's published outputs.
     ("hil/run/fault_judge.hpp", "supervisor/"),

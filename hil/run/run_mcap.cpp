@@ -6,12 +6,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "components/gps/enu.hpp"
 #include "components/reference/path.hpp"
 #include "framework/foxglove/foxglove_messages.hpp"
 #include "framework/foxglove/foxglove_schemas.hpp"
 #include "hil/plant/rich_plant_config.hpp"
 #include "hil/pxi/pxi_hil.hpp"
+#include "hil/pxi/wgs84_frame.hpp"
 #include "hil/scenario/scenario.hpp"
 #include "supervisor/fault.hpp"
 #include "supervisor/mode.hpp"
@@ -183,12 +183,13 @@ void RunMcap::sample(const TraceRow& row, const supervisor::SupervisorOutput& ou
     trailer_box = {g.rj2_to_trailer_axle_m + 0.6, g.rear_track_m + 0.3, g.rj2_to_trailer_axle_m / 2.0};
   }
   put(kScene, ns, foxglove::scene_bodies(ns, tractor, tractor_box, trailer, trailer_box, {}, {}).dump());
-  const gps::LocalEnuFrame frame(gps::Geodetic{info_.datum_lat_deg, info_.datum_lon_deg, info_.datum_height_m});
+  // The antennas' truth on the map, through the HIL's own geodetic conversion (as the receivers).
+  const pxi::Wgs84Frame frame(contracts::GeodeticPoint{info_.datum_lat_deg, info_.datum_lon_deg, info_.datum_height_m});
   const std::pair<std::size_t, const char*> antennas[] = {{kGpsTractor, "tractor"}, {kGpsTrailer, "trailer"}};
   for (int a = 0; a < 2; ++a) {
     const double east = a == 0 ? tractor.x_m : trailer.x_m;
     const double north = a == 0 ? tractor.y_m : trailer.y_m;
-    const gps::Geodetic g = frame.to_geodetic({east, north, info_.antenna_height_m});
+    const contracts::GeodeticPoint g = frame.to_geodetic(east, north, info_.antenna_height_m);
     put(antennas[a].first, ns, foxglove::location_fix(ns, antennas[a].second, g.lat_deg, g.lon_deg, g.height_m).dump());
   }
   ++sample_;
