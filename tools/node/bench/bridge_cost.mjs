@@ -5,8 +5,19 @@
 //           subscribed to every channel and the bench page in headless Chromium.
 // Prints, per phase, the median and max of the controllers' solve times (ControlCommand, each
 // control sample once) and of each graph component's execution time (HealthReport), and for
-// phase B the bridge's CPU use (utime + stime from /proc) and the DDS-to-client latency of
-// VehicleState (its stamp, the graph's CLOCK_MONOTONIC, to the client's process.hrtime).
+// phase B the bridge's CPU use (utime + stime from /proc) and the latency of VehicleState:
+//  - to the Foxglove client (Node): from its stamp (the graph's CLOCK_MONOTONIC when it made the
+//    sample) to the client's process.hrtime (CLOCK_MONOTONIC too) when its message arrived;
+//  - to the browser: the page cannot read CLOCK_MONOTONIC, only the wall clock (CLOCK_REALTIME).
+//    On one machine every process sees the same CLOCK_REALTIME - CLOCK_MONOTONIC offset, which
+//    this script reads (where Date.now(), whole milliseconds, ticks over, against
+//    process.hrtime) as the page loads; the page anchors its own wall clock the same way at load
+//    (performance.now() plus its origin's wall time at ticks of Date.now()). Page time - offset
+//    - stamp is then monotonic time elapsed, whatever NTP does to the wall clock meanwhile. The
+//    page's side is read in its own WebSocket message event, before the page's handler, and
+//    split at the bridge's take (the message frame's timestamp, the bridge's CLOCK_REALTIME,
+//    with the offset interpolated between the load and the end) into DDS (graph to bridge) and
+//    the bridge, WebSocket and browser.
 //
 // usage: HITCH_BIN=build/bin/hitch HITCH_SOURCE_DIR=. [PHASE_S=30] node tools/node/bench/bridge_cost.mjs
 import { spawn, execFileSync } from "node:child_process";
@@ -79,8 +90,55 @@ client.on("message", ({ subscriptionId, data }) => {
   const s = JSON.parse(new TextDecoder().decode(data));
   latencies.push(Number(now - BigInt(s.stamp_ns)) / 1e6);
 });
+// CLOCK_REALTIME - CLOCK_MONOTONIC [ms] now, at 21 ticks of Date.now(): the median, and the
+// monotonic time [ms] it was read at. The offset moves when NTP slews the wall clock, so it is
+// read where it is used (at the page's load and at the end; the script prints how far it moved).
+function wallOffset() {
+  const offsets = [];
+  for (let i = 0; i < 21; ++i) {
+    const d0 = Date.now();
+    let d;
+    while ((d = Date.now()) === d0);
+    offsets.push(d - Number(process.hrtime.bigint()) / 1e6);
+  }
+  offsets.sort((a, b) => a - b);
+  return { ms: offsets[10], spreadUs: (offsets[20] - offsets[0]) * 1000, atMs: Number(process.hrtime.bigint()) / 1e6 };
+}
+
 const browser = await puppeteer.launch({ executablePath: "/usr/bin/chromium", headless: true, args: ["--no-sandbox", "--disable-gpu"] });
 const page = await browser.newPage();
+// Every VehicleState the page receives: (the page's wall time [ms], the bridge's take [ns], the
+// graph's stamp [ns]), taken in a message listener added when the page opens its socket.
+await page.evaluateOnNewDocument(() => {
+  const Native = window.WebSocket;
+  window.hitchLatency = [];
+  // The wall time of performance.now()'s zero, at five ticks of Date.now(): the median.
+  const edges = [];
+  for (let i = 0; i < 5; ++i) {
+    const d0 = Date.now();
+    let d;
+    while ((d = Date.now()) === d0);
+    edges.push(d - performance.now());
+  }
+  const originMs = edges.sort((a, b) => a - b)[2];
+  window.WebSocket = function (url, protocols) {
+    const ws = new Native(url, protocols);
+    ws.addEventListener("message", (ev) => {
+      const nowMs = originMs + performance.now();
+      if (!(ev.data instanceof ArrayBuffer)) return;
+      const bytes = new Uint8Array(ev.data);
+      if (bytes[0] !== 1) return;
+      const text = new TextDecoder().decode(bytes.subarray(13));
+      if (!text.includes('"tractor_gps"')) return;  // /hitch/vehicle_state only
+      const takeNs = new DataView(ev.data).getBigUint64(5, true);
+      window.hitchLatency.push([nowMs, Number(takeNs), JSON.parse(text).stamp_ns]);
+    });
+    return ws;
+  };
+  window.WebSocket.prototype = Native.prototype;
+  Object.assign(window.WebSocket, { CONNECTING: 0, OPEN: 1, CLOSING: 2, CLOSED: 3 });
+});
+const atLoad = wallOffset();  // the page anchors its wall clock as it loads
 await page.goto(`http://127.0.0.1:${port}/`);
 const cpu = () => { const f = readFileSync(`/proc/${bridge.pid}/stat`, "utf8").split(") ")[1].split(" "); return (Number(f[11]) + Number(f[12])) / 100; };
 await sleep(2000);
@@ -88,6 +146,15 @@ const cpu0 = cpu(), t0 = Date.now();
 await sleep(phaseS * 1000);
 const cpuS = cpu() - cpu0, wallS = (Date.now() - t0) / 1000;
 const drawn = await page.evaluate(() => window.hitchBench.drawn);
+const inPage = await page.evaluate(() => window.hitchLatency);
+const atEnd = wallOffset();
+// The page's clock is performance.now() (CLOCK_MONOTONIC) plus the wall offset at its load, so
+// page time - stamp - that offset is monotonic time elapsed. The bridge's take is the wall
+// clock at the take: the offset then, interpolated between the load and the end.
+const offsetAt = (monoMs) => atLoad.ms + (atEnd.ms - atLoad.ms) * (monoMs - atLoad.atMs) / (atEnd.atMs - atLoad.atMs);
+const browserMs = inPage.map(([now, , stamp]) => now - atLoad.ms - stamp / 1e6);
+const ddsMs = inPage.map(([, take, stamp]) => take / 1e6 - offsetAt(stamp / 1e6) - stamp / 1e6);
+const bridgeToPageMs = browserMs.map((total, i) => total - ddsMs[i]);
 await browser.close();
 client.close();
 
@@ -106,5 +173,10 @@ for (const ph of ["A", "B"]) {
 console.log(`B: bridge CPU ${(100 * cpuS / wallS).toFixed(1)} % of one core over ${wallS.toFixed(1)} s; ` +
             `VehicleState DDS-to-client latency p50 ${q(latencies, 0.5).toFixed(2)} ms p99 ${q(latencies, 0.99).toFixed(2)} ms ` +
             `max ${Math.max(...latencies).toFixed(2)} ms (${latencies.length} messages); the page drew ${drawn} frames`);
+const fig = (xs) => `p50 ${q(xs, 0.5).toFixed(2)} ms p99 ${q(xs, 0.99).toFixed(2)} ms max ${Math.max(...xs).toFixed(2)} ms`;
+console.log(`B: VehicleState graph-to-browser (CLOCK_REALTIME - CLOCK_MONOTONIC ${atLoad.ms.toFixed(3)} ms at the page's load, readings within ` +
+            `${atLoad.spreadUs.toFixed(1)} us, ${(atEnd.ms - atLoad.ms).toFixed(3)} ms more ${((atEnd.atMs - atLoad.atMs) / 1000).toFixed(1)} s later) ` +
+            `${fig(browserMs)} (${browserMs.length} messages); of it graph-to-bridge (DDS) ${fig(ddsMs)}, bridge-to-page ${fig(bridgeToPageMs)}`);
+console.log(`load average during the run: ${readFileSync("/proc/loadavg", "utf8").split(" ").slice(0, 3).join(" ")}`);
 cleanup();
 process.exit(0);
