@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "components/model/tractor_trailer_model.hpp"
@@ -116,7 +117,41 @@ class NmheModel {
     f_p.topLeftCorner<6, 2>() = base_f_p.leftCols<2>();
   }
 
+  // Both bodies at constant speed and yaw rate over an interval, for the closed-form RK4
+  // (components/ocp/rk4.hpp): in eq. (1) the rates depend on the slips, the steering angles, v
+  // and beta only, all constant over an interval.
+  using Body = model::ConstantRateBody<kStates, kInputs, kParameters>;
+  std::array<Body, 2> body_rates(const State& x, const Input& u, const Parameters& p) const noexcept {
+    model::CommonParameters base_p;
+    base_p << p(kNodeSpeed), p(kNodeHitchAngle), slips_.slip(x(kLongitudinalSlip)), slips_.slip(x(kTractorSideSlip)),
+        slips_.slip(x(kTrailerSideSlip));
+    const Eigen::Vector3d slip_derivative(slips_.derivative(x(kLongitudinalSlip)),
+                                          slips_.derivative(x(kTractorSideSlip)),
+                                          slips_.derivative(x(kTrailerSideSlip)));
+    const auto frozen = base_.freeze(u, base_p);
+    return {body(kTractorX, model::tractor_motion(frozen.tractor), slip_derivative),
+            body(kTrailerX, model::trailer_motion(frozen.trailer), slip_derivative)};
+  }
+
  private:
+  // The slips enter as logit states (chain rule through the slip map); v and beta as parameters.
+  static Body body(int first_state, const model::BodyMotion& m, const Eigen::Vector3d& slip_derivative) noexcept {
+    Body b;
+    b.first_state = first_state;
+    b.speed = m.speed;
+    b.yaw_rate = m.yaw_rate;
+    for (int j = 0; j < 3; ++j) {
+      b.d_x(0, kLongitudinalSlip + j) = m.speed_p(model::kLongitudinalSlip + j) * slip_derivative(j);
+      b.d_x(1, kLongitudinalSlip + j) = m.rate_p(model::kLongitudinalSlip + j) * slip_derivative(j);
+    }
+    b.d_u.row(1) = m.rate_steer.transpose();
+    b.d_p(0, kNodeSpeed) = m.speed_p(model::kSpeed);
+    b.d_p(0, kNodeHitchAngle) = m.speed_p(model::kHitchAngle);
+    b.d_p(1, kNodeSpeed) = m.rate_p(model::kSpeed);
+    b.d_p(1, kNodeHitchAngle) = m.rate_p(model::kHitchAngle);
+    return b;
+  }
+
   model::TractorTrailerModel base_{};
   SlipMap slips_{};
 };
@@ -159,7 +194,3 @@ struct NmheProblem {
 };
 
 }  // namespace hitch::nmhe
-
-// The closed-form RK4 of this model (ocp::Rk4Integrator's specialization for NmheModel): every
-// translation unit that instantiates the OCP solver on NmheProblem sees it through this header.
-#include "components/nmhe/nmhe_integrator.hpp"

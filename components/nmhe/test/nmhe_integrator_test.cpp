@@ -1,18 +1,14 @@
-// The estimator's closed-form RK4 (nmhe_integrator.hpp) against ocp::Rk4Integrator's generic
-// chain rule through the four stages on the same model: the same discrete map and the same
-// derivatives, for one and for several substeps, straight, turning and with a folded hitch.
+// The estimator's model in ocp::Rk4Integrator's closed form (NmheModel::body_rates) against the
+// stage form's chain rule through the four stages on the same model: the same discrete map and
+// the same derivatives, for one and for several substeps, straight, turning and with a folded
+// hitch.
 #include <gtest/gtest.h>
 
-#include "components/nmhe/nmhe_integrator.hpp"
+#include "components/nmhe/nmhe_model.hpp"
 #include "components/ocp/rk4.hpp"
 
 namespace hitch::nmhe {
 namespace {
-
-// NmheModel under another name: ocp::Rk4Integrator<GenericModel> is the generic integrator.
-struct GenericModel : NmheModel {
-  using NmheModel::NmheModel;
-};
 
 struct Case {
   NmheModel::State x;
@@ -36,9 +32,9 @@ std::vector<Case> cases() {
 void expect_same_map(int substeps) {
   const SlipMap slips{0.25, 1.0};
   const NmheModel model({}, slips);
-  const GenericModel generic({}, slips);
+  static_assert(ocp::ConstantRateBodies<NmheModel>);
   const ocp::Rk4Integrator<NmheModel> closed_form(model, 0.05, substeps);
-  const ocp::Rk4Integrator<GenericModel> reference(generic, 0.05, substeps);
+  const ocp::Rk4Integrator<NmheModel, false> reference(model, 0.05, substeps);
   for (const Case& c : cases()) {
     NmheModel::Parameters p = NmheModel::Parameters::Zero();
     p(kNodeSpeed) = c.speed_mps;
