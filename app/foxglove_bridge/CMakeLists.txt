@@ -22,7 +22,7 @@ set_target_properties(hitch_foxglove_ws PROPERTIES CXX_STANDARD 17)
 set_source_files_properties(ws_server.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-null-dereference>;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 hitch_add_library(hitch_foxglove_bridge
-  SOURCES foxglove_server.cpp dds_telemetry.cpp operator_service.cpp bench_page.cpp
+  SOURCES foxglove_server.cpp dds_telemetry.cpp operator_service.cpp bench_page.cpp command_process.cpp
   DEPS hitch_foxglove_ws hitch_foxglove_messages hitch_operator_station hitch_dds hitch_gps hitch_model fmt::fmt
        nlohmann_json::nlohmann_json OpenSSL::Crypto
   AGGREGATE)

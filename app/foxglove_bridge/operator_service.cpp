@@ -5,7 +5,9 @@
 #include <openssl/crypto.h>
 #include <openssl/rand.h>
 
+#include "app/foxglove_bridge/command_process.hpp"
 #include "app/operator/command_sender.hpp"
+#include "framework/dds/participant.hpp"
 
 namespace hitch::foxglove_bridge {
 namespace {
@@ -45,7 +47,9 @@ bool call_has_token(const json& request, const std::string& token, const char* s
 }
 
 ServiceAdvert operator_command_service(const dds::DdsSettings& settings, const operator_io::CommandKey& key,
-                                       const std::string& token, const std::string& operator_id) {
+                                       const std::string& token, const std::string& operator_id,
+                                       const std::string& config_path, const std::string& key_path) {
+  const bool secured = !dds::identity_directory(settings, "bridge").empty();
   ServiceAdvert s;
   s.name = "/hitch/operator_command";
   s.type = "hitch.OperatorCommand";
@@ -66,7 +70,8 @@ ServiceAdvert operator_command_service(const dds::DdsSettings& settings, const o
                               {"sequence_number", {{"type", "integer"}}}}},
                             {"required", {"accepted", "result", "text"}}})
                           .dump();
-  s.handle = [settings, key, token, operator_id](const json& request, std::string& error) -> json {
+  s.handle = [settings, key, token, operator_id, secured, config_path, key_path](const json& request,
+                                                                                 std::string& error) -> json {
     if (!call_has_token(request, token, "operator command")) {
       error = "refused: the call carries no valid token (the one `hitch foxglove` printed at start)";
       return {};
@@ -84,6 +89,20 @@ ServiceAdvert operator_command_service(const dds::DdsSettings& settings, const o
         return {};
       }
       command.mode = request["mode"].get<std::string>();
+    }
+    if (secured) {
+      std::vector<std::string> args = {word};
+      if (!command.mode.empty()) args.push_back(command.mode);
+      args.insert(args.end(), {"--config", config_path, "--key", key_path, "--operator", operator_id});
+      const auto run = run_command_process(args);
+      const char* result = run.exit_code == 0   ? "accepted"
+                           : run.exit_code == 1 ? "refused"
+                           : run.exit_code == 3 ? (run.output.find("no supervisor") != std::string::npos ? "no_supervisor"
+                                                                                                         : "no_verdict")
+                                                : "error";
+      fmt::print(stderr, "hitch foxglove: operator command {} {} (as operator-{}): {}\n", word, result, operator_id,
+                 run.output);
+      return {{"accepted", run.exit_code == 0}, {"result", result}, {"text", run.output}};
     }
     const auto outcome = operator_io::send_operator_command(settings, key, command);
     fmt::print(stderr, "hitch foxglove: operator command {} {}: {}\n", word, result_name(outcome.result), outcome.text);

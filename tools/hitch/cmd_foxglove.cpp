@@ -125,7 +125,7 @@ int run_foxglove(const FoxgloveOptions& options) {
       fmt::print(stderr, "hitch foxglove: no random source for the session token\n");
       return 1;
     }
-    services.push_back(fb::operator_command_service(*settings, key, token, options.operator_id));
+    services.push_back(fb::operator_command_service(*settings, key, token, options.operator_id, options.config, options.key));
     if (!options.hil_out.empty()) services.push_back(hil_inject_service(options.hil_out, token));
   }
   fb::DdsTelemetry telemetry;

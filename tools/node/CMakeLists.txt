@@ -30,3 +30,11 @@ set_tests_properties(foxglove.chromium_bench_page_stops_the_vehicle PROPERTIES
   TIMEOUT 180
   RUN_SERIAL TRUE
   LABELS node)
+
+# hitch foxglove's operator calls under DDS Security (its own vehicle and partition).
+add_test(NAME foxglove.node_operator_calls_under_dds_security
+  COMMAND ${HITCH_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/test/secure_commands.test.mjs)
+set_tests_properties(foxglove.node_operator_calls_under_dds_security PROPERTIES
+  ENVIRONMENT "HITCH_BIN=$<TARGET_FILE:hitch>;HITCH_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+  TIMEOUT 60
+  LABELS node)

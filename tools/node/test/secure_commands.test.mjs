@@ -1,0 +1,94 @@
+// `hitch foxglove --allow-commands` with DDS Security on: the bridge reads with its own
+// identity (`bridge`, read-only), and each accepted operator call is published with the
+// identity `operator-<--operator-id>`. Without that identity the call fails with the DDS
+// Security error naming it (nothing is published); once `hitch security add-operator` made it,
+// the same call reaches DDS (no supervisor runs here, so its verdict is no_supervisor).
+//
+// HITCH_BIN, HITCH_SOURCE_DIR.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn, execFileSync } from "node:child_process";
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { setTimeout as sleep } from "node:timers/promises";
+
+import wsProtocol from "@foxglove/ws-protocol";
+import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;
+const hitch = process.env.HITCH_BIN;
+const source = process.env.HITCH_SOURCE_DIR;
+assert.ok(hitch && source, "HITCH_BIN and HITCH_SOURCE_DIR must be set");
+
+const dir = mkdtempSync(join(tmpdir(), "hitch-foxglove-secure-"));
+const processes = [];
+after(async () => {
+  for (const p of processes) if (p.exitCode === null && p.signalCode === null) p.kill("SIGKILL");
+  await Promise.all(processes.map((p) => p.exited));
+  rmSync(dir, { recursive: true, force: true });
+});
+
+async function until(what, check, timeoutMs = 20000) {
+  const end = Date.now() + timeoutMs;
+  for (;;) {
+    const v = await check();
+    if (v) return v;
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
+    await sleep(50);
+  }
+}
+
+test("operator calls need the operator-<id> identity under DDS Security", async () => {
+  // A vehicle of its own partition (other tests may share the domain), with the shipped topics.
+  const partition = `foxglove-secure-${process.pid}`;
+  const config = join(dir, "dds.yaml");
+  writeFileSync(config, readFileSync(join(source, "framework/dds/hitch-dds.yaml"), "utf8").replace("partition: hitch", `partition: ${partition}`));
+  const security = join(dir, "security");
+  execFileSync(hitch, ["security", "init", security, "--vehicle", "foxglove-test", "--partition", partition], { stdio: "ignore" });
+  const key = join(dir, "operator.key");
+  execFileSync(hitch, ["command", "keygen", "--key", key], { stdio: "ignore" });
+
+  const bridge = spawn(hitch, ["foxglove", "--port", "0", "--config", config, "--allow-commands", "--key", key, "--operator-id", "bench"],
+                       { cwd: source, stdio: ["ignore", "pipe", "pipe"], env: { ...process.env, HITCH_DDS_SECURITY_DIR: security } });
+  bridge.output = "";
+  bridge.stdout.on("data", (d) => (bridge.output += d));
+  bridge.stderr.on("data", (d) => (bridge.output += d));
+  bridge.exited = new Promise((resolve) => bridge.on("exit", (code, signal) => resolve({ code, signal })));
+  processes.push(bridge);
+  const [, port, token] = await until("the bridge's banner", () => /ws:\/\/127\.0\.0\.1:(\d+)[\s\S]*token ([0-9a-f]{32})/.exec(bridge.output));
+
+  const client = new FoxgloveClient({ ws: new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+  let services;
+  const failures = [], responses = [];
+  client.on("advertiseServices", (s) => (services = s));
+  client.on("serviceCallFailure", (f) => failures.push(f));
+  client.on("serviceCallResponse", (r) => responses.push(JSON.parse(new TextDecoder().decode(r.data))));
+  await until("the operator service", () => services);
+  const call = (callId) => client.sendServiceCallRequest({ serviceId: services[0].id, callId, encoding: "json",
+                                                           data: new TextEncoder().encode(JSON.stringify({ token, command: "stop" })) });
+
+  // No operator-bench identity yet: the call fails at DDS Security and names it.
+  call(1);
+  await until("a verdict", () => responses.length + failures.length >= 1);
+  assert.deepEqual(failures, []);
+  assert.equal(responses[0].accepted, false);
+  assert.equal(responses[0].result, "error", JSON.stringify(responses[0]));
+  assert.match(responses[0].text, /DDS Security/, responses[0].text);
+  assert.match(responses[0].text, /operator-bench/, responses[0].text);
+
+  // With it, the same call is published (no supervisor listens: no_supervisor).
+  execFileSync(hitch, ["security", "add-operator", "bench", "--dir", security], { stdio: "ignore" });
+  call(2);
+  await until("a second verdict", () => responses.length >= 2, 30000);
+  assert.equal(responses[1].accepted, false);
+  assert.notEqual(responses[1].result, "error", JSON.stringify(responses[1]));
+  assert.equal(responses[1].result, "no_supervisor", JSON.stringify(responses[1]));
+  assert.match(responses[1].text, new RegExp(`no supervisor subscribed to hitch_operator_command in partition ${partition}`), responses[1].text);
+  console.log(`# without the identity: ${responses[0].text}\n# with it: ${responses[1].text}`);
+  assert.doesNotMatch(bridge.output, /DDS Security: .*bridge/, "the bridge's own identity was accepted");
+
+  client.close();
+  bridge.kill("SIGTERM");
+  assert.equal((await bridge.exited).code, 143, bridge.output);
+});
