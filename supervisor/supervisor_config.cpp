@@ -141,6 +141,7 @@ std::string SupervisorConfig::validate() const {
   if (!positive(actuator.response_lag_s)) return "actuator.response_lag_s must be > 0";
   if (!positive(actuator.rate_rad_per_s[0])) return "actuator.tractor_rate_rad_per_s must be > 0";
   if (!positive(actuator.rate_rad_per_s[1])) return "actuator.trailer_rate_rad_per_s must be > 0";
+  if (!non_negative(actuator.rate_lag_s)) return "actuator.rate_lag_s must be >= 0";
   if (!positive(actuator.allowance_rad)) return "actuator.allowance_rad must be > 0";
   if (!positive(actuator.alarm_rad_s)) return "actuator.alarm_rad_s must be > 0";
   if (!non_negative(actuator.timing_s)) return "actuator.timing_s must be >= 0";

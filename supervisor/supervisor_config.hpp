@@ -67,6 +67,11 @@ struct ActuatorMonitorConfig {
   // limited at 40 and 30 deg/s; the v1 plant at 0.1 s and 40 deg/s).
   double response_lag_s = 0.15;
   std::array<double, kBodies> rate_rad_per_s{0.6981317007977318, 0.5235987755982988};  // 40, 30 deg/s
+  // A real slew rate follows its valve with this lag, so where the model's rate changes the
+  // actuator lags it by up to the change x lag (the rich plant's 0.08 s valve lag: 2.4 deg at a
+  // 30 deg/s reversal, which 3 m/s curve entries command); that much residual is explained
+  // while the change passes through the lag.
+  double rate_lag_s = 0.08;
   // Residual beyond this is unexplained: the 1-degree sensors quantise by up to 0.5 deg, and
   // their filtered noise is about 0.2 deg.
   double allowance_rad = 0.017453292519943295;  // 1 deg

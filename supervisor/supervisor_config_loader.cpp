@@ -81,6 +81,7 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "response_lag_s", c.actuator.response_lag_s);
     read(n, "tractor_rate_rad_per_s", c.actuator.rate_rad_per_s[0]);
     read(n, "trailer_rate_rad_per_s", c.actuator.rate_rad_per_s[1]);
+    read(n, "rate_lag_s", c.actuator.rate_lag_s);
     read(n, "allowance_rad", c.actuator.allowance_rad);
     read(n, "alarm_rad_s", c.actuator.alarm_rad_s);
     read(n, "timing_s", c.actuator.timing_s);

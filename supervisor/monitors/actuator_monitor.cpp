@@ -43,7 +43,7 @@ void ActuatorMonitor::response_test(std::size_t a, double measured_rad, double c
   if (!std::isfinite(measured_rad) || !std::isfinite(command_rad)) return;  // the input monitor's
   if (!axle.running) {
     // Start from where the actuator is: the model then only has to follow the commands.
-    axle = Axle{true, measured_rad, measured_rad, 0.0};
+    axle = Axle{true, measured_rad, measured_rad, 0.0, 0.0};
     return;
   }
   const double dt_s = ctx.dt_s;
@@ -56,14 +56,21 @@ void ActuatorMonitor::response_test(std::size_t a, double measured_rad, double c
     axle.expected_rad += step_rad;
     expected_rate_rad_per_s = step_rad / dt_s;
   }
+  if (dt_s > 0.0) {
+    axle.lagged_rate_rad_per_s +=
+        (expected_rate_rad_per_s - axle.lagged_rate_rad_per_s) * dt_s / (config_.rate_lag_s + dt_s);
+  }
   axle.expected_filtered_rad += filter_s_ > 0.0
                                     ? (axle.expected_rad - axle.expected_filtered_rad) * dt_s / (filter_s_ + dt_s)
                                     : axle.expected_rad - axle.expected_filtered_rad;
   const double residual_rad = measured_rad - axle.expected_filtered_rad;
   if (!fresh) return;
   // While the actuator slews, its timing is the model's least certain part: a residual of the
-  // rate times timing_s is explained too.
-  const double allowance_rad = config_.allowance_rad + std::abs(expected_rate_rad_per_s) * config_.timing_s;
+  // rate times timing_s is explained too; while its rate changes (a start, a reversal), so is
+  // the rate's lag behind the valve: the change not yet through that lag, times the lag.
+  const double rate_change_rad_per_s = std::abs(expected_rate_rad_per_s - axle.lagged_rate_rad_per_s);
+  const double allowance_rad = config_.allowance_rad + std::abs(expected_rate_rad_per_s) * config_.timing_s +
+                               rate_change_rad_per_s * config_.rate_lag_s;
   axle.sum_rad_s = std::max(0.0, axle.sum_rad_s + (std::abs(residual_rad) - allowance_rad) * dt_s);
   if (axle.sum_rad_s > config_.alarm_rad_s) {
     out.report(Fault::kActuatorMismatch, kAxle[a], residual_rad, config_.allowance_rad);

@@ -46,6 +46,7 @@ class ActuatorMonitor {
     double expected_rad = 0.0;           // the healthy actuator's angle
     double expected_filtered_rad = 0.0;  // ... through the measurement low-pass
     double sum_rad_s = 0.0;
+    double lagged_rate_rad_per_s = 0.0;  // the model's slew rate through the valve's lag
   };
   ActuatorMonitorConfig config_;
   double filter_s_ = 0.1;
