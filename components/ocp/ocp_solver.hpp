@@ -98,6 +98,11 @@ class OcpSolver {
   std::span<const State> states() const noexcept { return {x_.data(), x_.size()}; }
   std::span<const Input> inputs() const noexcept { return {u_.data(), u_.size() - 1}; }
   std::span<const Parameters> parameters() const noexcept { return {p_.data(), p_.size()}; }
+  // The rest of the problem's data as set: references and arrival cost.
+  std::span<const StageOutput> stage_references() const noexcept { return {y_ref_.data(), y_ref_.size()}; }
+  const TerminalOutput& terminal_reference() const noexcept { return y_ref_terminal_; }
+  const State& prior() const noexcept { return prior_; }
+  const Eigen::Matrix<double, NX, NX>& prior_weight() const noexcept { return prior_weight_; }
   // The NLP objective at the current trajectory (with its shooting gaps, if any).
   double objective() const noexcept;
   // Max-norm of the shooting gaps F(x_k, u_k, p_k) - x_{k+1} of the current trajectory.
