@@ -18,7 +18,7 @@
 #include "components/ocp/small_cholesky.hpp"
 #include "tests/ipopt_reference/nmhe_nlp.hpp"
 
-namespace hitch::ipopt_reference {
+namespace hitch::ipopt_reference::nmhe_window {
 namespace {
 
 using nmhe::MovingHorizonEstimator;
@@ -128,4 +128,4 @@ INSTANTIATE_TEST_SUITE_P(SimulatedDrives, NmheAgreesWithIpoptTest, ::testing::Va
                          [](const ::testing::TestParamInfo<Drive>& param_info) { return param_info.param.name; });
 
 }  // namespace
-}  // namespace hitch::ipopt_reference
+}  // namespace hitch::ipopt_reference::nmhe_window

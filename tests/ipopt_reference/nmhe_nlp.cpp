@@ -9,6 +9,7 @@
 #include "components/ocp/rk4.hpp"
 
 namespace hitch::ipopt_reference {
+namespace nmhe_window {
 namespace {
 
 using Ipopt::Index;
@@ -245,10 +246,11 @@ class NmheTnlp : public Ipopt::TNLP {
 };
 
 }  // namespace
+}  // namespace nmhe_window
 
 NmheIpoptSolution solve_nmhe_with_ipopt(const NmheNlp& nlp, double tolerance) {
   NmheIpoptSolution solution;
-  Ipopt::SmartPtr<Ipopt::TNLP> problem = new NmheTnlp(nlp, solution);
+  Ipopt::SmartPtr<Ipopt::TNLP> problem = new nmhe_window::NmheTnlp(nlp, solution);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");

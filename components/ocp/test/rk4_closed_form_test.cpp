@@ -12,7 +12,7 @@
 namespace hitch::ocp {
 namespace {
 
-constexpr double kTolerance = 1e-13;
+constexpr double kSameMapTolerance = 1e-13;
 
 template <class Model>
 void expect_same_map(const typename Model::State& x, const typename Model::Input& u,
@@ -26,11 +26,11 @@ void expect_same_map(const typename Model::State& x, const typename Model::Input
   typename Rk4Integrator<Model>::ParameterJacobian c1, c2;
   closed_form.step_with_sensitivities(x, u, p, x1, a1, b1, c1);
   stages.step_with_sensitivities(x, u, p, x2, a2, b2, c2);
-  EXPECT_LT((x1 - x2).cwiseAbs().maxCoeff(), kTolerance);
-  EXPECT_LT((a1 - a2).cwiseAbs().maxCoeff(), kTolerance) << "A\n" << a1 << "\n\n" << a2;
-  EXPECT_LT((b1 - b2).cwiseAbs().maxCoeff(), kTolerance) << "B\n" << b1 << "\n\n" << b2;
-  EXPECT_LT((c1 - c2).cwiseAbs().maxCoeff(), kTolerance) << "C\n" << c1 << "\n\n" << c2;
-  EXPECT_LT((closed_form.step(x, u, p) - x2).cwiseAbs().maxCoeff(), kTolerance);
+  EXPECT_LT((x1 - x2).cwiseAbs().maxCoeff(), kSameMapTolerance);
+  EXPECT_LT((a1 - a2).cwiseAbs().maxCoeff(), kSameMapTolerance) << "A\n" << a1 << "\n\n" << a2;
+  EXPECT_LT((b1 - b2).cwiseAbs().maxCoeff(), kSameMapTolerance) << "B\n" << b1 << "\n\n" << b2;
+  EXPECT_LT((c1 - c2).cwiseAbs().maxCoeff(), kSameMapTolerance) << "C\n" << c1 << "\n\n" << c2;
+  EXPECT_LT((closed_form.step(x, u, p) - x2).cwiseAbs().maxCoeff(), kSameMapTolerance);
   closed_form.step_with_sensitivities(x, u, p, x3, a3, b3);
   EXPECT_EQ(x3, x1);
   EXPECT_EQ(a3, a1);
