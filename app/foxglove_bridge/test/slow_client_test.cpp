@@ -1,7 +1,8 @@
 // A client that subscribes to everything and never reads: once 4 MiB (the default limit) wait
 // for it, hitch foxglove drops its messages and keeps it connected, while another client gets
 // every message at the full rate; when it reads again it gets messages again, with the dropped
-// ones missing. The publisher sends about 6 MB/s so the limit is reached in a second.
+// ones missing. The publisher sends 128 KiB every 5 ms at most (about 5 MB/s on an idle
+// machine) until 200 messages were dropped.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -72,15 +73,20 @@ TEST(SlowClientTest, ItsMessagesAreDroppedAtTheLimitWhileAnotherGetsEveryOne) {
   const std::string payload = "{\"blob\":\"" + std::string(16 * 1024, 'x') + "\"}";
   std::uint64_t published = 0;
   std::size_t largest_queue = 0;
+  std::uint64_t dropped = 0;
+  // Until 200 messages were dropped (the stalled client's queue and kernel buffers hold about
+  // 260 of them), whatever the machine's speed; 60 s at most.
   const auto start = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - start < 3s) {
-    largest_queue = std::max(largest_queue, server.on([&](FoxgloveServer& s) {
-      for (int k = 0; k < 2; ++k) {
+  while (dropped < 200 && std::chrono::steady_clock::now() - start < 60s) {
+    const auto [queue, so_far] = server.on([&](FoxgloveServer& s) {
+      for (int k = 0; k < 8; ++k) {
         ++published;
         s.publish(static_cast<std::size_t>(published % 2), published, payload);
       }
-      return s.largest_queue_bytes();
-    }));
+      return std::make_pair(s.largest_queue_bytes(), s.counters().messages_dropped);
+    });
+    largest_queue = std::max(largest_queue, queue);
+    dropped = so_far;
     std::this_thread::sleep_for(5ms);
   }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -96,10 +102,9 @@ TEST(SlowClientTest, ItsMessagesAreDroppedAtTheLimitWhileAnotherGetsEveryOne) {
               static_cast<unsigned long long>(published), payload.size(), elapsed_s, rate_mbps,
               static_cast<unsigned long long>(received.load()), static_cast<unsigned long long>(counters.messages_dropped),
               largest_queue);
-  EXPECT_GT(rate_mbps, 3.0);  // more than the stalled client's queue and kernel buffers hold in the test's time
   EXPECT_EQ(received.load(), published) << "the reading client got every message";
   EXPECT_FALSE(out_of_order.load());
-  EXPECT_GT(counters.messages_dropped, published / 4) << "the stalled client's messages were dropped";
+  EXPECT_GE(counters.messages_dropped, 200U) << "the stalled client's messages were dropped";
   EXPECT_LE(largest_queue, defaults.max_buffered_bytes);
   EXPECT_GT(largest_queue, defaults.max_buffered_bytes - 2 * payload.size()) << "its queue reached the limit";
   EXPECT_EQ(clients, 2U) << "the stalled client stays connected";
