@@ -9,38 +9,37 @@ namespace {
 struct FaultInfo {
   const char* name;
   const char* monitor;
-  const char* injected;
 };
 
 // Indexed by Fault; the static_assert below keeps it in step with the enum.
 constexpr std::array<FaultInfo, kFaultCount> kFaults{{
-    {"gps_dropout", "gps_monitor", "gps_dropout"},
-    {"gps_lost", "gps_monitor", "gps_dropout"},
-    {"gps_degraded", "gps_monitor", "gps_degraded"},
-    {"gps_jump", "gps_monitor", "gps_jump"},
-    {"position_uncertainty", "gps_monitor", "gps_dropout"},
-    {"estimator_failed", "estimator_monitor", ""},
-    {"solver_overrun", "solver_monitor", "solver_overrun"},
-    {"solver_status", "solver_monitor", ""},
-    {"non_finite_input", "input_monitor", "nan"},
-    {"command_out_of_bounds", "constraint_monitor", ""},
-    {"actuator_mismatch", "actuator_monitor", "actuator_stuck"},
-    {"jackknife", "constraint_monitor", ""},
-    {"tracking_warning", "tracking_monitor", ""},
-    {"tracking_corridor", "tracking_monitor", ""},
-    {"overspeed", "constraint_monitor", ""},
-    {"sensor_stuck", "stuck_sensor_monitor", "sensor_stuck"},
-    {"watchdog", "health_monitor", "component_crash"},
-    {"component_error", "health_monitor", "component_crash"},
-    {"stale_input", "health_monitor", ""},
-    {"health_missing", "health_monitor", "component_crash"},
-    {"can_bus_off", "can_monitor", "can_bus_off"},
-    {"can_message_lost", "can_monitor", "can_loss"},
-    {"can_corrupt", "can_monitor", "can_corrupt"},
-    {"actuator_holding", "actuator_monitor", ""},
-    {"can_error_passive", "can_monitor", ""},
-    {"can_send_refused", "can_monitor", ""},
-    {"can_link_down", "can_monitor", ""},
+    {"gps_dropout", "gps_monitor"},
+    {"gps_lost", "gps_monitor"},
+    {"gps_degraded", "gps_monitor"},
+    {"gps_jump", "gps_monitor"},
+    {"position_uncertainty", "gps_monitor"},
+    {"estimator_failed", "estimator_monitor"},
+    {"solver_overrun", "solver_monitor"},
+    {"solver_status", "solver_monitor"},
+    {"non_finite_input", "input_monitor"},
+    {"command_out_of_bounds", "constraint_monitor"},
+    {"actuator_mismatch", "actuator_monitor"},
+    {"jackknife", "constraint_monitor"},
+    {"tracking_warning", "tracking_monitor"},
+    {"tracking_corridor", "tracking_monitor"},
+    {"overspeed", "constraint_monitor"},
+    {"sensor_stuck", "stuck_sensor_monitor"},
+    {"watchdog", "health_monitor"},
+    {"component_error", "health_monitor"},
+    {"stale_input", "health_monitor"},
+    {"health_missing", "health_monitor"},
+    {"can_bus_off", "can_monitor"},
+    {"can_message_lost", "can_monitor"},
+    {"can_corrupt", "can_monitor"},
+    {"actuator_holding", "actuator_monitor"},
+    {"can_error_passive", "can_monitor"},
+    {"can_send_refused", "can_monitor"},
+    {"can_link_down", "can_monitor"},
 }};
 static_assert(index_of(Fault::kCanLinkDown) + 1 == kFaultCount);
 
@@ -53,7 +52,6 @@ bool valid(Fault fault) noexcept { return index_of(fault) >= 0 && index_of(fault
 
 const char* to_string(Fault fault) noexcept { return valid(fault) ? kFaults[index_of(fault)].name : "unknown"; }
 const char* monitor_name(Fault fault) noexcept { return valid(fault) ? kFaults[index_of(fault)].monitor : "unknown"; }
-const char* injected_kind(Fault fault) noexcept { return valid(fault) ? kFaults[index_of(fault)].injected : ""; }
 
 const char* to_string(FaultAction action) noexcept {
   const auto i = static_cast<std::size_t>(action);

@@ -1,7 +1,7 @@
 #pragma once
-// What the monitors detect. Each fault has a monitor that raises it, the HIL fault kind it most
-// likely corresponds to (hil-interface.md, for summary.json's faults[]), a default action and
-// whether it latches (clears only on operator acknowledgement).
+// What the monitors detect. Each fault has a monitor that raises it, a default action and
+// whether it latches (clears only on operator acknowledgement). Which injected HIL fault a
+// supervisor fault detects is the HIL judge's knowledge (hil/run/fault_judge.hpp).
 #include <bitset>
 #include <cstdint>
 
@@ -49,7 +49,6 @@ constexpr int index_of(Fault fault) noexcept { return static_cast<int>(fault); }
 
 const char* to_string(Fault fault) noexcept;          // "gps_dropout", ...
 const char* monitor_name(Fault fault) noexcept;       // "gps_monitor", ...
-const char* injected_kind(Fault fault) noexcept;      // HIL fault kind, "" when none fits
 const char* to_string(FaultAction action) noexcept;   // "report", "decentralized", ...
 bool parse_fault(const char* name, Fault& fault) noexcept;
 bool parse_fault_action(const char* name, FaultAction& action) noexcept;

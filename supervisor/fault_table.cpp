@@ -27,7 +27,6 @@ void FaultTable::emit(SupervisorEventKind kind, int index, double t_s, Mode mode
   e.fault = fault;
   e.reason = reason;
   e.monitor = monitor_name(fault);
-  e.injected_kind = injected_kind(fault);
   e.subject = subject != nullptr ? subject : r.onset.subject;
   e.action = r.onset.action;
   e.value = r.onset.value;

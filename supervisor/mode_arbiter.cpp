@@ -13,7 +13,6 @@ void ModeArbiter::transition(double t_s, Mode to, const Cause& cause, Supervisor
   if (cause.record != nullptr) {
     e.has_fault = true;
     e.fault = static_cast<Fault>(cause.fault);
-    e.injected_kind = injected_kind(e.fault);
     e.subject = cause.record->onset.subject;
     e.action = cause.record->onset.action;
     e.value = cause.record->onset.value;
@@ -39,7 +38,6 @@ void ModeArbiter::refuse(double t_s, const char* reason, const Cause& cause, Sup
   if (cause.record != nullptr) {
     e.has_fault = true;
     e.fault = static_cast<Fault>(cause.fault);
-    e.injected_kind = injected_kind(e.fault);
     e.subject = cause.record->onset.subject;
     e.value = cause.record->onset.value;
     e.threshold = cause.record->onset.threshold;

@@ -279,7 +279,6 @@ bool Supervisor::request_restart(int slot, const char* component, const char* ca
   e.from = e.to = s.arbiter.mode();
   e.reason = granted ? cause : "restart_limit";
   e.monitor = "health_monitor";
-  e.injected_kind = "component_crash";
   e.subject = component;
   e.value = slot >= 0 && slot < kMaxRestartSlots ? s.restarts[static_cast<std::size_t>(slot)].granted() : 0;
   e.threshold = s.config.restart.max_restarts;

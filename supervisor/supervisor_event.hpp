@@ -33,7 +33,6 @@ struct SupervisorEvent {
   const char* reason = "";         // fault name, or "engaged", "resumed", "operator_stop",
                                    // "path_complete", "standstill", "recovered"
   const char* monitor = "";        // "gps_monitor", ..., "operator"
-  const char* injected_kind = "";  // the HIL fault kind, "" when none fits
   const char* subject = "";        // antenna, axle, solver, component or message name
   FaultAction action = FaultAction::kReport;
   double value = 0.0;              // what triggered it

@@ -20,6 +20,30 @@ constexpr double kDetectionAfterEnd_s = 1.0;
 constexpr double kResponseWindow_s = 1.0;
 constexpr double kEps_s = 1e-9;
 
+struct DetectedBy {
+  const char* supervisor_fault;
+  FaultKind kind;
+};
+
+// Which supervisor fault detects which injected kind (hil-interface.md, faults[].kind).
+constexpr DetectedBy kDetectedBy[] = {
+    {"gps_dropout", FaultKind::kGpsDropout},
+    {"gps_lost", FaultKind::kGpsDropout},
+    {"gps_degraded", FaultKind::kGpsDegraded},
+    {"gps_jump", FaultKind::kGpsJump},
+    {"position_uncertainty", FaultKind::kGpsDropout},
+    {"solver_overrun", FaultKind::kSolverOverrun},
+    {"non_finite_input", FaultKind::kNan},
+    {"actuator_mismatch", FaultKind::kActuatorStuck},
+    {"sensor_stuck", FaultKind::kSensorStuck},
+    {"watchdog", FaultKind::kComponentCrash},
+    {"component_error", FaultKind::kComponentCrash},
+    {"health_missing", FaultKind::kComponentCrash},
+    {"can_bus_off", FaultKind::kCanBusOff},
+    {"can_message_lost", FaultKind::kCanLoss},
+    {"can_corrupt", FaultKind::kCanCorrupt},
+};
+
 bool needed_message(const std::string& message) {
   if (message == "all") return true;
   for (int m = 0; m < kReceivedCanMessages; ++m) {
@@ -56,6 +80,22 @@ bool notice_matches(const FaultSpec& f, const VehicleNotice& n) {
 }
 
 }  // namespace
+
+std::optional<FaultKind> injected_kind_of(std::string_view supervisor_fault) noexcept {
+  for (const auto& d : kDetectedBy) {
+    if (supervisor_fault == d.supervisor_fault) return d.kind;
+  }
+  return std::nullopt;
+}
+
+std::optional<FaultKind> injected_kind_of(const supervisor::SupervisorEvent& event) noexcept {
+  using supervisor::SupervisorEventKind;
+  if (event.has_fault) return injected_kind_of(supervisor::to_string(event.fault));
+  const bool restart_refused =
+      event.kind == SupervisorEventKind::kRequestRefused && std::strcmp(event.reason, "restart_limit") == 0;
+  if (event.kind == SupervisorEventKind::kComponentRestart || restart_refused) return FaultKind::kComponentCrash;
+  return std::nullopt;
+}
 
 FaultJudge::FaultJudge(const std::vector<FaultSpec>& faults, const JudgeTiming& timing)
     : faults_(faults), timing_(timing), watch_(faults.size()) {
@@ -157,7 +197,7 @@ std::vector<FaultOutcome> FaultJudge::judge(const FaultInjector& injector,
     const char* subject = is_gps(f.kind) ? antenna_subject(f) : "";
     for (const auto& e : events) {
       if (e.kind != supervisor::SupervisorEventKind::kFaultRaised || e.t_s + kEps_s < start_s || e.t_s > latest_s) continue;
-      if (std::strcmp(e.injected_kind, to_string(f.kind)) != 0) continue;
+      if (!e.has_fault || injected_kind_of(supervisor::to_string(e.fault)) != f.kind) continue;
       if (*subject && *e.subject && std::strcmp(subject, e.subject) != 0) continue;
       o.detected_at_s = e.t_s;
       o.detected_by = e.monitor;

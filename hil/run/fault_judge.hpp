@@ -14,7 +14,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hil/plant/paper_plant.hpp"
@@ -23,6 +25,14 @@
 #include "supervisor/supervisor_event.hpp"
 
 namespace hitch::hil {
+
+// The injected fault kind a supervisor fault (by its name, as the graph's events carry it)
+// detects; empty for the supervisor's own faults that no injection stands for (tracking,
+// jackknife, solver status, ...). sensor_noise has none: it shows only through the estimate.
+std::optional<FaultKind> injected_kind_of(std::string_view supervisor_fault) noexcept;
+// The injected kind an event answers: its fault's, and component_crash for a component's
+// restart and for a restart the supervisor refused (they answer a component that stopped).
+std::optional<FaultKind> injected_kind_of(const supervisor::SupervisorEvent& event) noexcept;
 
 // The timing a fault's budget depends on (the lockstep's rates and deadline budgets).
 struct JudgeTiming {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "hil/run/fault_judge.hpp"
 #include "supervisor/mode.hpp"
 
 namespace hitch::hil {
@@ -35,7 +36,9 @@ nlohmann::json supervisor_json(const supervisor::SupervisorEvent& e) {
   }
   if (e.has_fault) j["fault"] = supervisor::to_string(e.fault);
   j["monitor"] = e.monitor;
-  if (*e.injected_kind) j["injected_kind"] = e.injected_kind;
+  if (const auto kind = injected_kind_of(e)) {
+    j["injected_kind"] = to_string(*kind);
+  }
   if (*e.subject) j["subject"] = e.subject;
   if (std::isfinite(e.value)) j["value"] = e.value;
   if (std::isfinite(e.threshold)) j["threshold"] = e.threshold;

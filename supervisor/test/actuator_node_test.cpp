@@ -44,7 +44,6 @@ TEST(ActuatorNodeTest, NodeReportingFaultSafeStopsAfterItsDebounce) {
   ASSERT_NE(raised, nullptr);
   EXPECT_LE(raised->t_s - t0, SupervisorConfig{}.actuator.node_fault_s + 2 * SimVehicle::kDt);
   EXPECT_STREQ(raised->subject, "trailer_steering");
-  EXPECT_STREQ(raised->injected_kind, "actuator_stuck");
   EXPECT_EQ(e.sim.output.mode, Mode::kSafeStop);
 }
 

@@ -1,8 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <set>
-#include <string>
 
 #include "supervisor/supervisor.hpp"
 
@@ -24,24 +22,6 @@ TEST(SupervisorFaultTest, EveryFaultHasANameAndAMonitorAndParsesBack) {
     EXPECT_EQ(parsed, fault);
     EXPECT_GT(std::strlen(monitor_name(fault)), 0u);
   }
-  EXPECT_STREQ(injected_kind(Fault::kCanMessageLost), "can_loss");
-}
-
-TEST(SupervisorFaultTest, InjectedKindsAreTheHilSpecsFaultKinds) {
-  // hil-interface.md, scenario `faults[].kind`.
-  const std::set<std::string> kinds{"gps_dropout", "gps_degraded", "gps_jump", "solver_overrun",
-                                    "can_loss", "can_corrupt", "can_bus_off", "sensor_stuck",
-                                    "sensor_noise", "nan", "actuator_stuck", "component_crash"};
-  std::set<std::string> covered;
-  for (int i = 0; i < kFaultCount; ++i) {
-    const std::string kind = injected_kind(static_cast<Fault>(i));
-    if (kind.empty()) continue;
-    EXPECT_EQ(kinds.count(kind), 1u) << kind;
-    covered.insert(kind);
-  }
-  // Every injectable kind but sensor_noise (reported only through its effect on the estimate).
-  EXPECT_EQ(covered.size(), kinds.size() - 1);
-  EXPECT_EQ(covered.count("sensor_noise"), 0u);
 }
 
 TEST(SupervisorFaultTest, ActionsParseByTheirSchemaNames) {

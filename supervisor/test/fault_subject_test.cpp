@@ -46,7 +46,6 @@ TEST(FaultSubjectTest, ASecondSubjectOfAnActiveFaultIsRaisedOnceAndTheFirstIsNot
   }
   ASSERT_NE(second, nullptr);
   EXPECT_GT(second->t_s, t1);
-  EXPECT_STREQ(second->injected_kind, "sensor_stuck");
 }
 
 }  // namespace

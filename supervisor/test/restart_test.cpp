@@ -58,7 +58,6 @@ TEST(ComponentRestartTest, RestartsAreEventsAndOneBeyondTheBudgetIsRefused) {
   EXPECT_EQ(count(sim, SupervisorEventKind::kRequestRefused, "restart_limit"), 2);
   for (const auto& e : sim.events) {
     if (e.kind != SupervisorEventKind::kComponentRestart) continue;
-    EXPECT_STREQ(e.injected_kind, "component_crash");
     EXPECT_STREQ(e.monitor, "health_monitor");
     EXPECT_DOUBLE_EQ(e.threshold, 2.0);
   }

@@ -123,7 +123,8 @@ FaultOutcome judge_overrun_detected_at(double detected_at_s) {
   raised.kind = supervisor::SupervisorEventKind::kFaultRaised;
   raised.t_s = detected_at_s;
   raised.monitor = "solver_monitor";
-  raised.injected_kind = "solver_overrun";
+  raised.has_fault = true;
+  raised.fault = supervisor::Fault::kSolverOverrun;
   raised.subject = "tractor";
   return judge.judge(injector, {raised}, {}, 3.0).front();
 }
@@ -175,6 +176,44 @@ TEST(FaultJudgeTest, AJumpWithinThreeSigmaOfAReportedDegradedFixNeedNotBeDetecte
   const FaultOutcome alone = judge_jump(false);
   EXPECT_TRUE(alone.detection_required);
   EXPECT_TRUE(alone.missed);  // nothing detected it
+}
+
+TEST(FaultJudgeTest, EverySupervisorFaultDetectsAScenarioKindOrNone) {
+  std::vector<FaultKind> covered;
+  for (int i = 0; i < supervisor::kFaultCount; ++i) {
+    const auto kind = injected_kind_of(supervisor::to_string(static_cast<supervisor::Fault>(i)));
+    if (kind && std::find(covered.begin(), covered.end(), *kind) == covered.end()) covered.push_back(*kind);
+  }
+  EXPECT_EQ(injected_kind_of("can_message_lost"), FaultKind::kCanLoss);
+  EXPECT_EQ(injected_kind_of("gps_lost"), FaultKind::kGpsDropout);
+  EXPECT_EQ(injected_kind_of("actuator_mismatch"), FaultKind::kActuatorStuck);
+  EXPECT_EQ(injected_kind_of("sensor_stuck"), FaultKind::kSensorStuck);
+  EXPECT_EQ(injected_kind_of("watchdog"), FaultKind::kComponentCrash);
+  EXPECT_EQ(injected_kind_of("tracking_corridor"), std::nullopt);
+  EXPECT_EQ(injected_kind_of("no_such_fault"), std::nullopt);
+  // Every injectable kind but sensor_noise (reported only through its effect on the estimate).
+  EXPECT_EQ(covered.size(), static_cast<std::size_t>(kFaultKindCount - 1));
+  EXPECT_EQ(std::find(covered.begin(), covered.end(), FaultKind::kSensorNoise), covered.end());
+}
+
+TEST(FaultJudgeTest, ARestartAndARefusedRestartAnswerAComponentCrash) {
+  supervisor::SupervisorEvent restart;
+  restart.kind = supervisor::SupervisorEventKind::kComponentRestart;
+  restart.reason = "watchdog";
+  EXPECT_EQ(injected_kind_of(restart), FaultKind::kComponentCrash);
+  supervisor::SupervisorEvent refused;
+  refused.kind = supervisor::SupervisorEventKind::kRequestRefused;
+  refused.reason = "restart_limit";
+  EXPECT_EQ(injected_kind_of(refused), FaultKind::kComponentCrash);
+  // An operator request a held GPS fault refuses answers that fault's kind.
+  refused.reason = "gps_lost";
+  refused.has_fault = true;
+  refused.fault = supervisor::Fault::kGpsLost;
+  EXPECT_EQ(injected_kind_of(refused), FaultKind::kGpsDropout);
+  supervisor::SupervisorEvent engaged;
+  engaged.kind = supervisor::SupervisorEventKind::kModeChange;
+  engaged.reason = "engaged";
+  EXPECT_EQ(injected_kind_of(engaged), std::nullopt);
 }
 
 }  // namespace
