@@ -375,6 +375,10 @@ void MovingHorizonEstimator::advance(const MeasurementFrame& screened) noexcept 
     prior_covariance_ = next_prior;
   }
   prior_mean_ = solver_.states()[1];  // the smoothed estimate of the next window's first node
+  // The slips' logits stay where the measurements can still move them (max_abs_slip_logit).
+  for (int i = kLongitudinalSlip; i <= kTrailerSideSlip; ++i) {
+    prior_mean_(i) = std::clamp(prior_mean_(i), -settings_.max_abs_slip_logit, settings_.max_abs_slip_logit);
+  }
   if (qp_failed || !prior_mean_.allFinite() || !prior_covariance_.allFinite()) {
     // A failed QP (a singular KKT system, non-finite data) leaves nothing to smooth from.
     if (!prior_mean_.allFinite()) prior_mean_ = to_window(estimate_.state);

@@ -26,6 +26,7 @@ std::string validate(const NmheSettings& s) {
     return "slip bounds must be finite with slip_min < slip_max";
   }
   if (!(s.initial_slip > s.slip_min && s.initial_slip < s.slip_max)) return "initial_slip must lie strictly inside the bounds";
+  if (!(s.max_abs_slip_logit > 0.0) || !std::isfinite(s.max_abs_slip_logit)) return "max_abs_slip_logit must be finite and > 0";
   if (!positive(s.max_logit_process_std)) return "max_logit_process_std must be positive";
   if (!positive(s.min_body_separation_m) || !std::isfinite(s.max_body_separation_m) ||
       !(s.min_body_separation_m < s.max_body_separation_m) || !positive(s.max_abs_yaw_difference_rad)) {

@@ -37,6 +37,13 @@ struct NmheSettings {
   double slip_min = 0.25;
   double slip_max = 1.0;
   double max_logit_process_std = 0.5;
+  // The window's slip logits are held within +-this (4.6: the slips 1 % of their range inside
+  // the bounds, where a logit's slip derivative is still 0.01). Further out the measurements
+  // cannot move a logit back: a slip driven to its bound by an effect eq. (1) has not got (on
+  // a cross slope the tractor crabs with its wheels turned uphill, and kappa went to 0.250)
+  // would stay there where it is observable again, and the controllers steered the next curve
+  // with a quarter of the true kappa into a jackknife.
+  double max_abs_slip_logit = 4.6;
 
   // The estimate leaves its bounds when the bodies drift apart or fold beyond what the
   // drawbar allows (antenna separation, |theta - psi|).

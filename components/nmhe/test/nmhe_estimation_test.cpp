@@ -80,7 +80,7 @@ TEST(NmheEstimationTest, SlipEstimatesConvergeOnArc) {
   // only required to stay bounded: here it settles near 0.99 against 0.85 (an open item in
   // sdd.md), while mu and kappa converge.
   const TrueSlips truth{0.8, 0.8, 0.85};
-  const Drive tight_arc{0.4, 0.2, 1.0};
+  const Drive tight_arc{0.2, 0.0, 1.0};
   Lockstep run(truth, 3);
   run.start_with_errors(0.0, 0.0, 0.95);
   drive_for(run, tight_arc, 40.0, 0.0);
@@ -295,6 +295,35 @@ TEST(NmheEstimationTest, UpdateNeverAllocates) {
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(run.nmhe.estimate().rejected_total.gps_outlier, 1u);
   EXPECT_EQ(run.nmhe.estimate().rejected_total.non_finite, 1u);
+}
+
+}  // namespace
+}  // namespace hitch::nmhe
+
+namespace hitch::nmhe {
+namespace {
+
+// A steady steering that eq. (1) cannot explain (on a cross slope the tractor holds its line
+// against the slope with its wheels turned uphill while its heading does not change: here the
+// steering sensor reads 0.1 rad more than the wheels steer, for 2 minutes) drives kappa towards its lower
+// bound. On the arc that follows, where kappa is observable, the estimate must come back to
+// the truth: a logit run deep towards the bound has no gradient left, and held kappa at 0.251
+// through this arc's 10 s before the logits were bounded (max_abs_slip_logit).
+TEST(NmheEstimationTest, KappaDrivenToItsBoundComesBackWhereItIsObservable) {
+  const TrueSlips truth{0.9, 0.8, 0.85};
+  testing::Lockstep run(truth, 5);
+  run.start_with_errors(0.0, 0.0, 0.9);
+  const auto crab = [](MeasurementFrame& frame) {
+    if (frame.tractor_steering_rad) *frame.tractor_steering_rad += 0.1;
+  };
+  double lowest = 1.0;
+  for (int i = 0; i < 2400; ++i) lowest = std::min(lowest, run.tick(kStraight, crab).state(kTractorSideSlip));
+  EXPECT_LT(lowest, 0.35);  // the unexplained steering has pushed kappa near its bound
+  EXPECT_GT(lowest, run.nmhe.settings().slip_min);
+  const Drive arc{0.2, 0.0, 1.0};  // a 7 m arc, as the paper path's curves
+  for (int i = 0; i < 200; ++i) run.tick(arc);  // 10 s
+  EXPECT_NEAR(run.nmhe.estimate().state(kTractorSideSlip), truth.kappa, 0.1);
+  EXPECT_EQ(run.nmhe.estimate().status, NmheStatus::kOk);
 }
 
 }  // namespace
