@@ -145,6 +145,8 @@ std::string SupervisorConfig::validate() const {
   if (!positive(actuator.allowance_rad)) return "actuator.allowance_rad must be > 0";
   if (!positive(actuator.alarm_rad_s)) return "actuator.alarm_rad_s must be > 0";
   if (!non_negative(actuator.timing_s)) return "actuator.timing_s must be >= 0";
+  if (!non_negative(actuator.noise_floor_rad)) return "actuator.noise_floor_rad must be >= 0";
+  if (!non_negative(actuator.noise_allowance)) return "actuator.noise_allowance must be >= 0";
   if (!non_negative(actuator.node_fault_s)) return "actuator.node_fault_s must be >= 0";
   if (!positive(actuator.fresh_age_s)) return "actuator.fresh_age_s must be > 0";
   if (!positive(actuator.feedback_max_age_s)) return "actuator.feedback_max_age_s must be > 0";

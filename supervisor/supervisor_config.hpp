@@ -82,6 +82,13 @@ struct ActuatorMonitorConfig {
   // While the model slews, its timing error is explained: allowance + |rate| timing_s (a
   // 15-degree step slews at 30-40 deg/s; a stuck actuator's commands move at a few deg/s).
   double timing_s = 0.05;
+  // A noisy steering sensor (its tick-to-tick deviation above the floor, which the 1-degree
+  // quantisation, the slews of a healthy actuator and the v1 plant's 1-degree noise at 100 Hz
+  // stay under) widens the allowance by noise_allowance times the excess (docs/supervisor.md,
+  // "Actuators"). A frozen reading has no deviation, so a stuck actuator or sensor is judged
+  // with the plain allowance.
+  double noise_floor_rad = 0.022689280275926284;  // 1.3 deg
+  double noise_allowance = 2.0;
   double node_fault_s = 0.1;  // an ECU's fault state this long (off at start-up is not a fault)
   // The residual is integrated only on fresh readings: the feedback frames come every 20 ms,
   // and an older reading is the driver's held value (a lost frame, a CAN loss not yet 0.3 s).

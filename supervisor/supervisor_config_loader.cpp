@@ -85,6 +85,8 @@ void read_config(const YAML::Node& root, SupervisorConfig& c) {
     read(n, "allowance_rad", c.actuator.allowance_rad);
     read(n, "alarm_rad_s", c.actuator.alarm_rad_s);
     read(n, "timing_s", c.actuator.timing_s);
+    read(n, "noise_floor_rad", c.actuator.noise_floor_rad);
+    read(n, "noise_allowance", c.actuator.noise_allowance);
     read(n, "node_fault_s", c.actuator.node_fault_s);
     read(n, "fresh_age_s", c.actuator.fresh_age_s);
     read(n, "feedback_max_age_s", c.actuator.feedback_max_age_s);

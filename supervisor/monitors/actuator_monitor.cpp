@@ -6,6 +6,28 @@
 namespace hitch::supervisor {
 namespace {
 constexpr std::array<const char*, kBodies> kAxle{"tractor_steering", "trailer_steering"};
+constexpr double kNoiseRiseS = 0.5;
+constexpr double kNoiseFallS = 0.5;
+}
+
+void ActuatorMonitor::track_noise(std::size_t a, double raw_rad, double dt_s) noexcept {
+  Noise& n = noise_[a];
+  if (!std::isfinite(raw_rad)) return;  // the input monitor's
+  if (!n.seen) {
+    n = Noise{raw_rad, true, 0.0};
+    return;
+  }
+  const double change_rad = raw_rad - n.last_rad;
+  n.last_rad = raw_rad;
+  if (!(dt_s > 0.0)) return;
+  const double sample_rad2 = 0.5 * change_rad * change_rad;
+  const double time_constant_s = sample_rad2 > n.variance_rad2 ? kNoiseRiseS : kNoiseFallS;
+  n.variance_rad2 += (sample_rad2 - n.variance_rad2) * dt_s / (time_constant_s + dt_s);
+}
+
+double ActuatorMonitor::noise_allowance_rad(Body axle) const noexcept {
+  const double deviation_rad = std::sqrt(noise_[static_cast<std::size_t>(axle)].variance_rad2);
+  return config_.noise_allowance * std::max(0.0, deviation_rad - config_.noise_floor_rad);
 }
 
 void ActuatorMonitor::node_reports(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out,
@@ -70,7 +92,7 @@ void ActuatorMonitor::response_test(std::size_t a, double measured_rad, double c
   // the rate's lag behind the valve: the change not yet through that lag, times the lag.
   const double rate_change_rad_per_s = std::abs(expected_rate_rad_per_s - axle.lagged_rate_rad_per_s);
   const double allowance_rad = config_.allowance_rad + std::abs(expected_rate_rad_per_s) * config_.timing_s +
-                               rate_change_rad_per_s * config_.rate_lag_s;
+                               rate_change_rad_per_s * config_.rate_lag_s + noise_allowance_rad(static_cast<Body>(a));
   axle.sum_rad_s = std::max(0.0, axle.sum_rad_s + (std::abs(residual_rad) - allowance_rad) * dt_s);
   if (axle.sum_rad_s > config_.alarm_rad_s) {
     out.report(Fault::kActuatorMismatch, kAxle[a], residual_rad, config_.allowance_rad);
@@ -83,6 +105,8 @@ void ActuatorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext&
   node_reports(in, ctx, out, paused);
   const std::array<double, kBodies> measured{ctx.filtered.tractor_steering_rad, ctx.filtered.trailer_steering_rad};
   const std::array<double, kBodies> command{ctx.applied.tractor_steering_rad, ctx.applied.trailer_steering_rad};
+  const std::array<double, kBodies> raw{in.measured.tractor_steering_rad, in.measured.trailer_steering_rad};
+  for (std::size_t a = 0; a < noise_.size(); ++a) track_noise(a, raw[a], ctx.dt_s);
   const bool watching = ctx.engaged() && !ctx.measurements_held;
   for (std::size_t a = 0; a < axles_.size(); ++a) {
     if (!watching || paused[a]) {

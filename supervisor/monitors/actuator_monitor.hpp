@@ -34,12 +34,15 @@ class ActuatorMonitor {
 
   // The response test's integrated residual of an axle (rad s), for tests and telemetry.
   double residual_sum_rad_s(Body axle) const noexcept { return axles_[static_cast<std::size_t>(axle)].sum_rad_s; }
+  // The allowance the sensor's own noise adds (rad), for tests and telemetry.
+  double noise_allowance_rad(Body axle) const noexcept;
 
  private:
   void node_reports(const SupervisorInputs& in, const MonitorContext& ctx, FaultReporter& out,
                     std::array<bool, kBodies>& paused) noexcept;
   void response_test(std::size_t axle, double measured_rad, double command_rad, bool fresh,
                      const MonitorContext& ctx, FaultReporter& out) noexcept;
+  void track_noise(std::size_t axle, double raw_rad, double dt_s) noexcept;
 
   struct Axle {
     bool running = false;
@@ -48,9 +51,18 @@ class ActuatorMonitor {
     double sum_rad_s = 0.0;
     double lagged_rate_rad_per_s = 0.0;  // the model's slew rate through the valve's lag
   };
+  // A steering reading's tick-to-tick deviation: the mean of half its squared change, quick to
+  // rise (0.2 s) and slow to fall (2 s), so a burst of noise widens the allowance at once and a
+  // lull between draws does not narrow it.
+  struct Noise {
+    double last_rad = 0.0;
+    bool seen = false;
+    double variance_rad2 = 0.0;
+  };
   ActuatorMonitorConfig config_;
   double filter_s_ = 0.1;
   std::array<Axle, kBodies> axles_{};
+  std::array<Noise, kBodies> noise_{};
   std::array<double, kActuators> node_fault_since_s_{};
   std::array<bool, kActuators> node_fault_{};
 };

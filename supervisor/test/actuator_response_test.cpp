@@ -61,6 +61,8 @@ struct Trial {
   double stuck_at_s = 1e9;
   double duration_s = 10.0;
   std::function<double(double t_s)> command;
+  double extra_noise_sigma_rad = 0.0;  // a noisy sensor (sensor_noise)
+  int ticks_per_frame = 1;             // the HIL's feedback frames come every 20 ms: 2
 };
 
 struct Result {
@@ -68,22 +70,27 @@ struct Result {
   double differs_s = -1.0;   // first time |command - stuck position| > 2 deg while stuck
 };
 
-Result run(const Trial& trial) {
-  const SupervisorConfig config;
+Result run(const Trial& trial, const SupervisorConfig& config = SupervisorConfig{}) {
   ActuatorMonitor monitor(config.actuator, config.measurement_filter_s);
   FaultReporter reporter(config.faults);
   std::mt19937 rng(trial.seed);
   std::normal_distribution<double> noise(0.0, trial.noise_sigma_rad);
+  std::normal_distribution<double> extra_noise(0.0, trial.extra_noise_sigma_rad);
   LowPass filter;
   Axis axis;
   axis.kind = trial.plant;
   axis.angle_rad = trial.initial_angle_rad;
   Result result;
   double applied_rad = trial.command(0.0);
+  double reading = std::round(axis.angle_rad / kDeg) * kDeg;
+  int tick = 0;
   for (double t = kDt; t < trial.duration_s; t += kDt) {
     if (t >= trial.stuck_at_s) axis.stuck = true;
     axis.step(applied_rad);  // the command in force since the previous tick
-    const double reading = std::round((axis.angle_rad + noise(rng)) / kDeg) * kDeg;
+    if (tick++ % trial.ticks_per_frame == 0) {
+      const double extra = trial.extra_noise_sigma_rad > 0.0 ? extra_noise(rng) : 0.0;
+      reading = std::round((axis.angle_rad + noise(rng) + extra) / kDeg) * kDeg;
+    }
     MonitorContext ctx;
     ctx.t_s = t;
     ctx.dt_s = kDt;
@@ -92,6 +99,7 @@ Result run(const Trial& trial) {
     ctx.applied.trailer_steering_rad = applied_rad;
     ctx.filtered.trailer_steering_rad = filter.update(reading, kDt, config.measurement_filter_s);
     SupervisorInputs in;
+    in.measured.trailer_steering_rad = reading;
     reporter.begin_tick();
     monitor.evaluate(in, ctx, reporter);
     if (result.alarm_s < 0.0 && reporter[Fault::kActuatorMismatch].active) result.alarm_s = t;
@@ -141,6 +149,43 @@ TEST_P(ActuatorResponseTest, HealthyActuatorNeverAlarmsFromTheStartThroughStepsA
                 }};
     const Result r = run(trial);
     EXPECT_LT(r.alarm_s, 0.0) << "seed " << seed << " alarmed at " << r.alarm_s;
+  }
+}
+
+// A steering sensor with sensor_noise at the ride-through range's edge (sigma 0.05 rad on top
+// of its own noise, 50 Hz frames) behind a healthy actuator: the measured noise widens the
+// allowance, so the filtered noise's excursions (0.9 deg sigma against the plain 1 deg) no
+// longer add up to an alarm. Judged with the plain allowance the same runs alarm.
+TEST_P(ActuatorResponseTest, HealthyActuatorBehindANoisySensorNeverAlarms) {
+  int plain_alarms = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    Trial trial{GetParam(), noise(), seed, 0.0, 1e9, 120.0, [](double t) {
+                  return 10.0 * kDeg * std::sin(0.2 * t) + 3.0 * kDeg * std::sin(1.3 * t);
+                }};
+    trial.extra_noise_sigma_rad = 0.05;
+    trial.ticks_per_frame = 2;
+    const Result r = run(trial);
+    EXPECT_LT(r.alarm_s, 0.0) << "seed " << seed << " alarmed at " << r.alarm_s;
+    SupervisorConfig plain;
+    plain.actuator.noise_allowance = 0.0;
+    if (run(trial, plain).alarm_s >= 0.0) ++plain_alarms;
+  }
+  EXPECT_GE(plain_alarms, 5) << "the case does not test the widening";
+}
+
+// The widening comes from the reading's own noise, so a stuck actuator behind that noisy
+// sensor is still found: later, once the command has moved a widened allowance away (a
+// frozen reading without noise has none and is judged as before, above).
+TEST_P(ActuatorResponseTest, StuckBehindANoisySensorIsCaughtOnceTheCommandMovesAway) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    Trial trial{GetParam(), noise(), seed, 0.0, 2.0, 8.0,
+                [](double t) { return t < 2.5 ? 0.0 : std::min(4.0 * kDeg * (t - 2.5), 8.0 * kDeg); }};
+    trial.extra_noise_sigma_rad = 0.05;
+    trial.ticks_per_frame = 2;
+    const Result r = run(trial);
+    ASSERT_GT(r.differs_s, 0.0);
+    EXPECT_GT(r.alarm_s, 2.0) << "seed " << seed;
+    EXPECT_LE(r.alarm_s, r.differs_s + 2.0) << "seed " << seed;
   }
 }
 

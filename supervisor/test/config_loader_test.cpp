@@ -30,7 +30,7 @@ std::string describe(const SupervisorConfig& c) {
     << c.solver.mild_failures_in_window << " | " << c.constraints.steering_bound_rad[0] << ' '
     << c.constraints.steering_bound_rad[1] << ' ' << c.constraints.jackknife_limit_rad << ' '
     << c.constraints.overspeed_margin_mps << ' ' << c.constraints.overspeed_s << ' ' << c.constraints.command_margin_rad << " | " << c.actuator.response_lag_s << ' '
-    << c.actuator.rate_rad_per_s[0] << ' ' << c.actuator.rate_rad_per_s[1] << ' ' << c.actuator.rate_lag_s << ' ' << c.actuator.allowance_rad << ' ' << c.actuator.alarm_rad_s << ' ' << c.actuator.timing_s << ' ' << c.actuator.node_fault_s << ' ' << c.actuator.fresh_age_s << ' ' << c.actuator.feedback_max_age_s << " | " << c.tracking.warning_m << ' '
+    << c.actuator.rate_rad_per_s[0] << ' ' << c.actuator.rate_rad_per_s[1] << ' ' << c.actuator.rate_lag_s << ' ' << c.actuator.allowance_rad << ' ' << c.actuator.alarm_rad_s << ' ' << c.actuator.timing_s << ' ' << c.actuator.noise_floor_rad << ' ' << c.actuator.noise_allowance << ' ' << c.actuator.node_fault_s << ' ' << c.actuator.fresh_age_s << ' ' << c.actuator.feedback_max_age_s << " | " << c.tracking.warning_m << ' '
     << c.tracking.corridor_m << " | " << c.stuck_sensor.hitch_residual_rad << ' ' << c.stuck_sensor.speed_residual_mps
     << ' ' << c.stuck_sensor.speed_residual_ratio << ' ' << c.stuck_sensor.residual_s << ' '
     << c.stuck_sensor.ground_speed_window_s << ' ' << c.stuck_sensor.frozen_min_s << ' '
@@ -93,7 +93,7 @@ TEST(SupervisorConfigLoaderTest, SchemaDefaultsAreTheCodesDefaultsAndEveryKeyIsR
       check("", name, p.second);
     }
   }
-  EXPECT_EQ(compared, 57);  // 6 top-level, gps 5, estimator 3, solver 3, constraints 6, actuator 10,
+  EXPECT_EQ(compared, 59);  // 6 top-level, gps 5, estimator 3, solver 3, constraints 6, actuator 12,
                             // tracking 2, stuck_sensor 9, health 1, restart 2, can 4, safe_stop 6
 }
 
