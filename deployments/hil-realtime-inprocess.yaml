@@ -23,11 +23,12 @@ components:
   - {name: centralized, type: centralized, rate_group: control_5hz, budget_ms: 100, worker: true, publish: on_completion}
   - {name: decentralized, type: decentralized, rate_group: control_5hz, budget_ms: 100, worker: true, publish: on_completion}
   - {name: supervisor, type: vehicle_supervisor, rate_group: every_tick, budget_ms: 2, events: true}
+  - {name: safe_stop, type: safe_stop, rate_group: every_tick, budget_ms: 1}  # the stop's commands, after the supervisor's step
   - {name: restarter, type: controller_restarter, rate_group: every_tick, budget_ms: 1}  # applies the supervisor's restarts
   - {name: actuators, type: actuator_output, rate_group: every_tick, budget_ms: 1}
 connections:
   - {from: can_input.sensors, to: lowlevel.sensors}
-  - {from: supervisor.command, to: lowlevel.command, delayed: true}
+  - {from: safe_stop.command, to: lowlevel.command, delayed: true}
   - {from: supervisor.status, to: lowlevel.supervision, delayed: true}
   - {from: supervisor.status, to: estimator.supervision, delayed: true}
   - {from: tractor_gps.fix, to: estimator.tractor_fix}
@@ -57,5 +58,9 @@ connections:
   - {from: cooperative_trailer.references, to: supervisor.cooperative_trailer}
   - {from: centralized.references, to: supervisor.centralized}
   - {from: decentralized.references, to: supervisor.decentralized}
-  - {from: supervisor.command, to: actuators.command}
+  - {from: supervisor.command, to: safe_stop.command}
+  - {from: supervisor.status, to: safe_stop.supervision}
+  - {from: estimator.estimate, to: safe_stop.estimate}
+  - {from: safe_stop.steering, to: supervisor.safe_stop, delayed: true}
+  - {from: safe_stop.command, to: actuators.command}
   - {from: supervisor.restart, to: restarter.restart}

@@ -31,6 +31,7 @@ components:
   # Accepted operator commands, into the supervisor's step of the same tick.
   - {name: operator, type: operator_commands, rate_group: every_tick, budget_ms: 1}
   - {name: supervisor, type: vehicle_supervisor, rate_group: every_tick, budget_ms: 2, events: true}
+  - {name: safe_stop, type: safe_stop, rate_group: every_tick, budget_ms: 1}  # the stop's commands, after the supervisor's step
   - {name: restarter, type: controller_restarter, rate_group: every_tick, budget_ms: 1}  # applies the supervisor's restarts
   - {name: actuators, type: actuator_output, rate_group: every_tick, budget_ms: 1}
   # Telemetry (app/vehicle_graph/telemetry_components.hpp) and what crosses to DDS
@@ -54,7 +55,7 @@ components:
   - {name: events, type: graph_events, rate_group: every_tick, budget_ms: 1, events: true, parameters: {port: graph.events}}
 connections:
   - {from: can_input.sensors, to: lowlevel.sensors}
-  - {from: supervisor.command, to: lowlevel.command, delayed: true}
+  - {from: safe_stop.command, to: lowlevel.command, delayed: true}
   - {from: supervisor.status, to: lowlevel.supervision, delayed: true}
   - {from: supervisor.status, to: estimator.supervision, delayed: true}
   - {from: tractor_gps.fix, to: estimator.tractor_fix}
@@ -84,7 +85,11 @@ connections:
   - {from: cooperative_trailer.references, to: supervisor.cooperative_trailer}
   - {from: centralized.references, to: supervisor.centralized}
   - {from: decentralized.references, to: supervisor.decentralized}
-  - {from: supervisor.command, to: actuators.command}
+  - {from: supervisor.command, to: safe_stop.command}
+  - {from: supervisor.status, to: safe_stop.supervision}
+  - {from: estimator.estimate, to: safe_stop.estimate}
+  - {from: safe_stop.steering, to: supervisor.safe_stop, delayed: true}
+  - {from: safe_stop.command, to: actuators.command}
   - {from: supervisor.restart, to: restarter.restart}
   - {from: operator.request, to: supervisor.operator_request}   # accepted operator commands
   - {from: estimator.estimate, to: telemetry.estimate}

@@ -98,12 +98,8 @@ ALLOWED = [
     ("hil/pxi/pxi_hil.hpp", "components/can_bus/"),
     ("hil/pxi/node_frame_sender.hpp", "components/can_bus/"),
     ("hil/pxi/node_frame_sender.cpp", "components/can_bus/"),
-    # The estimator adapter converts the NMHE's status; the safe-stop controller follows the
-    # reference path.
+    # The estimator adapter converts the NMHE's status.
     ("supervisor/estimate_adapter.hpp", "components/nmhe/"),
-    ("supervisor/safe_stop_controller.hpp", "components/reference/"),
-    ("supervisor/supervisor.hpp", "components/reference/"),
-    ("supervisor/test/allocation_test.cpp", "components/reference/"),
 ]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')

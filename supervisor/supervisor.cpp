@@ -20,7 +20,7 @@
 namespace hitch::supervisor {
 
 struct Supervisor::State {
-  State(const SupervisorConfig& c, const reference::Path* path)
+  explicit State(const SupervisorConfig& c)
       : config(c),
         reporter(config.faults),
         gps(config.gps),
@@ -35,7 +35,7 @@ struct Supervisor::State {
         can(config.can),
         faults(config),
         arbiter(config),
-        safe_stop(config.safe_stop, config.constraints, path),
+        stop_ramp(config.safe_stop),
         estimated_speed(config.stuck_sensor.ground_speed_window_s) {}
 
   SupervisorConfig config;
@@ -52,7 +52,7 @@ struct Supervisor::State {
   CanMonitor can;
   FaultTable faults;
   ModeArbiter arbiter;
-  SafeStopController safe_stop;
+  StopRamp stop_ramp;
   EstimatedSpeed estimated_speed;
   SupervisorEventRing events;
   std::array<RestartBudget, kMaxRestartSlots> restarts{};
@@ -64,6 +64,7 @@ struct Supervisor::State {
   std::size_t bad_time = 0;
   std::array<LowPass, 4> filters{};  // speed, hitch angle, tractor and trailer steering
   AppliedCommand applied;
+  bool stop_steering_pending = false;  // applied's steering is the stop's, heard a step later
   double last_finite_cmd_tractor_rad = 0.0;
   double last_finite_cmd_trailer_rad = 0.0;
   SupervisorOutput output{};  // zeroed: its padding is the same in every run (a record compares bit for bit)
@@ -71,13 +72,13 @@ struct Supervisor::State {
   const SupervisorOutput& step(const SupervisorInputs& in, double t_s) noexcept;
   // A subject of a held sensor_stuck whose policy rides it through.
   bool rides_through_stuck(const char* subject) const noexcept;
-  void enter_safe_stop(const SupervisorInputs& in, double t_s, bool estimate_valid, double speed_mps) noexcept;
+  void enter_safe_stop(double t_s, bool estimate_valid, double speed_mps) noexcept;
 };
 
 namespace {
 
-SafeStopPose pose_of(const EstimatorInput& est) noexcept {
-  return SafeStopPose{est.tractor_x_m, est.tractor_y_m, est.tractor_yaw_rad};
+bool pose_finite(const EstimatorInput& est) noexcept {
+  return std::isfinite(est.tractor_x_m) && std::isfinite(est.tractor_y_m) && std::isfinite(est.tractor_yaw_rad);
 }
 
 double clamp_command(double command_rad, double bound_rad, double& last_finite_rad, bool& clamped) noexcept {
@@ -93,9 +94,8 @@ double clamp_command(double command_rad, double bound_rad, double& last_finite_r
 
 }  // namespace
 
-void Supervisor::State::enter_safe_stop(const SupervisorInputs& in, double t_s, bool estimate_valid,
-                                        double speed_mps) noexcept {
-  safe_stop.begin(t_s, speed_mps, estimate_valid, pose_of(in.estimator));
+void Supervisor::State::enter_safe_stop(double t_s, bool estimate_valid, double speed_mps) noexcept {
+  stop_ramp.begin(t_s, speed_mps, estimate_valid);
   output.stop_requested_at_s = t_s;
   output.stop_request_speed_mps = speed_mps;
   output.standstill_at_s = kNotYet;
@@ -114,6 +114,13 @@ const SupervisorOutput& Supervisor::State::step(const SupervisorInputs& in, doub
   }
   const double dt_s = t_s - last_t_s;
   last_t_s = t_s;
+  if (stop_steering_pending) {
+    // The safe-stop controller steps after the supervisor: what it commanded in the last
+    // SAFE_STOP step arrives now, in time for the monitors that judge the applied command.
+    applied.tractor_steering_rad = in.safe_stop.present ? in.safe_stop.tractor_steering_rad : 0.0;
+    applied.trailer_steering_rad = in.safe_stop.present ? in.safe_stop.trailer_steering_rad : 0.0;
+    stop_steering_pending = false;
+  }
 
   const double tau_s = config.measurement_filter_s;
   MonitorContext ctx;
@@ -155,20 +162,20 @@ const SupervisorOutput& Supervisor::State::step(const SupervisorInputs& in, doub
                                    ? ctx.speed_in_use_mps
                                    : applied.speed_setpoint_mps;
   if (mode == Mode::kSafeStop && before != Mode::kSafeStop) {
-    enter_safe_stop(in, t_s, ctx.estimate_valid, std::abs(speed_now_mps));
+    enter_safe_stop(t_s, ctx.estimate_valid, std::abs(speed_now_mps));
   }
   if (mode == Mode::kStopped && before != Mode::kStopped && before != Mode::kSafeStop) {
     // Straight to STOPPED (a stop action): the stop is requested and held at once.
-    enter_safe_stop(in, t_s, ctx.estimate_valid, std::abs(speed_now_mps));
+    enter_safe_stop(t_s, ctx.estimate_valid, std::abs(speed_now_mps));
   }
-  if (is_tracking(mode) || mode == Mode::kIdle) safe_stop.end();
+  if (is_tracking(mode) || mode == Mode::kIdle) stop_ramp.end();
 
   SupervisorOutput& out = output;
   out.commands_clamped = false;
   out.safe_stop_active = false;
   out.speed_valve_closed = false;
   if (mode == Mode::kSafeStop) {
-    out.safe_stop = safe_stop.step(t_s, ctx.speed_in_use_mps, ctx.estimate_valid, pose_of(in.estimator));
+    out.safe_stop = stop_ramp.step(t_s, ctx.speed_in_use_mps, ctx.estimate_valid, pose_finite(in.estimator));
     out.stop_distance_m += std::abs(speed_now_mps) * dt_s;
     if (out.safe_stop.standstill) {
       out.standstill_at_s = t_s;
@@ -209,16 +216,16 @@ const SupervisorOutput& Supervisor::State::step(const SupervisorInputs& in, doub
     case Mode::kSafeStop:
       out.safe_stop_active = true;
       out.speed_limit_mps = out.safe_stop.speed_setpoint_mps;
-      applied = AppliedCommand{out.safe_stop.tractor_steering_rad, out.safe_stop.trailer_steering_rad,
-                               out.safe_stop.speed_setpoint_mps};
+      applied.speed_setpoint_mps = out.safe_stop.speed_setpoint_mps;
+      stop_steering_pending = true;
       break;
     case Mode::kStopped:
       // Steering held where the last command left it; speed zero, valve closed.
       out.safe_stop_active = true;
       out.speed_valve_closed = true;
       out.speed_limit_mps = 0.0;
-      out.safe_stop.tractor_steering_rad = applied.tractor_steering_rad;
-      out.safe_stop.trailer_steering_rad = applied.trailer_steering_rad;
+      out.safe_stop.held_tractor_steering_rad = applied.tractor_steering_rad;
+      out.safe_stop.held_trailer_steering_rad = applied.trailer_steering_rad;
       out.safe_stop.speed_setpoint_mps = 0.0;
       out.safe_stop.standstill = true;
       applied.speed_setpoint_mps = 0.0;
@@ -256,11 +263,10 @@ bool Supervisor::State::rides_through_stuck(const char* subject) const noexcept 
                                       .worst_action());
 }
 
-std::unique_ptr<Supervisor> Supervisor::create(const SupervisorConfig& config, const reference::Path* path,
-                                               std::string& error) {
+std::unique_ptr<Supervisor> Supervisor::create(const SupervisorConfig& config, std::string& error) {
   error = config.validate();
   if (!error.empty()) return nullptr;
-  return std::unique_ptr<Supervisor>(new Supervisor(std::make_unique<State>(config, path)));
+  return std::unique_ptr<Supervisor>(new Supervisor(std::make_unique<State>(config)));
 }
 
 Supervisor::Supervisor(std::unique_ptr<State> state) noexcept : state_(std::move(state)) {}

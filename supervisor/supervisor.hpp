@@ -15,11 +15,10 @@
 #include <memory>
 #include <string>
 
-#include "components/reference/path.hpp"
 #include "supervisor/fault.hpp"
 #include "contracts/controller_set.hpp"
 #include "supervisor/mode.hpp"
-#include "supervisor/safe_stop_controller.hpp"
+#include "supervisor/stop_ramp.hpp"
 #include "supervisor/supervisor_config.hpp"
 #include "supervisor/supervisor_event.hpp"
 #include "supervisor/supervisor_inputs.hpp"
@@ -47,9 +46,11 @@ struct SupervisorOutput {
   double trailer_steering_cmd_rad = 0.0;
   bool commands_clamped = false;
 
-  // SAFE_STOP and STOPPED: the commands to apply instead of the tracking controllers'.
+  // SAFE_STOP and STOPPED: the stop's speed profile instead of the tracking controllers'; the
+  // safe-stop controller (components/safe_stop) steers in SAFE_STOP, and in STOPPED the
+  // steering is held where the last command left it.
   bool safe_stop_active = false;
-  SafeStopCommand safe_stop;
+  SafeStopProfile safe_stop;
   bool speed_valve_closed = false;  // STOPPED (and IDLE)
 
   // The response to a stuck hitch-angle or speed sensor that the policy rides through (the
@@ -76,10 +77,9 @@ class Supervisor {
  public:
   static constexpr std::size_t kEventCapacity = kSupervisorEventCapacity;
 
-  // Validates config (error: what is wrong, and nullptr returned). path may be null: a safe
-  // stop is then straight ahead. Both are copied; all allocation happens here.
-  static std::unique_ptr<Supervisor> create(const SupervisorConfig& config,
-                                            const reference::Path* path, std::string& error);
+  // Validates config (error: what is wrong, and nullptr returned). It is copied; all
+  // allocation happens here.
+  static std::unique_ptr<Supervisor> create(const SupervisorConfig& config, std::string& error);
   ~Supervisor();
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;

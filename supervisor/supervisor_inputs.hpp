@@ -135,6 +135,15 @@ struct OperatorInput {
   bool path_complete = false;       // the reference reached the path's end: stop on it
 };
 
+// The safe-stop controller's steering of the previous step (components/safe_stop, through a
+// delayed connection): what the actuators were told in SAFE_STOP, which the actuator monitor
+// holds the measured steering against. Absent, the stop is taken as steering straight.
+struct SafeStopSteeringInput {
+  bool present = false;
+  double tractor_steering_rad = 0.0;
+  double trailer_steering_rad = 0.0;
+};
+
 struct SupervisorInputs {
   std::array<GpsInput, kBodies> gps{};
   EstimatorInput estimator;
@@ -146,6 +155,7 @@ struct SupervisorInputs {
   CanInput can;
   std::array<ActuatorNodeInput, kActuators> actuators{};  // indexed by ActuatorSlot
   OperatorInput operator_input;
+  SafeStopSteeringInput safe_stop;
 };
 
 }  // namespace hitch::supervisor

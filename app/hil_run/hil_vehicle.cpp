@@ -160,12 +160,12 @@ bool HilVehicle::resolve(std::string& error) {
   estimate_ = output_of<vp::EstimateSample>(r, estimator_index_, "estimate");
   sensors_ = output_of<vp::SensorSample>(r, r.index_of("can_input"), "sensors");
   lowlevel_ = output_of<vp::LowlevelSample>(r, r.index_of("lowlevel"), "state");
-  command_ = output_of<vp::ActuatorCommandSample>(r, r.index_of("supervisor"), "command");
+  command_ = output_of<vp::ActuatorCommandSample>(r, r.index_of("safe_stop"), "command");
   status_ = output_of<supervisor::SupervisorOutput>(r, r.index_of("supervisor"), "status");
   events_ = output_of<vp::SupervisorEventsSample>(r, r.index_of("supervisor"), "events");
   sent_ = output_of<vp::ActuatorCommandSample>(r, r.index_of("actuators"), "sent");
   if (!estimate_ || !sensors_ || !lowlevel_ || !command_ || !status_ || !events_ || !sent_) {
-    error = "the HIL reads estimator.estimate, can_input.sensors, lowlevel.state, supervisor.command, "
+    error = "the HIL reads estimator.estimate, can_input.sensors, lowlevel.state, safe_stop.command, "
             "supervisor.status, supervisor.events and actuators.sent: the deployment lacks one of them";
     return false;
   }

@@ -8,6 +8,7 @@
 #include "components/estimator/estimator_component.hpp"
 #include "components/lowlevel/lowlevel_component.hpp"
 #include "components/reference/reference_component.hpp"
+#include "components/safe_stop/safe_stop_component.hpp"
 #include "components/vehicle_supervisor/supervisor_component.hpp"
 
 namespace hitch::app {
@@ -30,6 +31,7 @@ void register_vehicle_components(rt::ComponentRegistry& registry, const vehicle_
   registry.add("reference", [&setup] { return std::make_unique<reference::ReferenceComponent>(setup); });
   registry.add("vehicle_supervisor",
                [&setup] { return std::make_unique<vehicle_supervisor::SupervisorComponent>(setup); });
+  registry.add("safe_stop", [&setup] { return std::make_unique<safe_stop::SafeStopComponent>(setup); });
   controllers::register_controllers(registry, setup);
   register_controller_restarter(registry, devices.lifecycle);
 }

@@ -29,7 +29,7 @@ SupervisorComponent::SupervisorComponent(const vehicle_ports::VehicleSetup& setu
   // texts are static strings named by their address, which differs between processes.
 #define HITCH_FIELD(T, f) offsetof(T, f), sizeof(T::f)
   using Out = supervisor::SupervisorOutput;
-  using Stop = supervisor::SafeStopCommand;
+  using Stop = supervisor::SafeStopProfile;
   const std::size_t stop = offsetof(Out, safe_stop);
   for (const auto& [offset, size] : {std::pair{HITCH_FIELD(Out, mode)}, std::pair{HITCH_FIELD(Out, controllers)},
                                      std::pair{HITCH_FIELD(Out, mode_since_s)}, std::pair{HITCH_FIELD(Out, speed_limit_mps)},
@@ -48,8 +48,8 @@ SupervisorComponent::SupervisorComponent(const vehicle_ports::VehicleSetup& setu
                                      std::pair{HITCH_FIELD(Out, events_dropped)}}) {
     status.replay_compares(offset, size);
   }
-  for (const auto& [offset, size] : {std::pair{HITCH_FIELD(Stop, tractor_steering_rad)},
-                                     std::pair{HITCH_FIELD(Stop, trailer_steering_rad)},
+  for (const auto& [offset, size] : {std::pair{HITCH_FIELD(Stop, held_tractor_steering_rad)},
+                                     std::pair{HITCH_FIELD(Stop, held_trailer_steering_rad)},
                                      std::pair{HITCH_FIELD(Stop, speed_setpoint_mps)}, std::pair{HITCH_FIELD(Stop, emergency)},
                                      std::pair{HITCH_FIELD(Stop, standstill)}}) {
     status.replay_compares(stop + offset, size);
@@ -85,7 +85,7 @@ void SupervisorComponent::on_graph_names(const std::vector<std::string>& names) 
 rt::ReturnCode SupervisorComponent::on_configure(const YAML::Node&, std::uint64_t) {
   if (setup_.path == nullptr || !(setup_.speed_at_full_valve_mps > 0.0)) return rt::ReturnCode::error;
   std::string error;
-  supervisor_ = supervisor::Supervisor::create(setup_.supervisor, setup_.path, error);
+  supervisor_ = supervisor::Supervisor::create(setup_.supervisor, error);
   if (!supervisor_) return rt::ReturnCode::error;
   // The stop at the path's end begins where the speed lag (0.5 s) and the safe stop's
   // 0.5 m/s^2 ramp bring the vehicle to rest at the end.
@@ -100,6 +100,7 @@ rt::ReturnCode SupervisorComponent::on_configure(const YAML::Node&, std::uint64_
 rt::ReturnCode SupervisorComponent::step(const rt::StepContext& context) noexcept {
   take_runtime_events(context);
   restart_crashed(context.now_ns);
+  take_safe_stop_steering();
   take_controller_results();
   fill_inputs(context.now_ns);
   const supervisor::SupervisorOutput& out = supervisor_->step(inputs_, seconds(context.now_ns));
@@ -143,6 +144,23 @@ void SupervisorComponent::restart_crashed(std::int64_t now_ns) noexcept {
     }
   }
   restart.write(restart_);
+}
+
+// What the safe-stop component steered in the last step (SAFE_STOP) becomes the references the
+// supervisor holds, as a controller's would: the actuator monitor judges them, STOPPED holds
+// them, and a resume starts from them.
+void SupervisorComponent::take_safe_stop_steering() noexcept {
+  const auto& st = safe_stop.value();
+  in_safe_stop_steering_ = st;
+  if (!held_ || !st.present) return;
+  if (std::isfinite(st.tractor_steering_rad) && std::isfinite(st.trailer_steering_rad)) {
+    references_tractor_rad_ = st.tractor_steering_rad;
+    references_trailer_rad_ = st.trailer_steering_rad;
+    references_status_ = ocp::SolveStatus::kSuccess;
+    references_valid_ = true;
+  } else {
+    references_status_ = ocp::SolveStatus::kNonFiniteInput;
+  }
 }
 
 void SupervisorComponent::take_controller_results() noexcept {
@@ -287,6 +305,7 @@ void SupervisorComponent::fill_inputs(std::int64_t now_ns) noexcept {
     }
   }
   in.solvers = solvers_;
+  in.safe_stop = in_safe_stop_steering_;
   in.measured = sensors.value().measured;
   in.commands.tractor_steering_rad = references_tractor_rad_;
   in.commands.trailer_steering_rad = references_trailer_rad_;
@@ -353,14 +372,20 @@ void SupervisorComponent::apply_and_command(const supervisor::SupervisorOutput& 
     case ControllerSet::kSafeStop:
     case ControllerSet::kHold:
       held_ = true;
-      if (std::isfinite(out.safe_stop.tractor_steering_rad) && std::isfinite(out.safe_stop.trailer_steering_rad)) {
-        references_tractor_rad_ = out.safe_stop.tractor_steering_rad;
-        references_trailer_rad_ = out.safe_stop.trailer_steering_rad;
-        references_status_ = ocp::SolveStatus::kSuccess;
-        references_valid_ = true;
-      } else {
-        references_status_ = ocp::SolveStatus::kNonFiniteInput;
+      if (out.controllers == ControllerSet::kHold) {
+        const double held_t = out.safe_stop.held_tractor_steering_rad;
+        const double held_i = out.safe_stop.held_trailer_steering_rad;
+        if (std::isfinite(held_t) && std::isfinite(held_i)) {
+          references_tractor_rad_ = held_t;
+          references_trailer_rad_ = held_i;
+          references_status_ = ocp::SolveStatus::kSuccess;
+          references_valid_ = true;
+        } else {
+          references_status_ = ocp::SolveStatus::kNonFiniteInput;
+        }
       }
+      // SAFE_STOP: the safe-stop component steers after this step (its steering comes back in
+      // the next, take_safe_stop_steering).
       speed_setpoint_mps = out.controllers == ControllerSet::kHold ? 0.0 : out.safe_stop.speed_setpoint_mps;
       break;
     case ControllerSet::kNone:

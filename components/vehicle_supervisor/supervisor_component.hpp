@@ -19,8 +19,9 @@
 // crashed, and is restarted within the supervisor's `restart` budget (the composition applies it), its absence
 // covered meanwhile by the watchdog's policy (the fallback set).
 // In a tracking mode the active controllers' references go out (clamped by the supervisor);
-// in SAFE_STOP and STOPPED the supervisor's own safe-stop controller's. The commands stay
-// disabled until the estimator has started. After configure nothing allocates.
+// in SAFE_STOP and STOPPED the stop's speed profile, with the steering the safe-stop component
+// (components/safe_stop) puts in after the supervisor's step. The commands stay disabled until
+// the estimator has started. After configure nothing allocates.
 #include <array>
 #include <memory>
 #include <string>
@@ -50,6 +51,8 @@ class SupervisorComponent final : public rt::Component {
   rt::InputPort<vehicle_ports::ReferencesSample> centralized{*this, "centralized"};
   rt::InputPort<vehicle_ports::ReferencesSample> decentralized{*this, "decentralized"};
   rt::InputPort<supervisor::OperatorInput> operator_request{*this, "operator_request"};
+  // The safe-stop controller's steering of the previous step (a delayed connection).
+  rt::InputPort<supervisor::SafeStopSteeringInput> safe_stop{*this, "safe_stop"};
 
   rt::OutputPort<vehicle_ports::ActuatorCommandSample> command{*this, "command"};
   rt::OutputPort<vehicle_ports::ModeSample> mode{*this, "mode"};
@@ -73,6 +76,7 @@ class SupervisorComponent final : public rt::Component {
 
   void take_runtime_events(const rt::StepContext& context) noexcept;
   void restart_crashed(std::int64_t now_ns) noexcept;
+  void take_safe_stop_steering() noexcept;
   void take_controller_results() noexcept;
   void fill_inputs(std::int64_t now_ns) noexcept;
   void apply_and_command(const supervisor::SupervisorOutput& out) noexcept;
@@ -113,6 +117,7 @@ class SupervisorComponent final : public rt::Component {
   std::array<std::int64_t, vehicle_ports::kControllerComponents> alive_since_ns_{};
   std::array<bool, vehicle_ports::kControllerComponents> alive_seen_{};
   vehicle_ports::RestartSample restart_{};
+  supervisor::SafeStopSteeringInput in_safe_stop_steering_{};
 };
 
 }  // namespace hitch::vehicle_supervisor

@@ -1,11 +1,10 @@
 // After create(), step() never touches the heap: not in the healthy path, not while faults
-// are raised, held and released, not through a safe stop on a path, not draining events.
+// are raised, held and released, not through a safe stop, not draining events.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 
-#include "components/reference/path.hpp"
 #include "supervisor/estimate_adapter.hpp"
 #include "supervisor/supervisor.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -41,11 +40,8 @@ TEST(SupervisorAllocationTest, StepNeverAllocatesAfterCreate) {
   config.health.components.push_back(HealthComponentConfig{"estimator", 0.2, 0.5, FaultAction::kSafeStop});
   config.can.messages.push_back(CanMessageConfig{"SteeringReport", 0.3, FaultAction::kSafeStop});
   config.resume_required = false;
-  const std::array<reference::SegmentSpec, 2> segments{reference::SegmentSpec::line(30.0),
-                                                      reference::SegmentSpec::arc(10.0, 180.0)};
-  const reference::Path path({0.0, 0.0, 0.0}, segments);
   std::string error;
-  auto supervisor = Supervisor::create(config, &path, error);
+  auto supervisor = Supervisor::create(config, error);
   ASSERT_TRUE(supervisor) << error;
   SupervisorInputs in = healthy_inputs();
   std::array<SupervisorEvent, Supervisor::kEventCapacity> drained{};
@@ -70,7 +66,9 @@ TEST(SupervisorAllocationTest, StepNeverAllocatesAfterCreate) {
     in.solvers[0].overrun = k > 500 && k < 700;
     in.gps[0].fix_age_s = (k > 900 && k < 1100) ? 0.01 * (k - 900) : 0.02;
     // The plant follows the commands in force.
-    in.measured.tractor_steering_rad = out.safe_stop_active ? out.safe_stop.tractor_steering_rad : out.tractor_steering_cmd_rad;
+    // In SAFE_STOP the safe-stop controller's steering comes back a step later.
+    in.safe_stop = {out.safe_stop_active, 0.002 * (k % 7), 0.0};
+    in.measured.tractor_steering_rad = out.safe_stop_active ? in.safe_stop.tractor_steering_rad : out.tractor_steering_cmd_rad;
     in.measured.speed_mps = (k == 1500) ? NAN : std::min(1.0, out.speed_limit_mps);
     in.can.bus_off = k > 2000 && k < 2010;
     in.operator_input.acknowledge = k == 2500;

@@ -33,14 +33,13 @@ class SimVehicle {
   static constexpr double kControlPeriod = 0.2;  // 5 Hz
   static constexpr double kGpsPeriod = 0.05;     // 20 Hz
 
-  explicit SimVehicle(const SupervisorConfig& config, const reference::Path* path = nullptr,
-                      double initial_speed_mps = 1.0, unsigned seed = 1,
+  explicit SimVehicle(const SupervisorConfig& config, double initial_speed_mps = 1.0, unsigned seed = 1,
                       HitchGeometry hitch_sensor = HitchGeometry::kPaperModel)
       : hitch_sensor_(hitch_sensor), noise_(seed) {
     std::string error;
     SupervisorConfig told = config;
     told.stuck_sensor.hitch_geometry = hitch_sensor;
-    supervisor_ = Supervisor::create(told, path, error);
+    supervisor_ = Supervisor::create(told, error);
     plant.speed_mps = initial_speed_mps;
     for (auto& gps : inputs.gps) gps.quality = contracts::FixQuality::kRtkFixed;
     for (auto& solver : inputs.solvers) solver.present = false;
@@ -119,8 +118,10 @@ class SimVehicle {
       cmd_i = output.trailer_steering_cmd_rad;
       cmd_v = ignore_speed_limit ? speed_setpoint_mps : std::min(speed_setpoint_mps, output.speed_limit_mps);
     } else if (output.safe_stop_active) {
-      cmd_t = output.safe_stop.tractor_steering_rad;
-      cmd_i = output.safe_stop.trailer_steering_rad;
+      // The safe-stop controller (components/safe_stop) steers straight here: the path is y = 0
+      // and an emergency stop steers straight anyway; STOPPED holds the steering.
+      cmd_t = output.mode == Mode::kStopped ? output.safe_stop.held_tractor_steering_rad : 0.0;
+      cmd_i = output.mode == Mode::kStopped ? output.safe_stop.held_trailer_steering_rad : 0.0;
       cmd_v = output.safe_stop.speed_setpoint_mps;
     } else {
       cmd_v = plant.speed_mps;  // IDLE: the vehicle is driven by hand at its speed

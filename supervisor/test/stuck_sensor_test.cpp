@@ -220,7 +220,7 @@ TEST(StuckSensorTest, AStuckSensorWhoseSignalDoesNotMoveRaisesNothing) {
 // the trailer steered, the reading is beta at RJ1 = theta - psi + delta_i, constant at the
 // 1-degree resolution, while theta - psi is delta_i away (the 0.8 m/s HIL false alarm).
 SimVehicle drawbar_sim() {
-  SimVehicle sim(SupervisorConfig{}, nullptr, 0.8, 1, HitchGeometry::kDrawbar);
+  SimVehicle sim(SupervisorConfig{}, 0.8, 1, HitchGeometry::kDrawbar);
   sim.speed_setpoint_mps = 0.8;
   return sim;
 }

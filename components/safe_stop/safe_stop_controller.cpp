@@ -1,22 +1,18 @@
-#include "supervisor/safe_stop_controller.hpp"
+#include "components/safe_stop/safe_stop_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace hitch::supervisor {
+namespace hitch::safe_stop {
 
-SafeStopController::SafeStopController(const SafeStopConfig& config, const ConstraintMonitorConfig& bounds,
-                                       const reference::Path* path)
+SafeStopController::SafeStopController(const supervisor::SafeStopConfig& config,
+                                       const supervisor::ConstraintMonitorConfig& bounds, const reference::Path* path)
     : config_(config), bounds_(bounds) {
   if (path != nullptr) path_.emplace(*path);
 }
 
-void SafeStopController::begin(double t_s, double speed_mps, bool estimate_valid, const SafeStopPose& pose) noexcept {
-  active_ = true;
-  emergency_ = !estimate_valid;
-  ramp_start_t_s_ = t_s;
-  ramp_start_speed_mps_ = std::isfinite(speed_mps) ? std::max(0.0, std::abs(speed_mps)) : 0.0;
-  if (!emergency_ && path_.has_value()) path_hint_s_m_ = path_->closest(pose.x_m, pose.y_m).point.s_m;
+void SafeStopController::begin(bool emergency, const SafeStopPose& pose) noexcept {
+  if (!emergency && path_.has_value()) path_hint_s_m_ = path_->closest(pose.x_m, pose.y_m).point.s_m;
 }
 
 double SafeStopController::pure_pursuit_steering_rad(const SafeStopPose& pose) noexcept {
@@ -54,28 +50,11 @@ double SafeStopController::pure_pursuit_steering_rad(const SafeStopPose& pose) n
   return std::clamp(steering_rad, -bound_rad, bound_rad);
 }
 
-SafeStopCommand SafeStopController::step(double t_s, double measured_speed_mps, bool estimate_valid,
-                                         const SafeStopPose& pose) noexcept {
-  SafeStopCommand cmd;
-  if (!active_) return cmd;
-  const bool pose_finite = std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.yaw_rad);
-  if (!emergency_ && (!estimate_valid || !pose_finite)) {
-    // Continue the ramp from where it is, at the emergency rate.
-    const double now_mps = std::max(0.0, ramp_start_speed_mps_ - config_.decel_mps2 * (t_s - ramp_start_t_s_));
-    emergency_ = true;
-    ramp_start_t_s_ = t_s;
-    ramp_start_speed_mps_ = now_mps;
-  }
-  const double rate_mps2 = emergency_ ? config_.emergency_decel_mps2 : config_.decel_mps2;
-  const double elapsed_s = std::max(0.0, t_s - ramp_start_t_s_);
-  cmd.speed_setpoint_mps = std::max(0.0, ramp_start_speed_mps_ - rate_mps2 * elapsed_s);
-  cmd.emergency = emergency_;
-  cmd.tractor_steering_rad = emergency_ || !path_.has_value() ? 0.0 : pure_pursuit_steering_rad(pose);
-  cmd.trailer_steering_rad = 0.0;
-  // A non-finite measured speed cannot confirm standstill: the ramp's end then does.
-  const bool slow = std::isfinite(measured_speed_mps) ? std::abs(measured_speed_mps) < config_.standstill_mps : true;
-  cmd.standstill = cmd.speed_setpoint_mps <= 0.0 && slow;
-  return cmd;
+SafeStopSteering SafeStopController::step(bool emergency, const SafeStopPose& pose) noexcept {
+  SafeStopSteering steering;
+  steering.tractor_steering_rad = emergency || !path_.has_value() ? 0.0 : pure_pursuit_steering_rad(pose);
+  steering.trailer_steering_rad = 0.0;
+  return steering;
 }
 
-}  // namespace hitch::supervisor
+}  // namespace hitch::safe_stop

@@ -1,7 +1,8 @@
-// The safe-stop controller on its own, closed around a kinematic tractor (paper eq. (1)
-// without slip) integrated in the test: it stops within speed / rate plus a margin and stays
-// near a line and an arc; without a valid estimate it stops straight at the emergency rate.
-#include "supervisor/safe_stop_controller.hpp"
+// The safe stop on its own, the supervisor's speed profile (StopRamp) and the safe-stop
+// controller's steering closed around a kinematic tractor (paper eq. (1) without slip)
+// integrated in the test: it stops within speed / rate plus a margin and stays near a line
+// and an arc; without a valid estimate it stops straight at the emergency rate.
+#include "components/safe_stop/safe_stop_controller.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +10,43 @@
 #include <cmath>
 #include <string>
 
-namespace hitch::supervisor {
+#include "supervisor/stop_ramp.hpp"
+
+namespace hitch::safe_stop {
 namespace {
 
+using supervisor::ConstraintMonitorConfig;
+using supervisor::SafeStopConfig;
+using supervisor::StopRamp;
+
 constexpr double kStep_s = 0.01;
+
+// The stop as the supervisor and the safe-stop component run it each step.
+struct SafeStopCommand {
+  double tractor_steering_rad = 0.0;
+  double trailer_steering_rad = 0.0;
+  double speed_setpoint_mps = 0.0;
+  bool emergency = false;
+  bool standstill = false;
+};
+
+struct SafeStop {
+  SafeStop(const SafeStopConfig& config, const reference::Path* path)
+      : ramp(config), controller(config, ConstraintMonitorConfig{}, path) {}
+  void begin(double t_s, double speed_mps, bool estimate_valid, const SafeStopPose& pose) {
+    ramp.begin(t_s, speed_mps, estimate_valid);
+    controller.begin(!estimate_valid, pose);
+  }
+  SafeStopCommand step(double t_s, double speed_mps, bool estimate_valid, const SafeStopPose& pose) {
+    const bool finite = std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.yaw_rad);
+    const supervisor::SafeStopProfile profile = ramp.step(t_s, speed_mps, estimate_valid, finite);
+    const SafeStopSteering steering = controller.step(profile.emergency, pose);
+    return {steering.tractor_steering_rad, steering.trailer_steering_rad, profile.speed_setpoint_mps, profile.emergency,
+            profile.standstill};
+  }
+  StopRamp ramp;
+  SafeStopController controller;
+};
 
 struct Tractor {
   double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0, speed_mps = 1.0, steering_rad = 0.0;
@@ -34,7 +68,7 @@ struct StopResult {
 };
 
 StopResult stop_on(const reference::Path& path, Tractor tractor, const SafeStopConfig& config, bool estimate_valid) {
-  SafeStopController controller(config, ConstraintMonitorConfig{}, &path);
+  SafeStop controller(config, &path);
   controller.begin(0.0, tractor.speed_mps, estimate_valid, tractor.pose());
   StopResult result;
   for (double t = kStep_s; t < 20.0; t += kStep_s) {
@@ -128,7 +162,7 @@ TEST(SafeStopControllerTest, InvalidEstimateStopsStraightAtTheEmergencyRate) {
   const reference::Path path({0.0, 0.0, 0.0}, kLine);
   SafeStopConfig config;
   config.emergency_decel_mps2 = 2.0;
-  SafeStopController controller(config, ConstraintMonitorConfig{}, &path);
+  SafeStop controller(config, &path);
   controller.begin(0.0, 1.0, false, {0.0, 3.0, 0.5});
   const SafeStopCommand cmd = controller.step(0.25, 1.0, false, {0.0, 3.0, 0.5});
   EXPECT_TRUE(cmd.emergency);
@@ -139,7 +173,7 @@ TEST(SafeStopControllerTest, InvalidEstimateStopsStraightAtTheEmergencyRate) {
 
 TEST(SafeStopControllerTest, EstimateLostMidStopContinuesTheRampAtTheEmergencyRate) {
   const reference::Path path({0.0, 0.0, 0.0}, kLine);
-  SafeStopController controller(SafeStopConfig{}, ConstraintMonitorConfig{}, &path);
+  SafeStop controller(SafeStopConfig{}, &path);
   controller.begin(0.0, 1.0, true, {5.0, 0.0, 0.0});
   EXPECT_DOUBLE_EQ(controller.step(0.4, 0.8, true, {5.4, 0.0, 0.0}).speed_setpoint_mps, 0.8);
   const SafeStopCommand lost = controller.step(0.5, 0.75, true, {NAN, 0.0, 0.0});
@@ -153,7 +187,7 @@ TEST(SafeStopControllerTest, EstimateLostMidStopContinuesTheRampAtTheEmergencyRa
 
 TEST(SafeStopControllerTest, SteeringStaysWithinTheTractorsBound) {
   const reference::Path path({0.0, 0.0, 0.0}, kLine);
-  SafeStopController controller(SafeStopConfig{}, ConstraintMonitorConfig{}, &path);
+  SafeStop controller(SafeStopConfig{}, &path);
   // Facing away from the path: pure pursuit asks for a hard turn, the bound holds it.
   controller.begin(0.0, 1.0, true, {5.0, 1.0, 3.0});
   const SafeStopCommand cmd = controller.step(0.01, 1.0, true, {5.0, 1.0, 3.0});
@@ -161,4 +195,4 @@ TEST(SafeStopControllerTest, SteeringStaysWithinTheTractorsBound) {
 }
 
 }  // namespace
-}  // namespace hitch::supervisor
+}  // namespace hitch::safe_stop
