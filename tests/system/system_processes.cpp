@@ -153,8 +153,10 @@ SystemRun make_system_run(const std::string& name) {
 }
 
 std::optional<std::string> start_hil(const SystemRun& run, std::unique_ptr<Child>& hil) {
+  // The HIL reads the vehicle's modes in the run's partition, as the vehicle's DDS configuration.
   hil = std::make_unique<Child>(std::vector<std::string>{"hil", "run", "--realtime", "--vehicle", "external", "--scenario",
-                                                         HITCH_SYSTEM_SCENARIO, "--out", run.hil_out, "--no-plots"},
+                                                         HITCH_SYSTEM_SCENARIO, "--out", run.hil_out, "--no-plots",
+                                                         "--dds-config", run.system_yaml},
                                 run.dir + "/hil.log");
   const std::int64_t end = monotonic_ns() + 10'000'000'000;
   while (monotonic_ns() < end) {
