@@ -5,5 +5,5 @@ hitch_add_library(hitch_safe_stop
   AGGREGATE)
 
 hitch_add_test(safe_stop_test
-  SOURCES test/safe_stop_controller_test.cpp
+  SOURCES test/safe_stop_controller_test.cpp test/safe_stop_component_test.cpp
   DEPS hitch_safe_stop hitch_test_support)
