@@ -31,7 +31,7 @@ set_tests_properties(foxglove.chromium_bench_page_stops_the_vehicle PROPERTIES
   RUN_SERIAL TRUE
   LABELS node)
 
-# hitch foxglove's operator calls under DDS Security (its own vehicle and partition).
+# hitch foxglove's operator calls under DDS Security (its own vehicle, partition and DDS domain).
 add_test(NAME foxglove.node_operator_calls_under_dds_security
   COMMAND ${HITCH_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/test/secure_commands.test.mjs)
 set_tests_properties(foxglove.node_operator_calls_under_dds_security PROPERTIES

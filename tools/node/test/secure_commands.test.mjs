@@ -40,10 +40,14 @@ async function until(what, check, timeoutMs = 20000) {
 }
 
 test("operator calls need the operator-<id> identity under DDS Security", async () => {
-  // A vehicle of its own partition (other tests may share the domain), with the shipped topics.
+  // A vehicle of its own partition and DDS domain, with the shipped topics: partitions do not
+  // separate authentication, so on a shared domain the other secure tests' supervisors would
+  // see (and audit) this vehicle's participants as foreign identities.
   const partition = `foxglove-secure-${process.pid}`;
   const config = join(dir, "dds.yaml");
-  writeFileSync(config, readFileSync(join(source, "framework/dds/hitch-dds.yaml"), "utf8").replace("partition: hitch", `partition: ${partition}`));
+  const shipped = readFileSync(join(source, "framework/dds/hitch-dds.yaml"), "utf8");
+  if (!shipped.includes("domain_id: 0")) throw new Error("hitch-dds.yaml has no domain_id: 0 to replace");
+  writeFileSync(config, shipped.replace("partition: hitch", `partition: ${partition}`).replace("domain_id: 0", "domain_id: 23"));
   const security = join(dir, "security");
   execFileSync(hitch, ["security", "init", security, "--vehicle", "foxglove-test", "--partition", partition], { stdio: "ignore" });
   const key = join(dir, "operator.key");
