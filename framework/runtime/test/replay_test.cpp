@@ -69,12 +69,16 @@ TEST(ReplayTest, ReplayingTheLogReproducesTheFilterOutputsBitForBit) {
   EXPECT_EQ(result.compared_outputs, 60u);
 }
 
-TEST(ReplayTest, ReplayOfAWorkerSkipsTheDiscardedStepButFollowsItsState) {
-  const RecordedLog log = read(record_run(5, "replay_planner.hlog"));
+// Replays the log into a fresh planner configured as in the recorded run.
+ReplayResult replay_planner(const RecordedLog& log) {
   Planner planner;
   planner.configure(YAML::Node(), 5);
   planner.activate();
-  const ReplayResult result = replay_component(log, "planner", planner);
+  return replay_component(log, "planner", planner);
+}
+
+TEST(ReplayTest, ReplayOfAWorkerSkipsTheDiscardedStepButFollowsItsState) {
+  const ReplayResult result = replay_planner(read(record_run(5, "replay_planner.hlog")));
   EXPECT_TRUE(result.identical()) << result.first_mismatch << result.error;
   EXPECT_EQ(result.steps, 15u);
   EXPECT_EQ(result.compared_outputs, 14u);  // the overrun step's result was never published
@@ -83,11 +87,7 @@ TEST(ReplayTest, ReplayOfAWorkerSkipsTheDiscardedStepButFollowsItsState) {
 TEST(ReplayTest, AWorkerReleaseTheRecordEndsBeforeIsRunButNotCompared) {
   // The planner releases at tick 280 with a 10-tick budget; the record stops at tick 284, as
   // when the run is stopped by a signal while the planner solves.
-  const RecordedLog log = read(record_run(5, "replay_cut.hlog", 285));
-  Planner planner;
-  planner.configure(YAML::Node(), 5);
-  planner.activate();
-  const ReplayResult result = replay_component(log, "planner", planner);
+  const ReplayResult result = replay_planner(read(record_run(5, "replay_cut.hlog", 285)));
   EXPECT_TRUE(result.identical()) << result.first_mismatch << result.error;
   EXPECT_EQ(result.steps, 15u);
   EXPECT_EQ(result.unresolved_steps, 1u);
