@@ -6,10 +6,10 @@
 // reads dropped at the bridge's 4 MiB limit without slowing the others or the vehicle, the page and 404s over HTTP, and SIGTERM.
 //
 // HITCH_BIN: the hitch executable; HITCH_SOURCE_DIR: the repository (deployments, scenario).
-import { test, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
 import { spawn, execFileSync } from "node:child_process";
-import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import http from "node:http";
 import { join } from "node:path";
@@ -19,6 +19,8 @@ import { setTimeout as sleep } from "node:timers/promises";
 import wsProtocol from "@foxglove/ws-protocol";
 import WebSocket from "ws";
 import Ajv from "ajv";
+
+import { processGroup, until } from "./processes.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 const foxgloveSchemas = createRequire(import.meta.url)("@foxglove/schemas/jsonschema");
@@ -33,32 +35,8 @@ writeFileSync(scenarioFile, readFileSync(join(source, "tests/system/data/short-d
 const keyFile = join(dir, "operator.key");
 execFileSync(hitch, ["command", "keygen", "--key", keyFile], { stdio: "ignore" });
 
-const processes = [];
-function start(name, args) {
-  const p = spawn(hitch, args, { cwd: source, stdio: ["ignore", "pipe", "pipe"] });
-  p.output = "";
-  p.stdout.on("data", (d) => (p.output += d));
-  p.stderr.on("data", (d) => (p.output += d));
-  p.exited = new Promise((resolve) => p.on("exit", (code, signal) => resolve({ code, signal })));
-  processes.push(p);
-  p.label = name;
-  return p;
-}
-after(async () => {
-  for (const p of processes) if (p.exitCode === null && p.signalCode === null) p.kill("SIGKILL");
-  await Promise.all(processes.map((p) => p.exited));
-  rmSync(dir, { recursive: true, force: true });
-});
-
-async function until(what, check, timeoutMs = 30000) {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    const v = await check();
-    if (v) return v;
-    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
-    await sleep(50);
-  }
-}
+const children = processGroup(dir);
+const start = (name, args) => children.start(name, hitch, args, { cwd: source });
 
 // The run: the HIL alone, the vehicle graph against it, then the bridge.
 const hil = start("hil", ["hil", "run", "--realtime", "--vehicle", "external", "--scenario", scenarioFile, "--out", out, "--no-plots"]);
@@ -282,9 +260,8 @@ test("a client that never reads has its messages dropped at the queue limit; the
   const healthBefore = health();
   // Subscribes to everything and never reads, on a socket whose kernel receive buffer is 4 KiB
   // (Node cannot set SO_RCVBUF; the kernel's autotuned buffers would hold megabytes first).
-  const stalled = spawn("python3", ["-c", stalledClient, String(port), JSON.stringify(good.channels.map((c) => c.id))], { stdio: ["ignore", "pipe", "inherit"] });
-  processes.push(stalled);
-  stalled.exited = new Promise((resolve) => stalled.on("exit", resolve));
+  const stalled = children.adopt(spawn("python3", ["-c", stalledClient, String(port), JSON.stringify(good.channels.map((c) => c.id))],
+                                       { stdio: ["ignore", "pipe", "inherit"] }), "stalled");
   await new Promise((resolve) => stalled.stdout.once("data", resolve));  // "subscribed"
   const stalledAt = Date.now();
   const n0 = { state: count("/hitch/vehicle_state"), command: count("/hitch/control_command") };

@@ -7,15 +7,17 @@
 //
 // HITCH_BIN, HITCH_SOURCE_DIR; HITCH_SCREENSHOT: where to save the screenshot (default: the
 // test's temporary folder). Skips when /usr/bin/chromium is missing.
-import { test, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawn, execFileSync } from "node:child_process";
-import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { execFileSync } from "node:child_process";
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { setTimeout as sleep } from "node:timers/promises";
 
 import puppeteer from "puppeteer-core";
+
+import { processGroup, until } from "./processes.mjs";
 
 const chromium = "/usr/bin/chromium";
 const hitch = process.env.HITCH_BIN;
@@ -25,34 +27,9 @@ assert.ok(hitch && source, "HITCH_BIN and HITCH_SOURCE_DIR must be set");
 const dir = mkdtempSync(join(tmpdir(), "hitch-page-"));
 const out = join(dir, "out");
 const screenshot = process.env.HITCH_SCREENSHOT || join(dir, "bench-page.png");
-const processes = [];
 let browser;
-after(async () => {
-  if (browser) await browser.close();
-  for (const p of processes) if (p.exitCode === null && p.signalCode === null) p.kill("SIGKILL");
-  await Promise.all(processes.map((p) => p.exited));
-  rmSync(dir, { recursive: true, force: true });
-});
-
-function start(args) {
-  const p = spawn(hitch, args, { cwd: source, stdio: ["ignore", "pipe", "pipe"] });
-  p.output = "";
-  p.stdout.on("data", (d) => (p.output += d));
-  p.stderr.on("data", (d) => (p.output += d));
-  p.exited = new Promise((resolve) => p.on("exit", (code, signal) => resolve({ code, signal })));
-  processes.push(p);
-  return p;
-}
-
-async function until(what, check, timeoutMs = 30000) {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    const v = await check();
-    if (v) return v;
-    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
-    await sleep(100);
-  }
-}
+const children = processGroup(dir, () => browser && browser.close());
+const start = (args) => children.start(args[0], hitch, args, { cwd: source });
 
 test("the page draws the vehicle, its fault button injects a GPS dropout, its stop button stops it", { skip: !existsSync(chromium) && `${chromium} is not installed` }, async () => {
   const scenario = join(dir, "drive.yaml");

@@ -5,16 +5,17 @@
 // the same call reaches DDS (no supervisor runs here, so its verdict is no_supervisor).
 //
 // HITCH_BIN, HITCH_SOURCE_DIR.
-import { test, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawn, execFileSync } from "node:child_process";
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { execFileSync } from "node:child_process";
+import { mkdtempSync, readFileSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { setTimeout as sleep } from "node:timers/promises";
 
 import wsProtocol from "@foxglove/ws-protocol";
 import WebSocket from "ws";
+
+import { processGroup, until } from "./processes.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 const hitch = process.env.HITCH_BIN;
@@ -22,22 +23,7 @@ const source = process.env.HITCH_SOURCE_DIR;
 assert.ok(hitch && source, "HITCH_BIN and HITCH_SOURCE_DIR must be set");
 
 const dir = mkdtempSync(join(tmpdir(), "hitch-foxglove-secure-"));
-const processes = [];
-after(async () => {
-  for (const p of processes) if (p.exitCode === null && p.signalCode === null) p.kill("SIGKILL");
-  await Promise.all(processes.map((p) => p.exited));
-  rmSync(dir, { recursive: true, force: true });
-});
-
-async function until(what, check, timeoutMs = 20000) {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    const v = await check();
-    if (v) return v;
-    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
-    await sleep(50);
-  }
-}
+const children = processGroup(dir);
 
 test("operator calls need the operator-<id> identity under DDS Security", async () => {
   // A vehicle of its own partition and DDS domain, with the shipped topics: partitions do not
@@ -53,13 +39,8 @@ test("operator calls need the operator-<id> identity under DDS Security", async 
   const key = join(dir, "operator.key");
   execFileSync(hitch, ["command", "keygen", "--key", key], { stdio: "ignore" });
 
-  const bridge = spawn(hitch, ["foxglove", "--port", "0", "--config", config, "--allow-commands", "--key", key, "--operator-id", "bench"],
-                       { cwd: source, stdio: ["ignore", "pipe", "pipe"], env: { ...process.env, HITCH_DDS_SECURITY_DIR: security } });
-  bridge.output = "";
-  bridge.stdout.on("data", (d) => (bridge.output += d));
-  bridge.stderr.on("data", (d) => (bridge.output += d));
-  bridge.exited = new Promise((resolve) => bridge.on("exit", (code, signal) => resolve({ code, signal })));
-  processes.push(bridge);
+  const bridge = children.start("bridge", hitch, ["foxglove", "--port", "0", "--config", config, "--allow-commands", "--key", key, "--operator-id", "bench"],
+                                { cwd: source, env: { ...process.env, HITCH_DDS_SECURITY_DIR: security } });
   const [, port, token] = await until("the bridge's banner", () => /ws:\/\/127\.0\.0\.1:(\d+)[\s\S]*token ([0-9a-f]{32})/.exec(bridge.output));
 
   const client = new FoxgloveClient({ ws: new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
