@@ -11,10 +11,10 @@
 // converges to is defined by the exact first derivatives.
 #include <Eigen/Core>
 
-#include <string>
 #include <vector>
 
 #include "components/model/tractor_trailer_model.hpp"
+#include "tests/ipopt_reference/shooting_solution.hpp"
 
 namespace hitch::ipopt_reference {
 
@@ -38,14 +38,7 @@ struct CentralizedNlp {
   Input input_upper = Input::Constant(1e20);
 };
 
-struct IpoptSolution {
-  bool solved = false;       // IPOPT reported Solve_Succeeded
-  std::string status;        // IPOPT's return status, for messages
-  int iterations = 0;
-  double cost = 0.0;         // the objective above at the solution
-  std::vector<State> x;      // k = 0..N
-  std::vector<Input> u;      // k = 0..N-1
-};
+using IpoptSolution = ShootingSolution<State, Input>;
 
 // Solves with IPOPT to `tolerance` (its `tol`, also the bound on the constraint violation).
 IpoptSolution solve_with_ipopt(const CentralizedNlp& nlp, double tolerance = 1e-12);

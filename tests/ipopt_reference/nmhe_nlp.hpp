@@ -7,14 +7,16 @@
 //   s.t. x_{k+1} = F(x_k, u_k, p_k),  x_0 and every u_k free, no bounds (the slips are logits).
 // F is the RK4 map in its stage form (ocp::Rk4Integrator<NmheModel, false>: the chain rule
 // through four stages), not the closed form the estimator uses, so the dynamics are computed
-// by other code. Gradients and the constraint Jacobian are exact; IPOPT's Hessian is its
+// by other code. Gradients and the constraint Jacobian are exact. The cost's Hessian is exact
+// (the outputs are linear in x and u), the dynamics' curvature is by differences of the exact
+// Jacobian (multiple_shooting_tnlp.hpp).
 
 #include <Eigen/Core>
 
-#include <string>
 #include <vector>
 
 #include "components/nmhe/nmhe_model.hpp"
+#include "tests/ipopt_reference/shooting_solution.hpp"
 
 namespace hitch::ipopt_reference {
 
@@ -40,14 +42,7 @@ struct NmheNlp {
   std::vector<Input> start_inputs;  // IPOPT starts from the prior rolled out with these
 };
 
-struct NmheIpoptSolution {
-  bool solved = false;  // IPOPT reported Solve_Succeeded
-  std::string status;
-  int iterations = 0;
-  double cost = 0.0;
-  std::vector<NmheNlp::State> x;  // k = 0..N
-  std::vector<NmheNlp::Input> u;  // k = 0..N-1
-};
+using NmheIpoptSolution = ShootingSolution<NmheNlp::State, NmheNlp::Input>;
 
 NmheIpoptSolution solve_nmhe_with_ipopt(const NmheNlp& nlp, double tolerance = 1e-11);
 
