@@ -42,8 +42,8 @@ using hitch::bench::set_lane_references;
 class CoupledLoop {
  public:
   CoupledLoop()
-      : tractor_(std::move(CoupledTractorNmpc::create(NmpcConfig{}).controller)),
-        trailer_(std::move(IndependentTrailerNmpc::create(NmpcConfig{}).controller)),
+      : tractor_(hitch::bench::default_controller<CoupledTractorNmpc>()),
+        trailer_(hitch::bench::default_controller<IndependentTrailerNmpc>()),
         plant_(0.2) {
     set_lane_references(*tractor_, x_);
     set_lane_references(*trailer_, x_);

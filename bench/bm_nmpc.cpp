@@ -98,7 +98,7 @@ int feedback_iterations(const hitch::nmpc::DecentralizedFeedback& f) {
 template <class Controller>
 class SingleControllerLoop {
  public:
-  SingleControllerLoop() : controller_(std::move(Controller::create(NmpcConfig{}).controller)), plant_(0.2) {
+  SingleControllerLoop() : controller_(hitch::bench::default_controller<Controller>()), plant_(0.2) {
     set_lane_references(*controller_, x_);
     controller_->set_measured_steering(measured_);
     controller_->reset(x_);
@@ -141,8 +141,8 @@ class DistributedLoop {
   enum class Timed { kTractor, kTrailer };
 
   DistributedLoop()
-      : tractor_(std::move(CooperativeTractorNmpc::create(NmpcConfig{}).controller)),
-        trailer_(std::move(IndependentTrailerNmpc::create(NmpcConfig{}).controller)),
+      : tractor_(hitch::bench::default_controller<CooperativeTractorNmpc>()),
+        trailer_(hitch::bench::default_controller<IndependentTrailerNmpc>()),
         plant_(0.2) {
     set_lane_references(*tractor_, x_);
     set_lane_references(*trailer_, x_);

@@ -6,6 +6,10 @@
 // vehicle crosses over.
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
 
 #include "components/nmpc/nmpc_controller.hpp"
 #include "components/nmpc/test/nmpc_scenario.hpp"
@@ -25,6 +29,18 @@ inline double seconds(Clock::time_point from, Clock::time_point to) {
 // The lateral position of the lane at distance x_m along the road.
 inline double lane_y_m(double x_m) {
   return std::fmod(std::floor(x_m / kLaneLength_m), 2.0) != 0.0 ? kLaneShift_m : 0.0;
+}
+
+// The controller with the paper's default configuration; a benchmark cannot run without it.
+template <class Controller>
+std::unique_ptr<Controller> default_controller() {
+  std::string error;
+  auto controller = Controller::create(nmpc::NmpcConfig{}, error);
+  if (!controller) {
+    std::fprintf(stderr, "default NMPC configuration refused: %s\n", error.c_str());
+    std::abort();
+  }
+  return controller;
 }
 
 // Node k's reference: each body's projection on the road, advanced by mu v dt per node, on

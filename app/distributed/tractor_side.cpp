@@ -14,12 +14,9 @@ const ocp::SolveBudget kTractorBudget{};
 
 std::unique_ptr<TractorSide> TractorSide::create(const nmpc::NmpcConfig& config, std::string& error) {
   if (!horizon_fits_messages(config, error)) return nullptr;
-  auto tractor = nmpc::CooperativeTractorNmpc::create(config);
-  if (!tractor) {
-    error = tractor.error;
-    return nullptr;
-  }
-  return std::unique_ptr<TractorSide>(new TractorSide(std::move(tractor.controller)));
+  auto tractor = nmpc::CooperativeTractorNmpc::create(config, error);
+  if (!tractor) return nullptr;
+  return std::unique_ptr<TractorSide>(new TractorSide(std::move(tractor)));
 }
 
 TractorSide::TractorSide(std::unique_ptr<nmpc::CooperativeTractorNmpc> tractor)

@@ -33,12 +33,9 @@ const char* to_string(RequestRefusal refusal) noexcept {
 
 std::unique_ptr<TrailerSide> TrailerSide::create(const nmpc::NmpcConfig& config, std::string& error) {
   if (!horizon_fits_messages(config, error)) return nullptr;
-  auto trailer = nmpc::IndependentTrailerNmpc::create(config);
-  if (!trailer) {
-    error = trailer.error;
-    return nullptr;
-  }
-  return std::unique_ptr<TrailerSide>(new TrailerSide(std::move(trailer.controller)));
+  auto trailer = nmpc::IndependentTrailerNmpc::create(config, error);
+  if (!trailer) return nullptr;
+  return std::unique_ptr<TrailerSide>(new TrailerSide(std::move(trailer)));
 }
 
 TrailerSide::TrailerSide(std::unique_ptr<nmpc::IndependentTrailerNmpc> trailer)

@@ -195,33 +195,21 @@ std::unique_ptr<ControllerSet> ControllerSet::create(ControllerSetKind kind, con
                                                      std::string& error) {
   switch (kind) {
     case ControllerSetKind::kCooperative: {
-      auto tractor = nmpc::CooperativeTractorNmpc::create(config);
-      if (!tractor) {
-        error = tractor.error;
-        return nullptr;
-      }
-      auto trailer = nmpc::IndependentTrailerNmpc::create(config);
-      if (!trailer) {
-        error = trailer.error;
-        return nullptr;
-      }
-      return std::make_unique<CooperativeSet>(std::move(tractor.controller), std::move(trailer.controller));
+      auto tractor = nmpc::CooperativeTractorNmpc::create(config, error);
+      if (!tractor) return nullptr;
+      auto trailer = nmpc::IndependentTrailerNmpc::create(config, error);
+      if (!trailer) return nullptr;
+      return std::make_unique<CooperativeSet>(std::move(tractor), std::move(trailer));
     }
     case ControllerSetKind::kCentralized: {
-      auto controller = nmpc::CentralizedNmpc::create(config);
-      if (!controller) {
-        error = controller.error;
-        return nullptr;
-      }
-      return std::make_unique<CentralizedSet>(std::move(controller.controller));
+      auto controller = nmpc::CentralizedNmpc::create(config, error);
+      if (!controller) return nullptr;
+      return std::make_unique<CentralizedSet>(std::move(controller));
     }
     case ControllerSetKind::kDecentralized: {
-      auto controller = nmpc::DecentralizedNmpc::create(config);
-      if (!controller) {
-        error = controller.error;
-        return nullptr;
-      }
-      return std::make_unique<DecentralizedSet>(std::move(controller.controller));
+      auto controller = nmpc::DecentralizedNmpc::create(config, error);
+      if (!controller) return nullptr;
+      return std::make_unique<DecentralizedSet>(std::move(controller));
     }
   }
   error = "unknown controller set";

@@ -42,12 +42,8 @@ CooperativeHalf<Nmpc>::CooperativeHalf(const vehicle_ports::VehicleSetup& setup,
 
 template <class Nmpc>
 rt::ReturnCode CooperativeHalf<Nmpc>::create_controller(std::string& error) {
-  auto created = Nmpc::create(setup_.stack.nmpc);
-  if (!created) {
-    error = created.error;
-    return rt::ReturnCode::error;
-  }
-  controller_ = std::move(created.controller);
+  controller_ = Nmpc::create(setup_.stack.nmpc, error);
+  if (!controller_) return rt::ReturnCode::error;
   partner_.resize(static_cast<std::size_t>(controller_->horizon()));
   return rt::ReturnCode::ok;
 }

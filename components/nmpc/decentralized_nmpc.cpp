@@ -7,20 +7,12 @@ ocp::SolveStatus worse(ocp::SolveStatus tractor, ocp::SolveStatus trailer) noexc
 }
 }  // namespace
 
-SetupResult<DecentralizedNmpc> DecentralizedNmpc::create(const NmpcConfig& config) {
-  SetupResult<DecentralizedNmpc> result;
-  auto tractor = DecentralizedTractorNmpc::create(config);
-  if (!tractor) {
-    result.error = tractor.error;
-    return result;
-  }
-  auto trailer = DecentralizedTrailerNmpc::create(config);
-  if (!trailer) {
-    result.error = trailer.error;
-    return result;
-  }
-  result.controller.reset(new DecentralizedNmpc(std::move(tractor.controller), std::move(trailer.controller)));
-  return result;
+std::unique_ptr<DecentralizedNmpc> DecentralizedNmpc::create(const NmpcConfig& config, std::string& error) {
+  auto tractor = DecentralizedTractorNmpc::create(config, error);
+  if (!tractor) return nullptr;
+  auto trailer = DecentralizedTrailerNmpc::create(config, error);
+  if (!trailer) return nullptr;
+  return std::unique_ptr<DecentralizedNmpc>(new DecentralizedNmpc(std::move(tractor), std::move(trailer)));
 }
 
 void DecentralizedNmpc::set_node(int k, const NodeReference& reference, const NodeSignals& signals) noexcept {

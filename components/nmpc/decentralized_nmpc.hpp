@@ -17,7 +17,8 @@ class DecentralizedNmpc {
  public:
   using State = model::TractorTrailerModel::State;
 
-  static SetupResult<DecentralizedNmpc> create(const NmpcConfig& config);
+  // nullptr and `error` when either half's configuration is invalid.
+  static std::unique_ptr<DecentralizedNmpc> create(const NmpcConfig& config, std::string& error);
 
   int horizon() const noexcept { return tractor_->horizon(); }
   const NmpcConfig& config() const noexcept { return tractor_->config(); }

@@ -67,12 +67,4 @@ struct MeasuredSteering {
   double trailer_rad = 0.0;
 };
 
-// What a factory returns: the controller, or why it could not be built.
-template <class T>
-struct SetupResult {
-  std::unique_ptr<T> controller;
-  std::string error;
-  explicit operator bool() const noexcept { return controller != nullptr; }
-};
-
 }  // namespace hitch::nmpc

@@ -5,7 +5,9 @@
 // exposes the plan for the exchange between the distributed controllers.
 //   using CentralizedNmpc = NmpcController<CentralizedProblem>, etc. (aliases at the end)
 // After create(), nothing allocates, throws or locks.
+#include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "components/nmpc/nmpc_config.hpp"
@@ -25,8 +27,9 @@ class NmpcController {
   static constexpr int NX = Solver::NX;
   static constexpr int NU = Solver::NU;
 
-  // The only place that may fail: bad dimensions, negative weights, inconsistent bounds.
-  static SetupResult<NmpcController> create(const NmpcConfig& config);
+  // The only place that may fail: bad dimensions, negative weights, inconsistent bounds give
+  // nullptr and `error` naming the offending setting.
+  static std::unique_ptr<NmpcController> create(const NmpcConfig& config, std::string& error);
 
   int horizon() const noexcept { return solver_.horizon(); }
   const NmpcConfig& config() const noexcept { return config_; }

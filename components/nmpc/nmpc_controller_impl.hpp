@@ -18,15 +18,14 @@ typename Problem::Model model_for(const NmpcConfig& config) {
 }
 
 template <class Problem>
-SetupResult<NmpcController<Problem>> NmpcController<Problem>::create(const NmpcConfig& config) {
-  SetupResult<NmpcController> result;
-  result.error = validate(config);
-  if (!result.error.empty()) return result;
+std::unique_ptr<NmpcController<Problem>> NmpcController<Problem>::create(const NmpcConfig& config,
+                                                                         std::string& error) {
+  error = validate(config);
+  if (!error.empty()) return nullptr;
   const auto settings = Problem::settings(config);
-  result.error = ocp::validate(settings);
-  if (!result.error.empty()) return result;
-  result.controller.reset(new NmpcController(config, settings));
-  return result;
+  error = ocp::validate(settings);
+  if (!error.empty()) return nullptr;
+  return std::unique_ptr<NmpcController>(new NmpcController(config, settings));
 }
 
 template <class Problem>

@@ -30,9 +30,10 @@ void load_controller(const CentralizedNlp& nlp, nmpc::CentralizedNmpc& controlle
 class SqpAgreesWithIpoptTest : public ::testing::TestWithParam<InitialOffset> {};
 
 TEST_P(SqpAgreesWithIpoptTest, FirstInputsWithinMicroradianAndCostsWithin1e8Relative) {
-  auto created = nmpc::CentralizedNmpc::create(nmpc::NmpcConfig{});
-  ASSERT_TRUE(created) << created.error;
-  nmpc::CentralizedNmpc& controller = *created.controller;
+  std::string created_error;
+  auto created = nmpc::CentralizedNmpc::create(nmpc::NmpcConfig{}, created_error);
+  ASSERT_TRUE(created) << created_error;
+  nmpc::CentralizedNmpc& controller = *created;
 
   CentralizedNlp nlp = paper_problem(GetParam());
   const auto& settings = controller.solver().settings();

@@ -22,30 +22,32 @@ using testing::offset_start;
 using testing::set_line_references;
 
 TEST(CoupledTractorNmpcTest, WithTheIndependentTrailerReachesTheLineWithoutAllocating) {
-  auto tractor = CoupledTractorNmpc::create(NmpcConfig{});
-  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{});
-  ASSERT_TRUE(tractor && trailer) << tractor.error << trailer.error;
+  std::string tractor_error;
+  auto tractor = CoupledTractorNmpc::create(NmpcConfig{}, tractor_error);
+  std::string trailer_error;
+  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{}, trailer_error);
+  ASSERT_TRUE(tractor && trailer) << tractor_error << trailer_error;
   const NominalPlant plant(0.2);
   FullState x = offset_start();
   MeasuredSteering measured;
-  set_line_references(*tractor.controller, x);
-  set_line_references(*trailer.controller, x);
-  tractor.controller->reset(x);
-  trailer.controller->set_partner_plan(tractor.controller->plan());
-  trailer.controller->reset(x.tail<3>());
+  set_line_references(*tractor, x);
+  set_line_references(*trailer, x);
+  tractor->reset(x);
+  trailer->set_partner_plan(tractor->plan());
+  trailer->reset(x.tail<3>());
   std::size_t allocations = 0;
   for (int sample = 0; sample < 150; ++sample) {
-    set_line_references(*tractor.controller, x);
-    set_line_references(*trailer.controller, x);
-    tractor.controller->set_measured_steering(measured);
-    trailer.controller->set_measured_steering(measured);
+    set_line_references(*tractor, x);
+    set_line_references(*trailer, x);
+    tractor->set_measured_steering(measured);
+    trailer->set_measured_steering(measured);
     hitch::testing::AllocationCounter counter;
-    tractor.controller->set_partner_plan(trailer.controller->plan(), 1);
-    trailer.controller->set_partner_plan(tractor.controller->plan(), 1);
-    ASSERT_EQ(tractor.controller->prepare(SolveBudget{}), SolveStatus::kSuccess);
-    ASSERT_EQ(trailer.controller->prepare(SolveBudget{}), SolveStatus::kSuccess);
-    const auto u1 = tractor.controller->feedback(x, SolveBudget{});
-    const auto u2 = trailer.controller->feedback(x.tail<3>(), SolveBudget{});
+    tractor->set_partner_plan(trailer->plan(), 1);
+    trailer->set_partner_plan(tractor->plan(), 1);
+    ASSERT_EQ(tractor->prepare(SolveBudget{}), SolveStatus::kSuccess);
+    ASSERT_EQ(trailer->prepare(SolveBudget{}), SolveStatus::kSuccess);
+    const auto u1 = tractor->feedback(x, SolveBudget{});
+    const auto u2 = trailer->feedback(x.tail<3>(), SolveBudget{});
     if (sample > 0) allocations += counter.allocations();
     ASSERT_EQ(u1.status, SolveStatus::kSuccess);
     ASSERT_EQ(u2.status, SolveStatus::kSuccess);
@@ -59,20 +61,22 @@ TEST(CoupledTractorNmpcTest, WithTheIndependentTrailerReachesTheLineWithoutAlloc
 }
 
 TEST(CoupledTractorNmpcTest, ATrailerPlanTurningLeftTurnsThePredictedTractorLeftOfTheKinematicPrediction) {
-  auto coupled = CoupledTractorNmpc::create(NmpcConfig{});
-  auto kinematic = CooperativeTractorNmpc::create(NmpcConfig{});
+  std::string coupled_error;
+  auto coupled = CoupledTractorNmpc::create(NmpcConfig{}, coupled_error);
+  std::string kinematic_error;
+  auto kinematic = CooperativeTractorNmpc::create(NmpcConfig{}, kinematic_error);
   ASSERT_TRUE(coupled && kinematic);
   FullState x = FullState::Zero();
   x(3) = -2.4;  // both bodies on the x axis heading east
-  set_line_references(*coupled.controller, x);
-  set_line_references(*kinematic.controller, x);
-  coupled.controller->hold_partner_input(0.3);  // the trailer plans to turn left
-  kinematic.controller->hold_partner_input(0.3);
-  coupled.controller->reset(x);
-  kinematic.controller->reset(x);
+  set_line_references(*coupled, x);
+  set_line_references(*kinematic, x);
+  coupled->hold_partner_input(0.3);  // the trailer plans to turn left
+  kinematic->hold_partner_input(0.3);
+  coupled->reset(x);
+  kinematic->reset(x);
   // Both roll out the same (zero) steering from the same state: only the model differs.
-  const auto a = coupled.controller->predicted_states();
-  const auto b = kinematic.controller->predicted_states();
+  const auto a = coupled->predicted_states();
+  const auto b = kinematic->predicted_states();
   ASSERT_EQ(a.size(), b.size());
   const std::size_t end = a.size() - 1;
   EXPECT_NEAR(b[end](2), 0.0, 1e-12);  // eq. (1): the trailer never reaches the tractor

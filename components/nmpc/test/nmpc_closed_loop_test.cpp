@@ -23,9 +23,10 @@ using testing::offset_start;
 using testing::set_line_references;
 
 std::unique_ptr<CentralizedNmpc> centralized() {
-  auto created = CentralizedNmpc::create(NmpcConfig{});
-  EXPECT_TRUE(created) << created.error;
-  return std::move(created.controller);
+  std::string created_error;
+  auto created = CentralizedNmpc::create(NmpcConfig{}, created_error);
+  EXPECT_TRUE(created) << created_error;
+  return created;
 }
 
 // Closed loop of the centralized controller; `sqp` selects full SQP instead of RTI.
@@ -122,9 +123,10 @@ TEST(NmpcBadInputTest, NonFiniteReferenceOrStateKeepsTheLastGoodPlan) {
 }
 
 TEST(CooperativeTractorNmpcTest, HeldTrailerPlanDrivesThePredictedTrailerYaw) {
-  auto created = CooperativeTractorNmpc::create(NmpcConfig{});
-  ASSERT_TRUE(created) << created.error;
-  auto& controller = *created.controller;
+  std::string created_error;
+  auto created = CooperativeTractorNmpc::create(NmpcConfig{}, created_error);
+  ASSERT_TRUE(created) << created_error;
+  auto& controller = *created;
   const FullState x = offset_start();
   set_line_references(controller, x);
   const std::vector<Eigen::Matrix<double, 1, 1>> left(15, Eigen::Matrix<double, 1, 1>(0.2));
@@ -135,9 +137,10 @@ TEST(CooperativeTractorNmpcTest, HeldTrailerPlanDrivesThePredictedTrailerYaw) {
 }
 
 TEST(IndependentTrailerNmpcTest, ShiftedPartnerPlanHoldsTheNextNodesTractorSteering) {
-  auto created = IndependentTrailerNmpc::create(NmpcConfig{});
-  ASSERT_TRUE(created) << created.error;
-  auto& controller = *created.controller;
+  std::string created_error;
+  auto created = IndependentTrailerNmpc::create(NmpcConfig{}, created_error);
+  ASSERT_TRUE(created) << created_error;
+  auto& controller = *created;
   std::vector<Eigen::Matrix<double, 1, 1>> plan;
   for (int k = 0; k < 15; ++k) plan.emplace_back(0.01 * k);
   controller.set_partner_plan(plan, 1);
@@ -150,29 +153,31 @@ TEST(IndependentTrailerNmpcTest, ShiftedPartnerPlanHoldsTheNextNodesTractorSteer
 }
 
 TEST(DistributedNmpcTest, CooperativeTractorAndIndependentTrailerExchangingPlansReachTheLine) {
-  auto tractor = CooperativeTractorNmpc::create(NmpcConfig{});
-  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{});
+  std::string tractor_error;
+  auto tractor = CooperativeTractorNmpc::create(NmpcConfig{}, tractor_error);
+  std::string trailer_error;
+  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{}, trailer_error);
   ASSERT_TRUE(tractor && trailer);
   const NominalPlant plant(0.2);
   FullState x = offset_start();
   MeasuredSteering measured;
-  set_line_references(*tractor.controller, x);
-  set_line_references(*trailer.controller, x);
-  tractor.controller->reset(x);
-  trailer.controller->set_partner_plan(tractor.controller->plan());
-  trailer.controller->reset(x.tail<3>());
+  set_line_references(*tractor, x);
+  set_line_references(*trailer, x);
+  tractor->reset(x);
+  trailer->set_partner_plan(tractor->plan());
+  trailer->reset(x.tail<3>());
   for (int sample = 0; sample < 150; ++sample) {
-    set_line_references(*tractor.controller, x);
-    set_line_references(*trailer.controller, x);
-    tractor.controller->set_measured_steering(measured);
-    trailer.controller->set_measured_steering(measured);
+    set_line_references(*tractor, x);
+    set_line_references(*trailer, x);
+    tractor->set_measured_steering(measured);
+    trailer->set_measured_steering(measured);
     // Each holds the other's plan of the previous sample, shifted by one node.
-    tractor.controller->set_partner_plan(trailer.controller->plan(), 1);
-    trailer.controller->set_partner_plan(tractor.controller->plan(), 1);
-    ASSERT_EQ(tractor.controller->prepare(SolveBudget{}), SolveStatus::kSuccess);
-    ASSERT_EQ(trailer.controller->prepare(SolveBudget{}), SolveStatus::kSuccess);
-    const auto u1 = tractor.controller->feedback(x, SolveBudget{});
-    const auto u2 = trailer.controller->feedback(x.tail<3>(), SolveBudget{});
+    tractor->set_partner_plan(trailer->plan(), 1);
+    trailer->set_partner_plan(tractor->plan(), 1);
+    ASSERT_EQ(tractor->prepare(SolveBudget{}), SolveStatus::kSuccess);
+    ASSERT_EQ(trailer->prepare(SolveBudget{}), SolveStatus::kSuccess);
+    const auto u1 = tractor->feedback(x, SolveBudget{});
+    const auto u2 = trailer->feedback(x.tail<3>(), SolveBudget{});
     ASSERT_EQ(u1.status, SolveStatus::kSuccess);
     ASSERT_EQ(u2.status, SolveStatus::kSuccess);
     measured = {u1.input(0), u2.input(0)};
@@ -183,9 +188,10 @@ TEST(DistributedNmpcTest, CooperativeTractorAndIndependentTrailerExchangingPlans
 }
 
 TEST(DecentralizedNmpcTest, TrailerHoldsTheTractorsMeasuredSteeringAtEveryNode) {
-  auto created = DecentralizedNmpc::create(NmpcConfig{});
-  ASSERT_TRUE(created) << created.error;
-  auto& controller = *created.controller;
+  std::string created_error;
+  auto created = DecentralizedNmpc::create(NmpcConfig{}, created_error);
+  ASSERT_TRUE(created) << created_error;
+  auto& controller = *created;
   const FullState x = offset_start();
   set_line_references(controller, x);
   controller.set_measured_steering({0.3, -0.1});
@@ -229,11 +235,13 @@ TEST(NmpcAllocationTest, CentralizedPrepareAndFeedbackNeverAllocate) {
 }
 
 TEST(NmpcAllocationTest, CooperativeTractorAndIndependentTrailerNeverAllocate) {
-  auto tractor = CooperativeTractorNmpc::create(NmpcConfig{});
-  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{});
+  std::string tractor_error;
+  auto tractor = CooperativeTractorNmpc::create(NmpcConfig{}, tractor_error);
+  std::string trailer_error;
+  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{}, trailer_error);
   ASSERT_TRUE(tractor && trailer);
-  auto& t1 = *tractor.controller;
-  auto& t2 = *trailer.controller;
+  auto& t1 = *tractor;
+  auto& t2 = *trailer;
   set_line_references(t1, offset_start());
   set_line_references(t2, offset_start());
   t1.reset(offset_start());
@@ -257,9 +265,10 @@ TEST(NmpcAllocationTest, CooperativeTractorAndIndependentTrailerNeverAllocate) {
 }
 
 TEST(NmpcAllocationTest, DecentralizedPrepareAndFeedbackNeverAllocate) {
-  auto created = DecentralizedNmpc::create(NmpcConfig{});
+  std::string created_error;
+  auto created = DecentralizedNmpc::create(NmpcConfig{}, created_error);
   ASSERT_TRUE(created);
-  auto& c = *created.controller;
+  auto& c = *created;
   set_line_references(c, offset_start());
   c.reset(offset_start());
   c.prepare(SolveBudget{});

@@ -10,9 +10,11 @@ namespace hitch::nmpc {
 namespace {
 
 TEST(NmpcConfigTest, CentralizedDefaultsAreThePapersWeightsBoundsAndHorizon) {
-  auto created = CentralizedNmpc::create(NmpcConfig{});
-  ASSERT_TRUE(created) << created.error;
-  const auto& s = created.controller->solver().settings();
+  std::string error;
+  auto created = CentralizedNmpc::create(NmpcConfig{}, error);
+  ASSERT_TRUE(created) << error;
+  EXPECT_TRUE(error.empty());
+  const auto& s = created->solver().settings();
   EXPECT_EQ(s.horizon, 15);
   EXPECT_DOUBLE_EQ(s.interval_s * s.horizon, 3.0);
   Eigen::Matrix<double, 8, 1> stage;
@@ -26,9 +28,10 @@ TEST(NmpcConfigTest, CentralizedDefaultsAreThePapersWeightsBoundsAndHorizon) {
 }
 
 TEST(NmpcConfigTest, CooperativeTractorWeighsTheTwoCostsByRho) {
-  auto created = CooperativeTractorNmpc::create(NmpcConfig{});
-  ASSERT_TRUE(created) << created.error;
-  const auto& s = created.controller->solver().settings();
+  std::string error;
+  auto created = CooperativeTractorNmpc::create(NmpcConfig{}, error);
+  ASSERT_TRUE(created) << error;
+  const auto& s = created->solver().settings();
   EXPECT_DOUBLE_EQ(s.stage_weight(0), 0.9 * 0.5);
   EXPECT_DOUBLE_EQ(s.stage_weight(3), 0.1 * 0.5);
   EXPECT_DOUBLE_EQ(s.stage_weight(6), 0.9 * 5);
@@ -37,35 +40,45 @@ TEST(NmpcConfigTest, CooperativeTractorWeighsTheTwoCostsByRho) {
 }
 
 TEST(NmpcConfigTest, TrailerAndTractorProblemsUseTheirOwnSteeringLimits) {
-  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{});
-  auto tractor = DecentralizedTractorNmpc::create(NmpcConfig{});
-  ASSERT_TRUE(trailer && tractor);
-  EXPECT_DOUBLE_EQ(trailer.controller->solver().settings().input_upper(0), 25 * kDegree);
-  EXPECT_DOUBLE_EQ(tractor.controller->solver().settings().input_upper(0), 35 * kDegree);
+  std::string error;
+  auto trailer = IndependentTrailerNmpc::create(NmpcConfig{}, error);
+  auto tractor = DecentralizedTractorNmpc::create(NmpcConfig{}, error);
+  ASSERT_TRUE(trailer && tractor) << error;
+  EXPECT_DOUBLE_EQ(trailer->solver().settings().input_upper(0), 25 * kDegree);
+  EXPECT_DOUBLE_EQ(tractor->solver().settings().input_upper(0), 35 * kDegree);
 }
 
+// A bad configuration gives a null controller and an error that names the bad setting.
 TEST(NmpcConfigTest, RejectsBadDimensionsAndNegativeWeightsWithAClearError) {
+  std::string error;
   NmpcConfig config;
   config.intervals = 0;
-  auto created = CentralizedNmpc::create(config);
-  EXPECT_FALSE(created);
-  EXPECT_NE(created.error.find("intervals"), std::string::npos);
+  EXPECT_EQ(CentralizedNmpc::create(config, error), nullptr);
+  EXPECT_NE(error.find("intervals"), std::string::npos) << error;
 
   config = NmpcConfig{};
   config.position_weight = -0.5;
-  EXPECT_NE(CooperativeTractorNmpc::create(config).error.find("weights"), std::string::npos);
+  error.clear();
+  EXPECT_EQ(CooperativeTractorNmpc::create(config, error), nullptr);
+  EXPECT_NE(error.find("weights"), std::string::npos) << error;
 
   config = NmpcConfig{};
   config.tractor_cost_share = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(CooperativeTractorNmpc::create(config).error.find("rho"), std::string::npos);
+  error.clear();
+  EXPECT_EQ(CooperativeTractorNmpc::create(config, error), nullptr);
+  EXPECT_NE(error.find("rho"), std::string::npos) << error;
 
   config = NmpcConfig{};
   config.interval_s = 0.0;
-  EXPECT_FALSE(DecentralizedNmpc::create(config));
+  error.clear();
+  EXPECT_EQ(DecentralizedNmpc::create(config, error), nullptr);
+  EXPECT_NE(error.find("interval_s"), std::string::npos) << error;
 
   config = NmpcConfig{};
   config.trailer_steer_limit_rad = -0.1;
-  EXPECT_NE(IndependentTrailerNmpc::create(config).error.find("steering"), std::string::npos);
+  error.clear();
+  EXPECT_EQ(IndependentTrailerNmpc::create(config, error), nullptr);
+  EXPECT_NE(error.find("steering"), std::string::npos) << error;
 }
 
 }  // namespace
