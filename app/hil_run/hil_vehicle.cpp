@@ -12,6 +12,7 @@
 
 #include "app/hil_run/hil_deployments.hpp"
 #include "app/vehicle_components/vehicle_components.hpp"
+#include "components/nmpc/horizon_schedule.hpp"
 #include "components/vehicle_ports/vehicle_ports.hpp"
 #include "framework/runtime/runtime.hpp"
 #include "supervisor/supervisor_config_loader.hpp"
@@ -416,6 +417,7 @@ bool vehicle_setup_for(const hil::Scenario& scenario, const reference::Path& pat
                                                    ? nmpc::CooperativeTractorModel::kCoupled
                                                    : nmpc::CooperativeTractorModel::kKinematic;
   setup.stack.planned_speed_mps = scenario.speed_mps;
+  setup.stack.nmpc.intervals = nmpc::scheduled_intervals(scenario.speed_mps, setup.stack.nmpc.interval_s);
   setup.stack.lowlevel_sample_s = 0.01;
   setup.planned_speed_mps = scenario.speed_mps;
   setup.speed_at_full_valve_mps = speed_at_full_valve_mps;

@@ -1,6 +1,7 @@
 #include "app/vehicle_graph/graph_vehicle.hpp"
 
 #include "components/can_bus/dbc_parser.hpp"
+#include "components/nmpc/horizon_schedule.hpp"
 #include "components/vehicle_io/io_settings.hpp"
 
 namespace hitch::vehicle_graph {
@@ -12,6 +13,7 @@ void vehicle_setup_for(const GraphDeployment& deployment, const reference::Path&
   s.stack.controller = m.controller;
   s.stack.reference_mode = m.reference;
   s.stack.planned_speed_mps = m.speed_mps;
+  s.stack.nmpc.intervals = nmpc::scheduled_intervals(m.speed_mps, s.stack.nmpc.interval_s);
   s.stack.lowlevel_sample_s = static_cast<double>(deployment.runtime.base_period_ns) * 1e-9;
   s.planned_speed_mps = m.speed_mps;
   s.supervisor = app::default_supervisor_config(contracts::tracking_mode(m.controller), m.speed_mps, m.corridor_m);
