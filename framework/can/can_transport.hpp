@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "framework/can/can_bus_off_recovery.hpp"
 #include "framework/can/can_error_frame.hpp"
 
 namespace hitch::can {
@@ -38,6 +39,8 @@ struct CanLinkStatus {
   bool link_up = true;                    // false: interface down or gone (kLinkDown)
   std::uint32_t refused_send_streak = 0;  // sends refused in a row (would-block, bus-off, down)
   std::uint64_t receive_drops = 0;        // frames the kernel dropped for a full receive queue
+  bool has_recovery = false;              // the driver runs the bus-off recovery below
+  CanRecoveryStatus recovery{};           // (RecoveringCanTransport)
 };
 
 class CanTransport {
@@ -53,6 +56,9 @@ class CanTransport {
   // Error-active, warning, passive or bus-off, from the error frames received so far.
   virtual CanBusState bus_state() const noexcept = 0;
   virtual CanLinkStatus link_status() const noexcept { return {}; }
+  // The poller's clock, once per tick before it receives: a backend with timed state (the
+  // bus-off recovery wait) advances it. Same clock as the receive stamps.
+  virtual void on_tick(std::int64_t /*now_ns*/) noexcept {}
   // True when CanReceived::timestamp_ns is on CLOCK_MONOTONIC, the clock the vehicle's tick
   // reads, so a frame's age can include the time it waited in a queue.
   virtual bool timestamps_are_monotonic() const noexcept { return false; }
