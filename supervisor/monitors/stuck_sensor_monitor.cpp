@@ -42,6 +42,7 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
     // 86, a speed sensor stuck through a bus-off and the stop after it), and only restart the
     // time it must stay away.
     hitch_frozen_.away = false;
+    hitch_frozen_mechanical_.away = false;
     speed_frozen_.away = false;
     hitch_residual_.reset();
     speed_residual_.reset();
@@ -77,6 +78,22 @@ void StuckSensorMonitor::evaluate(const SupervisorInputs& in, const MonitorConte
                            ctx.t_s, config_.frozen_min_s, config_.frozen_angle_rad);
   if (hitch_moved_rad > config_.frozen_angle_rad) {
     out.report(Fault::kSensorStuck, "hitch_angle", hitch_moved_rad, config_.frozen_angle_rad);
+  }
+
+  // The same frozen test against the drawbar's mechanics with the trailer steering taken one
+  // to one (beta = theta - psi + delta_i for the trailer body's heading psi): the estimate's
+  // eta is fitted to the readings, and a frozen reading drives it down until the implied angle
+  // agrees with the frozen one (from 0.75 to 0.26 over 20 s on a straight with the trailer
+  // steering at -2 deg), which hides the departure from the test above.
+  if (config_.hitch_geometry == HitchGeometry::kDrawbar) {
+    const double mechanical_beta_rad =
+        wrap_angle_rad(est.tractor_yaw_rad - est.trailer_yaw_rad + ctx.filtered.trailer_steering_rad);
+    const double mechanical_moved_rad = hitch_frozen_mechanical_.update(
+        in.measured.hitch_angle_rad, hitch_usable ? mechanical_beta_rad : std::numeric_limits<double>::quiet_NaN(),
+        ctx.t_s, config_.frozen_min_s, config_.frozen_angle_rad);
+    if (mechanical_moved_rad > config_.frozen_angle_rad) {
+      out.report(Fault::kSensorStuck, "hitch_angle", mechanical_moved_rad, config_.frozen_angle_rad);
+    }
   }
 
   const double predicted_away_rad = predict_hitch(in, ctx, hitch_usable);

@@ -56,7 +56,8 @@ class StuckSensorMonitor {
 
   StuckSensorMonitorConfig config_;
   Persistence hitch_residual_;
-  Frozen hitch_frozen_;
+  Frozen hitch_frozen_;             // against the implied angle with the estimated eta
+  Frozen hitch_frozen_mechanical_;  // against theta - psi + delta_i (drawbar geometry)
   HitchPrediction hitch_prediction_;
   Frozen speed_frozen_;
   // Speed residual over windows of the estimated tractor position.

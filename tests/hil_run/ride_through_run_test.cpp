@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -283,6 +284,37 @@ TEST(StuckHitchSensorRunTest, ALongStuckReadingIsTakenFromTheEstimateAndTheRunFi
   RecordProperty("worst_tractor_yaw_error_deg", std::to_string(worst_yaw_deg));
   EXPECT_GT(lowest_eta, 0.7) << "eta pulled towards its bound: the frozen beta is still in the model";
   EXPECT_LT(worst_yaw_deg, 3.5);
+}
+
+// A hitch reading frozen while the trailer steering holds the trailer on a straight with a few
+// degrees of delta_i (tests/hil_run/data/stuck-hitch-steered-straight.yaml): the estimator's
+// slip eta follows the frozen reading down, so only the reading against theta - psi + delta_i
+// shows the departure. Detected within the spec's 3 s of the true angle leaving the frozen
+// value by 2 deg, with a second to spare, and the run finishes the path.
+TEST(StuckHitchSensorRunTest, AReadingFrozenWhileTheTrailerIsSteeredOnAStraightIsFoundWithinItsBudget) {
+  const char* source = std::getenv("HITCH_SOURCE_DIR");
+  const std::filesystem::path file =
+      std::filesystem::path(source ? source : ".") / "tests/hil_run/data/stuck-hitch-steered-straight.yaml";
+  const auto loaded = load_scenario_file(file.string());
+  ASSERT_TRUE(loaded.ok()) << (loaded.errors.empty() ? file.string() : loaded.errors.front().to_string());
+  const auto dir = scratch_root() / "stuck-hitch-steered-straight";
+  RunOptions options;
+  options.out_dir = dir.string();
+  const auto outcome = run_scenario(*loaded.scenario, options);
+  ASSERT_TRUE(outcome.completed) << outcome.error;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_FALSE(s["safety"]["unsafe"].get<bool>()) << s["safety"].dump();
+  const auto& f = s["faults"][0];
+  ASSERT_TRUE(f["detection_required"].get<bool>()) << f.dump();
+  ASSERT_FALSE(f["detected_at_s"].is_null()) << f.dump();
+  EXPECT_EQ(f["detected_by"], "stuck_sensor_monitor") << f.dump();
+  const double budget_from_s = f["budget_from_s"].get<double>();
+  const double detected_s = f["detected_at_s"].get<double>();
+  EXPECT_NEAR(budget_from_s, 23.76, 0.5) << "the truth left the frozen value elsewhere: the case has changed";
+  RecordProperty("detection_after_departure_s", std::to_string(detected_s - budget_from_s));
+  EXPECT_LE(detected_s - budget_from_s, f["budget_s"].get<double>() - 1.0) << f.dump();
+  EXPECT_TRUE(s["availability"]["finished_path"].get<bool>()) << s["availability"].dump();
 }
 
 }  // namespace ride_through_run
