@@ -18,6 +18,7 @@ inline EstimatorInput to_estimator_input(const nmhe::Estimate& estimate, std::ui
   in.tractor_position_drms_m = estimate.tractor_position_drms_m;
   in.trailer_position_drms_m = estimate.trailer_position_drms_m;
   in.dead_reckoning = estimate.dead_reckoning;
+  in.prior_resets = estimate.prior_resets;
   in.accepted_fix_age_s = {estimate.tractor_fix_age_s, estimate.trailer_fix_age_s};
   in.tractor_x_m = estimate.state(0);
   in.tractor_y_m = estimate.state(1);

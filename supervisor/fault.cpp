@@ -40,8 +40,9 @@ constexpr std::array<FaultInfo, kFaultCount> kFaults{{
     {"can_error_passive", "can_monitor"},
     {"can_send_refused", "can_monitor"},
     {"can_link_down", "can_monitor"},
+    {"estimator_prior_reset", "estimator_monitor"},
 }};
-static_assert(index_of(Fault::kCanLinkDown) + 1 == kFaultCount);
+static_assert(index_of(Fault::kEstimatorPriorReset) + 1 == kFaultCount);
 
 constexpr std::array<const char*, kFaultActionCount> kActions{
     "report", "decentralized", "escalate", "safe_stop", "stop"};

@@ -35,8 +35,9 @@ enum class Fault : std::uint8_t {
   kCanErrorPassive,      // the CAN controller is error-passive
   kCanSendRefused,       // command sends refused in a row: the actuators get nothing
   kCanLinkDown,          // the CAN interface is down or gone
+  kEstimatorPriorReset,  // the estimator restarted its arrival cost from the start covariance
 };
-inline constexpr int kFaultCount = 27;
+inline constexpr int kFaultCount = 28;
 
 using FaultSet = std::bitset<kFaultCount>;
 

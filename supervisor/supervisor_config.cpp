@@ -96,6 +96,9 @@ std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() 
     refused.hold_s = 1.0;
   }
   set(Fault::kCanLinkDown, FaultAction::kSafeStop, false);
+  // The estimate goes on from the start covariance around its last finite state: the fallback
+  // set for the 2 s the window (0.5 s) needs to refill a few times and the slips to settle.
+  set(Fault::kEstimatorPriorReset, FaultAction::kDecentralized, false).hold_s = 2.0;
   return p;
 }
 

@@ -48,6 +48,9 @@ struct EstimatorInput {
   double tractor_position_drms_m = kNever;
   double trailer_position_drms_m = kNever;
   bool dead_reckoning = false;
+  // Arrival-cost resets so far (a prior that was not finite or not positive definite, a failed
+  // QP): the window restarted from the start covariance around the last finite estimate.
+  std::uint64_t prior_resets = 0;
   // Per antenna, since the estimator last accepted a fix of it: a receiver that delivers while
   // every fix is gated out as a jump gives no position either. kNever: not reported (a source
   // without it, or no fix accepted yet); then only the receiver's fix age counts.

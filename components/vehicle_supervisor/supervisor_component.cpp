@@ -290,6 +290,7 @@ void SupervisorComponent::fill_inputs(std::int64_t now_ns) noexcept {
     est.tractor_position_drms_m = e.tractor_position_drms_m;
     est.trailer_position_drms_m = e.trailer_position_drms_m;
     est.dead_reckoning = e.dead_reckoning;
+    est.prior_resets = e.prior_resets;
     est.accepted_fix_age_s = {e.tractor_fix_age_s, e.trailer_fix_age_s};
     est.tractor_x_m = e.state[0];
     est.tractor_y_m = e.state[1];

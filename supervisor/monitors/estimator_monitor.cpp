@@ -36,6 +36,13 @@ bool EstimatorMonitor::evaluate(const SupervisorInputs& in, const MonitorContext
                silent ? config_.heartbeat_timeout_s : config_.max_bad_s);
   }
 
+  // A count that goes back is a restarted estimator component, not a reset: it is taken as is.
+  if (est.present && est.prior_resets > prior_resets_) {
+    out.report(Fault::kEstimatorPriorReset, "estimator", static_cast<double>(est.prior_resets),
+               static_cast<double>(prior_resets_));
+  }
+  if (est.present) prior_resets_ = est.prior_resets;
+
   const bool finite_pose = std::isfinite(est.tractor_x_m) && std::isfinite(est.tractor_y_m) &&
                            std::isfinite(est.tractor_yaw_rad) && std::isfinite(est.trailer_x_m) &&
                            std::isfinite(est.trailer_y_m) && std::isfinite(est.trailer_yaw_rad);

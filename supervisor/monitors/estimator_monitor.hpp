@@ -4,6 +4,9 @@
 // is valid for the safe stop's pure pursuit (else the stop is an emergency stop). A release of
 // the estimator that came too late (its solver slot reports an overrun) is not silence: the
 // estimator runs, slowly, and solver_overrun's own policy (ride through up to 3 s) answers it.
+// An estimate whose arrival cost was reset (its prior_resets count advanced) is
+// estimator_prior_reset for that tick: the estimate goes on, less certain until the window
+// has refilled, and the policy's hold time covers the re-convergence.
 #include <cstdint>
 
 #include "supervisor/monitors/fault_reporter.hpp"
@@ -27,6 +30,7 @@ class EstimatorMonitor {
   double last_heartbeat_s_ = 0.0;
   std::uint64_t last_overrun_beat_ = 0;
   double last_estimate_s_ = 0.0;
+  std::uint64_t prior_resets_ = 0;  // the count the previous estimate reported
   Persistence bad_;
 };
 
