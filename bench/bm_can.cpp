@@ -9,8 +9,8 @@
 #include <string>
 
 #include "components/can_bus/can_receiver.hpp"
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 #include "framework/can/candump_log.hpp"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "app/hil_run/hil_vehicle.hpp"
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "components/reference/paper_path.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 #include "hil/scenario/scenario.hpp"

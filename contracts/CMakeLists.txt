@@ -5,3 +5,5 @@ hitch_add_library(hitch_contracts HEADER_ONLY AGGREGATE)
 hitch_add_test(contracts_test
   SOURCES test/contracts_test.cpp
   DEPS hitch_contracts)
+
+add_subdirectory(dbc)

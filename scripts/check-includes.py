@@ -66,11 +66,8 @@ TEST_EXTRAS = {
 # Includes the tree cannot satisfy yet, as (including file, included prefix). Each entry says
 # why; the list only shrinks.
 ALLOWED = [
-    # The HIL runner parses the DBC its CAN nodes emulate.
-    ("hil/run/hil_run.cpp", "components/can_bus/"),
     # The HIL's view of the vehicle (VehicleObservation, VehicleContext) names the supervisor's
-    # output and events, the solve status, the DBC and the path; they move to contracts/.
-    ("hil/run/vehicle_under_test.hpp", "components/can_bus/"),
+    # output and events, the solve status and the path; they move to contracts/.
     ("hil/run/vehicle_under_test.hpp", "components/ocp/"),
     ("hil/run/vehicle_under_test.hpp", "components/reference/"),
     ("hil/run/vehicle_under_test.hpp", "supervisor/"),
@@ -92,12 +89,8 @@ ALLOWED = [
     ("hil/run/tracking_statistics.hpp", "components/reference/"),
     ("hil/report/path_csv.hpp", "components/reference/"),
     ("hil/campaign/controller_comparison.cpp", "components/reference/"),
-    # The emulated CAN nodes encode and decode with the vehicle's DBC codec.
+    # The emulated actuator nodes check received frames with the vehicle's CAN receiver.
     ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
-    ("hil/pxi/pxi_faults.hpp", "components/can_bus/"),
-    ("hil/pxi/pxi_hil.hpp", "components/can_bus/"),
-    ("hil/pxi/node_frame_sender.hpp", "components/can_bus/"),
-    ("hil/pxi/node_frame_sender.cpp", "components/can_bus/"),
     # The estimator adapter converts the NMHE's status.
     ("supervisor/estimate_adapter.hpp", "components/nmhe/"),
 ]

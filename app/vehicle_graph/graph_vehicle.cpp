@@ -1,7 +1,7 @@
 #include "app/vehicle_graph/graph_vehicle.hpp"
 
-#include "components/can_bus/dbc_parser.hpp"
 #include "components/nmpc/horizon_schedule.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "components/vehicle_io/io_settings.hpp"
 
 namespace hitch::vehicle_graph {

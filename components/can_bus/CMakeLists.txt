@@ -1,14 +1,11 @@
-# The vehicle's CAN database: DBC parser, DBC-driven codec, E2E checksum, receivers.
+# The vehicle's CAN receivers and the candump decoder over the DBC codec (contracts/dbc).
 hitch_add_library(hitch_can_bus
-  SOURCES can_database.cpp dbc_parser.cpp signal_codec.cpp e2e_checksum.cpp can_receiver.cpp
-          candump_decoder.cpp
-  DEPS hitch_can_transport fmt::fmt nlohmann_json::nlohmann_json
+  SOURCES can_receiver.cpp candump_decoder.cpp
+  DEPS hitch_dbc hitch_can_transport fmt::fmt nlohmann_json::nlohmann_json
   AGGREGATE)
 
 hitch_add_test(can_bus_test
-  SOURCES test/dbc_parser_test.cpp test/signal_codec_test.cpp test/e2e_checksum_test.cpp
-          test/can_receiver_test.cpp test/hitch_dbc_test.cpp
-          test/candump_decoder_test.cpp
+  SOURCES test/can_receiver_test.cpp test/candump_decoder_test.cpp
   DEPS hitch_can_bus hitch_test_support)
 
 hitch_add_fuzz_target(dbc_parser_fuzz

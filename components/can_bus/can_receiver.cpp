@@ -1,7 +1,7 @@
 #include "components/can_bus/can_receiver.hpp"
 
-#include "components/can_bus/e2e_checksum.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/e2e_checksum.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 
 namespace hitch::can_bus {
 

@@ -7,7 +7,7 @@
 #include <ostream>
 #include <string>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "framework/can/candump_log.hpp"
 
 namespace hitch::can_bus {

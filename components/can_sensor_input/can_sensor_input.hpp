@@ -9,7 +9,7 @@
 #include <array>
 #include <cstdint>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "components/vehicle_io/can_sensor_link.hpp"
 #include "components/vehicle_ports/vehicle_ports.hpp"
 #include "framework/can/can_transport.hpp"

@@ -26,7 +26,7 @@
 #include <string_view>
 #include <vector>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 
 #include "components/vehicle_io/gps_link.hpp"
 #include "framework/can/can_transport.hpp"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <span>
 
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 
 namespace hitch::hil::pxi {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "framework/can/can_transport.hpp"
 
 namespace hitch::hil::pxi {

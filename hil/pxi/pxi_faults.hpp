@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "hil/pxi/pxi_hil.hpp"
 #include "hil/scenario/fault_spec.hpp"
 

@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "framework/can/inprocess_can_bus.hpp"
 #include "framework/can/userspace_can_bus.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"

@@ -9,7 +9,7 @@
 #include <optional>
 #include <thread>
 
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "hil/run/hitch_dbc.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 #include "hil/pxi/pxi_faults.hpp"

@@ -16,7 +16,7 @@
 #include <span>
 #include <string>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "components/ocp/solve_status.hpp"
 #include "components/reference/path.hpp"
 #include "hil/plant/rich_plant_config.hpp"

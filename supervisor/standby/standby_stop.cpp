@@ -4,7 +4,7 @@
 #include <array>
 #include <string>
 
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 
 namespace hitch::operator_io {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "components/can_bus/can_receiver.hpp"
 #include "framework/can/can_transport.hpp"
 

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "supervisor/standby/controller_watch.hpp"
 #include "supervisor/standby/standby_stop.hpp"
 #include "framework/can/socketcan_transport.hpp"

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "components/operator/command_auth.hpp"
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 #include "framework/can/socketcan_transport.hpp"
 #include "framework/dds/dds_settings.hpp"
 

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <thread>
 
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 #include "components/operator/key_file.hpp"
 #include "framework/can/userspace_can_bus.hpp"
 #include "framework/dds/dds_settings.hpp"

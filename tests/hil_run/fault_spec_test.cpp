@@ -8,7 +8,7 @@
 #include <set>
 #include <string>
 
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "hil/pxi/pxi_faults.hpp"
 #include "hil/scenario/scenario.hpp"
 

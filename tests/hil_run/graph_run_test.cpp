@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include "app/hil_run/hil_vehicle.hpp"
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 #include "hil/run/hil_run.hpp"
 #include "hil/scenario/scenario.hpp"

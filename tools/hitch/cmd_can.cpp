@@ -8,7 +8,7 @@
 #include <string>
 
 #include "components/can_bus/candump_decoder.hpp"
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "tools/hitch/command_registry.hpp"
 
 namespace {

@@ -16,7 +16,7 @@
 #include <sstream>
 #include <string>
 
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "components/operator/command_auth.hpp"
 #include "app/vehicle_components/vehicle_components.hpp"
 #include "app/vehicle_graph/graph_vehicle.hpp"

@@ -10,7 +10,7 @@
 #include <cstring>
 
 #include "components/can_bus/can_receiver.hpp"
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 
 namespace {
 

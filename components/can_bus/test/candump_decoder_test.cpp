@@ -11,8 +11,8 @@
 #include <sstream>
 #include <vector>
 
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 
 namespace hitch::can_bus {
 namespace {

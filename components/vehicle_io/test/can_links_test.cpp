@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 #include "components/vehicle_io/can_actuator_link.hpp"
 #include "components/vehicle_io/can_sensor_link.hpp"
 #include "components/vehicle_io/io_settings.hpp"

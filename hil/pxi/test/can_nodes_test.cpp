@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/e2e_checksum.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/e2e_checksum.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 #include "components/vehicle_io/can_actuator_link.hpp"
 #include "components/vehicle_io/can_sensor_link.hpp"
 #include "framework/can/inprocess_can_bus.hpp"

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 #include "framework/can/inprocess_can_bus.hpp"
 #include "hil/pxi/node_frame_sender.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "components/vehicle_io/can_actuator_link.hpp"
 #include "components/vehicle_io/can_sensor_link.hpp"
 #include "components/vehicle_io/gps_link.hpp"

@@ -4,9 +4,9 @@
 
 #include <vector>
 
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/e2e_checksum.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/e2e_checksum.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 #include "framework/can/test/scripted_can_socket_calls.hpp"
 #include "supervisor/standby/supervisor_process.hpp"
 #include "tests/support/allocation_counter.hpp"

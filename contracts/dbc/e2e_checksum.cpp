@@ -1,4 +1,4 @@
-#include "components/can_bus/e2e_checksum.hpp"
+#include "contracts/dbc/e2e_checksum.hpp"
 
 #include <array>
 

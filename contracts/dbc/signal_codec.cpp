@@ -1,8 +1,8 @@
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 
 #include <cmath>
 
-#include "components/can_bus/e2e_checksum.hpp"
+#include "contracts/dbc/e2e_checksum.hpp"
 
 namespace hitch::can_bus {
 

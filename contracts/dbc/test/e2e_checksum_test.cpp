@@ -1,11 +1,11 @@
-#include "components/can_bus/e2e_checksum.hpp"
+#include "contracts/dbc/e2e_checksum.hpp"
 
 #include <gtest/gtest.h>
 
 #include <array>
 
-#include "components/can_bus/dbc_parser.hpp"
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 
 namespace hitch::can_bus {
 namespace {

@@ -1,11 +1,11 @@
-#include "components/can_bus/signal_codec.hpp"
+#include "contracts/dbc/signal_codec.hpp"
 
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hitch::can_bus {

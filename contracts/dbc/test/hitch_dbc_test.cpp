@@ -9,7 +9,7 @@
 #include <numbers>
 #include <string>
 
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 
 namespace hitch::can_bus {
 namespace {

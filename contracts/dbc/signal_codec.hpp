@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <span>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 
 namespace hitch::can_bus {
 

@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 
 namespace hitch::can_bus {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 
 namespace hitch::can_bus {
 

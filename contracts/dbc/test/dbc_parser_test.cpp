@@ -1,4 +1,4 @@
-#include "components/can_bus/dbc_parser.hpp"
+#include "contracts/dbc/dbc_parser.hpp"
 
 #include <gtest/gtest.h>
 

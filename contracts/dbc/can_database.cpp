@@ -1,4 +1,4 @@
-#include "components/can_bus/can_database.hpp"
+#include "contracts/dbc/can_database.hpp"
 
 namespace hitch::can_bus {
 
