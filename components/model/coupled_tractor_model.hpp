@@ -1,15 +1,23 @@
 #pragma once
 // The cooperative tractor's model view with the drawbar's reaction on the tractor
 // (components/model/sdd.md, "Coupled tractor model"). Same states, input and parameters as
-// TractorInputModel: x = (x_t, y_t, theta, x_i, y_i, psi), u = delta_t, p = (v, beta, mu, kappa,
-// eta, delta_i held from the trailer's shared plan). The trailer half is paper eq. (1); the
-// tractor half adds what the trailer does to it through the drawbar:
+// TractorInputModel plus one parameter: x = (x_t, y_t, theta, x_i, y_i, psi), u = delta_t,
+// p = (v, beta, mu, kappa, eta, delta_i held from the trailer's shared plan, F_0). The trailer
+// half is paper eq. (1); the tractor half adds the change of what the trailer does to it through
+// the drawbar:
 //
 //   F_d = -m_c mu v psi'_kin - R sin(psi - theta)            lateral drawbar force on the tractor at
 //                                                           RJ1, to its left [N]
-//   theta' = mu v (tan(kappa delta_t) / L_t - k_yaw F_d)     the force's moment about the rear axle
+//   dF = F_d - F_0                                           its change from the force now, F_0
+//   theta' = mu v (tan(kappa delta_t) / L_t - k_yaw dF)      the change's moment about the rear axle
 //                                                           turns the tractor against its tyres
-//   (x_t', y_t') += mu v k_slip F_d (-sin theta, cos theta)  and its rear axle slips sideways
+//   (x_t', y_t') += mu v k_slip dF (-sin theta, cos theta)   and its rear axle slips sideways
+//
+// Only the change: the estimator's tractor side slip kappa is fitted to the tractor's measured
+// response, which already holds the push of now; predicting the whole force on top of it counts
+// that part twice (docs/results.md). F_0 (baseline_drawbar_n) is the force with the measured
+// tractor steering, the trailer's plan for now and the measured hitch angle; with F_0 = 0 the
+// model predicts the whole force.
 //
 // Quasi-static linear tyres: with the front force F_f = F_d c / L_t (moment about the rear axle)
 // and the rear force F_r = -F_d (1 + c / L_t) (lateral balance), each axle's slip angle is
@@ -46,7 +54,10 @@ inline DrawbarGains drawbar_gains(const DrawbarCoupling& c, double tractor_wheel
   return g;
 }
 
-class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 1> {
+// The index of F_0 in the coupled model's parameters.
+inline constexpr int kBaselineDrawbarForce = kHeldInput + 1;
+
+class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 2> {
  public:
   CoupledTractorModel() = default;
   CoupledTractorModel(const VehicleGeometry& geometry, const DrawbarCoupling& coupling)
@@ -57,21 +68,33 @@ class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 1> {
   struct Frozen {
     TractorTerms tractor;
     TrailerTerms trailer;
+    double baseline_n = 0.0;  // F_0
   };
   Frozen freeze(const Input& u, const Parameters& p) const noexcept {
     const CommonParameters common = p.head<kCommonParameters>();
-    return {tractor_terms(geometry_, u(0), common), trailer_terms(geometry_, u(0), p(kHeldInput), common)};
+    return {tractor_terms(geometry_, u(0), common), trailer_terms(geometry_, u(0), p(kHeldInput), common),
+            p(kBaselineDrawbarForce)};
   }
 
-  // The lateral drawbar force on the tractor [N] (header comment).
+  // The lateral drawbar force on the tractor [N] (header comment), whole.
   double drawbar_lateral_n(const State& x, const Frozen& z) const noexcept {
     const double trailer_yaw_rate = z.trailer.speed * z.trailer.inv_length * z.trailer.g;
     return -gains_.pin_mass_kg * z.trailer.speed * trailer_yaw_rate -
            gains_.rolling_resistance_n * std::sin(x(5) - x(2));
   }
+  // Its change from F_0, which the tractor's prediction adds.
+  double drawbar_change_n(const State& x, const Frozen& z) const noexcept { return drawbar_lateral_n(x, z) - z.baseline_n; }
+
+  // F_0: the force with the tractor's steering and the trailer's held steering of now, at the
+  // hitch angle beta = theta - psi of the common parameters.
+  double baseline_drawbar_n(double tractor_steer_rad, double trailer_steer_rad, const CommonParameters& common) const noexcept {
+    const TrailerTerms t = trailer_terms(geometry_, tractor_steer_rad, trailer_steer_rad, common);
+    const double trailer_yaw_rate = t.speed * t.inv_length * t.g;
+    return -gains_.pin_mass_kg * t.speed * trailer_yaw_rate + gains_.rolling_resistance_n * std::sin(common(kHitchAngle));
+  }
 
   State flow(const State& x, const Frozen& z) const noexcept {
-    const double force = drawbar_lateral_n(x, z);
+    const double force = drawbar_change_n(x, z);
     const double sideways = z.tractor.speed * gains_.slip_per_n * force;
     const double cos_yaw = std::cos(x(2));
     const double sin_yaw = std::sin(x(2));
@@ -99,18 +122,19 @@ class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 1> {
 
     // The drawbar terms: F_d depends on theta and psi (the drag's direction) and, through the
     // trailer's kinematic yaw rate f_trailer(2), on delta_t, delta_i and the parameters.
-    const double force = drawbar_lateral_n(x, z);
+    const double force = drawbar_change_n(x, z);
     const double drag_cos = gains_.rolling_resistance_n * std::cos(x(5) - x(2));
     const double speed = z.tractor.speed;
     const double pin = gains_.pin_mass_kg * speed;  // F_d = -pin psi'_kin - R sin(psi - theta)
-    // dF_d/dx (only theta and psi), dF_d/du, dF_d/dp.
+    // dF/dx (only theta and psi), dF/du, dF/dp (dF/dF_0 = -1).
     Eigen::Matrix<double, 1, 6> force_x = Eigen::Matrix<double, 1, 6>::Zero();
     force_x(2) = drag_cos;
     force_x(5) = -drag_cos;
     const double force_u = -pin * trailer.f_tractor_steer(2);
-    Eigen::Matrix<double, 1, kCommonParameters + 1> force_p;
+    Eigen::Matrix<double, 1, kCommonParameters + 2> force_p;
     force_p.head<kCommonParameters>() = -pin * trailer.f_p.row(2);
     force_p(kHeldInput) = -pin * trailer.f_trailer_steer(2);
+    force_p(kBaselineDrawbarForce) = -1.0;
     // The pin's term is -m_c (mu v) psi'_kin: its own factor mu v moves with v and mu too.
     const double trailer_yaw_rate = trailer.f(2);
     force_p(kSpeed) += -gains_.pin_mass_kg * z.tractor.mu * trailer_yaw_rate;

@@ -1,8 +1,8 @@
 #pragma once
 // cDiNMPC (eq. 8) on the coupled tractor model (components/model/coupled_tractor_model.hpp): the
 // cooperative tractor's problem when it predicts the drawbar's reaction from the trailer's
-// shared plan. Cost, bounds, outputs and parameters are CooperativeTractorProblem's; only the
-// model differs.
+// shared plan. Cost, bounds and outputs are CooperativeTractorProblem's; the model differs, and
+// its parameters add the drawbar force of now (F_0), from which it predicts the change.
 #include "components/model/coupled_tractor_model.hpp"
 #include "components/nmpc/nmpc_controller.hpp"
 #include "components/nmpc/nmpc_problems.hpp"
@@ -12,8 +12,15 @@ namespace hitch::nmpc {
 struct CoupledTractorProblem : WholeVehicleOutputs<model::CoupledTractorModel> {
   static constexpr bool kHoldsPartnerInput = true;  // the trailer's predicted delta_i
   static Model model(const NmpcConfig& c) { return Model(c.geometry, c.drawbar); }
-  static Model::Parameters parameters(const NodeSignals& s, double held_trailer_steer_rad) noexcept {
-    return CooperativeTractorProblem::parameters(s, held_trailer_steer_rad);
+  // Node k's parameters: eq. (8)'s, and F_0, the drawbar force of now (the tractor's measured
+  // steering, the trailer's plan for now, node k's measured hitch angle and slips), so that the
+  // model predicts the push's change along the trailer's plan.
+  static Model::Parameters parameters(const NmpcConfig& c, const NodeSignals& s, double held_trailer_steer_rad,
+                                      double trailer_steer_now_rad, const MeasuredSteering& m) noexcept {
+    const model::CommonParameters common = common_parameters(s);
+    Model::Parameters p;
+    p << common, held_trailer_steer_rad, model(c).baseline_drawbar_n(m.tractor_rad, trailer_steer_now_rad, common);
+    return p;
   }
   static StageOutput stage_reference(const NodeReference& r, const MeasuredSteering& m) noexcept {
     return CooperativeTractorProblem::stage_reference(r, m);

@@ -68,7 +68,13 @@ template <class Problem>
 void NmpcController<Problem>::load_nodes() noexcept {
   const auto n = static_cast<std::size_t>(horizon());
   for (std::size_t k = 0; k <= n; ++k) {
-    solver_.set_parameters(static_cast<int>(k), Problem::parameters(signals_[k], held_input_rad_[k]));
+    if constexpr (requires { Problem::parameters(config_, signals_[k], held_input_rad_[k], held_input_rad_[0], measured_); }) {
+      // A problem whose nodes also depend on the horizon's start (the coupled tractor's F_0).
+      solver_.set_parameters(static_cast<int>(k), Problem::parameters(config_, signals_[k], held_input_rad_[k],
+                                                                      held_input_rad_[0], measured_));
+    } else {
+      solver_.set_parameters(static_cast<int>(k), Problem::parameters(signals_[k], held_input_rad_[k]));
+    }
     if (k < n) solver_.set_stage_reference(static_cast<int>(k), Problem::stage_reference(references_[k], measured_));
   }
   solver_.set_terminal_reference(Problem::terminal_reference(references_[n]));

@@ -60,27 +60,52 @@ TEST(CoupledTractorNmpcTest, WithTheIndependentTrailerReachesTheLineWithoutAlloc
   EXPECT_LT(std::abs(x(4)), 1e-2);
 }
 
-TEST(CoupledTractorNmpcTest, ATrailerPlanTurningLeftTurnsThePredictedTractorLeftOfTheKinematicPrediction) {
+// Both cooperative tractors rolled out with the same (zero) steering from the same state, with
+// the trailer's plan: now_rad for now and the next two nodes, then turning_rad. Only the model
+// differs.
+struct Rollouts {
+  std::vector<FullState> coupled, kinematic;
+};
+Rollouts roll_out(const NmpcConfig& config, double now_rad, double turning_rad) {
   std::string coupled_error;
-  auto coupled = CoupledTractorNmpc::create(NmpcConfig{}, coupled_error);
+  auto coupled = CoupledTractorNmpc::create(config, coupled_error);
   std::string kinematic_error;
-  auto kinematic = CooperativeTractorNmpc::create(NmpcConfig{}, kinematic_error);
-  ASSERT_TRUE(coupled && kinematic);
+  auto kinematic = CooperativeTractorNmpc::create(config, kinematic_error);
+  EXPECT_TRUE(coupled && kinematic) << coupled_error << kinematic_error;
   FullState x = FullState::Zero();
   x(3) = -2.4;  // both bodies on the x axis heading east
   set_line_references(*coupled, x);
   set_line_references(*kinematic, x);
-  coupled->hold_partner_input(0.3);  // the trailer plans to turn left
-  kinematic->hold_partner_input(0.3);
+  std::vector<Eigen::Matrix<double, 1, 1>> plan(static_cast<std::size_t>(config.intervals) + 1);
+  for (std::size_t k = 0; k < plan.size(); ++k) plan[k](0) = k < 3 ? now_rad : turning_rad;
+  coupled->set_partner_plan(plan);
+  kinematic->set_partner_plan(plan);
   coupled->reset(x);
   kinematic->reset(x);
-  // Both roll out the same (zero) steering from the same state: only the model differs.
   const auto a = coupled->predicted_states();
   const auto b = kinematic->predicted_states();
-  ASSERT_EQ(a.size(), b.size());
-  const std::size_t end = a.size() - 1;
-  EXPECT_NEAR(b[end](2), 0.0, 1e-12);  // eq. (1): the trailer never reaches the tractor
-  EXPECT_GT(a[end](2), 1e-3);          // the drawbar's push on the tractor's tail turns it left
+  return {{a.begin(), a.end()}, {b.begin(), b.end()}};
+}
+
+TEST(CoupledTractorNmpcTest, ATrailerPlanTurningLeftTurnsThePredictedTractorLeftOfTheKinematicPrediction) {
+  const Rollouts r = roll_out(NmpcConfig{}, 0.0, 0.3);
+  ASSERT_EQ(r.coupled.size(), r.kinematic.size());
+  const std::size_t end = r.coupled.size() - 1;
+  EXPECT_NEAR(r.kinematic[end](2), 0.0, 1e-12);  // eq. (1): the trailer never reaches the tractor
+  EXPECT_GT(r.coupled[end](2), 1e-3);            // the push's change on the tractor's tail turns it left
+}
+
+TEST(CoupledTractorNmpcTest, APlanThatKeepsThePushOfNowPredictsNoReaction) {
+  // Without rolling resistance the push is the trailer's centripetal share alone: with the
+  // trailer steering 0.3 rad now and throughout it does not change, and the estimated kappa
+  // already holds it (the whole force would turn the predicted tractor as above).
+  NmpcConfig config;
+  config.drawbar.trailer_rolling_resistance_n = 0.0;
+  const Rollouts r = roll_out(config, 0.3, 0.3);
+  ASSERT_GT(std::abs(r.kinematic.back()(5) - r.kinematic.front()(5)), 0.05);  // the trailer turns
+  for (std::size_t k = 0; k < r.coupled.size(); ++k) {
+    EXPECT_LT((r.coupled[k] - r.kinematic[k]).norm(), 1e-12) << "node " << k;
+  }
 }
 
 }  // namespace
