@@ -34,7 +34,8 @@ struct NmpcConfig {
   double trailer_steer_limit_rad = 25.0 * kDegree;
   model::VehicleGeometry geometry{};
   // Kinematic by default: on the kinematic plant there is no drawbar force to predict, and on
-  // the dynamic plant the coupled prediction tracked curves 7-20 % worse (docs/results.md).
+  // the dynamic plant the coupled prediction (the push's change) tracks as eq. (1) does, within
+  // about 0.1 cm on the suite (docs/results.md).
   CooperativeTractorModel cooperative_tractor_model = CooperativeTractorModel::kKinematic;
   model::DrawbarCoupling drawbar{};
 };
