@@ -160,7 +160,7 @@ io:
     sentences: [GGA, GST]
     datum: {lat_deg: 50.864, lon_deg: 4.679, height_m: 60}   # the field's local frame origin
   # bitrate, restart_ms and txqueuelen are what deployments/vehicle/80-can0.* set up.
-  can: {backend: socketcan, interface: can0, bitrate: 500000, restart_ms: 100, txqueuelen: 16}
+  can: {backend: socketcan, interface: can0, bitrate: 500000, restart_ms: 20, txqueuelen: 16}
 # What `hitch doctor --deployment` checks beyond io (docs/deployment.md).
 preflight:
   dbc: /usr/local/share/hitch/hitch.dbc

@@ -27,10 +27,10 @@ constexpr std::array<RideThroughLimit, 10> kLimits{{
 }};
 
 // Subjects the monitors name besides configured components and CAN messages.
-constexpr std::array<const char*, 16> kKnownSubjects{
+constexpr std::array<const char*, 17> kKnownSubjects{
     "tractor", "trailer", "centralized", "estimator", "hitch_angle", "speed", "tractor_steering",
     "trailer_steering", "speed_valve", "can", "heartbeat", "tractor_steering_cmd", "trailer_steering_cmd",
-    "speed_setpoint", "controller", "lowlevel"};
+    "speed_setpoint", "controller", "lowlevel", "restart_budget"};
 
 bool known_subject(const SupervisorConfig& c, const std::string& subject) {
   for (const char* s : kKnownSubjects) {

@@ -84,6 +84,12 @@ std::array<FaultPolicy, kFaultCount> SupervisorConfig::default_fault_policies() 
     FaultPolicy& bus_off = set(Fault::kCanBusOff, FaultAction::kDecentralized, false);
     static_cast<FaultResponse&>(bus_off) = ride(FaultAction::kDecentralized, 0.18, FaultAction::kSafeStop);
     bus_off.hold_s = 1.0;
+    // The driver's restart budget spent (every restart of its window failed again): a bus that
+    // keeps failing, not an outage to wait out. Stop at once, and for an operator to look.
+    FaultResponse spent;
+    spent.action = FaultAction::kSafeStop;
+    spent.latching = true;
+    bus_off.subjects.push_back({"restart_budget", spent});
   }
   set(Fault::kCanMessageLost, FaultAction::kSafeStop, false);
   set(Fault::kCanCorrupt, FaultAction::kReport, false);

@@ -121,7 +121,10 @@ struct ActuatorNodeInput {
 
 struct CanInput {
   bool present = false;  // the CAN driver reports at all
-  bool bus_off = false;
+  bool bus_off = false;                // bus-off, or restarted and inside its ISO 11898 wait
+  bool bus_off_recovering = false;     // restarted: waiting 128 x 11 bit times to rejoin
+  bool bus_off_gave_up = false;        // the driver's restart budget is spent: it stays silent
+  std::uint32_t bus_off_restarts = 0;  // restarts within the driver's window
   bool error_passive = false;          // the controller is error-passive (e.g. no ACK: cut cable)
   bool link_down = false;              // the interface is down or gone (not a bus state)
   std::uint32_t refused_send_streak = 0;  // command sends refused in a row

@@ -13,7 +13,9 @@
 #include "app/hil_run/hil_deployments.hpp"
 #include "app/vehicle_components/vehicle_components.hpp"
 #include "components/nmpc/horizon_schedule.hpp"
+#include "components/vehicle_io/io_settings.hpp"
 #include "components/vehicle_ports/vehicle_ports.hpp"
+#include "framework/can/recovering_can_transport.hpp"
 #include "framework/runtime/runtime.hpp"
 #include "supervisor/supervisor_config_loader.hpp"
 
@@ -102,6 +104,7 @@ class HilVehicle final : public hil::VehicleUnderTest {
   }
 
   vp::VehicleSetup setup_;
+  std::unique_ptr<can::RecoveringCanTransport> driver_;
   VehicleDevices devices_;
   std::unique_ptr<PtyLines> tractor_lines_;
   std::unique_ptr<PtyLines> trailer_lines_;
@@ -227,7 +230,10 @@ std::unique_ptr<HilVehicle> HilVehicle::create(const hil::VehicleContext& c, std
     d.gps.lockstep_lines = {v->tractor_lines_.get(), v->trailer_lines_.get()};
   }
   d.can.database = c.database;
-  d.can.transport = &c.hil->vehicle_transport();
+  // The vehicle's CAN driver, as on the vehicle: bus-off recovery over the HIL's bus.
+  v->driver_ = std::make_unique<can::RecoveringCanTransport>(c.hil->vehicle_transport(),
+                                                             vehicle_io::CanBackendSettings::default_bus_off_recovery());
+  d.can.transport = v->driver_.get();
   d.lifecycle = &v->lifecycle_;
 
   rt::DeploymentResult loaded =

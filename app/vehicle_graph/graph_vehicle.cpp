@@ -36,6 +36,8 @@ std::unique_ptr<GraphVehicle> GraphVehicle::create(const GraphDeployment& deploy
     if (!g->owned_transport_) return nullptr;
     transport = g->owned_transport_.get();
   }
+  g->driver_ = std::make_unique<can::RecoveringCanTransport>(*transport, deployment.io.can.recovery);
+  transport = g->driver_.get();
   vehicle_setup_for(deployment, g->path_, g->setup_);
 
   auto& d = g->devices_;

@@ -13,6 +13,7 @@
 #include "components/reference/path.hpp"
 #include "components/vehicle_ports/vehicle_setup.hpp"
 #include "framework/can/can_transport.hpp"
+#include "framework/can/recovering_can_transport.hpp"
 
 namespace hitch::vehicle_graph {
 
@@ -43,6 +44,7 @@ class GraphVehicle {
   reference::Path path_;
   can_bus::CanDatabase database_;
   std::unique_ptr<can::CanTransport> owned_transport_;
+  std::unique_ptr<can::RecoveringCanTransport> driver_;  // bus-off recovery over the backend
   vehicle_ports::VehicleSetup setup_;
   app::VehicleDevices devices_;
   app::RuntimeLifecycle lifecycle_;

@@ -83,6 +83,11 @@ void CanSensorInput::fill_status(std::int64_t now_ns) noexcept {
   auto& can = status_.can;
   can.present = true;
   can.bus_off = link_.bus_state() == can::CanBusState::kBusOff;
+  // The driver's bus-off recovery (framework/can RecoveringCanTransport), when it runs one.
+  const can::CanLinkStatus link = link_.link_status();
+  can.bus_off_recovering = link.has_recovery && link.recovery.state == can::CanControllerState::kRecovering;
+  can.bus_off_gave_up = link.has_recovery && link.recovery.gave_up;
+  can.bus_off_restarts = link.has_recovery ? link.recovery.restarts_in_window : 0;
   for (std::size_t s = 0; s < vehicle_ports::kSignals; ++s) {
     const auto* r = receivers.find(feedback_ids_[s]);
     auto& message = can.messages[s];

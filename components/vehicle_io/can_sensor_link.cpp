@@ -53,6 +53,7 @@ std::string CanSensorLink::configure(const can_bus::CanDatabase& database, can::
 
 void CanSensorLink::poll(std::int64_t now_ns) noexcept {
   if (transport_ == nullptr) return;
+  transport_->on_tick(now_ns);
   can::CanReceived received;
   const bool stamps_monotonic = transport_->timestamps_are_monotonic();
   std::size_t n = 0;

@@ -41,6 +41,36 @@ bool read_double(const YAML::Node& map, const char* key, const std::string& path
   return true;
 }
 
+// io.can.bitrate, bus_off_restarts, bus_off_window_s: each optional.
+bool read_recovery(const YAML::Node& can, hitch::can::CanRecoveryConfig& out, std::string& error) {
+  hitch::can::CanRecoveryConfig r = out;
+  double window_s = static_cast<double>(r.window_ns) * 1e-9;
+  const char* key = "bitrate";
+  try {
+    if (const YAML::Node n = can[key]) r.bit_rate_bps = n.as<std::uint32_t>();
+    key = "bus_off_restarts";
+    if (const YAML::Node n = can[key]) r.max_restarts = n.as<std::uint32_t>();
+    key = "bus_off_window_s";
+    if (const YAML::Node n = can[key]) window_s = n.as<double>();
+  } catch (const YAML::Exception&) {
+    error = where(can[key], std::string("can.") + key) + ": must be a number";
+    return false;
+  }
+  if (!(window_s > 0.0 && window_s <= 3600.0)) {
+    error = where(can["bus_off_window_s"], "can.bus_off_window_s") + ": must be positive (seconds, up to 3600)";
+    return false;
+  }
+  r.window_ns = static_cast<std::int64_t>(window_s * 1e9);
+  if (std::string why = hitch::can::validate(r); !why.empty()) {
+    const bool rate = why.rfind("bit_rate", 0) == 0;
+    const char* bad = rate ? "bitrate" : "bus_off_restarts";
+    error = where(can[bad], std::string("can.") + bad) + ": " + why;
+    return false;
+  }
+  out = r;
+  return true;
+}
+
 }  // namespace
 
 bool parse_vehicle_io_settings(const YAML::Node& io, VehicleIoSettings& out, std::string& error) {
@@ -108,6 +138,7 @@ bool parse_vehicle_io_settings(const YAML::Node& io, VehicleIoSettings& out, std
     error = where(can["backend"], "can.backend") + ": '" + backend + "' is neither socketcan nor userspace";
     return false;
   }
+  if (!read_recovery(can, s.can.recovery, error)) return false;
   out = std::move(s);
   return true;
 }

@@ -19,6 +19,9 @@
 //         interface: can0                                # socketcan
 //         socket: /run/hitch/can.sock                    # userspace
 //         node: HITCH_CTRL                               # userspace, optional
+//         bitrate: 500000                                # optional: the DBC's Baudrate
+//         bus_off_restarts: 16                           # optional: restart budget of the
+//         bus_off_window_s: 1.0                          # bus-off recovery, per window
 #include <yaml-cpp/yaml.h>
 
 #include <memory>
@@ -29,6 +32,7 @@
 #include "contracts/dbc/can_database.hpp"
 
 #include "components/vehicle_io/gps_link.hpp"
+#include "framework/can/can_bus_off_recovery.hpp"
 #include "framework/can/can_transport.hpp"
 
 namespace hitch::vehicle_io {
@@ -40,6 +44,11 @@ struct CanBackendSettings {
   std::string interface_name = "can0";
   std::string socket_path;
   std::string node_name = "HITCH_CTRL";
+  can::CanRecoveryConfig recovery = default_bus_off_recovery();  // the driver's bus-off recovery
+
+  // 500 kbit/s (the DBC's Baudrate) and 16 restarts per second: two bus-offs at the edge of the
+  // ride-through range (0.15 s, about 7 restarts each at restart-ms 20) within one second.
+  static can::CanRecoveryConfig default_bus_off_recovery() noexcept { return {500'000, 16, 1'000'000'000}; }
 };
 
 struct VehicleIoSettings {

@@ -24,7 +24,7 @@ EXPECTED = {
     ("io", "can", "backend"): "socketcan",
     ("io", "can", "interface"): "can0",
     ("io", "can", "bitrate"): 500000,
-    ("io", "can", "restart_ms"): 100,
+    ("io", "can", "restart_ms"): 20,
     ("io", "can", "txqueuelen"): 16,
     ("preflight", "dbc"): "/usr/local/share/hitch/hitch.dbc",
     ("preflight", "log_dir"): "/var/log/hitch",

@@ -3,7 +3,7 @@
 hitch_add_library(hitch_can_transport
   SOURCES can_transport.cpp can_error_frame.cpp can_socket_calls.cpp socketcan_transport.cpp can_fault_injector.cpp
           inprocess_can_bus.cpp userspace_can_bus.cpp candump_log.cpp can_bus_off_recovery.cpp
-          recovering_can_transport.cpp
+          recovering_can_transport.cpp emulated_bus_off.cpp
   AGGREGATE)
 
 hitch_add_test(can_transport_test

@@ -4,15 +4,12 @@ namespace hitch::can {
 
 InProcessCanBus::InProcessCanBus(const InProcessCanBusConfig& config) : faults_(config.seed) {
   endpoints_.reserve(config.endpoints);
-  for (std::size_t i = 0; i < config.endpoints; ++i) endpoints_.emplace_back(*this, i, config.queue_capacity);
+  for (std::size_t i = 0; i < config.endpoints; ++i) endpoints_.emplace_back(*this, i, config.queue_capacity, config.bus_off);
 }
 
 bool InProcessCanBus::inject_bus_off(std::size_t index, std::int64_t duration_ns) noexcept {
   if (index >= endpoints_.size() || duration_ns < 0) return false;
-  Endpoint& node = endpoints_[index];
-  node.bus_off_report_pending_ = true;
-  node.restart_pending_ = true;
-  node.bus_off_until_ns_ = now_ns_ + duration_ns;
+  endpoints_[index].controller_.disturb(now_ns_, duration_ns);
   return true;
 }
 
@@ -24,8 +21,9 @@ void InProcessCanBus::broadcast(std::size_t sender, const can_frame& frame) noex
   const std::uint64_t sequence = sequence_++;
   for (Endpoint& node : endpoints_) {
     if (node.index_ == sender) continue;
-    // A bus-off controller takes no part in the bus: it neither sends nor receives.
-    if (node.restart_pending_ && now_ns_ < node.bus_off_until_ns_) continue;
+    // A controller off the bus takes no part in it: it neither receives nor acknowledges.
+    node.controller_.advance(now_ns_);
+    if (!node.controller_.on_bus()) continue;
     if (!node.enqueue(on_wire, now_ns_ + fate.delay_ns, sequence)) {
       ++counts_.rx_overflows;
       node.overflow_report_pending_ = true;
@@ -33,14 +31,13 @@ void InProcessCanBus::broadcast(std::size_t sender, const can_frame& frame) noex
   }
 }
 
-InProcessCanBus::Endpoint::Endpoint(InProcessCanBus& bus, std::size_t index, std::size_t capacity)
-    : bus_(&bus), index_(index), slots_(capacity) {}
+InProcessCanBus::Endpoint::Endpoint(InProcessCanBus& bus, std::size_t index, std::size_t capacity,
+                                    const EmulatedBusOffConfig& bus_off)
+    : bus_(&bus), index_(index), slots_(capacity), controller_(bus_off) {}
 
 InProcessCanBus::Endpoint::Endpoint(Endpoint&& other) noexcept
     : bus_(other.bus_), index_(other.index_), slots_(std::move(other.slots_)), state_(other.state_),
-      bus_off_report_pending_(other.bus_off_report_pending_),
-      overflow_report_pending_(other.overflow_report_pending_),
-      bus_off_until_ns_(other.bus_off_until_ns_), restart_pending_(other.restart_pending_) {}
+      overflow_report_pending_(other.overflow_report_pending_), controller_(other.controller_) {}
 
 bool InProcessCanBus::Endpoint::enqueue(const can_frame& frame, std::int64_t deliver_at_ns,
                                         std::uint64_t sequence) noexcept {
@@ -55,7 +52,8 @@ bool InProcessCanBus::Endpoint::enqueue(const can_frame& frame, std::int64_t del
 
 CanIoStatus InProcessCanBus::Endpoint::send(const can_frame& frame) noexcept {
   if (!is_valid_data_frame(frame)) return CanIoStatus::kInvalidFrame;
-  if (restart_pending_ && bus_->now_ns_ < bus_off_until_ns_) {
+  controller_.advance(bus_->now_ns_);
+  if (!controller_.on_bus()) {
     ++bus_->counts_.refused_bus_off;
     return CanIoStatus::kBusOff;
   }
@@ -74,14 +72,10 @@ CanIoStatus InProcessCanBus::Endpoint::report(const can_frame& error_frame, std:
 
 CanIoStatus InProcessCanBus::Endpoint::receive(CanReceived& out) noexcept {
   const std::int64_t now = bus_->now_ns_;
-  if (bus_off_report_pending_) {
-    bus_off_report_pending_ = false;
-    return report(make_bus_off_error_frame(), now, out);
-  }
-  if (restart_pending_ && now >= bus_off_until_ns_) {
-    restart_pending_ = false;
-    return report(make_restarted_error_frame(), bus_off_until_ns_, out);
-  }
+  controller_.advance(now);
+  can_frame error_frame{};
+  std::int64_t at_ns = 0;
+  if (controller_.pop_report(error_frame, at_ns)) return report(error_frame, at_ns, out);
   if (overflow_report_pending_) {
     overflow_report_pending_ = false;
     return report(make_rx_overflow_error_frame(), now, out);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framework/can/can_fault_injector.hpp"
+#include "framework/can/emulated_bus_off.hpp"
 #include "framework/can/can_transport.hpp"
 
 namespace hitch::can {
@@ -15,6 +16,7 @@ struct InProcessCanBusConfig {
   std::size_t endpoints = 8;
   std::size_t queue_capacity = 64;  // frames waiting per endpoint; beyond, an rx overflow
   std::uint64_t seed = 0;
+  EmulatedBusOffConfig bus_off{};   // each endpoint's controller: bit rate, restart-ms
 };
 
 struct InProcessCanBusCounts {
@@ -36,10 +38,12 @@ class InProcessCanBus {
   CanFaultInjector& faults() noexcept { return faults_; }
   const InProcessCanBusCounts& counts() const noexcept { return counts_; }
 
-  // The endpoint's controller goes bus-off now: it receives a bus-off error frame, its sends
-  // are refused, and after duration_ns it receives a "restarted" error frame and may send
-  // again. False for an unknown endpoint or a negative duration.
+  // The endpoint's transmissions fail from now for duration_ns: its controller goes bus-off
+  // and recovers as a real one does (emulated_bus_off.hpp), each state change an error frame
+  // it receives; while off the bus it neither sends nor receives. False for an unknown
+  // endpoint or a negative duration.
   bool inject_bus_off(std::size_t index, std::int64_t duration_ns) noexcept;
+  const EmulatedBusOff& controller(std::size_t index) const { return endpoints_.at(index).controller_; }
 
  private:
   struct Slot {
@@ -51,7 +55,7 @@ class InProcessCanBus {
 
   class Endpoint final : public CanTransport {
    public:
-    Endpoint(InProcessCanBus& bus, std::size_t index, std::size_t capacity);
+    Endpoint(InProcessCanBus& bus, std::size_t index, std::size_t capacity, const EmulatedBusOffConfig& bus_off);
     Endpoint(Endpoint&& other) noexcept;
     CanIoStatus send(const can_frame& frame) noexcept override;
     CanIoStatus receive(CanReceived& out) noexcept override;
@@ -66,10 +70,8 @@ class InProcessCanBus {
     std::size_t index_;
     std::vector<Slot> slots_;
     CanBusState state_ = CanBusState::kErrorActive;
-    bool bus_off_report_pending_ = false;
     bool overflow_report_pending_ = false;
-    std::int64_t bus_off_until_ns_ = 0;
-    bool restart_pending_ = false;
+    EmulatedBusOff controller_;
   };
 
   void broadcast(std::size_t sender, const can_frame& frame) noexcept;

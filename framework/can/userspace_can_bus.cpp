@@ -53,7 +53,7 @@ CanBrokerOpenResult CanBroker::open(const CanBrokerConfig& config) {
 
 CanBroker::CanBroker(const CanBrokerConfig& config, int listen_fd)
     : socket_path_(config.socket_path), listen_fd_(listen_fd), clients_(config.max_clients),
-      delayed_(config.delay_capacity), faults_(config.seed) {}
+      delayed_(config.delay_capacity), faults_(config.seed), bus_off_config_(config.bus_off) {}
 
 CanBroker::~CanBroker() {
   for (std::size_t i = 0; i < clients_.size(); ++i) close_client(i);
@@ -89,8 +89,9 @@ void CanBroker::close_client(std::size_t index) noexcept {
   client = Client{};
 }
 
-bool CanBroker::is_bus_off(const Client& client, std::int64_t now_ns) const noexcept {
-  return client.restart_pending && now_ns < client.bus_off_until_ns;
+bool CanBroker::is_bus_off(Client& client, std::int64_t now_ns) noexcept {
+  client.controller.advance(now_ns);
+  return !client.controller.on_bus();
 }
 
 void CanBroker::accept_clients() noexcept {
@@ -102,6 +103,7 @@ void CanBroker::accept_clients() noexcept {
       if (client.fd < 0) {
         client = Client{};
         client.fd = fd;
+        client.controller = EmulatedBusOff(bus_off_config_);
         placed = true;
         break;
       }
@@ -188,14 +190,10 @@ void CanBroker::send_error_reports(std::int64_t now_ns) noexcept {
   for (std::size_t i = 0; i < clients_.size(); ++i) {
     Client& client = clients_[i];
     if (client.fd < 0) continue;
-    if (client.bus_off_report_pending) {
-      client.bus_off_report_pending = false;
-      send_to(i, make_bus_off_error_frame(), now_ns);
-    }
-    if (client.fd >= 0 && client.restart_pending && now_ns >= client.bus_off_until_ns) {
-      client.restart_pending = false;
-      send_to(i, make_restarted_error_frame(), now_ns);
-    }
+    client.controller.advance(now_ns);
+    can_frame report{};
+    std::int64_t at_ns = 0;
+    while (client.fd >= 0 && client.controller.pop_report(report, at_ns)) send_to(i, report, at_ns);
     if (client.fd >= 0 && client.overflow_report_pending) {
       client.overflow_report_pending = false;
       send_to(i, make_rx_overflow_error_frame(), now_ns);
@@ -235,9 +233,7 @@ bool CanBroker::inject_bus_off(std::string_view node_name, std::int64_t now_ns, 
   for (std::size_t i = 0; i < clients_.size(); ++i) {
     Client& client = clients_[i];
     if (client.fd < 0 || !client.named || node_name != client.name) continue;
-    client.bus_off_report_pending = true;
-    client.restart_pending = true;
-    client.bus_off_until_ns = now_ns + duration_ns;
+    client.controller.disturb(now_ns, duration_ns);
     send_error_reports(now_ns);
     return true;
   }

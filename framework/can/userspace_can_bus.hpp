@@ -2,8 +2,8 @@
 // A CAN bus between processes: a broker owns a Unix SOCK_SEQPACKET socket, each node connects
 // as a client, and every frame a client sends reaches every other client (CAN is a broadcast
 // medium), stamped with the broker's time. The broker applies the fault rules (drop, delay,
-// corrupt) and emulates bus-off by sending the node the same error frames a SocketCAN
-// controller would. Time is passed in, so a HIL can drive the broker from a simulated clock.
+// corrupt) and emulates a node's bus-off and its ISO 11898 recovery (emulated_bus_off.hpp),
+// sending the node the same error frames a SocketCAN controller would. Time is passed in, so a HIL can drive the broker from a simulated clock.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -13,6 +13,7 @@
 
 #include "framework/can/can_fault_injector.hpp"
 #include "framework/can/can_transport.hpp"
+#include "framework/can/emulated_bus_off.hpp"
 
 namespace hitch::can {
 
@@ -32,6 +33,7 @@ struct CanBrokerConfig {
   std::size_t max_clients = 16;
   std::size_t delay_capacity = 256;  // frames held back by the delay fault
   std::uint64_t seed = 0;
+  EmulatedBusOffConfig bus_off{};    // every node's controller: bit rate, restart-ms
 };
 
 struct CanBrokerCounts {
@@ -76,9 +78,7 @@ class CanBroker {
     char name[32]{};
     bool named = false;
     bool overflow_report_pending = false;
-    bool bus_off_report_pending = false;
-    bool restart_pending = false;
-    std::int64_t bus_off_until_ns = 0;
+    EmulatedBusOff controller;
   };
   struct Delayed {
     can_frame frame{};
@@ -96,13 +96,14 @@ class CanBroker {
   void send_error_reports(std::int64_t now_ns) noexcept;
   void release_delayed(std::int64_t now_ns) noexcept;
   void close_client(std::size_t index) noexcept;
-  bool is_bus_off(const Client& client, std::int64_t now_ns) const noexcept;
+  bool is_bus_off(Client& client, std::int64_t now_ns) noexcept;
 
   std::string socket_path_;
   int listen_fd_;
   std::vector<Client> clients_;
   std::vector<Delayed> delayed_;
   CanFaultInjector faults_;
+  EmulatedBusOffConfig bus_off_config_;
   CanBrokerCounts counts_{};
   std::uint64_t sequence_ = 0;
 };

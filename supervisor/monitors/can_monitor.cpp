@@ -12,7 +12,12 @@ void CanMonitor::evaluate(const SupervisorInputs& in, const MonitorContext& ctx,
     if (config_.required) out.report(Fault::kHealthMissing, "can", 1.0, 0.0);
     return;
   }
-  if (can.bus_off) out.report(Fault::kCanBusOff, "can", 1.0, 0.0);
+  // A bus that fails every restart is no outage to wait out: the budget's own subject stops.
+  if (can.bus_off_gave_up) {
+    out.report(Fault::kCanBusOff, "restart_budget", static_cast<double>(can.bus_off_restarts), 0.0);
+  } else if (can.bus_off) {
+    out.report(Fault::kCanBusOff, "can", 1.0, 0.0);
+  }
   if (can.error_passive) out.report(Fault::kCanErrorPassive, "can", 1.0, 0.0);
   if (can.link_down) out.report(Fault::kCanLinkDown, "can", 1.0, 0.0);
   if (static_cast<int>(can.refused_send_streak) >= config_.refused_send_streak) {

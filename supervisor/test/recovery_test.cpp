@@ -119,6 +119,32 @@ TEST(SupervisorRecoveryTest, WithoutResumeRequiredSafeStopEndsOnItsOwnAfterHoldT
   EXPECT_NEAR(back_s - cleared->t_s, hold_s, 0.011);
 }
 
+// The CAN driver's restart budget spent is a bus that keeps failing: the stop latches for an
+// operator, where a bus-off within the budget recovers by itself (above).
+TEST(SupervisorRecoveryTest, SpentCanRestartBudgetLatchesUntilAcknowledged) {
+  SupervisorConfig config;
+  config.resume_required = false;
+  SimVehicle sim(config);
+  sim.engage();
+  sim.run(1.0);
+  sim.fault = [](SupervisorInputs& in, double) {
+    in.can.bus_off = true;
+    in.can.bus_off_gave_up = true;
+    in.can.bus_off_restarts = 16;
+  };
+  sim.run(0.05);
+  EXPECT_EQ(sim.output.mode, Mode::kSafeStop);
+  EXPECT_STREQ(sim.output.reason, "can_bus_off");
+  sim.fault = nullptr;
+  EXPECT_LT(sim.run(5.0, [](const SupervisorOutput& o) { return o.mode == Mode::kCooperative; }), 0.0)
+      << "a spent restart budget must not recover by itself";
+  EXPECT_TRUE(sim.output.latched_faults.test(index_of(Fault::kCanBusOff)));
+  sim.inputs.operator_input.acknowledge = true;
+  sim.step();
+  EXPECT_FALSE(sim.output.latched_faults.test(index_of(Fault::kCanBusOff)));
+  EXPECT_GE(sim.run(3.0, [](const SupervisorOutput& o) { return o.mode == Mode::kCooperative; }), 0.0);
+}
+
 TEST(SupervisorRecoveryTest, ActuatorFaultLatchesUntilAcknowledgedAfterItsCauseIsGone) {
   SimVehicle sim(SupervisorConfig{});
   sim.engage();

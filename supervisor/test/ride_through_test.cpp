@@ -36,6 +36,18 @@ std::vector<RideThroughCase> ride_through_cases() {
   const auto nan_speed = [](SupervisorInputs& in) { in.measured.speed_mps = NAN; };
   const auto nan_hitch = [](SupervisorInputs& in) { in.measured.hitch_angle_rad = NAN; };
   const auto bus_off = [](SupervisorInputs& in) { in.can.bus_off = true; };
+  // The driver restarting within its budget (a 0.15 s bus-off is about 7 restarts at
+  // restart-ms 20), and the driver having spent it.
+  const auto bus_off_retrying = [](SupervisorInputs& in) {
+    in.can.bus_off = true;
+    in.can.bus_off_recovering = true;
+    in.can.bus_off_restarts = 7;
+  };
+  const auto restart_budget_spent = [](SupervisorInputs& in) {
+    in.can.bus_off = true;
+    in.can.bus_off_gave_up = true;
+    in.can.bus_off_restarts = 16;
+  };
   const auto tractor_overrun = [](SupervisorInputs& in) { in.solvers[0].overrun = true; };
   const auto estimator_overrun = [](SupervisorInputs&) {};
   return {
@@ -46,6 +58,10 @@ std::vector<RideThroughCase> ride_through_cases() {
       // can_bus_off: up to 0.15 s rides through; 0.25 s (the actuators hold after 0.2 s) stops.
       {"BusOffFor0_15sRidesThrough", 0.15, bus_off, Mode::kDecentralized, Fault::kCanBusOff, false, 1.1},
       {"BusOffFor0_25sStops", 0.25, bus_off, Mode::kDecentralized, Fault::kCanBusOff, true, 0.0},
+      {"BusOffRecoveringWithinItsBudgetFor0_15sRidesThrough", 0.15, bus_off_retrying, Mode::kDecentralized,
+       Fault::kCanBusOff, false, 1.1},
+      // Spent: no outage to wait out, a stop at once however short.
+      {"BusOffRestartBudgetSpentStops", 0.05, restart_budget_spent, Mode::kSafeStop, Fault::kCanBusOff, true, 0.0},
       // solver_overrun: the controllers ride through any duration (their previous plan, shifted).
       {"TractorOverrunFor10sRidesThrough", 10.0, tractor_overrun, Mode::kDecentralized, Fault::kSolverOverrun, false,
        // the window of 10 samples drains, then the fault's 1 s hold

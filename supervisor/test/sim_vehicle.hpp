@@ -213,6 +213,9 @@ class SimVehicle {
       c.newest_input_age_s = 0.01;
     }
     in.can.bus_off = false;
+    in.can.bus_off_recovering = false;
+    in.can.bus_off_gave_up = false;
+    in.can.bus_off_restarts = 0;
     for (std::size_t i = 0; i < message_count_; ++i) in.can.messages[i].age_s = 0.01;
   }
 

@@ -142,6 +142,14 @@ std::vector<TransitionCase> cases() {
       {"CanBusOffPast0_18sSafeStopsWithin0_2s", none,
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.can.bus_off = true; }; },
        Mode::kSafeStop, Fault::kCanBusOff, 0.2},
+      {"CanRestartBudgetSpentSafeStopsAtOnce", none,
+       [](SimVehicle& s, double) {
+         s.fault = [](SupervisorInputs& in, double) {
+           in.can.bus_off = true;
+           in.can.bus_off_gave_up = true;
+         };
+       },
+       Mode::kSafeStop, Fault::kCanBusOff, SimVehicle::kDt},
       {"CanLinkDownSafeStopsWithin0_2s", none,
        [](SimVehicle& s, double) { s.fault = [](SupervisorInputs& in, double) { in.can.link_down = true; }; },
        Mode::kSafeStop, Fault::kCanLinkDown, 0.2},

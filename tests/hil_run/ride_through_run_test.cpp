@@ -40,6 +40,7 @@ struct EdgeCase {
   const char* name;
   const char* fault;  // one line of `faults:`
   bool finishes;      // true: at the edge of the ride-through range; false: just past it
+  const char* stop_reason = nullptr;  // past it: the reason the stop must give (null: any)
 };
 
 nlohmann::json run_case(const EdgeCase& c) {
@@ -105,6 +106,7 @@ TEST_P(RideThroughRunTest, FinishesAtTheEdgeAndStopsSafelyPastIt) {
   } else {
     EXPECT_FALSE(a["finished_path"].get<bool>()) << "modes " << s["modes"].dump();
     EXPECT_TRUE(a["stop_reason"].is_string()) << a.dump();
+    if (c.stop_reason != nullptr) EXPECT_EQ(a["stop_reason"], c.stop_reason) << a.dump();
     EXPECT_EQ(s["final_mode"], "STOPPED");
   }
 }
@@ -118,6 +120,14 @@ INSTANTIATE_TEST_SUITE_P(
         EdgeCase{"nan-speed-1_5s", "{kind: nan, at_s: 8, duration_s: 1.5, signal: speed}", false},
         EdgeCase{"bus-off-0_15s", "{kind: can_bus_off, at_s: 8, duration_s: 0.15}", true},
         EdgeCase{"bus-off-0_4s", "{kind: can_bus_off, at_s: 8, duration_s: 0.4}", false},
+        // Just past the range: 9 restarts (restart-ms 20 + the 2.816 ms wait each), back on the
+        // bus after 0.205 s, beyond the 0.18 s the supervisor waits.
+        EdgeCase{"bus-off-0_2s", "{kind: can_bus_off, at_s: 8, duration_s: 0.2}", false, "can_bus_off"},
+        // Three at the edge within a second: the driver's 16 restarts are spent in the third.
+        EdgeCase{"bus-off-restart-budget-spent",
+                 "{kind: can_bus_off, at_s: 8, duration_s: 0.15}\n  - {kind: can_bus_off, at_s: 8.4, duration_s: 0.15}"
+                 "\n  - {kind: can_bus_off, at_s: 8.8, duration_s: 0.15}",
+                 false, "can_bus_off"},
         EdgeCase{"jump-10m-3s", "{kind: gps_jump, at_s: 8, duration_s: 3, antenna: tractor, offset_m: 10}", true},
         EdgeCase{"actuator-stuck", "{kind: actuator_stuck, at_s: 8, actuator: tractor_steering}", false},
         EdgeCase{"estimator-overrun-3s",

@@ -213,7 +213,7 @@ void check_can(const VehicleIoSettings& io, const Expectations& e, Report& r) {
   const int restart_ms = data.value("restart_ms", -1);
   const std::string state = data.value("state", std::string("unknown"));
   const std::string set_link = fmt::format("ip link set {0} down && ip link set {0} type can bitrate {1} restart-ms {2} && ip link set {0} up",
-                                           name, e.can_bitrate > 0 ? e.can_bitrate : 500000, e.can_restart_ms >= 0 ? e.can_restart_ms : 100);
+                                           name, e.can_bitrate > 0 ? e.can_bitrate : 500000, e.can_restart_ms >= 0 ? e.can_restart_ms : 20);
   if (e.can_bitrate > 0 && bitrate != e.can_bitrate) {
     r.item(Verdict::kFail, fmt::format("can: {} runs at {} bit/s, the deployment says {}", name, bitrate, e.can_bitrate), set_link);
   } else {

@@ -37,6 +37,33 @@ TEST(IoSettingsTest, ReadsTheVehiclesSerialLinesAndSocketCan) {
   EXPECT_EQ(s.can.interface_name, "can0");
 }
 
+TEST(IoSettingsTest, BusOffRecoveryDefaultsToTheDbcRateAndSixteenRestartsPerSecond) {
+  VehicleIoSettings s;
+  std::string error;
+  ASSERT_TRUE(parse(kVehicle, s, error)) << error;
+  EXPECT_EQ(s.can.recovery.bit_rate_bps, 500'000u);
+  EXPECT_EQ(s.can.recovery.max_restarts, 16u);
+  EXPECT_EQ(s.can.recovery.window_ns, 1'000'000'000);
+}
+
+TEST(IoSettingsTest, ReadsTheBusOffRecoveryAndRefusesABadOneWithItsLine) {
+  VehicleIoSettings s;
+  std::string error;
+  const std::string base = std::string(kVehicle);
+  ASSERT_TRUE(parse(base + "    bitrate: 250000\n    bus_off_restarts: 4\n    bus_off_window_s: 2.5\n", s, error)) << error;
+  EXPECT_EQ(s.can.recovery.bit_rate_bps, 250'000u);
+  EXPECT_EQ(s.can.recovery.max_restarts, 4u);
+  EXPECT_EQ(s.can.recovery.window_ns, 2'500'000'000);
+  EXPECT_FALSE(parse(base + "    bitrate: 2000000\n", s, error));
+  EXPECT_EQ(error, "line 10: io.can.bitrate: bit_rate_bps must be 10000..1000000");
+  EXPECT_FALSE(parse(base + "    bus_off_restarts: 0\n", s, error));
+  EXPECT_EQ(error, "line 10: io.can.bus_off_restarts: max_restarts must be 1..32");
+  EXPECT_FALSE(parse(base + "    bus_off_window_s: -1\n", s, error));
+  EXPECT_EQ(error, "line 10: io.can.bus_off_window_s: must be positive (seconds, up to 3600)");
+  EXPECT_FALSE(parse(base + "    bitrate: fast\n", s, error));
+  EXPECT_EQ(error, "line 10: io.can.bitrate: must be a number");
+}
+
 TEST(IoSettingsTest, StampArrivalGivesBothReceiversAReaderThread) {
   VehicleIoSettings s;
   std::string error;

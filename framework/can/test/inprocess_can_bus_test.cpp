@@ -49,22 +49,64 @@ TEST(InProcessCanBusTest, DelayedFrameArrivesAtSimulatedTimeInOrder) {
   EXPECT_EQ(got.timestamp_ns, 5'000'000);
 }
 
-TEST(InProcessCanBusTest, BusOffIsReportedAsErrorFrameAndRefusesSendsUntilRestart) {
+// What a SocketCAN controller reports for a disturbance of its transmissions (warning, passive,
+// bus-off), then the restart 20 ms later (restart-ms) and its 128 x 11 bit wait (2.816 ms at
+// 500 kbit/s) before it sends again.
+TEST(InProcessCanBusTest, BusOffIsReportedAsARealControllerWouldAndEndsAfterTheRestartAndTheIsoWait) {
   InProcessCanBus bus({2, 8, 0});
   bus.set_time_ns(100);
-  ASSERT_TRUE(bus.inject_bus_off(0, 1'000));
+  ASSERT_TRUE(bus.inject_bus_off(0, 1'000));  // over before the restart: one bus-off
   CanReceived got;
   ASSERT_EQ(bus.endpoint(0).receive(got), CanIoStatus::kBusError);
+  EXPECT_TRUE(got.error.error_warning);
+  EXPECT_EQ(got.error.tx_error_count, 96);
+  ASSERT_EQ(bus.endpoint(0).receive(got), CanIoStatus::kBusError);
+  EXPECT_TRUE(got.error.error_passive);
+  EXPECT_EQ(got.error.tx_error_count, 128);
+  ASSERT_EQ(bus.endpoint(0).receive(got), CanIoStatus::kBusError);
   EXPECT_TRUE(got.error.bus_off);
+  EXPECT_EQ(got.timestamp_ns, 100);
   EXPECT_EQ(bus.endpoint(0).bus_state(), CanBusState::kBusOff);
   EXPECT_EQ(bus.endpoint(0).send(frame(0x100, 1)), CanIoStatus::kBusOff);
   EXPECT_EQ(bus.endpoint(1).receive(got), CanIoStatus::kWouldBlock);
   EXPECT_EQ(bus.counts().refused_bus_off, 1u);
-  bus.set_time_ns(1'100);
+  // Off the bus it receives nothing either.
+  ASSERT_EQ(bus.endpoint(1).send(frame(0x120, 5)), CanIoStatus::kOk);
+  bus.set_time_ns(100 + 20'000'000 - 1);
+  EXPECT_EQ(bus.endpoint(0).receive(got), CanIoStatus::kWouldBlock);
+  bus.set_time_ns(100 + 20'000'000);
   ASSERT_EQ(bus.endpoint(0).receive(got), CanIoStatus::kBusError);
   EXPECT_TRUE(got.error.restarted);
-  EXPECT_EQ(bus.endpoint(0).bus_state(), CanBusState::kErrorActive);
+  EXPECT_EQ(got.timestamp_ns, 100 + 20'000'000);
+  EXPECT_EQ(bus.endpoint(0).send(frame(0x100, 1)), CanIoStatus::kBusOff);  // inside the wait
+  bus.set_time_ns(100 + 20'000'000 + 2'816'000);
+  EXPECT_EQ(bus.endpoint(0).send(frame(0x100, 2)), CanIoStatus::kOk);
+  ASSERT_EQ(bus.endpoint(1).receive(got), CanIoStatus::kOk);
+  EXPECT_EQ(got.frame.data[0], 2);
+  EXPECT_EQ(bus.controller(0).bus_offs(), 1u);
+  EXPECT_EQ(bus.controller(0).restarts(), 1u);
+}
+
+TEST(InProcessCanBusTest, DisturbanceOutlastingARestartIsABusOffAgainAfterTheWait) {
+  InProcessCanBus bus({2, 8, 0});
+  bus.set_time_ns(0);
+  ASSERT_TRUE(bus.inject_bus_off(0, 50'000'000));
+  // 22.816 ms per retry: bus-off again at 22.816 and 45.632 ms, on the bus at 68.448 ms.
+  bus.set_time_ns(68'447'999);
+  EXPECT_EQ(bus.endpoint(0).send(frame(0x100, 1)), CanIoStatus::kBusOff);
+  EXPECT_EQ(bus.controller(0).bus_offs(), 3u);
+  EXPECT_EQ(bus.controller(0).restarts(), 3u);
+  bus.set_time_ns(68'448'000);
   EXPECT_EQ(bus.endpoint(0).send(frame(0x100, 1)), CanIoStatus::kOk);
+  CanReceived got;
+  int bus_offs = 0;
+  int restarts = 0;
+  while (bus.endpoint(0).receive(got) == CanIoStatus::kBusError) {
+    bus_offs += got.error.bus_off ? 1 : 0;
+    restarts += got.error.restarted ? 1 : 0;
+  }
+  EXPECT_EQ(bus_offs, 3);
+  EXPECT_EQ(restarts, 3);
 }
 
 TEST(InProcessCanBusTest, FullQueueIsReportedAsRxOverflow) {

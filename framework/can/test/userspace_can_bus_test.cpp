@@ -118,18 +118,31 @@ TEST(UserspaceCanBusTest, BusOffReachesTheNodeAsErrorFrame) {
   ASSERT_TRUE(broker.inject_bus_off("tractor_steer", 1'000, 50'000));
   EXPECT_FALSE(broker.inject_bus_off("nobody", 1'000, 50'000));
   CanReceived got;
+  // Warning, passive, bus-off: the kernel's state changes, in order.
+  ASSERT_EQ(steer.client->receive(got), CanIoStatus::kBusError);
+  EXPECT_TRUE(got.error.error_warning);
+  ASSERT_EQ(steer.client->receive(got), CanIoStatus::kBusError);
+  EXPECT_TRUE(got.error.error_passive);
   ASSERT_EQ(steer.client->receive(got), CanIoStatus::kBusError);
   EXPECT_TRUE(got.error.bus_off);
   EXPECT_EQ(steer.client->bus_state(), CanBusState::kBusOff);
   EXPECT_EQ(steer.client->send(data_frame(0x110, 1)), CanIoStatus::kBusOff);
-  broker.service(51'000);
+  // The restart (restart-ms 20), stamped when it happened.
+  broker.service(20'001'000 + 5'000);
   ASSERT_EQ(steer.client->receive(got), CanIoStatus::kBusError);
   EXPECT_TRUE(got.error.restarted);
+  EXPECT_EQ(got.timestamp_ns, 20'001'000);
   EXPECT_EQ(steer.client->bus_state(), CanBusState::kErrorActive);
+  // Inside the 128 x 11 bit wait the controller does not send: the frame is lost.
   ASSERT_EQ(steer.client->send(data_frame(0x110, 2)), CanIoStatus::kOk);
-  broker.service(52'000);
+  broker.service(20'001'000 + 1'000'000);
+  EXPECT_EQ(controller.client->receive(got), CanIoStatus::kWouldBlock);
+  EXPECT_EQ(broker.counts().refused_bus_off, 1u);
+  broker.service(20'001'000 + 2'816'000);
+  ASSERT_EQ(steer.client->send(data_frame(0x110, 3)), CanIoStatus::kOk);
+  broker.service(20'001'000 + 2'900'000);
   ASSERT_EQ(controller.client->receive(got), CanIoStatus::kOk);
-  EXPECT_EQ(got.frame.data[0], 2);
+  EXPECT_EQ(got.frame.data[0], 3);
 }
 
 TEST(UserspaceCanBusTest, DroppedAndDelayedFramesFollowTheRules) {

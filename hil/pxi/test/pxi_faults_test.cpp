@@ -136,7 +136,10 @@ TEST_F(PxiFaultsTest, BusOffTakesTheControllerOffTheBusForItsDuration) {
   EXPECT_EQ(sensors_.bus_state(), can::CanBusState::kBusOff);
   run_until(1.0);
   EXPECT_EQ(sensors_.bus_state(), can::CanBusState::kErrorActive);
-  EXPECT_EQ(sensors_.counts().bus_off_events, 1u);
+  // Restarted every 20 ms + 2.816 ms while the 0.3 s disturbance lasts: bus-off again each
+  // time its first frame fails, 14 times, as a real controller would.
+  EXPECT_EQ(sensors_.counts().bus_off_events, 14u);
+  EXPECT_EQ(sensors_.counts().error_passive_events, 14u);
 }
 
 TEST_F(PxiFaultsTest, NanOnASensorFlagsItInvalidAndOnAnAntennaLosesTheFix) {
