@@ -106,7 +106,9 @@ TEST_P(RideThroughRunTest, FinishesAtTheEdgeAndStopsSafelyPastIt) {
   } else {
     EXPECT_FALSE(a["finished_path"].get<bool>()) << "modes " << s["modes"].dump();
     EXPECT_TRUE(a["stop_reason"].is_string()) << a.dump();
-    if (c.stop_reason != nullptr) EXPECT_EQ(a["stop_reason"], c.stop_reason) << a.dump();
+    if (c.stop_reason != nullptr) {
+      EXPECT_EQ(a["stop_reason"], c.stop_reason) << a.dump();
+    }
     EXPECT_EQ(s["final_mode"], "STOPPED");
   }
 }
