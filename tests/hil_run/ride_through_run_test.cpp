@@ -125,8 +125,10 @@ INSTANTIATE_TEST_SUITE_P(
         // Just past the range: 9 restarts (restart-ms 20 + the 2.816 ms wait each), back on the
         // bus after 0.205 s, beyond the 0.18 s the supervisor waits.
         EdgeCase{"bus-off-0_2s", "{kind: can_bus_off, at_s: 8, duration_s: 0.2}", false, "can_bus_off"},
-        // Three at the edge within a second: the driver's 16 restarts are spent in the third.
-        EdgeCase{"bus-off-restart-budget-spent",
+        // Three at the edge within a second (21 restarts, past the driver's 16 per second): the
+        // supervisor counts a held fault's active time across onsets, so this stops safely by
+        // the 0.18 s outage at the latest, by the spent budget otherwise.
+        EdgeCase{"bus-off-three-within-1s",
                  "{kind: can_bus_off, at_s: 8, duration_s: 0.15}\n  - {kind: can_bus_off, at_s: 8.4, duration_s: 0.15}"
                  "\n  - {kind: can_bus_off, at_s: 8.8, duration_s: 0.15}",
                  false, "can_bus_off"},
