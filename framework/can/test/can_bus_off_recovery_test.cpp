@@ -12,6 +12,7 @@
 
 namespace hitch::can {
 namespace {
+namespace bus_off_recovery {  // its own names in the unity build
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kUs = 1'000;
@@ -227,5 +228,6 @@ TEST(CanBusOffRecoveryTest, NeverAllocates) {
   EXPECT_TRUE(recovery.status().gave_up);
 }
 
+}  // namespace bus_off_recovery
 }  // namespace
 }  // namespace hitch::can

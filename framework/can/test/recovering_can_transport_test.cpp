@@ -8,6 +8,7 @@
 
 namespace hitch::can {
 namespace {
+namespace recovering_transport {  // its own names in the unity build
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kWait500k = 2'816'000;
@@ -145,5 +146,6 @@ TEST(RecoveringCanTransportTest, NeverAllocatesOnItsPath) {
   EXPECT_EQ(counter.allocations(), 0u);
 }
 
+}  // namespace recovering_transport
 }  // namespace
 }  // namespace hitch::can
