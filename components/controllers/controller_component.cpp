@@ -12,7 +12,7 @@ ControllerComponent::ControllerComponent(const vehicle_ports::VehicleSetup& setu
 
 rt::ReturnCode ControllerComponent::on_configure(const YAML::Node&, std::uint64_t) {
   std::string error;
-  if (create_controller(error) != rt::ReturnCode::ok) return rt::ReturnCode::error;
+  if (create_controller(error) != rt::ReturnCode::ok) return refuse_configuration(error);
   if (horizon() + 1 > vehicle_ports::kMaxNodes) return rt::ReturnCode::error;
   references.set_fallback(&ControllerComponent::shift);
   references.skip_in_replay(offsetof(vehicle_ports::ReferencesSample, solve_time_s), sizeof(double));

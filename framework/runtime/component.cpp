@@ -30,6 +30,7 @@ ReturnCode Component::on_recover() { return ReturnCode::ok; }
 
 ReturnCode Component::configure(const YAML::Node& parameters, std::uint64_t seed) {
   if (state_ != LifecycleState::unconfigured && state_ != LifecycleState::inactive) return ReturnCode::error;
+  configuration_error_.clear();
   const ReturnCode result = on_configure(parameters, seed);
   state_ = result == ReturnCode::ok ? LifecycleState::inactive : LifecycleState::unconfigured;
   return result;

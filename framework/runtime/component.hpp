@@ -53,6 +53,9 @@ class Component {
   ReturnCode run_step(const StepContext& context) noexcept;  // step() if active; error -> error state
 
   LifecycleState state() const noexcept { return state_; }
+  // Why the last configure() was refused, in the component's words (empty if it gave none):
+  // the runtime reports it at the component's line of the deployment file.
+  const std::string& configuration_error() const noexcept { return configuration_error_; }
   const std::string& name() const noexcept { return name_; }
   void set_name(std::string name) { name_ = std::move(name); }
 
@@ -73,6 +76,11 @@ class Component {
   // Allocate and size everything here: step must not allocate. parameters is the component's
   // "parameters" node of the deployment file (may be undefined); seed is the deployment's.
   virtual ReturnCode on_configure(const YAML::Node& parameters, std::uint64_t seed);
+  // on_configure's way to refuse with the reason: `return refuse_configuration(error);`.
+  ReturnCode refuse_configuration(std::string reason) {
+    configuration_error_ = std::move(reason);
+    return ReturnCode::error;
+  }
   virtual ReturnCode on_activate();
   virtual ReturnCode step(const StepContext& context) noexcept = 0;
   virtual ReturnCode on_deactivate();
@@ -80,6 +88,7 @@ class Component {
 
  private:
   std::string name_;
+  std::string configuration_error_;
   std::atomic<LifecycleState> state_{LifecycleState::unconfigured};  // a worker thread may set error
   std::vector<OutputPortBase*> outputs_;
   std::vector<InputPortBase*> inputs_;

@@ -53,7 +53,9 @@ BuildResult Runtime::build(const Deployment& deployment, const ComponentRegistry
     }
     slot->component->set_name(spec.name);
     if (slot->component->configure(spec.parameters, deployment.seed) != ReturnCode::ok) {
-      error(spec.line, key + ".parameters", "component '" + spec.name + "' refused its configuration");
+      const std::string& reason = slot->component->configuration_error();
+      error(spec.line, key + ".parameters",
+            "component '" + spec.name + "' refused its configuration" + (reason.empty() ? "" : ": " + reason));
     }
     const RateGroupSpec& group = *deployment.find_group(spec.rate_group);
     slot->divisor = group.divisor;

@@ -139,6 +139,15 @@ TEST(RuntimeBuildTest, ComponentRefusingItsConfigurationIsReported) {
   EXPECT_EQ(built.errors[0].to_string(), "d.yaml:5: components[1].parameters: component 'p' refused its configuration");
 }
 
+TEST(RuntimeBuildTest, AComponentsReasonForRefusingIsReportedAtItsLine) {
+  const BuildResult built = build(std::string(kMinimal) +
+                                  "  - {name: p, type: picky, rate_group: all, budget_ms: 1,"
+                                  " parameters: {fail_because: 'gain must be > 0'}}\n");
+  ASSERT_EQ(built.errors.size(), 1u);
+  EXPECT_EQ(built.errors[0].to_string(),
+            "d.yaml:5: components[1].parameters: component 'p' refused its configuration: gain must be > 0");
+}
+
 // An independent check of the schema and the example with the reference Python validator.
 TEST(DeploymentSchemaTest, ExampleDeploymentPassesPythonJsonschema) {
   const std::string script =

@@ -94,6 +94,7 @@ ReturnCode PlanMonitor::step(const StepContext&) noexcept {
 
 ReturnCode Picky::on_configure(const YAML::Node& parameters, std::uint64_t) {
   if (parameters["fail"] && parameters["fail"].as<bool>()) return ReturnCode::error;
+  if (parameters["fail_because"]) return refuse_configuration(parameters["fail_because"].as<std::string>());
   fail_activate_ = parameters["fail_activate"] && parameters["fail_activate"].as<bool>();
   return ReturnCode::ok;
 }
