@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "components/nmhe/moving_horizon_estimator.hpp"
@@ -42,7 +43,13 @@ double percentile(std::vector<double> samples, double fraction) {
 void BM_NmheRti(benchmark::State& state) {
   const NmheSettings settings;
   const std::vector<MeasurementFrame>& frames = drive_frames(settings.interval_s);
-  MovingHorizonEstimator nmhe(settings);
+  std::string error;
+  const auto owned = MovingHorizonEstimator::create(settings, hitch::model::VehicleGeometry{}, error);
+  if (!owned) {
+    state.SkipWithError(("default NMHE settings refused: " + error).c_str());
+    return;
+  }
+  MovingHorizonEstimator& nmhe = *owned;
   double time_s = 0.0;
   std::size_t next = 0;
   for (; next < kWarmupTicks; ++next) {

@@ -24,7 +24,8 @@ DemoResult run_demo(const reference::Path& path, const DemoOptions& options, con
   reference_config.tractor_wheelbase_m = options.nmpc.geometry.tractor_wheelbase_m;
   reference_config.node_dt_s = sample_s;
   reference_config.horizon = horizon;
-  reference::TrackingReference tracking(path, reference_config);
+  const auto tracking = reference::TrackingReference::create(path, reference_config, result.error);
+  if (!tracking) return result;
   std::vector<reference::PathPoint> tractor_nodes(static_cast<std::size_t>(horizon) + 1);
   std::vector<reference::PathPoint> trailer_nodes(static_cast<std::size_t>(horizon) + 1);
 
@@ -35,7 +36,14 @@ DemoResult run_demo(const reference::Path& path, const DemoOptions& options, con
   State x0;
   x0 << tractor_start.x_m, tractor_start.y_m, tractor_start.heading_rad, trailer_start.x_m, trailer_start.y_m,
       trailer_start.heading_rad;
-  NominalPlant plant(x0, options.slips, options.speed_mps, options.plant_step_s);
+  NominalPlantConfig plant_config;
+  plant_config.initial = x0;
+  plant_config.slips = options.slips;
+  plant_config.speed_mps = options.speed_mps;
+  plant_config.step_s = options.plant_step_s;
+  const auto made_plant = NominalPlant::create(plant_config, result.error);
+  if (!made_plant) return result;
+  NominalPlant& plant = *made_plant;
 
   const double time_limit_s = options.time_limit_s > 0.0
                                   ? options.time_limit_s
@@ -74,7 +82,7 @@ DemoResult run_demo(const reference::Path& path, const DemoOptions& options, con
 
     signals.hitch_angle_rad = plant.hitch_angle_rad();
     const reference::TrackedPoses poses{{x(0), x(1)}, x(2), {x(3), x(4)}};
-    if (tracking.update(poses, options.speed_mps, tractor_nodes, trailer_nodes) != reference::ReferenceStatus::kOk) {
+    if (tracking->update(poses, options.speed_mps, tractor_nodes, trailer_nodes) != reference::ReferenceStatus::kOk) {
       result.error = "reference: non-finite plant state at t = " + std::to_string(t_s) + " s";
       break;
     }

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 
 #include "components/ocp/rk4.hpp"
 
@@ -15,14 +14,28 @@ double hitch_angle_rad(const State& x, const model::VehicleGeometry& geometry) n
   return std::remainder(x(2) - drawbar_heading, 2.0 * std::numbers::pi);
 }
 
-NominalPlant::NominalPlant(const State& initial, const PlantSlips& slips, double speed_mps, double step_s,
-                           const model::VehicleGeometry& geometry)
-    : model_(geometry),
-      slips_(slips), speed_mps_(speed_mps), step_s_(step_s), x_(initial) {
-  if (!initial.allFinite() || !std::isfinite(speed_mps) || !(step_s > 0.0) || !std::isfinite(step_s)) {
-    throw std::invalid_argument("nominal plant: initial state and speed must be finite, step_s > 0");
+std::unique_ptr<NominalPlant> NominalPlant::create(const NominalPlantConfig& config, std::string& error) {
+  if (!config.initial.allFinite()) {
+    error = "nominal plant: initial state must be finite";
+    return nullptr;
   }
+  if (!std::isfinite(config.speed_mps)) {
+    error = "nominal plant: speed_mps must be finite";
+    return nullptr;
+  }
+  if (!(config.step_s > 0.0) || !std::isfinite(config.step_s)) {
+    error = "nominal plant: step_s must be finite and > 0";
+    return nullptr;
+  }
+  return std::unique_ptr<NominalPlant>(new NominalPlant(config));
 }
+
+NominalPlant::NominalPlant(const NominalPlantConfig& config)
+    : model_(config.geometry),
+      slips_(config.slips),
+      speed_mps_(config.speed_mps),
+      step_s_(config.step_s),
+      x_(config.initial) {}
 
 void NominalPlant::advance(const Steering& steering, double duration_s) noexcept {
   const ocp::Rk4Integrator<model::TractorTrailerModel> integrator(model_, step_s_);

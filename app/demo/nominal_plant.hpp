@@ -12,6 +12,9 @@
 // change and is pulled back: the hitch couples the otherwise decoupled body positions. Aligned
 // and l + L_i = 2.4 m behind the tractor, beta is zero. Recomputed at every plant step; the
 // controllers hold the measured beta over their horizon.
+#include <memory>
+#include <string>
+
 #include "components/model/tractor_trailer_model.hpp"
 
 namespace hitch::demo {
@@ -27,10 +30,19 @@ struct PlantSlips {
 
 double hitch_angle_rad(const State& x, const model::VehicleGeometry& geometry = {}) noexcept;
 
+struct NominalPlantConfig {
+  State initial = State::Zero();
+  PlantSlips slips;
+  double speed_mps = 1.0;
+  double step_s = 0.01;  // the integration step
+  model::VehicleGeometry geometry;
+};
+
 class NominalPlant {
  public:
-  NominalPlant(const State& initial, const PlantSlips& slips, double speed_mps, double step_s = 0.01,
-               const model::VehicleGeometry& geometry = {});
+  // nullptr and `error` naming the setting when the initial state or the speed is not finite or
+  // step_s is not a positive finite number.
+  static std::unique_ptr<NominalPlant> create(const NominalPlantConfig& config, std::string& error);
 
   // Holds `steering` for duration_s (a whole number of plant steps, at least one).
   void advance(const Steering& steering, double duration_s) noexcept;
@@ -41,6 +53,8 @@ class NominalPlant {
   const PlantSlips& slips() const noexcept { return slips_; }
 
  private:
+  explicit NominalPlant(const NominalPlantConfig& config);
+
   model::TractorTrailerModel model_;
   PlantSlips slips_;
   double speed_mps_;

@@ -18,8 +18,9 @@ ComparisonReport run_comparison(const reference::Path& path, const ComparisonOpt
   std::vector<LoopSample> single;
   {
     SingleProcessSet controller(std::move(set));
-    PaperLoop loop(path, options.loop);
-    report.interrupted = !run_samples(loop, controller, options.samples, options.period_ns, single, options.stop);
+    const auto loop = PaperLoop::create(path, options.loop, report.error);
+    if (!loop) return report;
+    report.interrupted = !run_samples(*loop, controller, options.samples, options.period_ns, single, options.stop);
   }
   report.single_samples = static_cast<std::uint32_t>(single.size());
 
@@ -40,8 +41,9 @@ ComparisonReport run_comparison(const reference::Path& path, const ComparisonOpt
   std::vector<LoopSample> distributed;
   DistributedTractor controller(*side, link, options.exchange);
   if (!report.interrupted) {
-    PaperLoop loop(path, options.loop);
-    report.interrupted = !run_samples(loop, controller, options.samples, options.period_ns, distributed, options.stop);
+    const auto loop = PaperLoop::create(path, options.loop, report.error);
+    if (!loop) return report;
+    report.interrupted = !run_samples(*loop, controller, options.samples, options.period_ns, distributed, options.stop);
   }
   report.counts = controller.counts();
   report.distributed_samples = static_cast<std::uint32_t>(distributed.size());

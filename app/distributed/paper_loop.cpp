@@ -25,15 +25,31 @@ demo::State start_state(const reference::Path& path, const LoopOptions& options)
 
 }  // namespace
 
-PaperLoop::PaperLoop(const reference::Path& path, const LoopOptions& options)
-    : path_(path), options_(options), tracking_(path, reference_config(options)),
+std::unique_ptr<PaperLoop> PaperLoop::create(const reference::Path& path, const LoopOptions& options,
+                                             std::string& error) {
+  auto tracking = reference::TrackingReference::create(path, reference_config(options), error);
+  if (!tracking) return nullptr;
+  demo::NominalPlantConfig plant;
+  plant.initial = start_state(path, options);
+  plant.slips = options.slips;
+  plant.speed_mps = options.speed_mps;
+  plant.step_s = options.plant_step_s;
+  plant.geometry = options.nmpc.geometry;
+  auto made_plant = demo::NominalPlant::create(plant, error);
+  if (!made_plant) return nullptr;
+  return std::unique_ptr<PaperLoop>(new PaperLoop(path, options, std::move(tracking), std::move(made_plant)));
+}
+
+PaperLoop::PaperLoop(const reference::Path& path, const LoopOptions& options,
+                     std::unique_ptr<reference::TrackingReference> tracking, std::unique_ptr<demo::NominalPlant> plant)
+    : path_(path), options_(options), tracking_(std::move(tracking)),
       tractor_nodes_(static_cast<std::size_t>(options.nmpc.intervals) + 1),
       trailer_nodes_(static_cast<std::size_t>(options.nmpc.intervals) + 1),
-      plant_(start_state(path, options), options.slips, options.speed_mps, options.plant_step_s, options.nmpc.geometry),
+      plant_(std::move(plant)),
       tractor_hint_s_(demo::trailer_offset_m(options.nmpc.geometry)) {}
 
 bool PaperLoop::step(SampleController& controller, LoopSample& out) noexcept {
-  const demo::State x = plant_.state();
+  const demo::State x = plant_->state();
   if (!x.allFinite()) {
     failure_ = "non-finite plant state";
     return false;
@@ -43,10 +59,10 @@ bool PaperLoop::step(SampleController& controller, LoopSample& out) noexcept {
     failure_ = "path end reached";
     return false;
   }
-  const nmpc::NodeSignals signals{options_.speed_mps, plant_.hitch_angle_rad(), options_.slips.longitudinal,
+  const nmpc::NodeSignals signals{options_.speed_mps, plant_->hitch_angle_rad(), options_.slips.longitudinal,
                                   options_.slips.tractor_side, options_.slips.trailer_side};
   const reference::TrackedPoses poses{{x(0), x(1)}, x(2), {x(3), x(4)}};
-  if (tracking_.update(poses, options_.speed_mps, tractor_nodes_, trailer_nodes_) != reference::ReferenceStatus::kOk) {
+  if (tracking_->update(poses, options_.speed_mps, tractor_nodes_, trailer_nodes_) != reference::ReferenceStatus::kOk) {
     failure_ = "reference refused the plant state";
     return false;
   }
@@ -73,7 +89,7 @@ bool PaperLoop::step(SampleController& controller, LoopSample& out) noexcept {
     failure_ = "controller returned a non-finite steering";
     return false;
   }
-  plant_.advance(applied_, options_.nmpc.interval_s);
+  plant_->advance(applied_, options_.nmpc.interval_s);
   ++sample_;
   return true;
 }

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "components/control_stack/controller_set.hpp"
@@ -39,22 +40,28 @@ struct LoopSample {
 
 class PaperLoop {
  public:
-  PaperLoop(const reference::Path& path, const LoopOptions& options);
+  // nullptr and `error` naming the setting when the reference or the plant refuses `options`.
+  // `path` must outlive the loop.
+  static std::unique_ptr<PaperLoop> create(const reference::Path& path, const LoopOptions& options,
+                                           std::string& error);
 
   // One sample. False, with nothing applied, at the path's end or when the state or the
   // steering is not finite (failure() says which).
   bool step(SampleController& controller, LoopSample& out) noexcept;
   const char* failure() const noexcept { return failure_; }
-  const demo::State& state() const noexcept { return plant_.state(); }
+  const demo::State& state() const noexcept { return plant_->state(); }
   std::uint32_t samples() const noexcept { return sample_; }
 
  private:
+  PaperLoop(const reference::Path& path, const LoopOptions& options,
+            std::unique_ptr<reference::TrackingReference> tracking, std::unique_ptr<demo::NominalPlant> plant);
+
   const reference::Path& path_;
   LoopOptions options_;
-  reference::TrackingReference tracking_;
+  std::unique_ptr<reference::TrackingReference> tracking_;
   std::vector<reference::PathPoint> tractor_nodes_;
   std::vector<reference::PathPoint> trailer_nodes_;
-  demo::NominalPlant plant_;
+  std::unique_ptr<demo::NominalPlant> plant_;
   demo::Steering applied_ = demo::Steering::Zero();
   double tractor_hint_s_ = 0.0;
   std::uint32_t sample_ = 0;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 namespace hitch::control_stack {
 namespace {
@@ -80,31 +79,38 @@ std::unique_ptr<ControlStack> ControlStack::create(const reference::Path& path, 
     error = "initial slip must lie strictly inside the slip bounds, its and the yaw's deviation positive";
     return nullptr;
   }
-  std::array<std::unique_ptr<ControllerSet>, 3> sets;
+  Parts parts;
   for (auto kind : {ControllerSetKind::kCooperative, ControllerSetKind::kCentralized, ControllerSetKind::kDecentralized}) {
-    sets[index(kind)] = ControllerSet::create(kind, config.nmpc, error);
-    if (!sets[index(kind)]) return nullptr;
+    parts.sets[index(kind)] = ControllerSet::create(kind, config.nmpc, error);
+    if (!parts.sets[index(kind)]) return nullptr;
   }
-  try {
-    return std::unique_ptr<ControlStack>(new ControlStack(path, config, std::move(sets)));
-  } catch (const std::invalid_argument& e) {
-    error = e.what();
-    return nullptr;
-  }
+  parts.tractor_loop = lowlevel::SteeringLoop::create(
+      default_steering_loop(config.nmpc.tractor_steer_limit_rad, config.lowlevel_sample_s), error);
+  if (!parts.tractor_loop) return nullptr;
+  parts.trailer_loop = lowlevel::SteeringLoop::create(
+      default_steering_loop(config.nmpc.trailer_steer_limit_rad, config.lowlevel_sample_s), error);
+  if (!parts.trailer_loop) return nullptr;
+  parts.speed_cascade =
+      lowlevel::SpeedCascade::create(config.speed_cascade.value_or(default_speed_cascade(config.lowlevel_sample_s)), error);
+  if (!parts.speed_cascade) return nullptr;
+  parts.estimator = nmhe::MovingHorizonEstimator::create(config.estimator, config.nmpc.geometry, error);
+  if (!parts.estimator) return nullptr;
+  parts.reference = reference::TrackingReference::create(path, reference_config(config), error);
+  if (!parts.reference) return nullptr;
+  return std::unique_ptr<ControlStack>(new ControlStack(path, config, std::move(parts)));
 }
 
-ControlStack::ControlStack(const reference::Path& path, const ControlStackConfig& config,
-                           std::array<std::unique_ptr<ControllerSet>, 3> sets)
+ControlStack::ControlStack(const reference::Path& path, const ControlStackConfig& config, Parts parts)
     : path_(path),
       config_(config),
-      sets_(std::move(sets)),
+      sets_(std::move(parts.sets)),
       active_(config.controller),
-      estimator_(config.estimator, config.nmpc.geometry),
+      estimator_(std::move(parts.estimator)),
       window_(config.estimator),
-      reference_(path, reference_config(config)),
-      tractor_loop_(default_steering_loop(config.nmpc.tractor_steer_limit_rad, config.lowlevel_sample_s)),
-      trailer_loop_(default_steering_loop(config.nmpc.trailer_steer_limit_rad, config.lowlevel_sample_s)),
-      speed_cascade_(config.speed_cascade.value_or(default_speed_cascade(config.lowlevel_sample_s))),
+      reference_(std::move(parts.reference)),
+      tractor_loop_(std::move(parts.tractor_loop)),
+      trailer_loop_(std::move(parts.trailer_loop)),
+      speed_cascade_(std::move(parts.speed_cascade)),
       tractor_nodes_(static_cast<std::size_t>(config.nmpc.intervals) + 1),
       trailer_nodes_(static_cast<std::size_t>(config.nmpc.intervals) + 1),
       speed_setpoint_mps_(config.planned_speed_mps) {}
@@ -139,22 +145,22 @@ nmhe::NmheStatus ControlStack::start(const GpsFrame& fix, const SensorChannels& 
   at_start.trailer_steering_rad = estimator_trailer_steering(accepted.delta_i_rad);
   at_start.hitch_angle_rad = accepted.hitch_angle_rad;
   at_start.speed_mps = accepted.speed_mps;
-  if (!estimator_.initialize(state, std_dev, time_s_, at_start)) return nmhe::NmheStatus::kInitializing;
+  if (!estimator_->initialize(state, std_dev, time_s_, at_start)) return nmhe::NmheStatus::kInitializing;
   started_ = true;
   publish_view();
 
   measured_steering_ = {accepted.delta_t_rad.value_or(0.0), accepted.delta_i_rad.value_or(0.0)};
   filtered_speed_mps_ = accepted.speed_mps.value_or(0.0);
-  reference_.reset();
-  tractor_loop_.reset(measured_steering_.tractor_rad);
-  trailer_loop_.reset(measured_steering_.trailer_rad);
-  speed_cascade_.reset(0.0, 0.0);
+  reference_->reset();
+  tractor_loop_->reset(measured_steering_.tractor_rad);
+  trailer_loop_->reset(measured_steering_.trailer_rad);
+  speed_cascade_->reset(0.0, 0.0);
   references_ = {measured_steering_.tractor_rad, measured_steering_.trailer_rad, ocp::SolveStatus::kSuccess};
   held_ = false;
   load_nodes();
   active().set_measured_steering(measured_steering_);
   active().reset(view_.pose);
-  return estimator_.estimate().status;
+  return estimator_->estimate().status;
 }
 
 SteeringCommands ControlStack::sense_step(const SensorChannels& sample) noexcept {
@@ -169,10 +175,10 @@ SteeringCommands ControlStack::sense_step(const SensorChannels& sample) noexcept
   // A missing or rejected measurement reaches each loop as NaN: the loop holds its command and
   // reports kNonFiniteInput rather than acting on a stale angle.
   SteeringCommands out;
-  out.delta_t_rad = tractor_loop_.step(references_.tractor_rad, accepted.delta_t_rad.value_or(kNaN)).command;
-  out.delta_i_rad = trailer_loop_.step(references_.trailer_rad, accepted.delta_i_rad.value_or(kNaN)).command;
+  out.delta_t_rad = tractor_loop_->step(references_.tractor_rad, accepted.delta_t_rad.value_or(kNaN)).command;
+  out.delta_i_rad = trailer_loop_->step(references_.trailer_rad, accepted.delta_i_rad.value_or(kNaN)).command;
   out.speed_setpoint_mps = speed_setpoint_mps_;
-  const auto speed = speed_cascade_.step(speed_setpoint_mps_, accepted.speed_mps.value_or(kNaN),
+  const auto speed = speed_cascade_->step(speed_setpoint_mps_, accepted.speed_mps.value_or(kNaN),
                                          sample.pedal_position.value_or(kNaN));
   out.pedal_reference = speed.pedal_reference;
   out.valve_voltage_v = speed.valve_voltage_v;
@@ -190,7 +196,7 @@ nmhe::NmheStatus ControlStack::gps_step(const GpsFrame& fix, double dt_s) noexce
   // A non-finite or non-positive dt gives a time the NMHE rejects (kRejectedFrame); the
   // stack's clock only moves with accepted ticks.
   const double time_s = time_s_ + dt_s;
-  const auto& estimate = estimator_.update(frame, time_s);
+  const auto& estimate = estimator_->update(frame, time_s);
   if (estimate.status != nmhe::NmheStatus::kRejectedFrame) time_s_ = time_s;
   ++estimator_ticks_;
   publish_view();
@@ -198,7 +204,7 @@ nmhe::NmheStatus ControlStack::gps_step(const GpsFrame& fix, double dt_s) noexce
 }
 
 void ControlStack::publish_view() noexcept {
-  const auto& e = estimator_.estimate();
+  const auto& e = estimator_->estimate();
   if (e.status == nmhe::NmheStatus::kInitializing || !e.state.allFinite()) return;
   view_.pose = e.state.head<6>();
   view_.mu = e.state(nmhe::kLongitudinalSlip);
@@ -224,7 +230,7 @@ reference::ReferenceStatus ControlStack::load_nodes() noexcept {
   // (sdd.md, "Where the curve error came from").
   const double planning_speed_mps = std::max(filtered_speed_mps_, config_.min_planning_speed_mps);
   const double reference_speed_mps = x.mu * planning_speed_mps;
-  const auto status = reference_.update(poses, reference_speed_mps, tractor_nodes_, trailer_nodes_);
+  const auto status = reference_->update(poses, reference_speed_mps, tractor_nodes_, trailer_nodes_);
   if (status != reference::ReferenceStatus::kOk) return status;
   // The NMPC predicts with the estimated slips, the filtered wheel speed and the estimated hitch
   // angle, held over the horizon (eq. 1 takes v and beta as measured exogenous signals).
@@ -248,7 +254,7 @@ reference::ReferenceStatus ControlStack::load_nodes() noexcept {
     r.trailer_yaw_rad = x.pose(5) + wrap_angle(i.heading_rad - x.pose(5));
     set.set_node(k, r, signals);
   }
-  tractor_progress_m_ = reference_.tractor_closest().point.s_m;
+  tractor_progress_m_ = reference_->tractor_closest().point.s_m;
   return status;
 }
 

@@ -123,8 +123,8 @@ class ControlStack {
   void set_speed_setpoint(double speed_mps) noexcept { speed_setpoint_mps_ = speed_mps; }
 
   const SlipEstimate& estimate() const noexcept { return view_; }
-  const nmhe::Estimate& estimator_estimate() const noexcept { return estimator_.estimate(); }
-  const nmhe::MovingHorizonEstimator& estimator() const noexcept { return estimator_; }
+  const nmhe::Estimate& estimator_estimate() const noexcept { return estimator_->estimate(); }
+  const nmhe::MovingHorizonEstimator& estimator() const noexcept { return *estimator_; }
   const SensorHealth& sensor_health() const noexcept { return window_.health(); }
   const ControllerSet& controllers() const noexcept { return *sets_[index(active_)]; }
   const ControllerSet& controllers(ControllerSetKind kind) const noexcept { return *sets_[index(kind)]; }
@@ -137,8 +137,16 @@ class ControlStack {
 
  private:
   static std::size_t index(ControllerSetKind kind) noexcept { return static_cast<std::size_t>(kind); }
-  ControlStack(const reference::Path& path, const ControlStackConfig& config,
-               std::array<std::unique_ptr<ControllerSet>, 3> sets);
+  // What create() builds, each part checking its own configuration, before the stack exists.
+  struct Parts {
+    std::array<std::unique_ptr<ControllerSet>, 3> sets;
+    std::unique_ptr<lowlevel::SteeringLoop> tractor_loop;
+    std::unique_ptr<lowlevel::SteeringLoop> trailer_loop;
+    std::unique_ptr<lowlevel::SpeedCascade> speed_cascade;
+    std::unique_ptr<nmhe::MovingHorizonEstimator> estimator;
+    std::unique_ptr<reference::TrackingReference> reference;
+  };
+  ControlStack(const reference::Path& path, const ControlStackConfig& config, Parts parts);
   ControllerSet& active() noexcept { return *sets_[index(active_)]; }
   void publish_view() noexcept;
   bool drawbar() const noexcept { return config_.trailer_joints == TrailerJoints::kDrawbar; }
@@ -154,12 +162,12 @@ class ControlStack {
   ControlStackConfig config_;
   std::array<std::unique_ptr<ControllerSet>, 3> sets_;
   ControllerSetKind active_;
-  nmhe::MovingHorizonEstimator estimator_;
+  std::unique_ptr<nmhe::MovingHorizonEstimator> estimator_;
   SensorWindow window_;
-  reference::TrackingReference reference_;
-  lowlevel::SteeringLoop tractor_loop_;
-  lowlevel::SteeringLoop trailer_loop_;
-  lowlevel::SpeedCascade speed_cascade_;
+  std::unique_ptr<reference::TrackingReference> reference_;
+  std::unique_ptr<lowlevel::SteeringLoop> tractor_loop_;
+  std::unique_ptr<lowlevel::SteeringLoop> trailer_loop_;
+  std::unique_ptr<lowlevel::SpeedCascade> speed_cascade_;
   std::vector<reference::PathPoint> tractor_nodes_;
   std::vector<reference::PathPoint> trailer_nodes_;
   SlipEstimate view_;

@@ -18,8 +18,14 @@ std::size_t at(Signal s) { return static_cast<std::size_t>(s); }
 }  // namespace
 
 EstimatorComponent::EstimatorComponent(const vehicle_ports::VehicleSetup& setup)
-    : setup_(setup), estimator_(setup.stack.estimator, setup.stack.nmpc.geometry) {
+    : setup_(setup) {
   estimate.skip_in_replay(offsetof(vehicle_ports::EstimateSample, solve_time_s), sizeof(double));
+}
+
+rt::ReturnCode EstimatorComponent::on_configure(const YAML::Node&, std::uint64_t) {
+  std::string error;
+  estimator_ = nmhe::MovingHorizonEstimator::create(setup_.stack.estimator, setup_.stack.nmpc.geometry, error);
+  return estimator_ ? rt::ReturnCode::ok : refuse_configuration(error);
 }
 
 bool EstimatorComponent::drawbar() const noexcept {
@@ -78,8 +84,8 @@ void EstimatorComponent::try_start(std::int64_t now_ns) noexcept {
   at_start.hitch_angle_rad = accepted.hitch_angle_rad;
   at_start.speed_mps = accepted.speed_mps;
   time_s_ = 0.0;
-  if (!estimator_.initialize(state, std_dev, time_s_, at_start)) return;
-  if (estimator_.estimate().status == nmhe::NmheStatus::kInitializing) return;
+  if (!estimator_->initialize(state, std_dev, time_s_, at_start)) return;
+  if (estimator_->estimate().status == nmhe::NmheStatus::kInitializing) return;
   started_ = true;
   fixes_seen_ = {tractor.fixes, trailer.fixes};
   window_cursor_ = lowlevel.value().samples;  // the window starts empty at the start
@@ -133,7 +139,7 @@ void EstimatorComponent::take_flagged_signals(nmhe::MeasurementFrame& frame) con
 // chi = theta - beta + eta delta_i) theta - chi + eta delta_i, with this frame's trailer
 // steering where it has one (eq. 1's joint eta u_i + beta is then theta - chi exactly).
 double EstimatorComponent::estimated_hitch_angle_rad(const nmhe::MeasurementFrame& frame) const noexcept {
-  const auto& e = estimator_.estimate();
+  const auto& e = estimator_->estimate();
   const double yaw_difference = std::remainder(e.state(nmhe::kTractorYaw) - e.state(nmhe::kTrailerYaw),
                                                2.0 * std::numbers::pi);
   if (!drawbar()) return yaw_difference;
@@ -158,7 +164,7 @@ void EstimatorComponent::update(std::int64_t now_ns) noexcept {
   // estimator's clock only moves with accepted frames.
   const double time_s = time_s_ + static_cast<double>(now_ns - last_ns_) * 1e-9;
   last_ns_ = now_ns;
-  const auto& e = estimator_.update(frame, time_s);
+  const auto& e = estimator_->update(frame, time_s);
   if (e.status != nmhe::NmheStatus::kRejectedFrame) time_s_ = time_s;
   // The antenna whose fix was offered and whose accepted-fix age did not restart is the one
   // that jumped.
@@ -169,7 +175,7 @@ void EstimatorComponent::update(std::int64_t now_ns) noexcept {
 }
 
 void EstimatorComponent::publish(bool jump_tractor, bool jump_trailer) noexcept {
-  const auto& e = estimator_.estimate();
+  const auto& e = estimator_->estimate();
   sample_.started = true;
   ++sample_.updates;
   sample_.status = static_cast<supervisor::EstimatorStatus>(e.status);

@@ -20,6 +20,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 
 #include "components/nmhe/moving_horizon_estimator.hpp"
 #include "components/vehicle_ports/vehicle_ports.hpp"
@@ -38,9 +39,11 @@ class EstimatorComponent final : public rt::Component {
   rt::InputPort<supervisor::SupervisorOutput> supervision{*this, "supervision"};
   rt::OutputPort<vehicle_ports::EstimateSample> estimate{*this, "estimate"};
 
-  const nmhe::MovingHorizonEstimator& estimator() const noexcept { return estimator_; }
+  const nmhe::MovingHorizonEstimator& estimator() const noexcept { return *estimator_; }  // once configured
 
  protected:
+  // Builds the estimator from the setup; refuses, with its reason, settings it rejects.
+  rt::ReturnCode on_configure(const YAML::Node& parameters, std::uint64_t seed) override;
   rt::ReturnCode step(const rt::StepContext& context) noexcept override;
 
  private:
@@ -54,7 +57,7 @@ class EstimatorComponent final : public rt::Component {
   void publish(bool jump_tractor, bool jump_trailer) noexcept;
 
   const vehicle_ports::VehicleSetup& setup_;
-  nmhe::MovingHorizonEstimator estimator_;
+  std::unique_ptr<nmhe::MovingHorizonEstimator> estimator_;
   bool started_ = false;
   std::array<std::uint64_t, 2> fixes_seen_{};
   std::uint64_t window_cursor_ = 0;  // screened samples already averaged

@@ -10,13 +10,24 @@ using vehicle_ports::kNaN;
 }  // namespace
 
 LowlevelComponent::LowlevelComponent(const vehicle_ports::VehicleSetup& setup)
-    : setup_(setup),
-      screen_(setup.stack.estimator),
-      tractor_loop_(control_stack::default_steering_loop(setup.stack.nmpc.tractor_steer_limit_rad,
-                                                         setup.stack.lowlevel_sample_s)),
-      trailer_loop_(control_stack::default_steering_loop(setup.stack.nmpc.trailer_steer_limit_rad,
-                                                         setup.stack.lowlevel_sample_s)),
-      speed_cascade_(setup.stack.speed_cascade.value_or(control_stack::default_speed_cascade(setup.stack.lowlevel_sample_s))) {}
+    : setup_(setup), screen_(setup.stack.estimator) {}
+
+rt::ReturnCode LowlevelComponent::on_configure(const YAML::Node&, std::uint64_t) {
+  const auto& stack = setup_.stack;
+  std::string error;
+  tractor_loop_ = SteeringLoop::create(
+      control_stack::default_steering_loop(stack.nmpc.tractor_steer_limit_rad, stack.lowlevel_sample_s),
+      error);
+  if (!tractor_loop_) return refuse_configuration(error);
+  trailer_loop_ = SteeringLoop::create(
+      control_stack::default_steering_loop(stack.nmpc.trailer_steer_limit_rad, stack.lowlevel_sample_s),
+      error);
+  if (!trailer_loop_) return refuse_configuration(error);
+  speed_cascade_ = SpeedCascade::create(
+      stack.speed_cascade.value_or(control_stack::default_speed_cascade(stack.lowlevel_sample_s)), error);
+  if (!speed_cascade_) return refuse_configuration(error);
+  return rt::ReturnCode::ok;
+}
 
 rt::ReturnCode LowlevelComponent::step(const rt::StepContext&) noexcept {
   const auto& in = sensors.value();
@@ -58,9 +69,9 @@ rt::ReturnCode LowlevelComponent::step(const rt::StepContext&) noexcept {
   const double tractor_ref = commanded ? c.reference_tractor_rad : sample_.measured_tractor_steering_rad;
   const double trailer_ref = commanded ? c.reference_trailer_rad : sample_.measured_trailer_steering_rad;
   // A missing or rejected measurement reaches each loop as NaN: the loop holds its command.
-  sample_.tractor_steering_cmd_rad = tractor_loop_.step(tractor_ref, accepted.delta_t_rad.value_or(kNaN)).command;
-  sample_.trailer_steering_cmd_rad = trailer_loop_.step(trailer_ref, accepted.delta_i_rad.value_or(kNaN)).command;
-  const auto speed = speed_cascade_.step(c.speed_setpoint_mps, accepted.speed_mps.value_or(kNaN), kNaN);
+  sample_.tractor_steering_cmd_rad = tractor_loop_->step(tractor_ref, accepted.delta_t_rad.value_or(kNaN)).command;
+  sample_.trailer_steering_cmd_rad = trailer_loop_->step(trailer_ref, accepted.delta_i_rad.value_or(kNaN)).command;
+  const auto speed = speed_cascade_->step(c.speed_setpoint_mps, accepted.speed_mps.value_or(kNaN), kNaN);
   sample_.valve_voltage_v = speed.valve_voltage_v;
   const auto& health = screen_.health();
   for (std::size_t s = 0; s < vehicle_ports::kSignals; ++s) {

@@ -10,6 +10,8 @@
 // hitch-angle or speed sensor it rides through: the reading is dropped and the signal taken
 // from the estimate, for the loops and the estimator alike (the supervisor still judges the
 // raw reading on `sensors`: detection and response are separate).
+#include <memory>
+
 #include "components/control_stack/sensor_window.hpp"
 #include "components/lowlevel/speed_cascade.hpp"
 #include "components/lowlevel/steering_loop.hpp"
@@ -28,14 +30,16 @@ class LowlevelComponent final : public rt::Component {
   rt::OutputPort<vehicle_ports::LowlevelSample> state{*this, "state"};
 
  protected:
+  // Builds the loops from the setup; refuses, with their reason, a configuration they reject.
+  rt::ReturnCode on_configure(const YAML::Node& parameters, std::uint64_t seed) override;
   rt::ReturnCode step(const rt::StepContext& context) noexcept override;
 
  private:
   const vehicle_ports::VehicleSetup& setup_;
   control_stack::SensorWindow screen_;
-  SteeringLoop tractor_loop_;
-  SteeringLoop trailer_loop_;
-  SpeedCascade speed_cascade_;
+  std::unique_ptr<SteeringLoop> tractor_loop_;
+  std::unique_ptr<SteeringLoop> trailer_loop_;
+  std::unique_ptr<SpeedCascade> speed_cascade_;
   vehicle_ports::LowlevelSample sample_{};
 };
 

@@ -2,24 +2,35 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace hitch::lowlevel {
 
-Pid::Pid(const PidConfig& config, double initial_output) : config_(config) {
-  const bool gains_ok = std::isfinite(config.kp) && config.kp >= 0.0 && std::isfinite(config.ki_per_s) &&
-                        config.ki_per_s >= 0.0 && std::isfinite(config.kd_s) && config.kd_s >= 0.0 &&
-                        std::isfinite(config.derivative_filter_s) && config.derivative_filter_s >= 0.0;
-  const bool timing_ok = std::isfinite(config.sample_time_s) && config.sample_time_s > 0.0;
-  const bool limits_ok = !std::isnan(config.output_min) && !std::isnan(config.output_max) &&
-                         config.output_min <= config.output_max && config.output_rate_per_s > 0.0;
-  if (!gains_ok || !timing_ok || !limits_ok) {
-    throw std::invalid_argument(
-        "pid: gains and derivative filter must be finite and >= 0, sample_time_s > 0, "
-        "output_min <= output_max, output_rate_per_s > 0");
+namespace {
+
+bool non_negative(double value) noexcept { return std::isfinite(value) && value >= 0.0; }
+
+}  // namespace
+
+std::string validate(const PidConfig& c) {
+  if (!non_negative(c.kp)) return "kp must be finite and >= 0";
+  if (!non_negative(c.ki_per_s)) return "ki_per_s must be finite and >= 0";
+  if (!non_negative(c.kd_s)) return "kd_s must be finite and >= 0";
+  if (!non_negative(c.derivative_filter_s)) return "derivative_filter_s must be finite and >= 0";
+  if (!std::isfinite(c.sample_time_s) || !(c.sample_time_s > 0.0)) return "sample_time_s must be finite and > 0";
+  if (std::isnan(c.output_min) || std::isnan(c.output_max) || !(c.output_min <= c.output_max)) {
+    return "output_min must be <= output_max";
   }
-  reset(initial_output);
+  if (!(c.output_rate_per_s > 0.0)) return "output_rate_per_s must be > 0";
+  return {};
 }
+
+std::unique_ptr<Pid> Pid::create(const PidConfig& config, std::string& error) {
+  error = validate(config);
+  if (!error.empty()) return nullptr;
+  return std::unique_ptr<Pid>(new Pid(config));
+}
+
+Pid::Pid(const PidConfig& config) : config_(config) { reset(0.0); }
 
 void Pid::reset(double output) noexcept {
   output_ = std::isfinite(output) ? std::clamp(output, config_.output_min, config_.output_max) : 0.0;

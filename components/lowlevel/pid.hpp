@@ -14,6 +14,8 @@
 //
 // Sample time is a parameter; the step is deterministic, allocation-free and noexcept.
 #include <limits>
+#include <memory>
+#include <string>
 
 #include "components/lowlevel/loop_status.hpp"
 
@@ -35,11 +37,15 @@ struct LoopOutput {
   LoopStatus status = LoopStatus::kOk;
 };
 
+// Why `config` cannot run, naming the setting (empty when it can): sample time <= 0, negative
+// or non-finite gains, min > max, rate <= 0.
+std::string validate(const PidConfig& config);
+
 class Pid {
  public:
-  // Throws std::invalid_argument at set-up on a configuration that cannot run: sample time
-  // <= 0, negative gains, min > max, rate <= 0, non-finite gains.
-  explicit Pid(const PidConfig& config, double initial_output = 0.0);
+  // nullptr and `error` (validate's message) on a configuration that cannot run. The output
+  // starts at 0 (clamped into the limits); reset() sets another.
+  static std::unique_ptr<Pid> create(const PidConfig& config, std::string& error);
 
   // `blocked_direction` > 0 forbids integrating a positive error on this sample, < 0 a negative
   // one: a cascade passes its inner loop's saturation here so that the outer loop does not
@@ -54,6 +60,8 @@ class Pid {
   const PidConfig& config() const noexcept { return config_; }
 
  private:
+  explicit Pid(const PidConfig& config);
+
   PidConfig config_;
   double integral_ = 0.0;
   double derivative_ = 0.0;

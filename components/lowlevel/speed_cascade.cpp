@@ -1,21 +1,26 @@
 #include "components/lowlevel/speed_cascade.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 namespace hitch::lowlevel {
-namespace {
 
-const PidConfig& checked_speed(const SpeedCascadeConfig& config) {
-  if (config.speed.sample_time_s != config.pedal.sample_time_s) {
-    throw std::invalid_argument("speed cascade: the speed and pedal loops must share one sample time");
+std::unique_ptr<SpeedCascade> SpeedCascade::create(const SpeedCascadeConfig& config, std::string& error) {
+  const auto speed = Pid::create(config.speed, error);
+  if (!speed) {
+    error = "speed cascade: speed." + error;
+    return nullptr;
   }
-  return config.speed;
+  const auto pedal = Pid::create(config.pedal, error);
+  if (!pedal) {
+    error = "speed cascade: pedal." + error;
+    return nullptr;
+  }
+  if (config.speed.sample_time_s != config.pedal.sample_time_s) {
+    error = "speed cascade: speed.sample_time_s and pedal.sample_time_s must be equal (one sample time)";
+    return nullptr;
+  }
+  return std::unique_ptr<SpeedCascade>(new SpeedCascade(*speed, *pedal));
 }
-
-}  // namespace
-
-SpeedCascade::SpeedCascade(const SpeedCascadeConfig& config) : speed_(checked_speed(config)), pedal_(config.pedal) {}
 
 void SpeedCascade::reset(double pedal_reference, double valve_voltage_v) noexcept {
   speed_.reset(pedal_reference);

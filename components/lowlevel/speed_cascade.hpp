@@ -22,9 +22,9 @@ struct SpeedCascadeOutput {
 
 class SpeedCascade {
  public:
-  // Throws std::invalid_argument at set-up when the two sample times differ or a loop's
-  // configuration is invalid.
-  explicit SpeedCascade(const SpeedCascadeConfig& config);
+  // nullptr and `error` naming the setting (speed.<name>, pedal.<name>) when the two sample
+  // times differ or a loop's configuration is invalid.
+  static std::unique_ptr<SpeedCascade> create(const SpeedCascadeConfig& config, std::string& error);
 
   // Any non-finite input: both outputs held, both statuses kNonFiniteInput, state unchanged.
   SpeedCascadeOutput step(double speed_reference_mps, double speed_measured_mps, double pedal_measured) noexcept;
@@ -34,6 +34,8 @@ class SpeedCascade {
   const Pid& pedal_loop() const noexcept { return pedal_; }
 
  private:
+  SpeedCascade(const Pid& speed, const Pid& pedal) : speed_(speed), pedal_(pedal) {}
+
   Pid speed_;
   Pid pedal_;
   int inner_blocked_direction_ = 0;

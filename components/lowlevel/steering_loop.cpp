@@ -2,28 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace hitch::lowlevel {
-namespace {
 
-const PidConfig& checked_pi(const SteeringLoopConfig& config) {
-  if (config.pi.kd_s != 0.0) {
-    throw std::invalid_argument("steering loop: a PI loop, kd_s must be 0");
-  }
+std::unique_ptr<SteeringLoop> SteeringLoop::create(const SteeringLoopConfig& config, std::string& error) {
   if (!std::isfinite(config.steering_min_rad) || !std::isfinite(config.steering_max_rad) ||
-      config.steering_min_rad >= config.steering_max_rad) {
-    throw std::invalid_argument("steering loop: steering bounds must be finite with min < max");
+      !(config.steering_min_rad < config.steering_max_rad)) {
+    error = "steering loop: steering_min_rad and steering_max_rad must be finite with min < max";
+    return nullptr;
   }
-  return config.pi;
+  if (config.pi.kd_s != 0.0) {
+    error = "steering loop: pi.kd_s must be 0 (a PI loop)";
+    return nullptr;
+  }
+  const auto pi = Pid::create(config.pi, error);
+  if (!pi) {
+    error = "steering loop: pi." + error;
+    return nullptr;
+  }
+  return std::unique_ptr<SteeringLoop>(new SteeringLoop(config, *pi));
 }
 
-}  // namespace
-
-SteeringLoop::SteeringLoop(const SteeringLoopConfig& config)
-    : steering_min_rad_(config.steering_min_rad),
-      steering_max_rad_(config.steering_max_rad),
-      pi_(checked_pi(config)) {}
+SteeringLoop::SteeringLoop(const SteeringLoopConfig& config, const Pid& pi)
+    : steering_min_rad_(config.steering_min_rad), steering_max_rad_(config.steering_max_rad), pi_(pi) {}
 
 SteeringOutput SteeringLoop::step(double reference_rad, double measured_rad) noexcept {
   if (!std::isfinite(reference_rad)) {

@@ -27,15 +27,17 @@ struct SteeringOutput {
 
 class SteeringLoop {
  public:
-  // Throws std::invalid_argument at set-up on kd != 0, bounds not finite or min >= max, or an
-  // invalid PI configuration.
-  explicit SteeringLoop(const SteeringLoopConfig& config);
+  // nullptr and `error` naming the setting on kd != 0, bounds not finite or min >= max, or an
+  // invalid PI configuration (its settings as pi.<name>).
+  static std::unique_ptr<SteeringLoop> create(const SteeringLoopConfig& config, std::string& error);
 
   SteeringOutput step(double reference_rad, double measured_rad) noexcept;
   void reset(double command) noexcept { pi_.reset(command); }
   const Pid& pi() const noexcept { return pi_; }
 
  private:
+  SteeringLoop(const SteeringLoopConfig& config, const Pid& pi);
+
   double steering_min_rad_;
   double steering_max_rad_;
   Pid pi_;

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 
 #include "components/nmhe/measurement_screen.hpp"
 #include "components/ocp/ocp_solver_impl.hpp"
@@ -37,12 +36,6 @@ ocp::OcpSettings<NmheProblem> solver_settings(const NmheSettings& s) {
   return out;
 }
 
-const NmheSettings& checked(const NmheSettings& settings) {
-  const std::string problem = validate(settings);
-  if (!problem.empty()) throw std::invalid_argument("NmheSettings: " + problem);
-  return settings;
-}
-
 Parameters node_parameters(const NodeMeasurement& node) noexcept {
   Parameters p;
   p << node.speed_mps, node.hitch_angle_rad, node.sqrt_weight;
@@ -53,8 +46,19 @@ double drms(const Covariance& p, int first) noexcept { return std::sqrt(p(first,
 
 }  // namespace
 
+std::unique_ptr<MovingHorizonEstimator> MovingHorizonEstimator::create(const NmheSettings& settings,
+                                                                       const model::VehicleGeometry& geometry,
+                                                                       std::string& error) {
+  error = validate(settings);
+  if (!error.empty()) {
+    error = "NmheSettings: " + error;
+    return nullptr;
+  }
+  return std::unique_ptr<MovingHorizonEstimator>(new MovingHorizonEstimator(settings, geometry));
+}
+
 MovingHorizonEstimator::MovingHorizonEstimator(const NmheSettings& settings, const model::VehicleGeometry& geometry)
-    : settings_(checked(settings)),
+    : settings_(settings),
       model_(geometry, SlipMap{settings_.slip_min, settings_.slip_max}),
       integrator_(model_, settings_.interval_s, settings_.integrator_substeps),
       solver_(model_, solver_settings(settings_)),

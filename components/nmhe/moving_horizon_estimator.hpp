@@ -6,9 +6,11 @@
 // Call update() once per interval_s (20 Hz by default) with whatever arrived since the last
 // tick; a missing measurement drops its residuals at its node, so without fixes the estimate
 // dead-reckons on v, beta and the steering and its position uncertainty grows. Everything is
-// sized in the constructor; update() never allocates, never throws and always reports a status.
+// sized in create(); update() never allocates, never throws and always reports a status.
 #include <array>
+#include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "components/nmhe/nmhe_model.hpp"
@@ -25,9 +27,9 @@ class MovingHorizonEstimator {
  public:
   using Solver = ocp::OcpSolver<NmheProblem>;
 
-  // Throws std::invalid_argument if validate(settings) fails (set-up time only).
-  explicit MovingHorizonEstimator(const NmheSettings& settings = {},
-                                  const model::VehicleGeometry& geometry = {});
+  // nullptr and `error` ("NmheSettings: " and validate's message) if validate(settings) fails.
+  static std::unique_ptr<MovingHorizonEstimator> create(const NmheSettings& settings,
+                                                        const model::VehicleGeometry& geometry, std::string& error);
   // The QP backend keeps the address of its QP: the estimator is neither copied nor moved.
   MovingHorizonEstimator(const MovingHorizonEstimator&) = delete;
   MovingHorizonEstimator& operator=(const MovingHorizonEstimator&) = delete;
@@ -56,6 +58,7 @@ class MovingHorizonEstimator {
   const Solver& solver() const noexcept { return solver_; }
 
  private:
+  MovingHorizonEstimator(const NmheSettings& settings, const model::VehicleGeometry& geometry);
   // Missed intervals predicted in one update at most (4 s at 20 Hz; the supervisor stops an
   // estimator late for longer than 3 s).
   static constexpr int kMaxCatchUpNodes = 80;

@@ -22,12 +22,17 @@ ReferenceConfig reference_config(const control_stack::ControlStackConfig& c) {
 
 ReferenceComponent::ReferenceComponent(const vehicle_ports::VehicleSetup& setup)
     : setup_(setup),
-      reference_(*setup.path, reference_config(setup.stack)),
       tractor_points_(static_cast<std::size_t>(setup.stack.nmpc.intervals) + 1),
       trailer_points_(static_cast<std::size_t>(setup.stack.nmpc.intervals) + 1) {}
 
 rt::ReturnCode ReferenceComponent::on_configure(const YAML::Node&, std::uint64_t) {
-  return setup_.stack.nmpc.intervals + 1 <= vehicle_ports::kMaxNodes ? rt::ReturnCode::ok : rt::ReturnCode::error;
+  if (setup_.path == nullptr) return refuse_configuration("reference: the setup has no path");
+  if (setup_.stack.nmpc.intervals + 1 > vehicle_ports::kMaxNodes) {
+    return refuse_configuration("reference: horizon exceeds the nodes a sample carries");
+  }
+  std::string error;
+  reference_ = TrackingReference::create(*setup_.path, reference_config(setup_.stack), error);
+  return reference_ ? rt::ReturnCode::ok : refuse_configuration(error);
 }
 
 rt::ReturnCode ReferenceComponent::step(const rt::StepContext&) noexcept {
@@ -36,7 +41,7 @@ rt::ReturnCode ReferenceComponent::step(const rt::StepContext&) noexcept {
   bool finite = e.status != supervisor::EstimatorStatus::kInitializing;
   for (const double v : e.state) finite = finite && std::isfinite(v);
   if (finite) {
-    if (!have_view_) reference_.reset();
+    if (!have_view_) reference_->reset();
     view_ = e.state;
     have_view_ = true;
   }
@@ -48,7 +53,7 @@ rt::ReturnCode ReferenceComponent::step(const rt::StepContext&) noexcept {
   poses.tractor_heading_rad = x[2];
   poses.trailer = {x[3], x[4]};
   const double planning_speed_mps = std::max(lowlevel.value().filtered_speed_mps, setup_.stack.min_planning_speed_mps);
-  const auto status = reference_.update(poses, mu * planning_speed_mps, tractor_points_, trailer_points_);
+  const auto status = reference_->update(poses, mu * planning_speed_mps, tractor_points_, trailer_points_);
   ++sample_.sample;
   sample_.status = static_cast<std::uint8_t>(status);
   sample_.valid = status == ReferenceStatus::kOk;
@@ -73,7 +78,7 @@ rt::ReturnCode ReferenceComponent::step(const rt::StepContext&) noexcept {
   for (std::size_t i = 0; i < 6; ++i) sample_.x0[i] = x[i];
   sample_.measured_tractor_steering_rad = lowlevel.value().measured_tractor_steering_rad;
   sample_.measured_trailer_steering_rad = lowlevel.value().measured_trailer_steering_rad;
-  if (status == ReferenceStatus::kOk) sample_.tractor_progress_m = reference_.tractor_closest().point.s_m;
+  if (status == ReferenceStatus::kOk) sample_.tractor_progress_m = reference_->tractor_closest().point.s_m;
   nodes.write(sample_);
   return rt::ReturnCode::ok;
 }

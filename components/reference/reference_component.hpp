@@ -27,7 +27,7 @@ class ReferenceComponent final : public rt::Component {
 
  private:
   const vehicle_ports::VehicleSetup& setup_;
-  TrackingReference reference_;
+  std::unique_ptr<TrackingReference> reference_;  // built by on_configure
   std::vector<PathPoint> tractor_points_;
   std::vector<PathPoint> trailer_points_;
   std::array<double, 9> view_{};  // the newest finite estimate

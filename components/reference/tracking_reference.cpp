@@ -1,7 +1,7 @@
 #include "components/reference/tracking_reference.hpp"
 
 #include <cmath>
-#include <stdexcept>
+#include <string>
 
 namespace hitch::reference {
 
@@ -20,16 +20,26 @@ void preview_points(const Path& path, double s0_m, double speed_mps, double node
   }
 }
 
-TrackingReference::TrackingReference(const Path& path, const ReferenceConfig& config)
-    : path_(path), config_(config) {
-  if (config.horizon < 1 || !(config.node_dt_s > 0.0) || !std::isfinite(config.node_dt_s) ||
-      !(config.lookahead_m >= 0.0) || !std::isfinite(config.lookahead_m) ||
-      !(config.tractor_wheelbase_m > 0.0) || !std::isfinite(config.tractor_wheelbase_m) ||
-      !(config.hint_window_m > 0.0)) {
-    throw std::invalid_argument(
-        "reference: need horizon >= 1, node_dt_s > 0, lookahead_m >= 0, tractor_wheelbase_m > 0, "
-        "hint_window_m > 0, all finite");
-  }
+namespace {
+
+bool finite_positive(double value) noexcept { return std::isfinite(value) && value > 0.0; }
+
+}  // namespace
+
+std::string validate(const ReferenceConfig& c) {
+  if (c.horizon < 1) return "reference: horizon must be >= 1, got " + std::to_string(c.horizon);
+  if (!finite_positive(c.node_dt_s)) return "reference: node_dt_s must be finite and > 0";
+  if (!std::isfinite(c.lookahead_m) || !(c.lookahead_m >= 0.0)) return "reference: lookahead_m must be finite and >= 0";
+  if (!finite_positive(c.tractor_wheelbase_m)) return "reference: tractor_wheelbase_m must be finite and > 0";
+  if (!finite_positive(c.hint_window_m)) return "reference: hint_window_m must be finite and > 0";
+  return {};
+}
+
+std::unique_ptr<TrackingReference> TrackingReference::create(const Path& path, const ReferenceConfig& config,
+                                                             std::string& error) {
+  error = validate(config);
+  if (!error.empty()) return nullptr;
+  return std::unique_ptr<TrackingReference>(new TrackingReference(path, config));
 }
 
 ClosestPoint TrackingReference::find(const BodyPosition& position, double hint_s_m) const noexcept {

@@ -14,7 +14,9 @@
 // Each body keeps its last s as a hint, so that a closest-point search never jumps to another
 // pass of the path; the first update (or one after reset()) searches the whole path.
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <string>
 
 #include "components/reference/path.hpp"
 
@@ -57,9 +59,16 @@ PathPoint trailer_lookahead_target(const Path& path, const ClosestPoint& trailer
 void preview_points(const Path& path, double s0_m, double speed_mps, double node_dt_s,
                     std::span<PathPoint> out) noexcept;
 
+// Why `config` cannot run, naming the setting (empty when it can): horizon >= 1, node_dt_s > 0,
+// lookahead_m >= 0, tractor_wheelbase_m > 0, hint_window_m > 0, all finite.
+std::string validate(const ReferenceConfig& config);
+
 class TrackingReference {
  public:
-  TrackingReference(const Path& path, const ReferenceConfig& config);
+  // nullptr and `error` (validate's message) on a configuration that cannot run. `path` must
+  // outlive the reference.
+  static std::unique_ptr<TrackingReference> create(const Path& path, const ReferenceConfig& config,
+                                                   std::string& error);
 
   // Fills tractor_out and trailer_out (each horizon + 1 points) for the current poses.
   ReferenceStatus update(const TrackedPoses& poses, double speed_mps, std::span<PathPoint> tractor_out,
@@ -72,6 +81,7 @@ class TrackingReference {
   const ReferenceConfig& config() const noexcept { return config_; }
 
  private:
+  TrackingReference(const Path& path, const ReferenceConfig& config) : path_(path), config_(config) {}
   ClosestPoint find(const BodyPosition& position, double hint_s_m) const noexcept;
 
   const Path& path_;

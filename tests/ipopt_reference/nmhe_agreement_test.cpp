@@ -72,7 +72,10 @@ NmheNlp window_after(const Drive& drive, double seconds, MovingHorizonEstimator&
 class NmheAgreesWithIpoptTest : public ::testing::TestWithParam<Drive> {};
 
 TEST_P(NmheAgreesWithIpoptTest, ConvergedWindowWithin1e8AndCostWithin1e10Relative) {
-  MovingHorizonEstimator nmhe{NmheSettings{}};
+  std::string error;
+  const auto owned = MovingHorizonEstimator::create(NmheSettings{}, hitch::model::VehicleGeometry{}, error);
+  ASSERT_TRUE(owned) << error;
+  MovingHorizonEstimator& nmhe = *owned;
   const NmheNlp nlp = window_after(GetParam(), 12.0, nmhe);
   ASSERT_EQ(nmhe.estimate().status, nmhe::NmheStatus::kOk);
   // The window is the estimator's problem: a positive definite arrival cost, every residual in.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 namespace hitch::demo {
 namespace {
@@ -37,7 +38,12 @@ TEST(NominalPlantTest, HitchAngleIsWrappedAcrossPlusMinusPi) {
 }
 
 TEST(NominalPlantTest, StraightDrivingAdvancesBothBodiesAtSlipScaledSpeed) {
-  NominalPlant plant(pose(0.0, 0.0), PlantSlips{}, 1.0);
+  NominalPlantConfig config;
+  config.initial = pose(0.0, 0.0);
+  std::string error;
+  const auto made = NominalPlant::create(config, error);
+  ASSERT_TRUE(made) << error;
+  NominalPlant& plant = *made;
   plant.advance(Steering::Zero(), 2.0);
   EXPECT_NEAR(plant.state()(0), 0.9 * 2.0, 1e-12);
   EXPECT_NEAR(plant.state()(3), -2.4 + 0.9 * 2.0, 1e-12);
@@ -45,11 +51,24 @@ TEST(NominalPlantTest, StraightDrivingAdvancesBothBodiesAtSlipScaledSpeed) {
   EXPECT_EQ(plant.hitch_angle_rad(), 0.0);
 }
 
-TEST(NominalPlantTest, NonFiniteSetUpIsRejected) {
-  State x = pose(0.0, 0.0);
-  x(1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(NominalPlant(x, PlantSlips{}, 1.0), std::invalid_argument);
-  EXPECT_THROW(NominalPlant(pose(0.0, 0.0), PlantSlips{}, 1.0, 0.0), std::invalid_argument);
+// Each refused set-up gives no plant and an error naming the bad setting.
+TEST(NominalPlantTest, NonFiniteSetUpIsRejectedNamingTheSetting) {
+  const auto refused = [](const NominalPlantConfig& config, const std::string& key) {
+    std::string error;
+    const bool made = NominalPlant::create(config, error) != nullptr;
+    EXPECT_FALSE(made) << key;
+    EXPECT_NE(error.find(key), std::string::npos) << "'" << error << "' does not name " << key;
+  };
+  NominalPlantConfig config;
+  config.initial = pose(0.0, 0.0);
+  config.initial(1) = std::numeric_limits<double>::quiet_NaN();
+  refused(config, "initial");
+  config.initial = pose(0.0, 0.0);
+  config.step_s = 0.0;
+  refused(config, "step_s");
+  config.step_s = 0.01;
+  config.speed_mps = std::numeric_limits<double>::infinity();
+  refused(config, "speed_mps");
 }
 
 }  // namespace

@@ -70,9 +70,11 @@ TEST(DistributedExchangeTest, InProcessSidesSteerBitForBitLikeTheCooperativeSet)
 
   Sides sides = make_sides(options.nmpc);
   InProcessPair pair(*sides.tractor, *sides.trailer);
-  PaperLoop loop(path, options);
+  std::string loop_error;
+  const auto loop = PaperLoop::create(path, options, loop_error);
+  ASSERT_TRUE(loop) << loop_error;
   std::vector<LoopSample> got;
-  run_samples(loop, pair, kSamples, 0, got);
+  run_samples(*loop, pair, kSamples, 0, got);
   ASSERT_EQ(got.size(), kSamples);
   for (std::uint32_t j = 0; j < kSamples; ++j) {
     EXPECT_EQ(got[j].tractor_rad, expected[j].tractor_rad) << "sample " << j;
@@ -86,11 +88,13 @@ TEST(DistributedExchangeTest, SidesDoNotAllocatePerSampleAfterTheFirst) {
   const LoopOptions options;
   Sides sides = make_sides(options.nmpc);
   InProcessPair pair(*sides.tractor, *sides.trailer);
-  PaperLoop loop(path, options);
+  std::string loop_error;
+  const auto loop = PaperLoop::create(path, options, loop_error);
+  ASSERT_TRUE(loop) << loop_error;
   LoopSample sample;
-  ASSERT_TRUE(loop.step(pair, sample));
+  ASSERT_TRUE(loop->step(pair, sample));
   testing::AllocationCounter counter;
-  for (int j = 0; j < 20; ++j) ASSERT_TRUE(loop.step(pair, sample));
+  for (int j = 0; j < 20; ++j) ASSERT_TRUE(loop->step(pair, sample));
   EXPECT_EQ(counter.allocations(), 0u);
   EXPECT_TRUE(pair.accepted());
 }

@@ -41,9 +41,14 @@ inline std::vector<LoopSample> single_process_run(const reference::Path& path, c
   std::string error;
   auto set = control_stack::ControllerSet::create(control_stack::ControllerSetKind::kCooperative, options.nmpc, error);
   SingleProcessSet single(std::move(set));
-  PaperLoop loop(path, options);
+  std::string loop_error;
+  const auto loop = PaperLoop::create(path, options, loop_error);
+  if (!loop) {
+    ADD_FAILURE() << loop_error;
+    return {};
+  }
   std::vector<LoopSample> out;
-  run_samples(loop, single, samples, 0, out);
+  run_samples(*loop, single, samples, 0, out);
   return out;
 }
 

@@ -57,13 +57,15 @@ TEST(DistributedTwoProcessTest, TwoHundredSamplesSteerBitForBitLikeTheSingleProc
   TwoProcesses p;
   ASSERT_NO_FATAL_FAILURE(start(p, "identical", options));
   DistributedTractor tractor(*p.side, *p.link, {kGenerousDeadlineNs, 20'000});
-  PaperLoop loop(path, options);
+  std::string loop_error;
+  const auto loop = PaperLoop::create(path, options, loop_error);
+  ASSERT_TRUE(loop) << loop_error;
   std::vector<LoopSample> got(kSamples);
-  ASSERT_TRUE(loop.step(tractor, got[0]));
+  ASSERT_TRUE(loop->step(tractor, got[0]));
   std::size_t allocations = 0;
   {
     testing::AllocationCounter counter;  // this thread only: the bridge's threads do the DDS calls
-    for (std::uint32_t j = 1; j < kSamples; ++j) ASSERT_TRUE(loop.step(tractor, got[j]));
+    for (std::uint32_t j = 1; j < kSamples; ++j) ASSERT_TRUE(loop->step(tractor, got[j]));
     allocations = counter.allocations();
   }
   EXPECT_EQ(allocations, 0u);
@@ -90,10 +92,12 @@ TEST(DistributedTwoProcessTest, KilledTrailerIsCountedAsMissedAndTheShiftedPlanK
   TwoProcesses p;
   ASSERT_NO_FATAL_FAILURE(start(p, "kill", options));
   DistributedTractor before(*p.side, *p.link, {kGenerousDeadlineNs, 20'000});
-  PaperLoop loop(path, options);
+  std::string loop_error;
+  const auto loop = PaperLoop::create(path, options, loop_error);
+  ASSERT_TRUE(loop) << loop_error;
   LoopSample sample;
   constexpr std::uint32_t kBefore = 10;
-  for (std::uint32_t j = 0; j < kBefore; ++j) ASSERT_TRUE(loop.step(before, sample));
+  for (std::uint32_t j = 0; j < kBefore; ++j) ASSERT_TRUE(loop->step(before, sample));
   ASSERT_EQ(before.counts().on_time, kBefore);
   ASSERT_EQ(p.side->trailer_plan_sample(), kBefore - 1);
 
@@ -107,7 +111,7 @@ TEST(DistributedTwoProcessTest, KilledTrailerIsCountedAsMissedAndTheShiftedPlanK
   DistributedTractor after(*p.side, *p.link, {kShortDeadlineNs, 20'000});
   const auto started = std::chrono::steady_clock::now();
   for (std::uint32_t i = 0; i < kAfter; ++i) {
-    ASSERT_TRUE(loop.step(after, sample));
+    ASSERT_TRUE(loop->step(after, sample));
     EXPECT_FALSE(sample.partner_on_time);
     EXPECT_EQ(sample.trailer_rad, shifted[i]) << "sample " << kBefore + i;
     EXPECT_TRUE(std::isfinite(sample.tractor_rad));

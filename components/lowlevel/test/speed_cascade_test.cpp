@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "components/lowlevel/test/first_order_lag.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -68,8 +70,16 @@ Response run(SpeedCascade& cascade, Drivetrain& plant, double reference_mps, dou
   return response;
 }
 
+// A cascade the test needs; a refused configuration fails the test with its error.
+SpeedCascade make_cascade(const SpeedCascadeConfig& config) {
+  std::string error;
+  const auto cascade = SpeedCascade::create(config, error);
+  if (!cascade) throw std::runtime_error("SpeedCascade::create refused: " + error);
+  return *cascade;
+}
+
 TEST(SpeedCascadeTest, SpeedStepToOneMetrePerSecondSettlesWithinTwoSeconds) {
-  SpeedCascade cascade(cascade_config());
+  SpeedCascade cascade = make_cascade(cascade_config());
   Drivetrain plant;
   const Response response = run(cascade, plant, 1.0, 6.0);
   EXPECT_LT(response.settling_time_s, 2.0);
@@ -79,7 +89,7 @@ TEST(SpeedCascadeTest, SpeedStepToOneMetrePerSecondSettlesWithinTwoSeconds) {
 }
 
 TEST(SpeedCascadeTest, PedalAndValveStayWithinTheirLimits) {
-  SpeedCascade cascade(cascade_config());
+  SpeedCascade cascade = make_cascade(cascade_config());
   Drivetrain plant;
   Response response = run(cascade, plant, 2.5, 5.0);
   const Response down = run(cascade, plant, 0.0, 5.0);
@@ -94,7 +104,7 @@ TEST(SpeedCascadeTest, DoesNotWindUpAgainstAValveLimit) {
   // 10 s. Unprotected, the speed integral would reach 4 (ki 1/s * 0.4 m/s * 10 s) and hold the
   // pedal at its limit for seconds after the reference drops; here the clamped valve blocks the
   // outer integration, so the integral stays below the 0.2 the valve can deliver.
-  SpeedCascade cascade(cascade_config(2.0));
+  SpeedCascade cascade = make_cascade(cascade_config(2.0));
   Drivetrain plant;
   run(cascade, plant, 1.0, 10.0);
   EXPECT_NEAR(plant.speed.y, 0.6, 1e-3);
@@ -111,7 +121,7 @@ TEST(SpeedCascadeTest, DoesNotWindUpAgainstAValveLimit) {
 }
 
 TEST(SpeedCascadeTest, NonFiniteInputHoldsBothOutputs) {
-  SpeedCascade cascade(cascade_config());
+  SpeedCascade cascade = make_cascade(cascade_config());
   const SpeedCascadeOutput good = cascade.step(1.0, 0.0, 0.0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const SpeedCascadeOutput& out : {cascade.step(nan, 0.0, 0.0), cascade.step(1.0, nan, 0.0), cascade.step(1.0, 0.0, nan)}) {
@@ -122,14 +132,27 @@ TEST(SpeedCascadeTest, NonFiniteInputHoldsBothOutputs) {
   }
 }
 
-TEST(SpeedCascadeTest, DifferentSampleTimesAreRejected) {
+// Each refused configuration gives no cascade and an error naming the bad setting.
+TEST(SpeedCascadeTest, DifferentSampleTimesOrABadLoopAreRejectedNamingTheSetting) {
+  const auto refused = [](const SpeedCascadeConfig& config, const std::string& key) {
+    std::string error;
+    const bool made = SpeedCascade::create(config, error) != nullptr;
+    EXPECT_FALSE(made) << key;
+    EXPECT_NE(error.find(key), std::string::npos) << "'" << error << "' does not name " << key;
+  };
   SpeedCascadeConfig config = cascade_config();
   config.pedal.sample_time_s = 0.005;
-  EXPECT_THROW(SpeedCascade{config}, std::invalid_argument);
+  refused(config, "pedal.sample_time_s");
+  config = cascade_config();
+  config.speed.kp = -1.0;
+  refused(config, "speed.kp");
+  config = cascade_config();
+  config.pedal.output_rate_per_s = 0.0;
+  refused(config, "pedal.output_rate_per_s");
 }
 
 TEST(SpeedCascadeTest, StepDoesNotAllocate) {
-  SpeedCascade cascade(cascade_config());
+  SpeedCascade cascade = make_cascade(cascade_config());
   Drivetrain plant;
   hitch::testing::AllocationCounter counter;
   for (int k = 0; k < 1000; ++k) plant.step(cascade.step(1.0, plant.speed.y, plant.pedal.y).valve_voltage_v);

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "components/lowlevel/test/first_order_lag.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -51,8 +53,16 @@ StepResponse run_step(SteeringLoop& loop, test::FirstOrderLag& actuator, double 
   return response;
 }
 
+// A loop the test needs; a refused configuration fails the test with its error.
+SteeringLoop make_loop(const SteeringLoopConfig& config) {
+  std::string error;
+  const auto loop = SteeringLoop::create(config, error);
+  if (!loop) throw std::runtime_error("SteeringLoop::create refused: " + error);
+  return *loop;
+}
+
 TEST(SteeringLoopTest, TractorStepSettlesWithinOneSecondWithoutOvershoot) {
-  SteeringLoop loop(loop_config(kTractorSteeringLimitRad));
+  SteeringLoop loop = make_loop(loop_config(kTractorSteeringLimitRad));
   test::FirstOrderLag actuator{1.0, kActuatorLag_s, kDt_s};
   // The rate limit holds the integral back at first; the remainder decays with the actuator's
   // own 0.2 s lag, so 2 % takes about 0.7 s.
@@ -63,7 +73,7 @@ TEST(SteeringLoopTest, TractorStepSettlesWithinOneSecondWithoutOvershoot) {
 }
 
 TEST(SteeringLoopTest, TrailerStepBackSettlesWithoutOvershoot) {
-  SteeringLoop loop(loop_config(kTrailerSteeringLimitRad));
+  SteeringLoop loop = make_loop(loop_config(kTrailerSteeringLimitRad));
   test::FirstOrderLag actuator{1.0, kActuatorLag_s, kDt_s};
   run_step(loop, actuator, 0.2, 2.0);
   const StepResponse response = run_step(loop, actuator, -0.4, 2.0);
@@ -74,7 +84,7 @@ TEST(SteeringLoopTest, TrailerStepBackSettlesWithoutOvershoot) {
 
 TEST(SteeringLoopTest, RecoversFromWindupAsSoonAsTheReferenceIsReachable) {
   // A weak actuator (gain 0.4) cannot reach 0.5 rad with commands within +-1.
-  SteeringLoop loop(loop_config(kTractorSteeringLimitRad));
+  SteeringLoop loop = make_loop(loop_config(kTractorSteeringLimitRad));
   test::FirstOrderLag actuator{0.4, kActuatorLag_s, kDt_s};
   for (int k = 0; k < 500; ++k) actuator.step(loop.step(0.5, actuator.y).command);
   EXPECT_EQ(loop.pi().output(), 1.0);
@@ -91,7 +101,7 @@ TEST(SteeringLoopTest, RecoversFromWindupAsSoonAsTheReferenceIsReachable) {
 }
 
 TEST(SteeringLoopTest, CommandRateLimitIsRespected) {
-  SteeringLoop loop(loop_config(kTractorSteeringLimitRad));
+  SteeringLoop loop = make_loop(loop_config(kTractorSteeringLimitRad));
   test::FirstOrderLag actuator{1.0, kActuatorLag_s, kDt_s};
   double previous = 0.0;
   bool limited = false;
@@ -107,7 +117,7 @@ TEST(SteeringLoopTest, CommandRateLimitIsRespected) {
 }
 
 TEST(SteeringLoopTest, ReferenceIsClampedToTheSteeringBounds) {
-  SteeringLoop loop(loop_config(kTrailerSteeringLimitRad));
+  SteeringLoop loop = make_loop(loop_config(kTrailerSteeringLimitRad));
   test::FirstOrderLag actuator{1.0, kActuatorLag_s, kDt_s};
   SteeringOutput out;
   for (int k = 0; k < 300; ++k) {
@@ -119,7 +129,7 @@ TEST(SteeringLoopTest, ReferenceIsClampedToTheSteeringBounds) {
 }
 
 TEST(SteeringLoopTest, NonFiniteReferenceOrMeasurementHoldsTheCommand) {
-  SteeringLoop loop(loop_config(kTractorSteeringLimitRad));
+  SteeringLoop loop = make_loop(loop_config(kTractorSteeringLimitRad));
   const double command = loop.step(0.1, 0.0).command;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const SteeringOutput bad_reference = loop.step(nan, 0.0);
@@ -130,18 +140,31 @@ TEST(SteeringLoopTest, NonFiniteReferenceOrMeasurementHoldsTheCommand) {
   EXPECT_EQ(bad_measurement.command, command);
 }
 
-TEST(SteeringLoopTest, DerivativeGainOrBadBoundsAreRejected) {
+// Each refused configuration gives no loop and an error naming the bad setting.
+TEST(SteeringLoopTest, DerivativeGainBadBoundsOrABadPiAreRejectedNamingTheSetting) {
+  const auto refused = [](const SteeringLoopConfig& config, const std::string& key) {
+    std::string error;
+    const bool made = SteeringLoop::create(config, error) != nullptr;
+    EXPECT_FALSE(made) << key;
+    EXPECT_NE(error.find(key), std::string::npos) << "'" << error << "' does not name " << key;
+  };
   SteeringLoopConfig config = loop_config(kTractorSteeringLimitRad);
   config.pi.kd_s = 0.1;
-  EXPECT_THROW(SteeringLoop{config}, std::invalid_argument);
+  refused(config, "pi.kd_s");
   config = loop_config(kTractorSteeringLimitRad);
   config.steering_min_rad = 0.7;
-  EXPECT_THROW(SteeringLoop{config}, std::invalid_argument);
+  refused(config, "steering_min_rad");
+  config = loop_config(kTractorSteeringLimitRad);
+  config.steering_max_rad = std::numeric_limits<double>::infinity();
+  refused(config, "steering_max_rad");
+  config = loop_config(kTractorSteeringLimitRad);
+  config.pi.sample_time_s = -0.01;
+  refused(config, "pi.sample_time_s");
 }
 
 TEST(SteeringLoopTest, IsDeterministicAndDoesNotAllocate) {
-  SteeringLoop a(loop_config(kTractorSteeringLimitRad));
-  SteeringLoop b(loop_config(kTractorSteeringLimitRad));
+  SteeringLoop a = make_loop(loop_config(kTractorSteeringLimitRad));
+  SteeringLoop b = make_loop(loop_config(kTractorSteeringLimitRad));
   hitch::testing::AllocationCounter counter;
   for (int k = 0; k < 1000; ++k) {
     const double reference = 0.5 * std::sin(0.02 * k);

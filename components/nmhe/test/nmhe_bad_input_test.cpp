@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "components/nmhe/measurement_screen.hpp"
 #include "components/nmhe/test/nmhe_harness.hpp"
@@ -18,6 +19,7 @@ namespace {
 using testing::Drive;
 using testing::kDeg;
 using testing::Lockstep;
+using testing::make_estimator;
 using testing::TrueSlips;
 
 constexpr Drive kStraightDrive{0.0, 0.0, 1.0};
@@ -98,7 +100,8 @@ TEST(NmheBadInputTest, FrameWithTimeNotAfterTheLastIsRejected) {
 }
 
 TEST(NmheBadInputTest, WaitsForValidFixesOfBothBodiesBeforeEstimating) {
-  MovingHorizonEstimator nmhe;
+  const auto owned = make_estimator();
+  MovingHorizonEstimator& nmhe = *owned;
   MeasurementFrame frame;
   frame.tractor_gps = PlanarFix{1.0, 0.0};
   frame.trailer_gps = PlanarFix{kNan, 0.0};
@@ -111,7 +114,8 @@ TEST(NmheBadInputTest, WaitsForValidFixesOfBothBodiesBeforeEstimating) {
 }
 
 TEST(NmheBadInputTest, InitializeRefusesNonFiniteOrNonPositiveInput) {
-  MovingHorizonEstimator nmhe;
+  const auto owned = make_estimator();
+  MovingHorizonEstimator& nmhe = *owned;
   NmheVector x = NmheVector::Constant(0.5);
   NmheVector std_dev = NmheVector::Constant(0.1);
   x(kTractorYaw) = kNan;
@@ -122,11 +126,27 @@ TEST(NmheBadInputTest, InitializeRefusesNonFiniteOrNonPositiveInput) {
   EXPECT_FALSE(nmhe.initialized());
 }
 
-TEST(NmheBadInputTest, InvalidSettingsAreRefusedAtConstruction) {
+// Refused settings give no estimator and an error naming the bad setting.
+TEST(NmheBadInputTest, InvalidSettingsAreRefusedAtCreateNamingTheSetting) {
   NmheSettings settings;
   settings.horizon = 1;
   EXPECT_FALSE(validate(settings).empty());
-  EXPECT_THROW(MovingHorizonEstimator{settings}, std::invalid_argument);
+  std::string error;
+  EXPECT_EQ(MovingHorizonEstimator::create(settings, model::VehicleGeometry{}, error), nullptr);
+  EXPECT_NE(error.find("horizon"), std::string::npos) << error;
+  settings = NmheSettings{};
+  settings.interval_s = 0.0;
+  error.clear();
+  EXPECT_EQ(MovingHorizonEstimator::create(settings, model::VehicleGeometry{}, error), nullptr);
+  EXPECT_NE(error.find("interval_s"), std::string::npos) << error;
+  settings = NmheSettings{};
+  settings.slip_min = 2.0;
+  error.clear();
+  EXPECT_EQ(MovingHorizonEstimator::create(settings, model::VehicleGeometry{}, error), nullptr);
+  EXPECT_NE(error.find("slip_min"), std::string::npos) << error;
+  error = "stale";
+  EXPECT_NE(MovingHorizonEstimator::create(NmheSettings{}, model::VehicleGeometry{}, error), nullptr);
+  EXPECT_TRUE(error.empty()) << error;
   settings = NmheSettings{};
   settings.gps_std_m = -1.0;
   EXPECT_FALSE(validate(settings).empty());

@@ -2,6 +2,9 @@
 // Runs the simulated vehicle and the estimator in lockstep at the estimator's rate.
 #include <cmath>
 #include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "components/nmhe/moving_horizon_estimator.hpp"
 #include "components/nmhe/test/tractor_trailer_sim.hpp"
@@ -14,10 +17,18 @@ struct Drive {
   double wheel_speed_mps = 1.0;
 };
 
+// An estimator the test needs; refused settings fail the test with their error.
+inline std::unique_ptr<MovingHorizonEstimator> make_estimator(const NmheSettings& settings = {}) {
+  std::string error;
+  auto nmhe = MovingHorizonEstimator::create(settings, model::VehicleGeometry{}, error);
+  if (!nmhe) throw std::runtime_error("MovingHorizonEstimator::create refused: " + error);
+  return nmhe;
+}
+
 class Lockstep {
  public:
   Lockstep(const TrueSlips& slips, unsigned seed, const NmheSettings& settings = {}, double yaw_rad = 0.0)
-      : sim(slips, seed, yaw_rad), nmhe(settings) {}
+      : sim(slips, seed, yaw_rad), owned_nmhe_(make_estimator(settings)), nmhe(*owned_nmhe_) {}
 
   // One tick: the vehicle moves one interval, then the estimator sees the (edited) frame.
   const Estimate& tick(const Drive& drive, const std::function<void(MeasurementFrame&)>& edit = {}) {
@@ -52,7 +63,12 @@ class Lockstep {
   double trailer_yaw_error_rad() const { return nmhe.estimate().state(kTrailerYaw) - sim.state()(5); }
 
   TractorTrailerSim sim;
-  MovingHorizonEstimator nmhe;
+
+ private:
+  std::unique_ptr<MovingHorizonEstimator> owned_nmhe_;
+
+ public:
+  MovingHorizonEstimator& nmhe;
   double time_s = 0.0;
 };
 

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "components/reference/paper_path.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -14,9 +16,17 @@ namespace {
 
 using Nodes = std::array<PathPoint, 16>;
 
+// A reference the test needs; a refused configuration fails the test with its error.
+TrackingReference make_reference(const Path& path, const ReferenceConfig& config) {
+  std::string error;
+  const auto reference = TrackingReference::create(path, config, error);
+  if (!reference) throw std::runtime_error("TrackingReference::create refused: " + error);
+  return *reference;
+}
+
 TEST(TrackingReferenceTest, PreviewNodesAreSpeedTimesDtApartFromTheClosestPoint) {
   const Path path = paper_path();
-  TrackingReference reference(path, ReferenceConfig{});
+  TrackingReference reference = make_reference(path, ReferenceConfig{});
   Nodes tractor{}, trailer{};
   const TrackedPoses poses{{5.0, 0.3}, 0.0, {2.5, -0.1}};
   ASSERT_EQ(reference.update(poses, 1.0, tractor, trailer), ReferenceStatus::kOk);
@@ -34,7 +44,7 @@ TEST(TrackingReferenceTest, PreviewFollowsTheArcAtThePlannedSpeed) {
   ReferenceConfig config;
   config.node_dt_s = 0.25;
   config.horizon = 4;
-  TrackingReference reference(path, config);
+  TrackingReference reference = make_reference(path, config);
   std::array<PathPoint, 5> tractor{}, trailer{};
   const PathPoint start = path.at(40.0);
   ASSERT_EQ(reference.update({{start.x_m, start.y_m}, start.heading_rad, {start.x_m, start.y_m}}, 2.0, tractor, trailer),
@@ -49,7 +59,7 @@ TEST(TrackingReferenceTest, PreviewFollowsTheArcAtThePlannedSpeed) {
 
 TEST(TrackingReferenceTest, PreviewIsClampedAtThePathEnd) {
   const Path path = paper_path();
-  TrackingReference reference(path, ReferenceConfig{});
+  TrackingReference reference = make_reference(path, ReferenceConfig{});
   Nodes tractor{}, trailer{};
   const PathPoint near_end = path.at(path.length_m() - 1.0);
   ASSERT_EQ(reference.update({{near_end.x_m, near_end.y_m}, 0.0, {near_end.x_m, near_end.y_m}}, 1.0, tractor, trailer),
@@ -64,7 +74,7 @@ TEST(TrackingReferenceTest, LookaheadTargetIsAheadOfTheFrontAxle) {
   const Path path = paper_path();
   ReferenceConfig config;
   config.mode = ReferenceMode::kLookahead;
-  TrackingReference reference(path, config);
+  TrackingReference reference = make_reference(path, config);
   Nodes tractor{}, trailer{};
   const double theta = 0.3;
   ASSERT_EQ(reference.update({{5.0, 0.2}, theta, {3.0, 0.1}}, 1.0, tractor, trailer), ReferenceStatus::kOk);
@@ -81,7 +91,7 @@ TEST(TrackingReferenceTest, LookaheadTrailerTargetIsWhereTheTrailerIsWhenTheTrac
   const Path path = paper_path();
   ReferenceConfig config;
   config.mode = ReferenceMode::kLookahead;
-  TrackingReference reference(path, config);
+  TrackingReference reference = make_reference(path, config);
   Nodes tractor{}, trailer{};
   // Aligned on the first line, rear axle at 5 m, trailer 2.4 m behind it.
   ASSERT_EQ(reference.update({{5.0, 0.0}, 0.0, {2.6, 0.0}}, 1.0, tractor, trailer), ReferenceStatus::kOk);
@@ -106,7 +116,7 @@ TEST(TrackingReferenceTest, LookaheadDistanceIsConfigurable) {
   ReferenceConfig config;
   config.mode = ReferenceMode::kLookahead;
   config.lookahead_m = 3.0;
-  TrackingReference reference(path, config);
+  TrackingReference reference = make_reference(path, config);
   Nodes tractor{}, trailer{};
   ASSERT_EQ(reference.update({{10.0, 0.0}, 0.0, {8.0, 0.0}}, 1.0, tractor, trailer), ReferenceStatus::kOk);
   EXPECT_NEAR(tractor[0].s_m, 10.0 + 1.4 + 3.0, 1e-12);
@@ -114,7 +124,7 @@ TEST(TrackingReferenceTest, LookaheadDistanceIsConfigurable) {
 
 TEST(TrackingReferenceTest, HintKeepsTheTrackerOnItsPass) {
   const Path path = paper_path();
-  TrackingReference reference(path, ReferenceConfig{});
+  TrackingReference reference = make_reference(path, ReferenceConfig{});
   Nodes tractor{}, trailer{};
   ASSERT_EQ(reference.update({{14.0, 8.0}, 0.0, {12.0, 8.0}}, 1.0, tractor, trailer), ReferenceStatus::kOk);
   EXPECT_NEAR(reference.tractor_closest().point.s_m, 14.0, 1e-12);
@@ -128,7 +138,7 @@ TEST(TrackingReferenceTest, HintKeepsTheTrackerOnItsPass) {
 
 TEST(TrackingReferenceTest, NonFiniteInputLeavesOutputsUntouched) {
   const Path path = paper_path();
-  TrackingReference reference(path, ReferenceConfig{});
+  TrackingReference reference = make_reference(path, ReferenceConfig{});
   Nodes tractor{}, trailer{};
   tractor[3].x_m = 123.0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -139,20 +149,36 @@ TEST(TrackingReferenceTest, NonFiniteInputLeavesOutputsUntouched) {
 
 TEST(TrackingReferenceTest, WrongOutputSizeIsReported) {
   const Path path = paper_path();
-  TrackingReference reference(path, ReferenceConfig{});
+  TrackingReference reference = make_reference(path, ReferenceConfig{});
   std::array<PathPoint, 15> too_short{};
   Nodes trailer{};
   EXPECT_EQ(reference.update({{1.0, 0.0}, 0.0, {0.0, 0.0}}, 1.0, too_short, trailer), ReferenceStatus::kBadOutputSize);
 }
 
-TEST(TrackingReferenceTest, InvalidConfigurationIsRejected) {
+// Each refused configuration gives no reference and an error naming the bad setting.
+TEST(TrackingReferenceTest, InvalidConfigurationIsRejectedNamingTheSetting) {
   const Path path = paper_path();
+  const auto refused = [&path](const ReferenceConfig& config, const std::string& key) {
+    std::string error;
+    const bool made = TrackingReference::create(path, config, error) != nullptr;
+    EXPECT_FALSE(made) << key;
+    EXPECT_NE(error.find(key), std::string::npos) << "'" << error << "' does not name " << key;
+  };
   ReferenceConfig config;
   config.horizon = 0;
-  EXPECT_THROW(TrackingReference(path, config), std::invalid_argument);
+  refused(config, "horizon");
   config = ReferenceConfig{};
   config.node_dt_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(TrackingReference(path, config), std::invalid_argument);
+  refused(config, "node_dt_s");
+  config = ReferenceConfig{};
+  config.lookahead_m = -0.1;
+  refused(config, "lookahead_m");
+  config = ReferenceConfig{};
+  config.tractor_wheelbase_m = 0.0;
+  refused(config, "tractor_wheelbase_m");
+  config = ReferenceConfig{};
+  config.hint_window_m = std::numeric_limits<double>::infinity();
+  refused(config, "hint_window_m");
 }
 
 TEST(TrackingReferenceTest, UpdateDoesNotAllocate) {
@@ -160,7 +186,7 @@ TEST(TrackingReferenceTest, UpdateDoesNotAllocate) {
   for (ReferenceMode mode : {ReferenceMode::kPreview, ReferenceMode::kLookahead}) {
     ReferenceConfig config;
     config.mode = mode;
-    TrackingReference reference(path, config);
+    TrackingReference reference = make_reference(path, config);
     Nodes tractor{}, trailer{};
     hitch::testing::AllocationCounter counter;
     for (int i = 0; i < 50; ++i) {
