@@ -141,6 +141,8 @@ class HilVehicle final : public hil::VehicleUnderTest {
   };
   std::vector<Controller> controllers_;
   std::optional<std::size_t> estimator_index_;
+  std::size_t supervisor_index_ = 0;
+  std::size_t actuators_index_ = 0;
   std::uint64_t estimator_misses_seen_ = 0;
   std::uint64_t estimate_updates_seen_ = 0;
   std::uint64_t events_seen_ = 0;
@@ -173,6 +175,8 @@ bool HilVehicle::resolve(std::string& error) {
             "supervisor.status, supervisor.events and actuators.sent: the deployment lacks one of them";
     return false;
   }
+  supervisor_index_ = *r.index_of("supervisor");
+  actuators_index_ = *r.index_of("actuators");
   for (const SolverSource& s : kSolverSources) {
     const auto index = r.index_of(s.component);
     if (const auto* port = output_of<vp::ReferencesSample>(r, index, "references")) {
@@ -325,12 +329,17 @@ void HilVehicle::step(std::int64_t now_ns) noexcept {
     clock_offset_s_ = static_cast<double>(runtime_->clock().now_ns() - now_ns) * 1e-9;
     clock_offset_known_ = true;
   }
+  const std::int64_t start_ns = runtime_->clock().now_ns();
   runtime_->tick();
+  observation_.tick_start_ns = start_ns;
+  observation_.tick_duration_ns = runtime_->clock().now_ns() - start_ns;
   observe();
 }
 
 void HilVehicle::observe() noexcept {
   auto& o = observation_;
+  o.supervisor_steps = runtime_->health(supervisor_index_).steps;
+  o.actuator_steps = runtime_->health(actuators_index_).steps;
   vp::EstimateSample e;
   estimate_->read_latest(e);
   o.started = e.started;

@@ -60,6 +60,13 @@ struct VehicleObservation {
   int solve_count = 0;
   std::array<std::uint64_t, 4> sensor_rejections{};  // screened out so far, per measured signal
   std::span<const supervisor::SupervisorEvent> events;
+  // The graph's own account of its ticks: when this one began on the vehicle's clock (real
+  // time: CLOCK_MONOTONIC) and how long it took, and the steps the supervisor and the actuator
+  // output have completed so far (both step every tick, whatever a solve is doing).
+  std::int64_t tick_start_ns = 0;
+  std::int64_t tick_duration_ns = 0;
+  std::uint64_t supervisor_steps = 0;
+  std::uint64_t actuator_steps = 0;
 };
 
 class VehicleUnderTest {

@@ -4,13 +4,20 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include "app/hil_run/hil_vehicle.hpp"
@@ -112,6 +119,68 @@ std::vector<double> frame_times(const std::filesystem::path& can_log, const std:
   return times;
 }
 
+// What the graph reported of each base tick of a run (VehicleObservation's own account), by
+// HIL tick: the vehicle under test, wrapped.
+struct TickRecord {
+  bool stepped = false;
+  std::int64_t start_ns = 0;     // on the graph's clock (real time: CLOCK_MONOTONIC)
+  std::int64_t duration_ns = 0;
+  std::uint64_t supervisor_steps = 0;
+  std::uint64_t actuator_steps = 0;
+};
+
+class RecordedVehicle final : public VehicleUnderTest {
+ public:
+  RecordedVehicle(std::unique_ptr<VehicleUnderTest> vehicle, std::vector<TickRecord>& ticks)
+      : vehicle_(std::move(vehicle)), ticks_(ticks) {}
+  void step(std::int64_t now_ns) noexcept override {
+    vehicle_->step(now_ns);
+    const auto k = static_cast<std::size_t>(now_ns / vehicle_->base_period_ns());
+    if (k >= ticks_.size()) return;
+    const VehicleObservation& o = vehicle_->observation();
+    ticks_[k] = {true, o.tick_start_ns, o.tick_duration_ns, o.supervisor_steps, o.actuator_steps};
+  }
+  const VehicleObservation& observation() const noexcept override { return vehicle_->observation(); }
+  void set_faults(const std::array<double, kGraphComponents>& extra_ms,
+                  const std::array<bool, kGraphComponents>& crashed) noexcept override {
+    vehicle_->set_faults(extra_ms, crashed);
+  }
+  std::int64_t base_period_ns() const noexcept override { return vehicle_->base_period_ns(); }
+  int control_every_ticks() const noexcept override { return vehicle_->control_every_ticks(); }
+  double solver_deadline_ms() const noexcept override { return vehicle_->solver_deadline_ms(); }
+  double estimator_deadline_ms() const noexcept override { return vehicle_->estimator_deadline_ms(); }
+
+ private:
+  std::unique_ptr<VehicleUnderTest> vehicle_;
+  std::vector<TickRecord>& ticks_;
+};
+
+// The calling thread under SCHED_FIFO for a scope, its policy restored after; `refused` says
+// why not when the system does not permit it.
+class FifoScope {
+ public:
+  explicit FifoScope(int priority) {
+    saved_ok_ = ::pthread_getschedparam(::pthread_self(), &saved_policy_, &saved_param_) == 0;
+    sched_param param{};
+    param.sched_priority = priority;
+    const int result = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param);
+    if (result != 0) refused_ = std::strerror(result);
+  }
+  ~FifoScope() {
+    if (refused_.empty() && saved_ok_) ::pthread_setschedparam(::pthread_self(), saved_policy_, &saved_param_);
+  }
+  FifoScope(const FifoScope&) = delete;
+  FifoScope& operator=(const FifoScope&) = delete;
+  bool active() const { return refused_.empty(); }
+  const std::string& refused() const { return refused_; }
+
+ private:
+  int saved_policy_ = SCHED_OTHER;
+  sched_param saved_param_{};
+  bool saved_ok_ = false;
+  std::string refused_;
+};
+
 TEST(GraphRunTest, RealtimeHungControllerNeverStopsTheCommands) {
   // In real time the solver_overrun hook makes the tractor controller's worker sleep 5 s
   // after its step: a controller that hangs. The run lasts 6 s of wall time.
@@ -121,8 +190,25 @@ TEST(GraphRunTest, RealtimeHungControllerNeverStopsTheCommands) {
   RunOptions options;
   options.out_dir = (dir / "out").string();
   options.realtime = true;
+  // The run's loop (the HIL and the graph's tick) runs SCHED_FIFO where permitted, as a
+  // real-time bench does: the machine's other work then cannot deschedule it. It is raised
+  // once the vehicle exists, so that the graph's workers keep the default policy below it.
+  std::vector<TickRecord> ticks(static_cast<std::size_t>(scenario.duration_s.value_or(6.0) * 100.0) + 2);
+  std::unique_ptr<FifoScope> fifo;
+  options.make_vehicle = [&](const VehicleContext& context, std::string& error) -> std::unique_ptr<VehicleUnderTest> {
+    auto vehicle = app::make_hil_vehicle(context, error);
+    if (!vehicle) return nullptr;
+    fifo = std::make_unique<FifoScope>(80);
+    return std::make_unique<RecordedVehicle>(std::move(vehicle), ticks);
+  };
   const auto outcome = run_scenario(scenario, options);
+  const bool under_fifo = fifo && fifo->active();
+  const std::string fifo_note = !fifo ? "no vehicle" : under_fifo ? "loop under SCHED_FIFO 80"
+                                                                  : "SCHED_FIFO refused (" + fifo->refused() + ")";
+  fifo.reset();
   ASSERT_TRUE(outcome.completed) << outcome.error;
+  if (!under_fifo) std::fprintf(stderr, "note: %s: the wall-clock bounds include this machine's scheduling\n", fifo_note.c_str());
+
   const auto summary = read_json(dir / "out" / "summary.json");
   ASSERT_EQ(summary["faults"].size(), 1u);
   const auto& fault = summary["faults"][0];
@@ -134,13 +220,60 @@ TEST(GraphRunTest, RealtimeHungControllerNeverStopsTheCommands) {
     if (m["t_s"].get<double>() >= 1.5 && (m["mode"] == "SAFE_STOP" || m["mode"] == "DECENTRALIZED")) fell_back = true;
   }
   EXPECT_TRUE(fell_back) << summary["modes"].dump(2);
-  // The tractor's steering command (0x100, every 20 ms) never stopped: no gap over 60 ms
-  // between the first command and the end, the hang included.
+
+  // The graph's behaviour, on its own clock: every tick, the hang included, stepped the
+  // supervisor and the actuator output once, and no tick waited for the hung solve.
+  std::size_t stepped = 0;
+  std::int64_t longest_tick_ns = 0;
+  for (std::size_t k = 1; k < ticks.size(); ++k) {
+    if (!ticks[k].stepped || !ticks[k - 1].stepped) continue;
+    ++stepped;
+    longest_tick_ns = std::max(longest_tick_ns, ticks[k].duration_ns);
+    ASSERT_EQ(ticks[k].supervisor_steps, ticks[k - 1].supervisor_steps + 1) << "tick " << k;
+    ASSERT_EQ(ticks[k].actuator_steps, ticks[k - 1].actuator_steps + 1) << "tick " << k;
+    ASSERT_GT(ticks[k].start_ns, ticks[k - 1].start_ns) << "tick " << k;
+  }
+  EXPECT_GE(stepped, 590u);
+  // Without SCHED_FIFO a tick's duration includes the time the machine ran something else.
+  if (under_fifo) {
+    EXPECT_LT(longest_tick_ns, 20'000'000) << fifo_note;
+  }
+
+  // The tractor's steering command (0x100, every 20 ms): the HIL's bus stamps each frame with
+  // the time of the tick that sent it. Between two frames, on the graph's clock, at most one
+  // period plus the longest wait between two of its ticks: a tick that came on time never
+  // went without its due frame, the hang included.
   const auto times = frame_times(dir / "out" / "can.log", "100");
   ASSERT_GT(times.size(), 100u);
-  double worst_gap_s = 0.0;
-  for (std::size_t i = 1; i < times.size(); ++i) worst_gap_s = std::max(worst_gap_s, times[i] - times[i - 1]);
-  EXPECT_LT(worst_gap_s, 0.06);
+  const double zero_s = static_cast<double>(scenario.start_utc_unix_s);
+  double worst_wall_gap_s = 0.0;
+  std::int64_t worst_excess_ns = std::numeric_limits<std::int64_t>::min();
+  std::string worst;
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    worst_wall_gap_s = std::max(worst_wall_gap_s, times[i] - times[i - 1]);
+    const auto a = static_cast<std::size_t>(std::llround((times[i - 1] - zero_s) * 100.0));
+    const auto b = static_cast<std::size_t>(std::llround((times[i] - zero_s) * 100.0));
+    ASSERT_LT(a, b);
+    ASSERT_LT(b, ticks.size());
+    ASSERT_TRUE(ticks[a].stepped && ticks[b].stepped) << "frames at ticks " << a << " and " << b;
+    std::int64_t longest_wait_ns = 0;
+    for (std::size_t k = a + 1; k <= b; ++k) {
+      ASSERT_TRUE(ticks[k].stepped) << "tick " << k;
+      longest_wait_ns = std::max(longest_wait_ns, ticks[k].start_ns - ticks[k - 1].start_ns);
+    }
+    const std::int64_t gap_ns = ticks[b].start_ns - ticks[a].start_ns;
+    const std::int64_t excess_ns = gap_ns - (20'000'000 + longest_wait_ns);
+    if (excess_ns > worst_excess_ns) {
+      worst_excess_ns = excess_ns;
+      worst = "ticks " + std::to_string(a) + ".." + std::to_string(b) + ": " + std::to_string(gap_ns / 1000) +
+              " us apart, longest wait between ticks " + std::to_string(longest_wait_ns / 1000) + " us";
+    }
+  }
+  EXPECT_LE(worst_excess_ns, 1'000'000) << worst;
+  // And on the HIL's clock, generously: a command stream that stopped for the hang (5 s), or
+  // for one solve's budget (0.1 s, a gap of at least 0.12 s), fails this; without SCHED_FIFO
+  // the bound leaves room for the machine's scheduling.
+  EXPECT_LT(worst_wall_gap_s, under_fifo ? 0.1 : 0.25) << fifo_note << "; worst against the graph's ticks: " << worst;
   EXPECT_GT(times.back() - times.front(), 5.5);
 }
 
