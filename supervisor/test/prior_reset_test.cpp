@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "components/nmhe/moving_horizon_estimator.hpp"
 #include "supervisor/estimate_adapter.hpp"
@@ -16,9 +19,18 @@ namespace hitch::supervisor::test {
 namespace {
 namespace prior_reset_test {
 
+// The estimator with its default settings; refused settings fail the test with their error.
+std::unique_ptr<nmhe::MovingHorizonEstimator> default_estimator() {
+  std::string error;
+  auto estimator = nmhe::MovingHorizonEstimator::create(nmhe::NmheSettings{}, hitch::model::VehicleGeometry{}, error);
+  if (!estimator) throw std::runtime_error("MovingHorizonEstimator::create refused: " + error);
+  return estimator;
+}
+
 // The estimate after a restart from a covariance that cannot be an arrival cost.
 EstimatorInput estimate_after_a_forced_reset(double bad_variance) {
-  nmhe::MovingHorizonEstimator estimator{nmhe::NmheSettings{}};
+  const auto owned = default_estimator();
+  nmhe::MovingHorizonEstimator& estimator = *owned;
   nmhe::NmheVector state;
   state << 2.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.9, 0.9, 0.9;
   nmhe::Covariance covariance = nmhe::Covariance::Identity() * 1e-2;
@@ -79,7 +91,8 @@ TEST(PriorResetTest, ANonFinitePriorIsAnEventThatDegradesAndRecoversWithoutAStop
 }
 
 TEST(PriorResetTest, AnEstimateWithoutResetsRaisesNothing) {
-  nmhe::MovingHorizonEstimator estimator{nmhe::NmheSettings{}};
+  const auto owned = default_estimator();
+  nmhe::MovingHorizonEstimator& estimator = *owned;
   nmhe::NmheVector state;
   state << 2.4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.9, 0.9, 0.9;
   ASSERT_TRUE(estimator.initialize(state, nmhe::Covariance(nmhe::Covariance::Identity() * 1e-2), 0.0));
