@@ -12,7 +12,7 @@
 
 #include "app/hil_run/hil_vehicle.hpp"
 #include "contracts/dbc/dbc_parser.hpp"
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 #include "hil/scenario/scenario.hpp"
 

@@ -7,3 +7,4 @@ hitch_add_test(contracts_test
   DEPS hitch_contracts)
 
 add_subdirectory(dbc)
+add_subdirectory(path)

@@ -67,15 +67,13 @@ TEST_EXTRAS = {
 # why; the list only shrinks.
 ALLOWED = [
     # The HIL's view of the vehicle (VehicleObservation, VehicleContext) names the supervisor's
-    # output and events, the solve status and the path; they move to contracts/.
+    # output and events and the solve status; they move to contracts/.
     ("hil/run/vehicle_under_test.hpp", "components/ocp/"),
-    ("hil/run/vehicle_under_test.hpp", "components/reference/"),
     ("hil/run/vehicle_under_test.hpp", "supervisor/"),
     ("hil/run/run_recorder.hpp", "supervisor/"),
-    # run.mcap records the supervisor's output and events, and the path.
+    # run.mcap records the supervisor's output and events.
     ("hil/run/run_mcap.hpp", "supervisor/"),
     ("hil/run/run_mcap.cpp", "supervisor/"),
-    ("hil/run/run_mcap.cpp", "components/reference/"),
     # The HIL's judge reads the supervisor's events and modes; they move to contracts/ with
     # the graph's published outputs.
     ("hil/run/fault_judge.hpp", "supervisor/"),
@@ -83,12 +81,7 @@ ALLOWED = [
     ("hil/run/run_events.cpp", "supervisor/"),
     # The scenario file carries the supervisor's configuration and the reference's mode.
     ("hil/scenario/scenario.cpp", "supervisor/"),
-    ("hil/scenario/scenario.cpp", "components/reference/"),
     ("hil/scenario/scenario.hpp", "components/reference/"),
-    # The path geometry the scenario drives and the judge measures against.
-    ("hil/run/tracking_statistics.hpp", "components/reference/"),
-    ("hil/report/path_csv.hpp", "components/reference/"),
-    ("hil/campaign/controller_comparison.cpp", "components/reference/"),
     # The emulated actuator nodes check received frames with the vehicle's CAN receiver.
     ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
     # The estimator adapter converts the NMHE's status.

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "components/vehicle_ports/vehicle_setup.hpp"
 #include "hil/run/vehicle_under_test.hpp"
 #include "supervisor/supervisor_config.hpp"

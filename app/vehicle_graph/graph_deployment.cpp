@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <numbers>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "contracts/controller_set.hpp"
 
 namespace hitch::vehicle_graph {

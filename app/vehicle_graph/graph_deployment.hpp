@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "components/control_stack/controller_set.hpp"
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "components/reference/tracking_reference.hpp"
 #include "components/vehicle_io/io_settings.hpp"
 #include "framework/config/schema_validator.hpp"

@@ -10,7 +10,7 @@
 #include "app/vehicle_components/vehicle_components.hpp"
 #include "app/vehicle_graph/graph_deployment.hpp"
 #include "contracts/dbc/can_database.hpp"
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "components/vehicle_ports/vehicle_setup.hpp"
 #include "framework/can/can_transport.hpp"
 #include "framework/can/recovering_can_transport.hpp"

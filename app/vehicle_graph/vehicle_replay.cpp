@@ -4,7 +4,7 @@
 #include "app/vehicle_graph/graph_deployment.hpp"
 #include "app/vehicle_graph/graph_vehicle.hpp"
 #include "app/vehicle_graph/telemetry_components.hpp"
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 namespace hitch::vehicle_graph {
 

@@ -12,7 +12,7 @@
 
 #include "components/control_stack/control_stack.hpp"
 #include "components/model/tractor_trailer_model.hpp"
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 namespace hitch::bench {
 

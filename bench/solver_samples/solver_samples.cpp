@@ -24,7 +24,7 @@
 #include <string>
 
 #include "bench/solver_samples/paper_closed_loop.hpp"
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 
 namespace {
 

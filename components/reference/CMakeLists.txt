@@ -1,9 +1,10 @@
 hitch_add_library(hitch_reference
-  SOURCES path.cpp paper_path.cpp tracking_reference.cpp
+  SOURCES tracking_reference.cpp
+  DEPS hitch_path
   AGGREGATE)
 
 hitch_add_test(reference_test
-  SOURCES test/path_test.cpp test/tracking_reference_test.cpp
+  SOURCES test/tracking_reference_test.cpp
   DEPS hitch_reference hitch_test_support)
 
 # hitch_reference_component: the reference as a runtime component of the vehicle graph.

@@ -18,7 +18,7 @@
 #include <span>
 #include <string>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 namespace hitch::reference {
 

@@ -6,7 +6,7 @@
 // Sized at construction (a copy of the path); begin() and step() never allocate.
 #include <optional>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "supervisor/supervisor_config.hpp"
 
 namespace hitch::safe_stop {

@@ -4,7 +4,7 @@
 // Read-only after the composition has filled it in (app/vehicle_graph), and outliving every
 // component; no component keeps state in it.
 #include "components/control_stack/control_stack.hpp"
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "supervisor/supervisor_config.hpp"
 
 namespace hitch::vehicle_ports {

@@ -10,7 +10,7 @@ hitch_add_library(hitch_hil_campaign
           controller_comparison.cpp campaign_identity.cpp campaign_shard.cpp campaign_files.cpp campaign_merge.cpp
           campaign_status.cpp campaign_slurm.cpp
           campaign_availability.cpp ride_through_class.cpp suite_comparison.cpp
-  DEPS hitch_config hitch_hil_scenario hitch_hil_report hitch_reference yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
+  DEPS hitch_config hitch_hil_scenario hitch_hil_report hitch_path yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
        OpenSSL::Crypto
   AGGREGATE)
 # Where `hitch demo` finds hil/scenarios/paper-default.yaml when not run from the repository root.

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <thread>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "hil/campaign/json_access.hpp"
 #include "hil/campaign/process_pool.hpp"
 #include "hil/report/path_csv.hpp"

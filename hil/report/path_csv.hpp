@@ -3,7 +3,7 @@
 // can draw it (the trace holds the vehicle, not the path).
 #include <string>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 namespace hitch::hil {
 

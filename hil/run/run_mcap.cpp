@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "framework/foxglove/foxglove_messages.hpp"
 #include "framework/foxglove/foxglove_schemas.hpp"
 #include "hil/plant/rich_plant_config.hpp"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 namespace hitch::hil {
 

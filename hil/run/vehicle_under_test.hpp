@@ -18,7 +18,7 @@
 
 #include "contracts/dbc/can_database.hpp"
 #include "components/ocp/solve_status.hpp"
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "hil/plant/rich_plant_config.hpp"
 #include "hil/pxi/pxi_hil.hpp"
 #include "hil/scenario/scenario.hpp"

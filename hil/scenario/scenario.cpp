@@ -7,7 +7,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "supervisor/supervisor_config_loader.hpp"
 #include "framework/config/schema_validator.hpp"
 #include "hil/scenario/fault_reader.hpp"

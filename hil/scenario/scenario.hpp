@@ -10,7 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "contracts/controller_set.hpp"
 #include "components/reference/tracking_reference.hpp"
 #include "hil/scenario/fault_spec.hpp"

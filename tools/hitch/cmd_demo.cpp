@@ -13,7 +13,7 @@
 #include <string>
 
 #include "app/demo/closed_loop.hpp"
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "contracts/controller_set.hpp"
 #include "hil/campaign/controller_comparison.hpp"
 #include "hil/campaign/suite_comparison.hpp"

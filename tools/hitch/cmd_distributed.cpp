@@ -21,7 +21,7 @@
 #include "app/distributed/child_process.hpp"
 #include "app/distributed/comparison.hpp"
 #include "app/distributed/trailer_process.hpp"
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "tools/hitch/command_registry.hpp"
 #include "tools/hitch/stop_signals.hpp"
 

@@ -14,7 +14,7 @@
 #include "app/foxglove_bridge/dds_telemetry.hpp"
 #include "app/foxglove_bridge/foxglove_server.hpp"
 #include "app/foxglove_bridge/operator_service.hpp"
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 #include "framework/foxglove/foxglove_schemas.hpp"
 #include "hil/plant/rich_plant_config.hpp"
 #include "hil/run/live_faults.hpp"

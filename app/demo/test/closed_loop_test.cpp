@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 
 namespace hitch::demo {
 namespace {

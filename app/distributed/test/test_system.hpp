@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "app/distributed/paper_loop.hpp"
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "framework/dds/security/vehicle_pki.hpp"
 
 namespace hitch::distributed::test {

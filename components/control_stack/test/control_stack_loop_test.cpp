@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "components/control_stack/test/nominal_loop.hpp"
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hitch::control_stack {

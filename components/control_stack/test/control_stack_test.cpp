@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hitch::control_stack {

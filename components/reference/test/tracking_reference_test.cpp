@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hitch::reference {

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <numbers>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 #include "tests/support/allocation_counter.hpp"
 

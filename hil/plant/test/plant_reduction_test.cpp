@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 
 namespace hitch::hil {

@@ -4,7 +4,7 @@
 // arc of radius 10 m, 30 m line east; 90 m + 20 pi m, about 152.8 m.
 #include <array>
 
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 namespace hitch::reference {
 

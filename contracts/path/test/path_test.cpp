@@ -1,4 +1,4 @@
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hitch::reference {

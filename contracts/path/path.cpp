@@ -1,4 +1,4 @@
-#include "components/reference/path.hpp"
+#include "contracts/path/path.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "components/reference/paper_path.hpp"
+#include "contracts/path/paper_path.hpp"
 
 namespace hitch::reference {
 
