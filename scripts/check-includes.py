@@ -67,8 +67,7 @@ TEST_EXTRAS = {
 # why; the list only shrinks.
 ALLOWED = [
     # The HIL's view of the vehicle (VehicleObservation, VehicleContext) names the supervisor's
-    # output and events and the solve status; they move to contracts/.
-    ("hil/run/vehicle_under_test.hpp", "components/ocp/"),
+    # output and events; they move to contracts/.
     ("hil/run/vehicle_under_test.hpp", "supervisor/"),
     ("hil/run/run_recorder.hpp", "supervisor/"),
     # run.mcap records the supervisor's output and events.
@@ -79,9 +78,8 @@ ALLOWED = [
     ("hil/run/fault_judge.hpp", "supervisor/"),
     ("hil/run/run_events.hpp", "supervisor/"),
     ("hil/run/run_events.cpp", "supervisor/"),
-    # The scenario file carries the supervisor's configuration and the reference's mode.
+    # The scenario file carries the supervisor's configuration.
     ("hil/scenario/scenario.cpp", "supervisor/"),
-    ("hil/scenario/scenario.hpp", "components/reference/"),
     # The emulated actuator nodes check received frames with the vehicle's CAN receiver.
     ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
     # The estimator adapter converts the NMHE's status.

@@ -19,10 +19,11 @@
 #include <string>
 
 #include "contracts/path/path.hpp"
+#include "contracts/reference_mode.hpp"
 
 namespace hitch::reference {
 
-enum class ReferenceMode : std::uint8_t { kPreview, kLookahead };
+using contracts::ReferenceMode;
 
 enum class ReferenceStatus : std::uint8_t {
   kOk = 0,

@@ -87,7 +87,7 @@ TraceRow trace_row(double t_s, const char* mode, const VehicleObservation* v, co
     row.delta_i_rad = v->measured.trailer_steering_rad;
     row.ref_delta_t_rad = v->ref_delta_t_rad;
     row.ref_delta_i_rad = v->ref_delta_i_rad;
-    row.solve_status = ocp::to_string(v->ref_status);
+    row.solve_status = contracts::to_string(v->ref_status);
     row.est_drms_t_m = v->est_tractor_drms_m;
     row.est_drms_i_m = v->est_trailer_drms_m;
     row.est_mu_std = v->est_mu_std;

@@ -17,7 +17,7 @@
 #include <string>
 
 #include "contracts/dbc/can_database.hpp"
-#include "components/ocp/solve_status.hpp"
+#include "contracts/solve_status.hpp"
 #include "contracts/path/path.hpp"
 #include "hil/plant/rich_plant_config.hpp"
 #include "hil/pxi/pxi_hil.hpp"
@@ -46,7 +46,7 @@ struct VehicleObservation {
   supervisor::MeasuredSignals measured{};  // the newest raw measurements (NaN: invalid)
   double ref_delta_t_rad = 0.0;            // the steering references in force
   double ref_delta_i_rad = 0.0;
-  ocp::SolveStatus ref_status = ocp::SolveStatus::kNonFiniteInput;
+  contracts::SolveStatus ref_status = contracts::SolveStatus::kNonFiniteInput;
   double sent_delta_t_rad = 0.0;           // what the actuator output sent this tick
   double sent_delta_i_rad = 0.0;
   supervisor::SupervisorOutput output{};

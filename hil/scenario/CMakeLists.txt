@@ -6,5 +6,5 @@ configure_file(scenario_schema.hpp.in ${CMAKE_BINARY_DIR}/generated/hil/scenario
 
 hitch_add_library(hitch_hil_scenario
   SOURCES scenario.cpp fault_spec.cpp fault_reader.cpp utc_time.cpp
-  DEPS hitch_config hitch_reference hitch_supervisor yaml-cpp
+  DEPS hitch_config hitch_path hitch_supervisor yaml-cpp
   AGGREGATE)

@@ -150,8 +150,8 @@ class ScenarioReader {
       s.controller = contracts::parse_tracking_set(c.as<std::string>()).value_or(ControllerKind::kCooperative);
     }
     if (const YAML::Node r = root_["reference"]; r.IsDefined()) {
-      s.reference = r.as<std::string>() == "lookahead" ? reference::ReferenceMode::kLookahead
-                                                       : reference::ReferenceMode::kPreview;
+      s.reference = r.as<std::string>() == "lookahead" ? contracts::ReferenceMode::kLookahead
+                                                       : contracts::ReferenceMode::kPreview;
     }
     if (const YAML::Node m = root_["cooperative_tractor_model"]; m.IsDefined()) {
       s.cooperative_tractor_coupled = m.as<std::string>() == "coupled";
@@ -295,8 +295,8 @@ ScenarioLoad from_loaded(const config::LoadedDocument& loaded, const std::string
 
 }  // namespace
 
-const char* to_string(reference::ReferenceMode mode) noexcept {
-  return mode == reference::ReferenceMode::kLookahead ? "lookahead" : "preview";
+const char* to_string(contracts::ReferenceMode mode) noexcept {
+  return mode == contracts::ReferenceMode::kLookahead ? "lookahead" : "preview";
 }
 
 std::string ScenarioError::to_string() const {

@@ -12,7 +12,7 @@
 
 #include "contracts/path/path.hpp"
 #include "contracts/controller_set.hpp"
-#include "components/reference/tracking_reference.hpp"
+#include "contracts/reference_mode.hpp"
 #include "hil/scenario/fault_spec.hpp"
 #include "hil/scenario/utc_time.hpp"
 
@@ -22,7 +22,7 @@ namespace hitch::hil {
 using ControllerKind = contracts::TrackingSet;
 using contracts::to_string;
 
-const char* to_string(reference::ReferenceMode mode) noexcept;
+const char* to_string(contracts::ReferenceMode mode) noexcept;
 
 // The slips inside [from_m, to_m) of distance travelled; an absent slip keeps the field's value.
 struct SlipPatch {
@@ -82,7 +82,7 @@ struct Scenario {
   reference::PathStart path_start{};
   std::vector<reference::SegmentSpec> segments;
   ControllerKind controller = ControllerKind::kCooperative;
-  reference::ReferenceMode reference = reference::ReferenceMode::kPreview;
+  contracts::ReferenceMode reference = contracts::ReferenceMode::kPreview;
   // cooperative_tractor_model: kinematic (eq. 1 alone, the default) or coupled (the drawbar's
   // reaction in the cooperative tractor's prediction).
   bool cooperative_tractor_coupled = false;
