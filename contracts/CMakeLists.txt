@@ -8,3 +8,4 @@ hitch_add_test(contracts_test
 
 add_subdirectory(dbc)
 add_subdirectory(path)
+add_subdirectory(supervisor)

@@ -72,12 +72,6 @@ ALLOWED = [
     ("hil/run/run_recorder.hpp", "supervisor/"),
     # run.mcap records the supervisor's output and events.
     ("hil/run/run_mcap.hpp", "supervisor/"),
-    ("hil/run/run_mcap.cpp", "supervisor/"),
-    # The HIL's judge reads the supervisor's events and modes; they move to contracts/ with
-    # the graph's published outputs.
-    ("hil/run/fault_judge.hpp", "supervisor/"),
-    ("hil/run/run_events.hpp", "supervisor/"),
-    ("hil/run/run_events.cpp", "supervisor/"),
     # The scenario file carries the supervisor's configuration.
     ("hil/scenario/scenario.cpp", "supervisor/"),
     # The emulated actuator nodes check received frames with the vehicle's CAN receiver.

@@ -6,12 +6,12 @@ configure_file(supervisor_schema.hpp.in ${CMAKE_BINARY_DIR}/generated/supervisor
 
 hitch_add_library(hitch_supervisor
   SOURCES
-    fault.cpp fault_policy.cpp fault_table.cpp mode_arbiter.cpp ride_through_limits.cpp stop_ramp.cpp supervisor.cpp
+    fault_policy.cpp fault_table.cpp mode_arbiter.cpp ride_through_limits.cpp stop_ramp.cpp supervisor.cpp
     supervisor_config.cpp supervisor_config_loader.cpp supervisor_names.cpp
     monitors/actuator_monitor.cpp monitors/can_monitor.cpp monitors/constraint_monitor.cpp
     monitors/estimator_monitor.cpp monitors/gps_monitor.cpp monitors/health_monitor.cpp
     monitors/input_monitor.cpp monitors/solver_monitor.cpp monitors/stuck_sensor_monitor.cpp
-  DEPS hitch_contracts hitch_config yaml-cpp
+  DEPS hitch_contracts hitch_supervisor_contract hitch_config yaml-cpp
   AGGREGATE)
 
 hitch_add_test(supervisor_test

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "supervisor/fault.hpp"
+#include "contracts/supervisor/fault.hpp"
 
 namespace hitch::supervisor {
 

@@ -9,7 +9,7 @@
 
 #include "supervisor/monitors/fault_reporter.hpp"
 #include "supervisor/supervisor_config.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::supervisor {
 

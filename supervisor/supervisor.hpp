@@ -15,12 +15,12 @@
 #include <memory>
 #include <string>
 
-#include "supervisor/fault.hpp"
+#include "contracts/supervisor/fault.hpp"
 #include "contracts/controller_set.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 #include "supervisor/stop_ramp.hpp"
 #include "supervisor/supervisor_config.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 #include "supervisor/supervisor_inputs.hpp"
 
 namespace hitch::supervisor {

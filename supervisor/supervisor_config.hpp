@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "contracts/fix_quality.hpp"
-#include "supervisor/fault.hpp"
+#include "contracts/supervisor/fault.hpp"
 #include "supervisor/fault_policy.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 #include "supervisor/restart_budget.hpp"
 #include "supervisor/supervisor_inputs.hpp"
 

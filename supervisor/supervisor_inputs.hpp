@@ -10,7 +10,7 @@
 #include "contracts/fix_quality.hpp"
 #include "contracts/solve_status.hpp"
 #include "framework/runtime/health.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 
 namespace hitch::supervisor {
 

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "components/operator/command_auth.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 
 namespace hitch::vehicle_graph {
 

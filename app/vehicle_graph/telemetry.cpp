@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "supervisor/fault.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/fault.hpp"
+#include "contracts/supervisor/mode.hpp"
 
 namespace hitch::vehicle_graph {
 namespace {

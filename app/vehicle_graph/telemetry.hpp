@@ -10,7 +10,7 @@
 #include "framework/runtime/event.hpp"
 #include "framework/runtime/health.hpp"
 #include "supervisor/supervisor.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::vehicle_graph {
 

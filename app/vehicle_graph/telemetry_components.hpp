@@ -20,7 +20,7 @@
 #include "framework/dds/dds_bridge.hpp"
 #include "framework/dds/dds_settings.hpp"
 #include "framework/runtime/registry.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 
 namespace hitch::vehicle_graph {
 

@@ -9,9 +9,9 @@
 
 #include "components/gps/nmea_types.hpp"
 #include "components/ocp/solve_status.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 #include "supervisor/supervisor.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 #include "supervisor/supervisor_inputs.hpp"
 
 namespace hitch::vehicle_ports {

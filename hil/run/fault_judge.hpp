@@ -22,7 +22,7 @@
 #include "hil/plant/paper_plant.hpp"
 #include "hil/run/fault_injector.hpp"
 #include "hil/run/mode_change.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::hil {
 

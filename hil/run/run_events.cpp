@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "hil/run/fault_judge.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 
 namespace hitch::hil {
 namespace {

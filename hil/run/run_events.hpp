@@ -9,7 +9,7 @@
 #include "hil/run/fault_injector.hpp"
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/run_summary.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::hil {
 

@@ -13,8 +13,8 @@
 #include "hil/pxi/pxi_hil.hpp"
 #include "hil/pxi/wgs84_frame.hpp"
 #include "hil/scenario/scenario.hpp"
-#include "supervisor/fault.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/fault.hpp"
+#include "contracts/supervisor/mode.hpp"
 
 namespace hitch::hil {
 namespace {

@@ -17,7 +17,7 @@
 #include "framework/mcap/mcap_writer.hpp"
 #include "hil/run/trace_csv.hpp"
 #include "supervisor/supervisor.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::reference { class Path; }
 namespace hitch::pxi { struct PxiHilConfig; }

@@ -23,7 +23,7 @@
 #include "hil/pxi/pxi_hil.hpp"
 #include "hil/scenario/scenario.hpp"
 #include "supervisor/supervisor.hpp"
-#include "supervisor/supervisor_event.hpp"
+#include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::hil {
 

@@ -4,7 +4,7 @@
 #include <array>
 #include <cstring>
 
-#include "supervisor/fault.hpp"
+#include "contracts/supervisor/fault.hpp"
 #include "supervisor/supervisor_config.hpp"
 
 namespace hitch::supervisor {

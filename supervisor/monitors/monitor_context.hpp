@@ -2,7 +2,7 @@
 // What every monitor may know besides the inputs: the time, the mode before this tick's
 // arbitration, and the supervisor's own view of the previous tick (the command in force,
 // the speed limit, the filtered measurements).
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 #include "supervisor/supervisor_inputs.hpp"
 
 namespace hitch::supervisor {

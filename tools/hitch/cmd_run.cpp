@@ -20,7 +20,7 @@
 #include "app/vehicle_graph/operator_gateway.hpp"
 #include "app/vehicle_graph/telemetry_components.hpp"
 #include "app/vehicle_graph/vehicle_replay.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 #include "framework/dds/dds_port_components.hpp"
 #include "framework/runtime/realtime.hpp"
 #include "framework/runtime/runtime.hpp"

@@ -26,7 +26,7 @@
 #include "framework/dds/topics.hpp"
 #include "framework/runtime/runtime.hpp"
 #include "hil/pxi/pxi_hil.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/mode.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace hitch::vehicle_graph {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "supervisor/fault.hpp"
+#include "contracts/supervisor/fault.hpp"
 
 namespace hitch::vehicle_graph {
 namespace {

@@ -1,4 +1,4 @@
-#include "supervisor/fault.hpp"
+#include "contracts/supervisor/fault.hpp"
 
 #include <array>
 #include <cstring>

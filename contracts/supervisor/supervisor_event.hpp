@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "supervisor/fault.hpp"
-#include "supervisor/mode.hpp"
+#include "contracts/supervisor/fault.hpp"
+#include "contracts/supervisor/mode.hpp"
 
 namespace hitch::supervisor {
 
