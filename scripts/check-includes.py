@@ -66,12 +66,6 @@ TEST_EXTRAS = {
 # Includes the tree cannot satisfy yet, as (including file, included prefix). Each entry says
 # why; the list only shrinks.
 ALLOWED = [
-    # The HIL's view of the vehicle (VehicleObservation, VehicleContext) names the supervisor's
-    # output and events; they move to contracts/.
-    ("hil/run/vehicle_under_test.hpp", "supervisor/"),
-    ("hil/run/run_recorder.hpp", "supervisor/"),
-    # run.mcap records the supervisor's output and events.
-    ("hil/run/run_mcap.hpp", "supervisor/"),
     # The scenario file carries the supervisor's configuration.
     ("hil/scenario/scenario.cpp", "supervisor/"),
     # The emulated actuator nodes check received frames with the vehicle's CAN receiver.

@@ -6,18 +6,10 @@
 // setpoint at zero with the measured speed under standstill_mps. The stop's steering is the
 // safe-stop controller's (components/safe_stop), which steers straight in an emergency stop.
 // Never allocates.
+#include "contracts/supervisor/safe_stop_profile.hpp"
 #include "supervisor/supervisor_config.hpp"
 
 namespace hitch::supervisor {
-
-struct SafeStopProfile {
-  double speed_setpoint_mps = 0.0;
-  bool emergency = false;   // the emergency rate; the safe-stop controller steers straight
-  bool standstill = false;  // setpoint zero and measured speed under standstill_mps
-  // STOPPED: the steering held where the last command left it.
-  double held_tractor_steering_rad = 0.0;
-  double held_trailer_steering_rad = 0.0;
-};
 
 class StopRamp {
  public:

@@ -10,6 +10,7 @@
 #include "contracts/fix_quality.hpp"
 #include "contracts/solve_status.hpp"
 #include "framework/runtime/health.hpp"
+#include "contracts/supervisor/measured_signals.hpp"
 #include "contracts/supervisor/mode.hpp"
 
 namespace hitch::supervisor {
@@ -72,14 +73,6 @@ struct SolverInput {
   contracts::SolveStatus status = contracts::SolveStatus::kSuccess;  // of the newest sample
   bool overrun = false;          // the newest sample missed its deadline
   double solve_time_s = 0.0;     // of the newest sample (reported, not judged)
-};
-
-// The newest measured values the low-level loops see (raw: NaN is possible and a fault).
-struct MeasuredSignals {
-  double speed_mps = 0.0;
-  double hitch_angle_rad = 0.0;  // beta at RJ1
-  double tractor_steering_rad = 0.0;
-  double trailer_steering_rad = 0.0;
 };
 
 // What the active controller commands this tick, before the supervisor's clamp.

@@ -8,6 +8,6 @@ hitch_add_library(hitch_hil_run
   SOURCES hil_run.cpp run_summary.cpp trace_csv.cpp sha256_file.cpp fault_injector.cpp fault_judge.cpp
           vehicle_under_test.cpp run_recorder.cpp run_events.cpp run_logs.cpp run_availability.cpp
           run_mcap.cpp live_faults.cpp estimation_statistics.cpp external_modes.cpp
-  DEPS hitch_hil_scenario hitch_hil_plant hitch_hil_pxi hitch_path hitch_supervisor
+  DEPS hitch_hil_scenario hitch_hil_plant hitch_hil_pxi hitch_path hitch_supervisor_contract
        hitch_hil_report hitch_mcap hitch_foxglove_messages hitch_dds nlohmann_json::nlohmann_json OpenSSL::Crypto
   AGGREGATE)

@@ -16,7 +16,7 @@
 
 #include "framework/mcap/mcap_writer.hpp"
 #include "hil/run/trace_csv.hpp"
-#include "supervisor/supervisor.hpp"
+#include "contracts/supervisor/supervisor_output.hpp"
 #include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::reference { class Path; }

@@ -12,7 +12,7 @@
 #include "hil/run/fault_judge.hpp"
 #include "hil/run/run_summary.hpp"
 #include "hil/run/vehicle_under_test.hpp"
-#include "supervisor/supervisor.hpp"
+#include "contracts/supervisor/supervisor_output.hpp"
 
 namespace hitch::hil {
 

@@ -22,7 +22,8 @@
 #include "hil/plant/rich_plant_config.hpp"
 #include "hil/pxi/pxi_hil.hpp"
 #include "hil/scenario/scenario.hpp"
-#include "supervisor/supervisor.hpp"
+#include "contracts/supervisor/measured_signals.hpp"
+#include "contracts/supervisor/supervisor_output.hpp"
 #include "contracts/supervisor/supervisor_event.hpp"
 
 namespace hitch::hil {
