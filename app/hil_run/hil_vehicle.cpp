@@ -458,7 +458,10 @@ bool supervisor_config_for(const hil::Scenario& scenario, supervisor::Supervisor
   const bool has_tracking = node["tracking"].IsDefined();
   const bool has_health = node["health"].IsDefined();
   const bool has_can = node["can"].IsDefined();
-  if (!supervisor::load_supervisor_config_node(YAML::Clone(node), scenario.file, config, error)) return false;
+  // The block in the scenario's document, so that an error names its line.
+  const YAML::Node in_file =
+      scenario.supervisor_config_in_file.IsDefined() ? scenario.supervisor_config_in_file : YAML::Clone(node);
+  if (!supervisor::load_supervisor_config_node(in_file, scenario.file, config, error)) return false;
   if (!has_mode) config.nominal_mode = hil.nominal_mode;
   if (!has_speed) config.nominal_speed_limit_mps = hil.nominal_speed_limit_mps;
   if (!has_tracking) config.tracking = hil.tracking;

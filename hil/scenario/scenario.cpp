@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "contracts/path/paper_path.hpp"
-#include "supervisor/supervisor_config_loader.hpp"
 #include "framework/config/schema_validator.hpp"
 #include "hil/scenario/fault_reader.hpp"
 #include "hil/scenario/scenario_schema.hpp"
+#include "hil/scenario/supervisor_config_schema.hpp"
 
 namespace hitch::hil {
 namespace {
@@ -22,6 +22,11 @@ bool is_sequence(const YAML::Node& node) { return node.IsDefined() && node.IsSeq
 
 const config::SchemaValidator& validator() {
   static const config::SchemaValidator instance(YAML::Load(kScenarioSchemaJson));
+  return instance;
+}
+
+const config::SchemaValidator& supervisor_config_validator() {
+  static const config::SchemaValidator instance(YAML::Load(kSupervisorConfigSchemaJson));
   return instance;
 }
 
@@ -65,13 +70,12 @@ class ScenarioReader {
     if (const YAML::Node supervisor = root_["supervisor"]; is_map(supervisor)) {
       s.corridor_m = number_or(supervisor, "corridor_m", 1.0);
       if (const YAML::Node config = supervisor["config"]; config.IsDefined()) {
-        // Kept as written (the validator fills defaults into the node it checks); its lines are
-        // only needed for the errors here.
+        // Kept as written (the validator fills defaults into the node it checks; a clone has
+        // no line marks) and in the document (its marks give the vehicle's parse its lines).
         s.supervisor_config = YAML::Clone(config);
-        supervisor::SupervisorConfig checked;
-        std::string error;
-        if (!supervisor::load_supervisor_config_node(config, file_, checked, error)) {
-          fail(config, "supervisor.config", error);
+        s.supervisor_config_in_file = config;
+        if (const auto errors = supervisor_config_validator().validate(config, file_); !errors.empty()) {
+          fail(config, "supervisor.config", config::join_errors(errors));
         }
       }
     }

@@ -90,9 +90,14 @@ struct Scenario {
   double initial_heading_offset_deg = 0.0;
   PlantSpec plant;
   double corridor_m = 1.0;
-  // supervisor.config: the supervisor's own settings, checked against its schema when loaded
-  // and applied over the HIL's defaults by the run (app/hil_run/hil_vehicle.hpp). Null if absent.
+  // supervisor.config: the supervisor's own settings, checked against its file format
+  // (schemas/supervisor.schema.json) when loaded, parsed and applied over the HIL's defaults by
+  // the vehicle's composition (app/hil_run/hil_vehicle.hpp), which also checks the relations
+  // the schema cannot express. Null if absent. supervisor_config is the block as written;
+  // supervisor_config_in_file is the same block in the scenario's document (its defaults
+  // filled in), whose line marks the composition's errors quote.
   YAML::Node supervisor_config;
+  YAML::Node supervisor_config_in_file;
   std::vector<FaultSpec> faults;  // in the scenario's order
 };
 

@@ -159,5 +159,17 @@ TEST(ScenarioTest, RejectsAnInvalidSupervisorConfigWithFileLineAndKey) {
   EXPECT_EQ(e.rfind("bad.yaml:4: supervisor.config: bad.yaml:4: gps.dropout_s", 0), 0u) << e;
 }
 
+// The schema cannot say that lost_s must exceed dropout_s: the vehicle's composition checks it
+// when it parses the block, at the line of the key in the scenario's file.
+TEST(ScenarioTest, SupervisorConfigRelationsAreRefusedWithTheirLineWhenTheVehicleIsBuilt) {
+  const auto loaded = load_scenario_text(
+      "name: x\nsupervisor:\n  config:\n    gps:\n      dropout_s: 2\n      lost_s: 1\n", "bad.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.errors.front().to_string();
+  supervisor::SupervisorConfig c;
+  std::string error;
+  EXPECT_FALSE(app::supervisor_config_for(*loaded.scenario, c, error));
+  EXPECT_EQ(error, "bad.yaml:6: gps.lost_s must be > gps.dropout_s") << error;
+}
+
 }  // namespace
 }  // namespace hitch::hil
