@@ -68,8 +68,6 @@ TEST_EXTRAS = {
 ALLOWED = [
     # The emulated actuator nodes check received frames with the vehicle's CAN receiver.
     ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
-    # The estimator adapter converts the NMHE's status.
-    ("supervisor/estimate_adapter.hpp", "components/nmhe/"),
 ]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')

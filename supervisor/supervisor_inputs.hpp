@@ -35,7 +35,7 @@ struct GpsInput {
   bool jump_rejected = false;  // the estimator rejected this antenna's fix as a jump this tick
 };
 
-// Mirrors nmhe::NmheStatus (same order; supervisor/estimate_adapter.hpp converts), so that
+// Mirrors nmhe::NmheStatus (same order; components/estimator/estimate_adapter.hpp converts), so that
 // this header needs no Eigen.
 enum class EstimatorStatus : std::uint8_t {
   kOk = 0, kInitializing, kBoundViolation, kNotConverging, kSolverFailed, kRejectedFrame,

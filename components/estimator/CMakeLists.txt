@@ -7,3 +7,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # GCC bug 105593 (Eigen's AVX-512 reductions under -march=native), as in components/ocp.
   target_compile_options(hitch_estimator PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
+
+hitch_add_test(estimate_adapter_test
+  SOURCES test/estimate_adapter_test.cpp
+  DEPS hitch_estimator)
