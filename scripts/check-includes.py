@@ -66,8 +66,6 @@ TEST_EXTRAS = {
 # Includes the tree cannot satisfy yet, as (including file, included prefix). Each entry says
 # why; the list only shrinks.
 ALLOWED = [
-    # The emulated actuator nodes check received frames with the vehicle's CAN receiver.
-    ("hil/pxi/can_actuator_nodes.hpp", "components/can_bus/"),
 ]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')

@@ -2,9 +2,9 @@
 # receivers on pseudo-terminals, CAN sensor and actuator nodes speaking schemas/hitch.dbc, the
 # can.log writer, and the lockstep rig that ties them to the rich plant.
 hitch_add_library(hitch_hil_pxi
-  SOURCES byte_sinks.cpp nmea_sentence_writer.cpp wgs84_frame.cpp node_frame_sender.cpp gps_receiver_emulator.cpp can_actuator_nodes.cpp
+  SOURCES byte_sinks.cpp nmea_sentence_writer.cpp wgs84_frame.cpp node_frame_sender.cpp gps_receiver_emulator.cpp ecu_command_check.cpp can_actuator_nodes.cpp
           can_sensor_nodes.cpp can_bus_log.cpp pxi_hil.cpp pxi_faults.cpp
-  DEPS hitch_hil_plant hitch_hil_scenario hitch_can_bus hitch_can_transport
+  DEPS hitch_hil_plant hitch_hil_scenario hitch_dbc hitch_can_transport
   AGGREGATE)
 
 hitch_add_test(hil_pxi_lockstep_test
@@ -14,6 +14,7 @@ hitch_add_test(hil_pxi_lockstep_test
 hitch_add_test(hil_pxi_devices_test
   SOURCES test/nmea_sentence_writer_test.cpp test/gps_receiver_emulator_test.cpp test/can_nodes_test.cpp
           test/receiver_date_test.cpp test/nmea_cross_check_test.cpp test/node_frame_sender_test.cpp
+          test/ecu_command_check_test.cpp
   DEPS hitch_hil_pxi hitch_vehicle_io hitch_gps hitch_test_support)
 
 hitch_add_test(hil_pxi_realtime_test

@@ -29,7 +29,9 @@ std::string CanActuatorNodes::configure(const can_bus::CanDatabase& database, co
     node.enable_signal = message->signal_index("Enable");
     if (node.value_signal < 0 || node.enable_signal < 0) return std::string(kNames[i].command) + " lacks its signals";
     if (message->timeout_ms == 0) return std::string(kNames[i].command) + " has no HitchTimeoutMs";
-    node.receiver.configure(*message, std::int64_t{message->timeout_ms} * 1'000'000);
+    if (!node.receiver.configure(*message, std::int64_t{message->timeout_ms} * 1'000'000)) {
+      return std::string(kNames[i].command) + " has more signals than a frame carries";
+    }
     node.command_id = message->id;
     const auto* standby = database.find(kNames[i].standby);
     if (standby == nullptr) return std::string("the DBC has no message ") + kNames[i].standby;
@@ -37,7 +39,9 @@ std::string CanActuatorNodes::configure(const can_bus::CanDatabase& database, co
         standby->timeout_ms == 0) {
       return std::string(kNames[i].standby) + " does not carry " + kNames[i].command + "'s signals and a timeout";
     }
-    node.standby.configure(*standby, std::int64_t{standby->timeout_ms} * 1'000'000);
+    if (!node.standby.configure(*standby, std::int64_t{standby->timeout_ms} * 1'000'000)) {
+      return std::string(kNames[i].standby) + " has more signals than a frame carries";
+    }
     node.standby_id = standby->id;
     node.following_standby = false;
     if (auto error = node.heartbeat.configure(database, kNames[i].heartbeat); !error.empty()) return error;
@@ -63,7 +67,7 @@ void CanActuatorNodes::receive(Node& node, std::int64_t now_ns) noexcept {
     if ((f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0) continue;
     const std::uint32_t id = f.can_id & CAN_SFF_MASK;
     if (id == node.standby_id) {
-      if (node.standby.on_frame(f, now_ns).accepted()) {
+      if (node.standby.accept(f, now_ns)) {
         ++node.counts.standby_accepted;
       } else {
         ++node.counts.standby_rejected;
@@ -71,7 +75,7 @@ void CanActuatorNodes::receive(Node& node, std::int64_t now_ns) noexcept {
       continue;
     }
     if (id != node.command_id) continue;  // another node's traffic
-    if (node.receiver.on_frame(f, now_ns).accepted()) {
+    if (node.receiver.accept(f, now_ns)) {
       ++node.counts.commands_accepted;
     } else {
       ++node.counts.commands_rejected;
@@ -80,9 +84,9 @@ void CanActuatorNodes::receive(Node& node, std::int64_t now_ns) noexcept {
 }
 
 double CanActuatorNodes::decide(Node& node, std::int64_t now_ns, double actual) noexcept {
-  // "No valid command for 200 ms": age >= timeout holds (the receiver's own staleness is age > timeout).
-  const auto enabled_by = [&](const can_bus::MessageReceiver& r) {
-    return r.has_value() && r.age_ns(now_ns) < r.timeout_ns() && r.values()[static_cast<std::size_t>(node.enable_signal)] > 0.5;
+  // "No valid command for 200 ms": age >= timeout holds.
+  const auto enabled_by = [&](const EcuCommandCheck& r) {
+    return r.has_value() && r.age_ns(now_ns) < r.timeout_ns() && r.value(node.enable_signal) > 0.5;
   };
   // The standby supervisor's stop first: it is only sent when the controller is lost or the
   // operator stopped the vehicle.
@@ -93,7 +97,7 @@ double CanActuatorNodes::decide(Node& node, std::int64_t now_ns, double actual) 
   if (enabled) {
     node.state = ActuatorState::kActive;
     node.counts.hold_since_ns = -1;
-    return r.values()[static_cast<std::size_t>(node.value_signal)];
+    return r.value(node.value_signal);
   }
   if (node.state == ActuatorState::kActive) {
     node.state = ActuatorState::kHolding;

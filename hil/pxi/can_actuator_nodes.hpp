@@ -1,7 +1,7 @@
 #pragma once
 // The HIL's actuator ECUs on the CAN bus (issue 7 item 2): TRACTOR_STEER, TRAILER_STEER and
 // SPEED_VALVE each receive their command (TractorSteerCmd, TrailerSteerCmd, SpeedValveCmd),
-// check it as an ECU does (DLC, CRC, alive counter, range: can_bus::MessageReceiver), and pass
+// check it as an ECU does (DLC, CRC, alive counter, range: the HIL's own EcuCommandCheck), and pass
 // the reference on to the plant's hardware. When no valid command with Enable = 1 has arrived
 // for the DBC's timeout (200 ms), or none ever did, a steering node holds the angle it has and
 // the speed-valve node closes the valve and brakes. Each also receives the standby
@@ -14,7 +14,8 @@
 #include <cstdint>
 #include <string>
 
-#include "components/can_bus/can_receiver.hpp"
+#include "contracts/dbc/can_database.hpp"
+#include "hil/pxi/ecu_command_check.hpp"
 #include "hil/pxi/node_frame_sender.hpp"
 #include "hil/plant/tractor_trailer_plant.hpp"
 
@@ -61,11 +62,11 @@ class CanActuatorNodes {
   struct Node {
     can::CanTransport* transport = nullptr;
     std::uint32_t command_id = 0;
-    can_bus::MessageReceiver receiver;
+    EcuCommandCheck receiver;
     int value_signal = -1;
     int enable_signal = -1;
     std::uint32_t standby_id = 0;
-    can_bus::MessageReceiver standby;  // the same signals as the command (the DBC says so)
+    EcuCommandCheck standby;  // the same signals as the command (the DBC says so)
     bool following_standby = false;
     NodeFrameSender heartbeat;
     int node_state_signal = -1;
