@@ -32,12 +32,17 @@ PARTS = [
 RULES = {
     "contracts/": ["contracts/"],
     "framework/": ["framework/"],
+    # The supervisor depends on the shared contracts (its own published types among them,
+    # contracts/supervisor/) and the framework only: never on what it supervises.
     "supervisor/": ["contracts/", "framework/", "supervisor/"],
     # The standby process runs beside the graph on its own CAN channel and DDS participant: it
-    # needs the DBC codec and the operator command check as well as the supervisor.
+    # needs the vehicle's CAN receivers and the operator command check as well as the supervisor.
     "supervisor/standby/": ["contracts/", "framework/", "supervisor/",
                             "components/can_bus/", "components/operator/"],
     "components/": ["contracts/", "framework/", "components/", "supervisor/"],
+    # The HIL sees the vehicle only as a vehicle: through the contracts (the DBC, the path, the
+    # supervisor's published output and events, the shared enums), the framework and its own
+    # code; it includes no vehicle component, so a bug in one shows up against the HIL.
     "hil/": ["contracts/", "framework/", "hil/"],
     # The composition layer wires everything but the CLI; it reaches the HIL only in its tests
     # (the emulated devices are their fixture) and in app/hil_run/, the process that steps the
@@ -63,10 +68,10 @@ TEST_EXTRAS = {
     "app/": ["tests/support/", "hil/"],
 }
 
-# Includes the tree cannot satisfy yet, as (including file, included prefix). Each entry says
-# why; the list only shrinks.
-ALLOWED = [
-]
+# Exceptions to the rules, as (including file, included prefix), each with its reason. Empty:
+# every part follows its rule. An entry that matches no include is reported, so it cannot
+# outlive its reason.
+ALLOWED = []
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 SOURCES = (".cpp", ".hpp", ".h", ".cc", ".hpp.in", ".inc")
