@@ -12,7 +12,7 @@
 #include <string>
 
 #include "components/nmhe/moving_horizon_estimator.hpp"
-#include "supervisor/estimate_adapter.hpp"
+#include "components/estimator/estimate_adapter.hpp"
 #include "supervisor/test/sim_vehicle.hpp"
 
 namespace hitch::supervisor::test {
