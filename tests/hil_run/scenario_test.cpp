@@ -160,7 +160,7 @@ TEST(ScenarioTest, RejectsAnInvalidSupervisorConfigWithFileLineAndKey) {
 }
 
 // The schema cannot say that lost_s must exceed dropout_s: the vehicle's composition checks it
-// when it parses the block, at the line of the key in the scenario's file.
+// when it parses the block, at the line of its section (gps:) in the scenario's file.
 TEST(ScenarioTest, SupervisorConfigRelationsAreRefusedWithTheirLineWhenTheVehicleIsBuilt) {
   const auto loaded = load_scenario_text(
       "name: x\nsupervisor:\n  config:\n    gps:\n      dropout_s: 2\n      lost_s: 1\n", "bad.yaml");
@@ -168,7 +168,7 @@ TEST(ScenarioTest, SupervisorConfigRelationsAreRefusedWithTheirLineWhenTheVehicl
   supervisor::SupervisorConfig c;
   std::string error;
   EXPECT_FALSE(app::supervisor_config_for(*loaded.scenario, c, error));
-  EXPECT_EQ(error, "bad.yaml:6: gps.lost_s must be > gps.dropout_s") << error;
+  EXPECT_EQ(error, "bad.yaml:4: gps.lost_s must be > gps.dropout_s") << error;
 }
 
 }  // namespace
