@@ -13,6 +13,10 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kMovedAngleRad = 2.0 * kDegree;  // spec: "by 2 deg, or 0.1 m/s for speed"
 constexpr double kMovedSpeedMps = 0.1;
 constexpr double kShortDropout_s = 0.2;            // spec: a GPS dropout under 0.2 s need not be detected
+// A stuck sensor that is live again within 0.5 s of its value first mattering was wrong for
+// less than the frozen tests' 0.5 s window: by the time any test could confirm it, the reading
+// and the truth agree again. Like a dropout under 0.2 s, too short to tell from a live sensor.
+constexpr double kShortStuck_s = 0.5;
 constexpr double kSmallJump_m = 0.5;               // a jump inside half the corridor is noise-like
 constexpr double kJumpSigmas = 3.0;                // a jump inside 3 reported sigma is noise-like
 constexpr int kOverrunSamples = 3;                 // spec: 3 control samples
@@ -251,6 +255,13 @@ std::vector<FaultOutcome> FaultJudge::judge(const FaultInjector& injector,
         else if (f.duration_s && *f.duration_s < kShortDropout_s) o.why_not_required = "a loss under 0.2 s";
         break;
       case FaultKind::kSensorStuck:
+        o.budget_from_s = w.moved_at_s;
+        if (std::isnan(w.moved_at_s)) {
+          o.why_not_required = "the stuck value never mattered (no 2 deg / 0.1 m/s departure)";
+        } else if (f.duration_s && f.at_s + *f.duration_s - w.moved_at_s < kShortStuck_s) {
+          o.why_not_required = "live again within 0.5 s of the stuck value mattering";
+        }
+        break;
       case FaultKind::kActuatorStuck:
         o.budget_from_s = w.moved_at_s;
         if (std::isnan(w.moved_at_s)) o.why_not_required = "the stuck value never mattered (no 2 deg / 0.1 m/s departure)";

@@ -39,8 +39,9 @@ PlantState truth_with(double theta_minus_psi_rad, double delta_i_rad) {
 // 10 s of ticks with no supervisor event; the truth from `at(t_s)`; the sensor's stuck
 // reading (NaN: no sensor device, the judge falls back to the truth at onset).
 template <typename Truth>
-FaultOutcome judge_undetected(Truth at, double stuck_reading = std::numeric_limits<double>::quiet_NaN()) {
-  const std::vector<FaultSpec> faults{stuck_hitch_sensor()};
+FaultOutcome judge_undetected(Truth at, double stuck_reading = std::numeric_limits<double>::quiet_NaN(),
+                              const FaultSpec& fault = stuck_hitch_sensor()) {
+  const std::vector<FaultSpec> faults{fault};
   FaultInjector injector(faults);
   FaultJudge judge(faults, JudgeTiming{});
   for (int tick = 0; tick <= 1000; ++tick) {
@@ -80,6 +81,25 @@ TEST(FaultJudgeTest, StuckHitchSensorDoesNotMatterWhenOnlyThetaMinusPsiMovesWith
   EXPECT_FALSE(outcome.detection_required);
   EXPECT_FALSE(outcome.missed);
   EXPECT_NE(outcome.why_not_required.find("never mattered"), std::string::npos) << outcome.why_not_required;
+}
+
+TEST(FaultJudgeTest, StuckSensorLiveAgainWithinHalfASecondOfMatteringNeedNotBeDetected) {
+  // Stuck from 1 s to 6 s; beta rises at 1 deg/s and is 2 deg from the frozen reading 0.3 s
+  // (live again too soon to confirm) or 0.7 s (must be found) before the fault ends.
+  FaultSpec fault = stuck_hitch_sensor();
+  fault.duration_s = 5.0;
+  const auto departing_at = [&](double moved_s) {
+    return judge_undetected([=](double t_s) { return truth_with(std::clamp(t_s - (moved_s - 2.0), 0.0, 5.0) * kDeg, 0.0); },
+                            std::numeric_limits<double>::quiet_NaN(), fault);
+  };
+  const auto brief = departing_at(5.7);
+  EXPECT_FALSE(brief.detection_required);
+  EXPECT_FALSE(brief.missed);
+  EXPECT_NE(brief.why_not_required.find("within 0.5 s"), std::string::npos) << brief.why_not_required;
+  const auto longer = departing_at(5.3);
+  EXPECT_TRUE(longer.detection_required) << longer.why_not_required;
+  EXPECT_NEAR(longer.budget_from_s, 5.3, 0.02);
+  EXPECT_TRUE(longer.missed);
 }
 
 TEST(FaultJudgeTest, StuckValueIsWhatTheSensorKeepsReportingNotTheTruthAtOnset) {
