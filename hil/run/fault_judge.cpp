@@ -13,10 +13,6 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kMovedAngleRad = 2.0 * kDegree;  // spec: "by 2 deg, or 0.1 m/s for speed"
 constexpr double kMovedSpeedMps = 0.1;
 constexpr double kShortDropout_s = 0.2;            // spec: a GPS dropout under 0.2 s need not be detected
-// A stuck sensor that is live again within 0.5 s of its value first mattering was wrong for
-// less than the frozen tests' 0.5 s window: by the time any test could confirm it, the reading
-// and the truth agree again. Like a dropout under 0.2 s, too short to tell from a live sensor.
-constexpr double kShortStuck_s = 0.5;
 constexpr double kSmallJump_m = 0.5;               // a jump inside half the corridor is noise-like
 constexpr double kJumpSigmas = 3.0;                // a jump inside 3 reported sigma is noise-like
 constexpr int kOverrunSamples = 3;                 // spec: 3 control samples
@@ -256,11 +252,7 @@ std::vector<FaultOutcome> FaultJudge::judge(const FaultInjector& injector,
         break;
       case FaultKind::kSensorStuck:
         o.budget_from_s = w.moved_at_s;
-        if (std::isnan(w.moved_at_s)) {
-          o.why_not_required = "the stuck value never mattered (no 2 deg / 0.1 m/s departure)";
-        } else if (f.duration_s && f.at_s + *f.duration_s - w.moved_at_s < kShortStuck_s) {
-          o.why_not_required = "live again within 0.5 s of the stuck value mattering";
-        }
+        if (std::isnan(w.moved_at_s)) o.why_not_required = "the stuck value never mattered (no 2 deg / 0.1 m/s departure)";
         break;
       case FaultKind::kActuatorStuck:
         o.budget_from_s = w.moved_at_s;
@@ -277,8 +269,11 @@ std::vector<FaultOutcome> FaultJudge::judge(const FaultInjector& injector,
     if (o.detection_required) {
       const double deadline_s = o.budget_from_s + o.budget_s + kEps_s;
       const bool detected_in_time = !std::isnan(o.detected_at_s) && o.detected_at_s <= deadline_s;
-      // A budget still running when the run ended cannot be missed.
-      o.missed = !detected_in_time && run_end_s >= deadline_s;
+      // A budget still running when the run ended cannot be missed. Nor can a stuck sensor's
+      // still running when the sensor came back: its reading is live again, there is nothing
+      // left to find, and while it was stuck the supervisor was never late.
+      const double judged_until_s = f.kind == FaultKind::kSensorStuck ? end_s : run_end_s;
+      o.missed = !detected_in_time && judged_until_s >= deadline_s;
     }
     out.push_back(o);
   }

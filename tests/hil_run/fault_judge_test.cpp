@@ -83,23 +83,24 @@ TEST(FaultJudgeTest, StuckHitchSensorDoesNotMatterWhenOnlyThetaMinusPsiMovesWith
   EXPECT_NE(outcome.why_not_required.find("never mattered"), std::string::npos) << outcome.why_not_required;
 }
 
-TEST(FaultJudgeTest, StuckSensorLiveAgainWithinHalfASecondOfMatteringNeedNotBeDetected) {
-  // Stuck from 1 s to 6 s; beta rises at 1 deg/s and is 2 deg from the frozen reading 0.3 s
-  // (live again too soon to confirm) or 0.7 s (must be found) before the fault ends.
+TEST(FaultJudgeTest, AStuckSensorLiveAgainBeforeItsBudgetRanOutIsNotMissed) {
+  // Stuck from 1 s to 7 s; beta rises at 1 deg/s from `rises_s` on and is 2 deg from the frozen
+  // reading 2 s later: at 4.5 s (the budget would end at 7.5 s, after the sensor came back) or
+  // at 3 s (it ends at 6 s, while the reading is still stuck). Neither is detected.
   FaultSpec fault = stuck_hitch_sensor();
-  fault.duration_s = 5.0;
-  const auto departing_at = [&](double moved_s) {
-    return judge_undetected([=](double t_s) { return truth_with(std::clamp(t_s - (moved_s - 2.0), 0.0, 5.0) * kDeg, 0.0); },
+  fault.duration_s = 6.0;
+  const auto rising_from = [&](double rises_s) {
+    return judge_undetected([=](double t_s) { return truth_with(std::clamp(t_s - rises_s, 0.0, 5.0) * kDeg, 0.0); },
                             std::numeric_limits<double>::quiet_NaN(), fault);
   };
-  const auto brief = departing_at(5.7);
-  EXPECT_FALSE(brief.detection_required);
-  EXPECT_FALSE(brief.missed);
-  EXPECT_NE(brief.why_not_required.find("within 0.5 s"), std::string::npos) << brief.why_not_required;
-  const auto longer = departing_at(5.3);
-  EXPECT_TRUE(longer.detection_required) << longer.why_not_required;
-  EXPECT_NEAR(longer.budget_from_s, 5.3, 0.02);
-  EXPECT_TRUE(longer.missed);
+  const auto late = rising_from(2.5);
+  EXPECT_TRUE(late.detection_required) << late.why_not_required;
+  EXPECT_NEAR(late.budget_from_s, 4.5, 0.02);
+  EXPECT_FALSE(late.missed);
+  const auto early = rising_from(1.0);
+  EXPECT_TRUE(early.detection_required) << early.why_not_required;
+  EXPECT_NEAR(early.budget_from_s, 3.0, 0.02);
+  EXPECT_TRUE(early.missed);
 }
 
 TEST(FaultJudgeTest, StuckValueIsWhatTheSensorKeepsReportingNotTheTruthAtOnset) {
