@@ -57,7 +57,9 @@ void expect_event_degradation_and_recovery(std::uint64_t resets) {
   sim.run(0.5);
   const SupervisorEvent* e = sim.first_event(SupervisorEventKind::kFaultRaised, Fault::kEstimatorPriorReset);
   ASSERT_NE(e, nullptr);
-  EXPECT_LE(e->t_s - reset_s, 0.02);
+  // The event log grows with every step: keep what is needed of the event, not the pointer.
+  const double raised_s = e->t_s;
+  EXPECT_LE(raised_s - reset_s, 0.02);
   EXPECT_STREQ(e->subject, "estimator");
   EXPECT_EQ(e->value, static_cast<double>(resets));
   EXPECT_EQ(sim.output.mode, Mode::kDecentralized);
@@ -69,7 +71,7 @@ void expect_event_degradation_and_recovery(std::uint64_t resets) {
   EXPECT_EQ(sim.first_mode_change(Mode::kStopped), nullptr);
   const SupervisorEvent* released = sim.first_event(SupervisorEventKind::kFaultReleased, Fault::kEstimatorPriorReset);
   ASSERT_NE(released, nullptr);
-  EXPECT_NEAR(released->t_s - e->t_s, 2.0, 0.05);
+  EXPECT_NEAR(released->t_s - raised_s, 2.0, 0.05);
   // A second reset is a second event.
   sim.fault = [resets](SupervisorInputs& in, double) { in.estimator.prior_resets = resets + 1; };
   sim.run(0.5);
