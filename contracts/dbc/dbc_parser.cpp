@@ -295,7 +295,9 @@ class DbcParser {
     std::uint64_t occupied = 0;  // bit i: little-endian word bit i (Intel numbering)
     const auto mark = [&](std::uint64_t dbc_bit) { occupied |= std::uint64_t{1} << dbc_bit; };
     if (signal.byte_order == ByteOrder::kIntel) {
-      if (start + signal.length > payload_bits) fail("signal " + signal.name + " does not fit in the " + std::to_string(message.dlc) + "-byte payload");
+      // start > payload_bits - length, not start + length > payload_bits: a start bit near
+      // 2^64 would wrap the sum back into the payload.
+      if (start >= payload_bits || signal.length > payload_bits - start) fail("signal " + signal.name + " does not fit in the " + std::to_string(message.dlc) + "-byte payload");
       signal.shift = static_cast<std::uint8_t>(start);
       for (std::uint64_t b = start; b < start + signal.length; ++b) mark(b);
     } else {

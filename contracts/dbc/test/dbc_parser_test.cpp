@@ -101,6 +101,7 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"IntelSignalBeyondPayload", "BO_ 1 A: 2 CTRL\n SG_ S : 8|9@1+ (1,0) [0|0] \"\" CTRL\n", 1, "does not fit"},
         Refusal{"MotorolaSignalBeyondPayload", "BO_ 1 A: 2 CTRL\n SG_ S : 15|16@0+ (1,0) [0|0] \"\" CTRL\n", 1, "does not fit"},
         Refusal{"MotorolaStartBeyondPayload", "BO_ 1 A: 1 CTRL\n SG_ S : 0|8@0+ (1,0) [0|0] \"\" CTRL\n", 1, "does not fit"},
+        Refusal{"IntelStartThatWrapsPastTheWord", "BO_ 1 A: 4 CTRL\n SG_ S : 18446744073709551612|8@1+ (1,0) [0|0] \"\" CTRL\n", 1, "does not fit"},
         Refusal{"OverlappingSignals", "BO_ 1 A: 4 CTRL\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" CTRL\n SG_ T : 4|8@1+ (1,0) [0|0] \"\" CTRL\n", 2,
                 "overlaps signal S"},
         Refusal{"Multiplexed", "BO_ 1 A: 4 CTRL\n SG_ S M : 0|8@1+ (1,0) [0|0] \"\" CTRL\n", 1, "multiplexed"},
