@@ -14,7 +14,7 @@ endif()
 
 hitch_add_test(qp_test
   SOURCES test/qp_riccati_ipm_test.cpp test/qp_status_test.cpp test/qp_backend_agreement_test.cpp
-          test/qp_reference_test.cpp test/small_cholesky_test.cpp
+          test/qp_reference_test.cpp test/small_cholesky_test.cpp test/transition_structure_test.cpp
   DEPS hitch_qp hitch_test_support)
 target_compile_options(qp_test PRIVATE ${hitch_qp_gcc12_flags})
 

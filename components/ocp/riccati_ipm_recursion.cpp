@@ -18,7 +18,8 @@ RiccatiRecursion<NX, NU>::RiccatiRecursion(int horizon)
       feedback_gain_(static_cast<std::size_t>(horizon) + 1, MatUX::Zero()),
       input_hessian_llt_(static_cast<std::size_t>(horizon) + 1),
       cost_to_go_gradient_(static_cast<std::size_t>(horizon) + 1, VecX::Zero()),
-      feedforward_(static_cast<std::size_t>(horizon) + 1, VecU::Zero()) {}
+      feedforward_(static_cast<std::size_t>(horizon) + 1, VecU::Zero()),
+      transition_structure_(static_cast<std::size_t>(horizon) + 1) {}
 
 template <int NX, int NU>
 bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<const VecX> hess_x_diag,
@@ -26,13 +27,17 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
   const int n = horizon_;
   const bool x0_free = !qp.initial_state_fixed;
   MatXX& terminal = cost_to_go_hessian_[static_cast<std::size_t>(n)];
+  // Symmetric (Q_N's lower triangle), as every P_k below: the structured A'PA relies on it.
   terminal = qp.stages[static_cast<std::size_t>(n)].Q;
+  terminal.template triangularView<Eigen::StrictlyUpper>() = terminal.transpose();
   terminal.diagonal() += hess_x_diag[static_cast<std::size_t>(n)];
 
   for (int k = n - 1; k >= 0; --k) {
     const auto kk = static_cast<std::size_t>(k);
     const auto& stage = qp.stages[kk];
     const MatXX& next = cost_to_go_hessian_[kk + 1];
+    TransitionStructure<NX>& structure = transition_structure_[kk];
+    structure.analyse(stage.A);
     Eigen::Matrix<double, NU, NX> bt_p;
     bt_p.noalias() = stage.B.transpose().lazyProduct(next);
     MatUU input_hessian = stage.R;
@@ -44,21 +49,33 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
     if (k == 0 && !x0_free) break;  // x_0 is data: neither K_0 nor P_0 is ever used
 
     // With Rbar = L L' and Y = L^{-1} (S + B'P A): K = -L^{-T} Y and
-    // P_k = Q + A'P A - Y'Y (the Schur complement, symmetric by construction).
+    // P_k = Q + A'P A - Y'Y (the Schur complement, symmetric by construction: its lower
+    // triangle is mirrored, so that rounding leaves no asymmetry behind).
+    MatXX& hessian = cost_to_go_hessian_[kk];
+    std::array<VecX, NX> p_a;
+    structure.congruence(stage.A, next, hessian, p_a);
     MatUX scaled_cross = stage.S;
-    scaled_cross.noalias() += bt_p.lazyProduct(stage.A);
+    if (structure.structured()) {
+      // B'PA = B'P except the listed columns j, B'(P A_j).
+      scaled_cross += bt_p;
+      for (int c = 0; c < structure.column_count(); ++c) {
+        const int j = structure.column(c);
+        scaled_cross.col(j) = stage.S.col(j);
+        scaled_cross.col(j).noalias() += bt_p.lazyProduct(stage.A.col(j));
+      }
+    } else {
+      scaled_cross.noalias() += bt_p.lazyProduct(stage.A);
+    }
     llt.solve_lower_in_place(scaled_cross);
     MatUX& gain = feedback_gain_[kk];
     gain = -scaled_cross;
     llt.solve_upper_in_place(gain);
-    MatXX at_p;
-    at_p.noalias() = stage.A.transpose().lazyProduct(next);
-    MatXX& hessian = cost_to_go_hessian_[kk];
-    hessian = stage.Q;
+    hessian += stage.Q;
     hessian.diagonal() += hess_x_diag[kk];
-    hessian.noalias() += at_p.lazyProduct(stage.A);
-    hessian.noalias() -= scaled_cross.transpose().lazyProduct(scaled_cross);
-    hessian = 0.5 * (hessian + hessian.transpose()).eval();
+    // Y'Y through Y' held column-major, so that the product runs down contiguous columns.
+    const Eigen::Matrix<double, NX, NU> scaled_cross_t = scaled_cross.transpose();
+    hessian.noalias() -= scaled_cross_t.lazyProduct(scaled_cross_t.transpose());
+    hessian.template triangularView<Eigen::StrictlyUpper>() = hessian.transpose();
   }
   if (x0_free) {
     MatXX initial = cost_to_go_hessian_[0];

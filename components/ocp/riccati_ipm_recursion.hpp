@@ -8,6 +8,7 @@
 
 #include "components/ocp/ipm_newton_solver.hpp"
 #include "components/ocp/small_cholesky.hpp"
+#include "components/ocp/transition_structure.hpp"
 
 namespace hitch::ocp {
 
@@ -36,6 +37,7 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
   std::vector<VecX> cost_to_go_gradient_;   // p_k
   std::vector<VecU> feedforward_;           // -Rbar_k^{-1} rbar_k
   SmallCholesky<NX> initial_hessian_llt_;   // P_0, only for a free initial state
+  std::vector<TransitionStructure<NX>> transition_structure_;  // of A_k, analysed by factorize()
 };
 
 extern template class RiccatiRecursion<6, 2>;
