@@ -26,9 +26,11 @@ void BM_VehicleGraphTick(benchmark::State& state) {
   const auto loaded = hil::load_scenario_file(std::string(HITCH_SOURCE_DIR) + "/hil/scenarios/paper-default.yaml");
   if (!loaded.ok()) std::abort();
   const hil::Scenario& scenario = *loaded.scenario;
-  const reference::Path path(scenario.path_start, scenario.segments);
-  can_bus::CanDatabase database;
   std::string error;
+  const auto built_path = reference::Path::create(scenario.path_start, scenario.segments, error);
+  if (!built_path) std::abort();
+  const reference::Path& path = *built_path;
+  can_bus::CanDatabase database;
   if (!can_bus::load_dbc_file(std::string(HITCH_SOURCE_DIR) + "/schemas/hitch.dbc", database, error)) std::abort();
   const hil::RichPlantConfig plant_config = hil::rich_plant_config_from(scenario.plant, scenario.seed);
   // The trailer's axle at the path's start, the tractor's rear axle 2.4 m ahead (beta = 0).

@@ -19,10 +19,14 @@ GraphReplay replay_hil_record(const rt::RecordedLog& log, const YAML::Node& meta
     return out;
   }
   const hil::Scenario& scenario = *loaded.scenario;
-  const reference::Path path(scenario.path_start, scenario.segments);
-  vehicle_ports::VehicleSetup setup;
   std::string error;
-  if (!vehicle_setup_for(scenario, path, metadata["speed_at_full_valve_mps"].as<double>(), setup, error)) {
+  const auto path = reference::Path::create(scenario.path_start, scenario.segments, error);
+  if (!path) {
+    out.error = "the record's scenario: path: " + error;
+    return out;
+  }
+  vehicle_ports::VehicleSetup setup;
+  if (!vehicle_setup_for(scenario, *path, metadata["speed_at_full_valve_mps"].as<double>(), setup, error)) {
     out.error = "the record's scenario: " + error;
     return out;
   }

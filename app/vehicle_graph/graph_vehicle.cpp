@@ -19,12 +19,17 @@ void vehicle_setup_for(const GraphDeployment& deployment, const reference::Path&
   s.supervisor = app::default_supervisor_config(contracts::tracking_mode(m.controller), m.speed_mps, m.corridor_m);
 }
 
-GraphVehicle::GraphVehicle(const GraphDeployment& deployment)
-    : deployment_(deployment), path_(deployment.mission.start, deployment.mission.segments) {}
+GraphVehicle::GraphVehicle(const GraphDeployment& deployment, reference::Path path)
+    : deployment_(deployment), path_(std::move(path)) {}
 
 std::unique_ptr<GraphVehicle> GraphVehicle::create(const GraphDeployment& deployment, const std::string& dbc_path,
                                                    can::CanTransport* transport, std::string& error) {
-  std::unique_ptr<GraphVehicle> g(new GraphVehicle(deployment));
+  auto path = reference::Path::create(deployment.mission.start, deployment.mission.segments, error);
+  if (!path) {
+    error = "mission.path: " + error;
+    return nullptr;
+  }
+  std::unique_ptr<GraphVehicle> g(new GraphVehicle(deployment, std::move(*path)));
   if (!can_bus::load_dbc_file(dbc_path, g->database_, error)) {
     error = dbc_path + ": " + error;
     return nullptr;

@@ -38,7 +38,7 @@ class GraphVehicle {
   void attach(rt::Runtime& runtime) noexcept { lifecycle_.runtime.store(&runtime, std::memory_order_release); }
 
  private:
-  explicit GraphVehicle(const GraphDeployment& deployment);
+  GraphVehicle(const GraphDeployment& deployment, reference::Path path);
 
   GraphDeployment deployment_;
   reference::Path path_;

@@ -36,9 +36,14 @@ app::GraphReplay replay_vehicle_record(const rt::RecordedLog& log, const YAML::N
     return out;
   }
   const GraphDeployment& deployment = *loaded.deployment;
-  const reference::Path path(deployment.mission.start, deployment.mission.segments);
+  std::string error;
+  const auto path = reference::Path::create(deployment.mission.start, deployment.mission.segments, error);
+  if (!path) {
+    out.error = "the record's deployment: mission.path: " + error;
+    return out;
+  }
   vehicle_ports::VehicleSetup setup;
-  vehicle_setup_for(deployment, path, setup);
+  vehicle_setup_for(deployment, *path, setup);
   // The drivers are not replayed, so they get no devices; the telemetry components publish
   // nothing themselves (the DDS components do), so they need no bridge.
   const app::VehicleDevices devices{};

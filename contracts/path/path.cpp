@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
 
 namespace hitch::reference {
 namespace {
@@ -46,10 +45,16 @@ std::optional<std::string> Path::validate(const PathStart& start,
   return std::nullopt;
 }
 
-Path::Path(PathStart start, std::span<const SegmentSpec> segments) : start_(start) {
-  if (auto error = validate(start, segments)) {
-    throw std::invalid_argument(*error);
+std::optional<Path> Path::create(PathStart start, std::span<const SegmentSpec> segments,
+                                 std::string& error) {
+  if (auto problem = validate(start, segments)) {
+    error = std::move(*problem);
+    return std::nullopt;
   }
+  return Path(start, segments);
+}
+
+Path::Path(PathStart start, std::span<const SegmentSpec> segments) : start_(start) {
   segments_.reserve(segments.size());
   double x_m = start.x_m;
   double y_m = start.y_m;

@@ -53,8 +53,9 @@ struct ClosestPoint {
 
 class Path {
  public:
-  // Throws std::invalid_argument (with validate()'s message) on an invalid description.
-  Path(PathStart start, std::span<const SegmentSpec> segments);
+  // The path, or empty with `error` set to validate()'s message.
+  static std::optional<Path> create(PathStart start, std::span<const SegmentSpec> segments,
+                                    std::string& error);
 
   // Empty when the description is valid, otherwise what is wrong and in which segment:
   // at least one segment, every number finite, lengths and radii > 0, arc angles non-zero and
@@ -79,6 +80,11 @@ class Path {
   double min_turn_radius_m() const noexcept;
 
  private:
+  friend Path paper_path();
+
+  // Builds a description validate() accepts.
+  Path(PathStart start, std::span<const SegmentSpec> segments);
+
   struct Segment {
     SegmentKind kind;
     double s_begin_m;
@@ -97,7 +103,7 @@ class Path {
 };
 
 // Smallest radius the tractor can drive: wheelbase / tan(max steering); 1.4 m / tan(35 deg)
-// = 2.0 m for the paper's tractor (issue 3). A path with a tighter arc cannot be tracked.
+// = 2.0 m for the paper's tractor. A path with a tighter arc cannot be tracked.
 double tractor_min_turn_radius_m(double wheelbase_m = 1.4, double max_steering_rad = 0.6108652381980153);
 
 // True when every arc of the path is at least the tractor's minimum turn radius.

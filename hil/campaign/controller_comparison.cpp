@@ -102,12 +102,17 @@ ComparisonOutcome compare_controllers(const ComparisonOptions& options) {
   }
 
   if (options.plots) {
-    const reference::Path path(loaded.scenario->path_start, loaded.scenario->segments);
+    std::string path_error;
+    const auto path = reference::Path::create(loaded.scenario->path_start, loaded.scenario->segments, path_error);
     std::vector<std::thread> plotters;
     for (auto& run : outcome.runs) {
       if (!run.summary) continue;
+      if (!path) {
+        run.plot_error = "path: " + path_error;
+        continue;
+      }
       plotters.emplace_back([&run, &path] {
-        if (write_path_csv(run.dir, path, run.plot_error)) write_run_plots(run.dir, run.plot_error);
+        if (write_path_csv(run.dir, *path, run.plot_error)) write_run_plots(run.dir, run.plot_error);
       });
     }
     for (auto& plotter : plotters) plotter.join();

@@ -144,8 +144,13 @@ RunOutcome run_scenario(const Scenario& scenario, const RunOptions& options) {
     return outcome;
   }
   const std::uint64_t seed = options.seed.value_or(scenario.seed);
-  const reference::Path path(scenario.path_start, scenario.segments);
   std::string error;
+  const auto built_path = reference::Path::create(scenario.path_start, scenario.segments, error);
+  if (!built_path) {
+    outcome.error = "path: " + error;
+    return outcome;
+  }
+  const reference::Path& path = *built_path;
   can_bus::CanDatabase database;
   if (const auto parsed = can_bus::parse_dbc(kHitchDbc, database); !parsed.ok) {
     outcome.error = "schemas/hitch.dbc:" + std::to_string(parsed.line) + ": " + parsed.message;

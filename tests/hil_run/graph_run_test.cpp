@@ -282,9 +282,11 @@ TEST(GraphRunTest, LockstepTicksAllocateNothingOnTheCyclicThreadAfterTheStart) {
   // counted (the cyclic thread: drivers, low-level loops, supervisor, actuator output and the
   // runtime's bookkeeping; the solvers' own allocation tests cover the workers' steps).
   const Scenario scenario = paper_scenario("");
-  const reference::Path path(scenario.path_start, scenario.segments);
-  can_bus::CanDatabase database;
   std::string error;
+  const auto built_path = reference::Path::create(scenario.path_start, scenario.segments, error);
+  ASSERT_TRUE(built_path) << error;
+  const reference::Path& path = *built_path;
+  can_bus::CanDatabase database;
   ASSERT_TRUE(can_bus::load_dbc_file(source_dir() + "/schemas/hitch.dbc", database, error)) << error;
   const RichPlantConfig plant_config = rich_plant_config_from(scenario.plant, scenario.seed);
   TractorTrailerPlant plant(plant_config, 2.4, 0.0, 0.0);  // the trailer's axle at the path's start

@@ -1,4 +1,4 @@
-// `hitch campaign run|merge|status|slurm|diff` (specs/hil-interface.md, Campaigns; docs/campaigns.md):
+// `hitch campaign run|merge|status|slurm|diff` (docs/hil-interface.md, Campaigns; docs/campaigns.md):
 // many HIL runs drawn from a spec, each a child process of this binary, on one machine, as
 // shards, or as a Slurm job array. Exit 0 when the campaign ran (unsafe or incomplete runs are
 // data), 2 for invalid input (file:line: key: message, or the file named), 1 when hitch itself

@@ -103,7 +103,13 @@ int run_foxglove(const FoxgloveOptions& options) {
       return 2;
     }
     const auto& s = *load.scenario;
-    const hitch::reference::Path path(s.path_start, s.segments);
+    std::string path_error;
+    const auto built = hitch::reference::Path::create(s.path_start, s.segments, path_error);
+    if (!built) {
+      fmt::print(stderr, "{}: path: {}\n", options.scenario, path_error);
+      return 2;
+    }
+    const hitch::reference::Path& path = *built;
     std::vector<hitch::foxglove::Point2> points;
     for (double at = 0.0; at < path.length_m(); at += 0.5) points.push_back({path.at(at).x_m, path.at(at).y_m});
     points.push_back({path.at(path.length_m()).x_m, path.at(path.length_m()).y_m});

@@ -1,5 +1,5 @@
 // `hitch hil run --scenario FILE --out DIR [--seed N] [--realtime [--vehicle external]] [--no-plots]
-// [--keep-logs all|failed|none]` (specs/hil-interface.md, docs/hil.md): one HIL run, then its PNG
+// [--keep-logs all|failed|none]` (docs/hil-interface.md, docs/hil.md): one HIL run, then its PNG
 // plots (hil/report) unless --no-plots, then the bulky logs removed as --keep-logs says (default
 // all; a campaign passes its spec's keep_logs, default failed). With --vehicle external the HIL
 // runs alone on the wall clock and prints `hil ready: OUT` once OUT/can.sock, OUT/gps-tractor and

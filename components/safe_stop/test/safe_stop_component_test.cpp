@@ -25,7 +25,8 @@ const std::array<reference::SegmentSpec, 1> kStraight{reference::SegmentSpec::li
 
 class SafeStopComponentTest : public ::testing::Test {
  protected:
-  SafeStopComponentTest() : path_({0.0, 0.0, 0.0}, kStraight) {
+  // The straight is a constant create() accepts; value() reports a refusal as the test's failure.
+  SafeStopComponentTest() : path_(reference::Path::create({0.0, 0.0, 0.0}, kStraight, path_error_).value()) {
     setup_.path = &path_;
     component_ = std::make_unique<SafeStopComponent>(setup_);
     component_->supervision.connect_for_replay();
@@ -89,6 +90,7 @@ class SafeStopComponentTest : public ::testing::Test {
     return c;
   }
 
+  std::string path_error_;
   reference::Path path_;
   vehicle_ports::VehicleSetup setup_;
   std::unique_ptr<SafeStopComponent> component_;

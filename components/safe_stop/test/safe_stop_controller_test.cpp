@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <span>
 #include <string>
 
 #include "supervisor/stop_ramp.hpp"
@@ -88,8 +89,14 @@ StopResult stop_on(const reference::Path& path, Tractor tractor, const SafeStopC
 const std::array<reference::SegmentSpec, 1> kLine{reference::SegmentSpec::line(60.0)};
 const std::array<reference::SegmentSpec, 2> kArc{reference::SegmentSpec::line(2.0), reference::SegmentSpec::arc(10.0, 180.0)};
 
+// The tests' paths are constants create() accepts; value() reports a refusal as the test's failure.
+reference::Path path_from_origin(std::span<const reference::SegmentSpec> segments) {
+  std::string error;
+  return reference::Path::create({0.0, 0.0, 0.0}, segments, error).value();
+}
+
 TEST(SafeStopControllerTest, StopsWithinSpeedOverRatePlusMargin) {
-  const reference::Path path({0.0, 0.0, 0.0}, kLine);
+  const reference::Path path = path_from_origin(kLine);
   Tractor tractor;
   tractor.x_m = 5.0;
   tractor.speed_mps = 1.5;
@@ -101,7 +108,7 @@ TEST(SafeStopControllerTest, StopsWithinSpeedOverRatePlusMargin) {
 }
 
 TEST(SafeStopControllerTest, ConvergesToALineFromAnOffset) {
-  const reference::Path path({0.0, 0.0, 0.0}, kLine);
+  const reference::Path path = path_from_origin(kLine);
   Tractor tractor;
   tractor.x_m = 5.0;
   tractor.y_m = 0.4;
@@ -116,7 +123,7 @@ TEST(SafeStopControllerTest, ConvergesToALineFromAnOffset) {
 }
 
 TEST(SafeStopControllerTest, StaysNearAnArcOfRadius10m) {
-  const reference::Path path({0.0, 0.0, 0.0}, kArc);
+  const reference::Path path = path_from_origin(kArc);
   Tractor tractor;
   // On the arc, a quarter turn in: position and heading of the path there.
   const reference::PathPoint p = path.at(2.0 + 10.0 * 3.14159265358979 / 4.0);
@@ -134,7 +141,7 @@ TEST(SafeStopControllerTest, StaysNearAnArcOfRadius10m) {
 }
 
 TEST(SafeStopControllerTest, ConvergesToAnArcFromOutside) {
-  const reference::Path path({0.0, 0.0, 0.0}, kArc);
+  const reference::Path path = path_from_origin(kArc);
   const reference::PathPoint p = path.at(2.0 + 10.0 * 3.14159265358979 / 4.0);
   Tractor tractor;
   // 0.4 m outside the left-turning arc (to the right of the path), heading along it.
@@ -150,7 +157,7 @@ TEST(SafeStopControllerTest, ConvergesToAnArcFromOutside) {
 }
 
 TEST(SafeStopControllerTest, PastThePathsEndItStopsStraightOn) {
-  const reference::Path path({0.0, 0.0, 0.0}, kLine);
+  const reference::Path path = path_from_origin(kLine);
   Tractor tractor;
   tractor.x_m = 59.5;  // the look-ahead point lies beyond the end
   const StopResult r = stop_on(path, tractor, SafeStopConfig{}, true);
@@ -159,7 +166,7 @@ TEST(SafeStopControllerTest, PastThePathsEndItStopsStraightOn) {
 }
 
 TEST(SafeStopControllerTest, InvalidEstimateStopsStraightAtTheEmergencyRate) {
-  const reference::Path path({0.0, 0.0, 0.0}, kLine);
+  const reference::Path path = path_from_origin(kLine);
   SafeStopConfig config;
   config.emergency_decel_mps2 = 2.0;
   SafeStop controller(config, &path);
@@ -172,7 +179,7 @@ TEST(SafeStopControllerTest, InvalidEstimateStopsStraightAtTheEmergencyRate) {
 }
 
 TEST(SafeStopControllerTest, EstimateLostMidStopContinuesTheRampAtTheEmergencyRate) {
-  const reference::Path path({0.0, 0.0, 0.0}, kLine);
+  const reference::Path path = path_from_origin(kLine);
   SafeStop controller(SafeStopConfig{}, &path);
   controller.begin(0.0, 1.0, true, {5.0, 0.0, 0.0});
   EXPECT_DOUBLE_EQ(controller.step(0.4, 0.8, true, {5.4, 0.0, 0.0}).speed_setpoint_mps, 0.8);
@@ -186,7 +193,7 @@ TEST(SafeStopControllerTest, EstimateLostMidStopContinuesTheRampAtTheEmergencyRa
 }
 
 TEST(SafeStopControllerTest, SteeringStaysWithinTheTractorsBound) {
-  const reference::Path path({0.0, 0.0, 0.0}, kLine);
+  const reference::Path path = path_from_origin(kLine);
   SafeStop controller(SafeStopConfig{}, &path);
   // Facing away from the path: pure pursuit asks for a hard turn, the bound holds it.
   controller.begin(0.0, 1.0, true, {5.0, 1.0, 3.0});

@@ -82,7 +82,10 @@ TEST(PathTest, ArcLengthBeyondTheEndsIsClamped) {
 
 TEST(PathTest, ExplicitStartPoseRotatesAndShiftsThePath) {
   const std::vector<SegmentSpec> segments{SegmentSpec::line(4.0), SegmentSpec::arc(2.0, -90.0)};
-  const Path path(PathStart{1.0, 2.0, kPi / 2.0}, segments);
+  std::string error;
+  const auto built = Path::create(PathStart{1.0, 2.0, kPi / 2.0}, segments, error);
+  ASSERT_TRUE(built) << error;
+  const Path& path = *built;
   const PathPoint end = path.at(path.length_m());
   // North 4 m to (1, 6), then a right quarter turn of radius 2 ends at (3, 8) heading east.
   EXPECT_NEAR(end.x_m, 3.0, 1e-12);
@@ -175,7 +178,9 @@ TEST(PathTest, ValidationNamesTheBadSegment) {
   ASSERT_TRUE(error.has_value());
   EXPECT_NE(error->find("segment 1"), std::string::npos);
   EXPECT_NE(error->find("radius_m"), std::string::npos);
-  EXPECT_THROW(Path(start, bad_radius), std::invalid_argument);
+  std::string create_error;
+  EXPECT_FALSE(Path::create(start, bad_radius, create_error).has_value());
+  EXPECT_EQ(create_error, *error);
 }
 
 TEST(PathTest, ValidationRejectsZeroLengthNonFiniteAndEmpty) {
@@ -197,7 +202,10 @@ TEST(PathTest, TractorTurningLimitIsTwoMetres) {
   EXPECT_NEAR(tractor_min_turn_radius_m(), 2.0, 1e-3);
   EXPECT_TRUE(respects_turn_radius(paper_path(), tractor_min_turn_radius_m()));
   const std::vector<SegmentSpec> tight{SegmentSpec::line(5.0), SegmentSpec::arc(1.5, 90.0)};
-  const Path tight_path(PathStart{}, tight);
+  std::string error;
+  const auto built = Path::create(PathStart{}, tight, error);
+  ASSERT_TRUE(built) << error;
+  const Path& tight_path = *built;
   EXPECT_EQ(tight_path.min_turn_radius_m(), 1.5);
   EXPECT_FALSE(respects_turn_radius(tight_path, tractor_min_turn_radius_m()));
 }

@@ -168,9 +168,10 @@ TEST(PathCsvTest, SamplesAStraightLineEveryTenthOfAMetre) {
   const fs::path dir = fs::temp_directory_path() / ("hitch_path_csv_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::array segments = {reference::SegmentSpec::line(10.0)};
-  const reference::Path path(reference::PathStart{}, segments);
   std::string error;
-  ASSERT_TRUE(write_path_csv(dir.string(), path, error)) << error;
+  const auto path = reference::Path::create(reference::PathStart{}, segments, error);
+  ASSERT_TRUE(path) << error;
+  ASSERT_TRUE(write_path_csv(dir.string(), *path, error)) << error;
   std::ifstream in(dir / "path.csv");
   std::string line;
   std::getline(in, line);
