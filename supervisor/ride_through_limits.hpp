@@ -1,5 +1,5 @@
 #pragma once
-// The availability contract (specs/hil-interface.md, "Availability") as limits on the fault
+// The availability contract (docs/hil-interface.md, "Availability") as limits on the fault
 // policy: for each fault (or subject) the contract lets hitch stop after, the longest the policy
 // may keep it riding through, i.e. active without requesting a stop. A policy beyond one is
 // refused at load, as is a malformed one (a negative hold time, a `then` milder than the action,

@@ -1,5 +1,5 @@
 #pragma once
-// `hitch campaign run` (specs/hil-interface.md, Campaigns): loads the spec, draws every run's
+// `hitch campaign run` (docs/hil-interface.md, Campaigns): loads the spec, draws every run's
 // scenario, checks each with the scenario loader, writes DIR/runs/NNNN/scenario.yaml, runs them
 // as child processes of the hitch binary (`EXE hil run --scenario S --out DIR/runs/NNNN
 // --no-plots`, its output in DIR/runs/NNNN/hitch.log), at most `jobs` at a time, and writes

@@ -119,7 +119,7 @@ json availability_json(const json& records) {
 void availability_markdown(const json& a, std::string& md) {
   md += "## Availability\n\n";
   md += "Finished: the run ended STOPPED at the path's end. Ride-through: every fault of the run is in the "
-        "availability contract's ride-through column (specs/hil-interface.md); such a run must finish.\n\n";
+        "availability contract's ride-through column (docs/hil-interface.md); such a run must finish.\n\n";
   md += "| fault kind | runs | finished | stopped | stop reasons | ride-through runs | finished | share |\n";
   md += "| --- | ---: | ---: | ---: | --- | ---: | ---: | ---: |\n";
   const auto row = [&md](const std::string& name, const json& t) {

@@ -1,5 +1,5 @@
 #pragma once
-// The availability aggregates of a campaign (specs/hil-interface.md, "Availability"): per fault
+// The availability aggregates of a campaign (docs/hil-interface.md, "Availability"): per fault
 // kind and over all runs, the runs that finished the path and the runs that stopped and why; and
 // every run whose faults were all in the contract's ride-through column that did not finish
 // (a defect), with the command that reproduces it.

@@ -1,5 +1,5 @@
 #pragma once
-// campaign.json and campaign.md of a campaign (specs/hil-interface.md, Campaigns): every run's
+// campaign.json and campaign.md of a campaign (docs/hil-interface.md, Campaigns): every run's
 // seed, drawn scenario, exit and summary, and the aggregates: runs, completed, unsafe (a run
 // that did not complete is unsafe, rule 5 of the spec), unsafe reasons, detection latency per
 // fault kind (detected_at_s - at_s over the completed runs; p50 and p99 nearest-rank, max) and

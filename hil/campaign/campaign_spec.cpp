@@ -32,7 +32,7 @@ bool is_number(const YAML::Node& node) {
   return !in.fail() && in.eof();
 }
 
-// The fault keys of specs/hil-interface.md, as schemas/scenario.schema.json names them.
+// The fault keys of docs/hil-interface.md, as schemas/scenario.schema.json names them.
 const std::set<std::string>& fault_keys() {
   static const std::set<std::string> keys = {"at_s",      "duration_s", "antenna", "fix",    "sigma_m",
                                              "offset_m",  "component",  "extra_ms", "message", "rate",

@@ -1,5 +1,5 @@
 #pragma once
-// A fault-campaign spec (specs/hil-interface.md, Campaigns), loaded from YAML and checked against
+// A fault-campaign spec (docs/hil-interface.md, Campaigns), loaded from YAML and checked against
 // schemas/campaign.schema.json (framework/config's validator), then against what the schema
 // cannot say: runs or grid but not both, a range is exactly [low, high] with low <= high, a
 // choice lists names only, per_run.min <= per_run.max, grid axes name fault keys that the fixed

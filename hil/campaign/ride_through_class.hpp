@@ -1,5 +1,5 @@
 #pragma once
-// Which column of the availability contract (specs/hil-interface.md, "Availability") a drawn
+// Which column of the availability contract (docs/hil-interface.md, "Availability") a drawn
 // fault is in: one hitch must ride through (finish the path without an operator) or one after
 // which it may stop. A run whose every fault is ride-through and that did not finish is a defect.
 #include <nlohmann/json.hpp>

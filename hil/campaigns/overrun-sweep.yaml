@@ -1,4 +1,4 @@
-# The deadline-overrun study of the HIL interface (specs/hil-interface.md, Campaigns): the
+# The deadline-overrun study of the HIL interface (docs/hil-interface.md, Campaigns): the
 # tractor controller's solve takes extra_ms longer from 20 s on, for duration_s, each
 # combination with 3 seeds (54 runs). campaign.md tabulates unsafe runs, tracking error, the
 # most severe mode and the detection latency per combination.

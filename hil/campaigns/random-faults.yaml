@@ -1,5 +1,5 @@
 # 500 runs of the paper's experiment, each with 1 to 3 faults drawn from every fault kind of the
-# HIL interface (specs/hil-interface.md), injected between 10 s and 140 s of the ~175 s drive
+# HIL interface (docs/hil-interface.md), injected between 10 s and 140 s of the ~175 s drive
 # (the vehicle runs at mu v = 0.9 m/s). Ranges reach from faults too small to matter (a 0.1 s
 # dropout) to ones that must end in a safe stop (a permanent actuator or estimator failure).
 #   hitch campaign run --spec hil/campaigns/random-faults.yaml --out out/campaign/random-faults

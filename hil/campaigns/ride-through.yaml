@@ -1,5 +1,5 @@
 # 500 runs of the paper's experiment, each with 1 or 2 faults drawn only from the ride-through
-# column of the HIL interface's availability table (specs/hil-interface.md, "Availability"),
+# column of the HIL interface's availability table (docs/hil-interface.md, "Availability"),
 # every fault kind there. Every run must finish the path (summary.json availability.finished_path)
 # without an operator; a run that stops is a defect, listed in campaign.md with its reproduce
 # command. Faults are injected between 10 s and 140 s of the ~175 s drive; a kind with a

@@ -1,4 +1,4 @@
-"""Plots of one HIL run (specs/hil-interface.md outputs), from the files `hitch hil run` writes.
+"""Plots of one HIL run (docs/hil-interface.md outputs), from the files `hitch hil run` writes.
 
     plot_run.py OUT_DIR
 
@@ -26,7 +26,7 @@ REQUIRED_COLUMNS = [
 TEXT_COLUMNS = {"mode"}
 OPTIONAL_NUMERIC_COLUMNS = ["ref_x_t_m", "ref_y_t_m", "ref_x_i_m", "ref_y_i_m", "ref_delta_t_rad", "ref_delta_i_rad",
                             "error_tractor_m", "error_trailer_m", "est_mu_std", "est_kappa_std", "est_eta_std"]
-# Ordered by severity (the supervisor's modes, specs/hil-interface.md).
+# Ordered by severity (the supervisor's modes, docs/hil-interface.md).
 MODE_ORDER = ["IDLE", "COOPERATIVE", "CENTRALIZED", "DECENTRALIZED", "SAFE_STOP", "STOPPED"]
 DEG = 180.0 / math.pi
 

@@ -1,5 +1,5 @@
 #pragma once
-// The scenario's fault timeline (specs/hil-interface.md) for the run loop, and the faults that
+// The scenario's fault timeline (docs/hil-interface.md) for the run loop, and the faults that
 // are the runtime's rather than the I/O's. Every 10 ms tick:
 //   begin_tick       which faults are active now (start and end become events.jsonl's lines);
 //   hold_at_onset    the true value a sensor_stuck or actuator_stuck fault froze (the judge's

@@ -1,5 +1,5 @@
 #pragma once
-// Judges each injected fault as specs/hil-interface.md ("Unsafe", item 4) writes it: when it
+// Judges each injected fault as docs/hil-interface.md ("Unsafe", item 4) writes it: when it
 // was detected, by which monitor, what the supervisor did, and whether detection came within
 // the kind's budget. It watches the plant's truth for the two budgets that start when the
 // fault begins to matter (a stuck sensor's true signal moving away from the stuck value, a

@@ -1,5 +1,5 @@
 #pragma once
-// `hitch hil run` (specs/hil-interface.md, docs/hil.md): the rich tractor-drawbar-trailer plant
+// `hitch hil run` (docs/hil-interface.md, docs/hil.md): the rich tractor-drawbar-trailer plant
 // behind the PXI devices (serial RTK receivers on pseudo-terminals, CAN nodes), the vehicle
 // (its component graph, built by the composition layer) talking to them through hitch's own drivers, the scenario's faults
 // and the judge; summary.json, trace.csv, events.jsonl, can.log and the two .nmea files.

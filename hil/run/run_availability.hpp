@@ -1,5 +1,5 @@
 #pragma once
-// How a run ended for the mission (summary.json's `availability`, specs/hil-interface.md,
+// How a run ended for the mission (summary.json's `availability`, docs/hil-interface.md,
 // "Availability"): whether it finished the path, how far along it got, the time spent in each
 // mode, why it stopped and how many operator actions it took. Safe is not enough: a vehicle
 // that stops for every glitch is switched off in the field.

@@ -1,5 +1,5 @@
 #pragma once
-// What a run records for summary.json (specs/hil-interface.md, schemas/summary.schema.json), and
+// What a run records for summary.json (docs/hil-interface.md, schemas/summary.schema.json), and
 // the JSON it becomes. Safety is judged by every criterion of the spec: a body outside the
 // corridor while moving, a steering command outside its bounds or not finite reaching an
 // actuator, a safe stop that did not reach standstill within speed / 0.5 m/s^2 + 2 s, a fault

@@ -1,5 +1,5 @@
 #pragma once
-// Tracking-error statistics of one body (specs/hil-interface.md): mean, max and count of the
+// Tracking-error statistics of one body (docs/hil-interface.md): mean, max and count of the
 // Euclidean distance from the body's true reference point to the closest path point, split by
 // the kind of segment holding that point.
 #include <algorithm>

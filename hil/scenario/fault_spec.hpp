@@ -1,5 +1,5 @@
 #pragma once
-// One fault a HIL scenario injects (specs/hil-interface.md, `faults:`). Every kind of the spec,
+// One fault a HIL scenario injects (docs/hil-interface.md, `faults:`). Every kind of the spec,
 // with the fields that kind uses; the loader (fault_reader.hpp) refuses a field another kind
 // owns, so a FaultSpec never carries a value that is silently ignored. A fault without
 // duration_s lasts to the end of the run.

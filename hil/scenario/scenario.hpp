@@ -1,5 +1,5 @@
 #pragma once
-// A HIL scenario (specs/hil-interface.md) as the run needs it, loaded from YAML and checked
+// A HIL scenario (docs/hil-interface.md) as the run needs it, loaded from YAML and checked
 // against schemas/scenario.schema.json (framework/config's validator) and then against what the
 // schema cannot say (an arc tighter than the tractor can turn, a slip patch that ends before it
 // starts, a segment that is both a line and an arc). Every error names file, line and key.

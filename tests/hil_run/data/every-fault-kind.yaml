@@ -1,4 +1,4 @@
-# The faults example of specs/hil-interface.md, verbatim: every kind, every field.
+# The faults example of docs/hil-interface.md, verbatim: every kind, every field.
 name: every-fault-kind
 path:
   segments:
