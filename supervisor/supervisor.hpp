@@ -1,5 +1,5 @@
 #pragma once
-// The fault-tolerant supervisor (issue 6). Each tick it reads plain inputs (GPS, estimator,
+// The fault-tolerant supervisor. Each tick it reads plain inputs (GPS, estimator,
 // solver statuses and timings, measurements and commands, component health, CAN), lets every
 // monitor raise or clear faults, and arbitrates the mode in one place: the most severe request
 // wins; a milder mode only after the cause has cleared for hold_s; SAFE_STOP and STOPPED are

@@ -196,7 +196,7 @@ std::string SupervisorConfig::validate() const {
     if (!positive(m.max_age_s)) return "can.messages." + m.name + ".max_age_s must be > 0";
   }
   if (!(safe_stop.decel_mps2 >= 0.5) || !std::isfinite(safe_stop.decel_mps2)) {
-    return "safe_stop.decel_mps2 must be >= 0.5 (issue 6)";
+    return "safe_stop.decel_mps2 must be >= 0.5";
   }
   if (!(safe_stop.emergency_decel_mps2 >= safe_stop.decel_mps2) || !std::isfinite(safe_stop.emergency_decel_mps2)) {
     return "safe_stop.emergency_decel_mps2 must be >= safe_stop.decel_mps2";

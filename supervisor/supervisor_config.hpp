@@ -43,7 +43,7 @@ struct EstimatorMonitorConfig {
 };
 
 struct SolverMonitorConfig {
-  int window_samples = 10;     // sliding window of solver samples (issue 6: 3 in 10)
+  int window_samples = 10;     // sliding window of solver samples (3 in 10, docs/hil-interface.md)
   int overruns_in_window = 3;  // overruns (or timeouts) in the window that raise the fault
   int mild_failures_in_window = 3;  // max_iterations / min_step samples in the window
   // non_finite_*, infeasible: one sample raises kSolverStatus.
@@ -64,7 +64,7 @@ struct ConstraintMonitorConfig {
 struct ActuatorMonitorConfig {
   // The healthy actuator the response test expects: a lag and a rate limit per axle (the rich
   // plant's ECU PI loop settles in about 0.125 s plus a 0.08 s valve lag; the hydraulics are
-  // limited at 40 and 30 deg/s; the v1 plant at 0.1 s and 40 deg/s).
+  // limited at 40 and 30 deg/s; the first-order actuator model at 0.1 s and 40 deg/s).
   double response_lag_s = 0.15;
   std::array<double, kBodies> rate_rad_per_s{0.6981317007977318, 0.5235987755982988};  // 40, 30 deg/s
   // A real slew rate follows its valve with this lag, so where the model's rate changes the
@@ -83,7 +83,7 @@ struct ActuatorMonitorConfig {
   // 15-degree step slews at 30-40 deg/s; a stuck actuator's commands move at a few deg/s).
   double timing_s = 0.05;
   // A noisy steering sensor (its tick-to-tick deviation above the floor, which the 1-degree
-  // quantisation, the slews of a healthy actuator and the v1 plant's 1-degree noise at 100 Hz
+  // quantisation, the slews of a healthy actuator and the first-order actuator model's 1-degree noise at 100 Hz
   // stay under) widens the allowance by noise_allowance times the excess (docs/supervisor.md,
   // "Actuators"). A frozen reading has no deviation, so a stuck actuator or sensor is judged
   // with the plain allowance.
@@ -111,7 +111,7 @@ enum class HitchGeometry : std::uint8_t {
   // should be theta - psi + eta delta_i: on an arc with the trailer steered, theta - psi alone
   // is off by degrees (the 0.8 m/s false alarm at 92.1 s: 5.8 deg with delta_i at -6 deg).
   kDrawbar,
-  // Eq. (1) read literally: beta = theta - psi (the v1 plant, the supervisor's own simulator).
+  // Eq. (1) read literally: beta = theta - psi (the supervisor's own simulator).
   kPaperModel,
 };
 
@@ -168,7 +168,7 @@ struct CanMonitorConfig {
 };
 
 struct SafeStopConfig {
-  double decel_mps2 = 0.5;            // issue 6: at least 0.5 m/s^2 (the schema enforces it)
+  double decel_mps2 = 0.5;            // at least 0.5 m/s^2 (the HIL interface; the schema enforces it)
   double emergency_decel_mps2 = 1.5;  // when even the estimate is invalid
   double standstill_mps = 0.05;       // the HIL's "moving" threshold
   double lookahead_m = 1.6;           // pure pursuit look-ahead (the paper's 1.6 m)
@@ -179,7 +179,7 @@ struct SafeStopConfig {
 struct SupervisorConfig {
   Mode nominal_mode = Mode::kCooperative;  // engaged mode: cooperative or centralized
   double nominal_speed_limit_mps = 1.5;
-  double decentralized_speed_limit_mps = 0.5;  // issue 6: DECENTRALIZED at reduced speed
+  double decentralized_speed_limit_mps = 0.5;  // DECENTRALIZED at reduced speed
   double hold_s = 3.0;            // a cause must stay cleared this long before a milder mode (a fault's own hold_s overrides)
   bool resume_required = true;    // leaving SAFE_STOP / STOPPED needs an operator resume
   // Low-pass time constant of the measured angles and speed the monitors compare (the HIL's

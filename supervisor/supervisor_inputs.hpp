@@ -99,8 +99,8 @@ struct CanMessageInput {
 // TractorSteerFb / TrailerSteerFb (0 off, 1 ready, 2 active, 3 holding, 4 fault) and NodeState
 // in its heartbeat (3 fault). Filled from vehicle_io::CanSensorLink: measurement(...)'s
 // node_reports_fault and age_s, and the heartbeat's state. present = false (the default) means
-// no ECU report reaches hitch for this actuator (the v1 HIL, or a node without the state
-// signal): the actuator monitor then judges it from the measured response alone.
+// no ECU report reaches hitch for this actuator (the first-order actuator model, or a node
+// without the state signal): the actuator monitor then judges it from the measured response alone.
 enum class ActuatorSlot : std::uint8_t { kTractorSteering = 0, kTrailerSteering, kSpeedValve };
 inline constexpr int kActuators = 3;
 const char* to_string(ActuatorSlot slot) noexcept;  // "tractor_steering", "trailer_steering", "speed_valve"

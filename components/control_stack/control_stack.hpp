@@ -54,7 +54,7 @@ nmhe::NmheSettings loop_estimator_settings();
 // beta and delta_i mean for eq. (1) (the evidence is in sdd.md, "Trailer geometry").
 enum class TrailerJoints : std::uint8_t {
   // eq. (1) read literally: beta is tractor minus trailer heading and delta_i turns the trailer
-  // (psi' grows with eta delta_i). The v1 HIL plant and the nominal-model tests.
+  // (psi' grows with eta delta_i). The nominal-model tests.
   kPaperModel,
   // The vehicle (and the rich HIL plant): beta at RJ1 is tractor minus drawbar heading, delta_i
   // at RJ2 turns the trailer against the drawbar. The trailer axle then runs along the

@@ -3,8 +3,8 @@
 // the tracking statistics and the fault judge read. TractorTrailerPlant::paper_view() fills it
 // from the rich plant: the pose at the tractor's rear-axle centre and the trailer's antenna
 // point (its axle centre), the trailer's heading, the wheel speed, the actual steering angles,
-// the odometer and the true slips. The v1 plant that integrated eq. (1) itself is gone; the
-// name stays because the judge (hil/run/fault_judge.hpp) includes it.
+// the odometer and the true slips, in eq. (1)'s terms (hence the name), which the judge
+// (hil/run/fault_judge.hpp) reads.
 #include <Eigen/Core>
 
 namespace hitch::hil {

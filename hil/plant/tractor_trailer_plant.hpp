@@ -1,5 +1,5 @@
 #pragma once
-// The rich HIL plant (issue 7 item 1): a tractor-drawbar-trailer deliberately richer than the
+// The rich HIL plant: a tractor-drawbar-trailer deliberately richer than the
 // controllers' eq. (1). The tractor is a kinematic bicycle about its rear-axle centre with the
 // paper's slips; RJ1 sits behind the rear axle, a 0.20 m drawbar links RJ1 to RJ2, where the
 // trailer steering sets the angle between drawbar and trailer; the trailer's single axle obeys
@@ -79,7 +79,7 @@ class TractorTrailerPlant {
   DynamicForces dynamic_forces() const noexcept;
   const DynamicState& dynamic_state() const noexcept { return dynamic_; }
 
-  // The v1 view that hil_run's trace uses: pose (x_t, y_t, theta, trailer antenna x, y, psi),
+  // The view in eq. (1)'s terms that hil_run's trace uses: pose (x_t, y_t, theta, trailer antenna x, y, psi),
   // wheel speed, actual steering angles, odometer and slips.
   PlantState paper_view() const noexcept;
 

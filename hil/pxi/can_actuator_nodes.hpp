@@ -1,5 +1,5 @@
 #pragma once
-// The HIL's actuator ECUs on the CAN bus (issue 7 item 2): TRACTOR_STEER, TRAILER_STEER and
+// The HIL's actuator ECUs on the CAN bus: TRACTOR_STEER, TRAILER_STEER and
 // SPEED_VALVE each receive their command (TractorSteerCmd, TrailerSteerCmd, SpeedValveCmd),
 // check it as an ECU does (DLC, CRC, alive counter, range: the HIL's own EcuCommandCheck), and pass
 // the reference on to the plant's hardware. When no valid command with Enable = 1 has arrived

@@ -1,5 +1,5 @@
 #pragma once
-// The HIL's sensor side of the CAN bus (issue 7 item 2), sent at the DBC's rates with alive
+// The HIL's sensor side of the CAN bus, sent at the DBC's rates with alive
 // counters and CRCs: TractorSteerFb and TrailerSteerFb (the potentiometer and the inductive
 // sensor: actual angle plus noise, 1-degree resolution; the cylinder's rate; the actuator node's
 // state), HitchAngle (beta at RJ1, 1-degree potentiometer), WheelEncoders (each rear wheel's

@@ -1,5 +1,5 @@
 #pragma once
-// One serial RTK receiver as the HIL emulates it (issue 7 item 2): at its rate (20 Hz) it takes
+// One serial RTK receiver as the HIL emulates it: at its rate (20 Hz) it takes
 // the antenna's true position in the local frame, adds RTK noise (Gauss-Markov per axis, white
 // when the correlation time is 0), converts it to WGS-84 at the datum, and after its latency
 // writes GGA, RMC and (optionally) GST to its sink (a pseudo-terminal master) and the same bytes

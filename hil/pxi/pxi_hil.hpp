@@ -1,5 +1,5 @@
 #pragma once
-// The HIL side of the vehicle's I/O in one object (issue 7 items 2 and 3): two serial RTK
+// The HIL side of the vehicle's I/O in one object: two serial RTK
 // receivers on pseudo-terminals (with their .nmea logs), the CAN sensor and actuator nodes on a
 // bus (with can.log), driven from the rich plant. Two transports:
 //  - lockstep: an InProcessCanBus whose time is the simulated time; every frame sent in a tick

@@ -1,6 +1,6 @@
 #pragma once
 // GPS: fix age per antenna (dropout, then lost), GGA fix quality, jumps the estimator
-// rejected, and the estimator's position uncertainty (issue 6: dropout over 0.2 s to
+// rejected, and the estimator's position uncertainty (docs/hil-interface.md: dropout over 0.2 s to
 // DECENTRALIZED; over 2 s, or uncertainty over 0.3 m, to SAFE_STOP). Fixes that keep arriving
 // while the estimator has accepted none for lost_s are lost too: in the campaign a degraded
 // receiver's fixes were gated out for tens of seconds while the estimate drifted past the

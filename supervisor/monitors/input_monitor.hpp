@@ -1,5 +1,5 @@
 #pragma once
-// Bad input: a NaN anywhere the supervisor reads a number is a fault (issue 6), never a crash
+// Bad input: a NaN anywhere the supervisor reads a number is a fault, never a crash
 // and never ignored. Infinity is allowed only where it means "never" (fix and message ages,
 // position uncertainty before the first estimate).
 #include "supervisor/monitors/fault_reporter.hpp"

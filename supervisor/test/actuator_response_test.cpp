@@ -1,5 +1,5 @@
 // The actuator monitor's response test on its own, at the low-level rate: a healthy actuator of
-// either HIL plant (the v1 lag and rate limit; the rich plant's ECU PI loop, valve lag, dead
+// either HIL plant (the first-order model's lag and rate limit; the rich plant's ECU PI loop, valve lag, dead
 // band and rate limit) behind 1-degree sensors never alarms, and a stuck one is caught within
 // 1 s of the command first differing from its position by 2 degrees (hil-interface.md), also
 // when the command stops just past 2 degrees and the quantisation works against the test.
@@ -55,7 +55,7 @@ struct Axis {
 
 struct Trial {
   PlantKind plant = PlantKind::kPaper;
-  double noise_sigma_rad = 1.0 * kDeg;  // v1: 1 deg; the rich plant: 0.005 rad
+  double noise_sigma_rad = 1.0 * kDeg;  // first-order model: 1 deg; the rich plant: 0.005 rad
   unsigned seed = 1;
   double initial_angle_rad = 0.0;
   double stuck_at_s = 1e9;

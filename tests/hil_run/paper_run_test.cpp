@@ -1,5 +1,5 @@
 // The paper's scenario end to end on the rich plant (hil/plant's TractorTrailerPlant through the
-// PXI devices; docs/results.md, issue 7 item 7: straights <= 2 cm, curves <= 10 cm, both bodies;
+// PXI devices; docs/results.md: straights <= 2 cm, curves <= 10 cm, both bodies;
 // measured 0.79 / 0.57 and 2.28 / 3.15 cm). One full run is shared by the accuracy, schema and
 // output assertions to keep the suite's cost at one run.
 #include <gtest/gtest.h>

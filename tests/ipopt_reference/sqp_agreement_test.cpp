@@ -1,4 +1,4 @@
-// Issue 2 item 5: hitch's full SQP (generalized Gauss-Newton over RiccatiIpm QPs) and IPOPT
+// hitch's full SQP (generalized Gauss-Newton over RiccatiIpm QPs) and IPOPT
 // (exact first derivatives, its own interior point) solve the centralized paper problem from
 // several initial states; the first inputs agree within 1e-6 rad and the optimal costs within
 // 1e-8 relative. The NLP handed to IPOPT takes its weights, bounds, horizon and integrator

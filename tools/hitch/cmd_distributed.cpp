@@ -1,6 +1,6 @@
 // `hitch distributed trailer|tractor`: the cooperative tractor (cDiNMPC) and independent
-// trailer (iDiNMPC) controllers as two processes exchanging plans over DDS (issue 8,
-// app/distributed/, docs/distributed.md).
+// trailer (iDiNMPC) controllers as two processes exchanging plans over DDS
+// (app/distributed/, docs/distributed.md).
 //   hitch distributed trailer [--dds FILE]   the trailer process, until SIGTERM/SIGINT
 //   hitch distributed tractor [--dds FILE] [--samples N] [--period-s S] [--report FILE]
 //       the paper path single-process, then two-process (spawning the trailer process unless

@@ -23,7 +23,7 @@ DemoResult run(control_stack::ControllerSetKind kind, reference::ReferenceMode m
   return run_demo(reference::paper_path(), options, SteppingClock{});
 }
 
-// Issue 3's accuracy targets (straights 2 cm, curves 10 cm, mean) hold on the nominal model.
+// The paper path's accuracy targets (straights 2 cm, curves 10 cm, mean) hold on the nominal model.
 TEST(ClosedLoopTest, CooperativePreviewMeetsTheAccuracyTargetsOnThePaperPath) {
   const DemoResult result = run(control_stack::ControllerSetKind::kCooperative, reference::ReferenceMode::kPreview);
   ASSERT_TRUE(result.completed) << result.error;
