@@ -131,6 +131,10 @@ void IpmCore<NX, NU>::set_masks(const OcpQp<NX, NU>& qp) noexcept {
         (*v)[kk].setZero();
       }
       for (auto* v : {&res_ineq_, &weight_, &rho_, &dt_, &dlam_, &dt_aff_, &dlam_aff_}) (*v)[kk].setZero();
+      // The state rows of an unbounded stage hold t = 1, lam = 0 (absent), as a cold start
+      // leaves them: the head-only updates (with_rows) never write them again.
+      t_[kk].template tail<4 * NX>().setOnes();
+      lam_[kk].template tail<4 * NX>().setZero();
     }
   }
 }
@@ -197,8 +201,12 @@ bool IpmCore<NX, NU>::shifted_start(const OcpQp<NX, NU>& qp) noexcept {
   for (int k = 0; k < horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     if (k + 1 < horizon_) pi_[kk] = pi_[kk + 1];
-    lam_[kk] = lam_[kk + 1];
-    sum += pi_[kk].sum() + lam_[kk].sum();
+    sum += pi_[kk].sum();
+    sum += with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      lam_[kk].template head<M>() = lam_[kk + 1].template head<M>();
+      return lam_[kk].template head<M>().sum();
+    });
   }
   if (!std::isfinite(sum)) return false;
   for (int k = 0; k <= horizon_; ++k) {
@@ -211,10 +219,14 @@ bool IpmCore<NX, NU>::shifted_start(const OcpQp<NX, NU>& qp) noexcept {
   if (qp.initial_state_fixed) x_[0] = qp.initial_state;
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const IneqArray c = constraint_product(k, x_[kk], u_[kk], sl_[kk], su_[kk]) - offset_[kk];
-    const IneqArray& mask = mask_[kk];
-    t_[kk] = (mask > 0.0).select(c.max(kShiftedStartFloor), 1.0);
-    lam_[kk] = (mask > 0.0).select(lam_[kk].max(kShiftedStartFloor), 0.0);
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      const Eigen::Array<double, M, 1> c =
+          constraint_rows<M>(k, x_[kk], u_[kk], sl_[kk], su_[kk]) - offset_[kk].template head<M>();
+      const auto present = mask_[kk].template head<M>() > 0.0;
+      t_[kk].template head<M>() = present.select(c.max(kShiftedStartFloor), 1.0);
+      lam_[kk].template head<M>() = present.select(lam_[kk].template head<M>().max(kShiftedStartFloor), 0.0);
+    });
   }
   return true;
 }
@@ -351,56 +363,38 @@ void IpmCore<NX, NU>::compute_gradients(bool corrector, double sigma_mu) noexcep
 }
 
 template <int NX, int NU>
-void IpmCore<NX, NU>::recover_step() noexcept {
+typename IpmCore<NX, NU>::StepSummary IpmCore<NX, NU>::recover_step() noexcept {
+  // One pass: the slack and inequality parts of the step, the longest step that keeps t and
+  // lam non-negative, and the step's finiteness (a sum of every component, NaN or inf when
+  // one is).
+  double alpha = kUnbounded;
+  double sum = 0.0;
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const IneqArray& w = weight_[kk];
+    sum += dx_[kk].sum() + du_[kk].sum();
+    if (k < horizon_) sum += dpi_[kk].sum();
     if (state_bounded_[kk] != 0) {
       dsl_[kk] = (-(grad_sl_[kk].array() + w.template segment<NX>(2 * NU) * dx_[kk].array()) *
                   inv_diag_sl_[kk].array()).matrix();
       dsu_[kk] = (-(grad_su_[kk].array() - w.template segment<NX>(2 * NU + NX) * dx_[kk].array()) *
                   inv_diag_su_[kk].array()).matrix();
+      sum += dsl_[kk].sum() + dsu_[kk].sum();
     }
     with_rows(kk, [&](auto rows) {
       constexpr int M = decltype(rows)::value;
       const auto m = mask_[kk].template head<M>();
       const Eigen::Array<double, M, 1> g = constraint_rows<M>(k, dx_[kk], du_[kk], dsl_[kk], dsu_[kk]);
-      dt_[kk].template head<M>() = m * (g + res_ineq_[kk].template head<M>());
-      dlam_[kk].template head<M>() = m * (-rho_[kk].template head<M>() - w.template head<M>() * g);
-    });
-  }
-}
-
-template <int NX, int NU>
-double IpmCore<NX, NU>::max_step_to_boundary() const noexcept {
-  double alpha = kUnbounded;
-  for (int k = 0; k <= horizon_; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    with_rows(kk, [&](auto rows) {
-      constexpr int M = decltype(rows)::value;
-      const auto dt = dt_[kk].template head<M>();
-      const auto dlam = dlam_[kk].template head<M>();
+      auto dt = dt_[kk].template head<M>();
+      auto dlam = dlam_[kk].template head<M>();
+      dt = m * (g + res_ineq_[kk].template head<M>());
+      dlam = m * (-rho_[kk].template head<M>() - w.template head<M>() * g);
+      sum += dt.sum() + dlam.sum();
       alpha = std::min(alpha, (dt < 0.0).select(-t_[kk].template head<M>() / dt, kUnbounded).minCoeff());
       alpha = std::min(alpha, (dlam < 0.0).select(-lam_[kk].template head<M>() / dlam, kUnbounded).minCoeff());
     });
   }
-  return alpha;
-}
-
-template <int NX, int NU>
-bool IpmCore<NX, NU>::step_is_finite() const noexcept {
-  double sum = 0.0;
-  for (int k = 0; k <= horizon_; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    sum += dx_[kk].sum() + du_[kk].sum();
-    if (state_bounded_[kk] != 0) sum += dsl_[kk].sum() + dsu_[kk].sum();
-    sum += with_rows(kk, [&](auto rows) {
-      constexpr int M = decltype(rows)::value;
-      return dt_[kk].template head<M>().sum() + dlam_[kk].template head<M>().sum();
-    });
-    if (k < horizon_) sum += dpi_[kk].sum();
-  }
-  return std::isfinite(sum);
+  return {alpha, std::isfinite(sum)};
 }
 
 template <int NX, int NU>
@@ -449,10 +443,10 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
     // Predictor (affine scaling) step, then Mehrotra's centred corrector on one factorization.
     compute_gradients(false, 0.0);
     newton.solve(qp, grad_x_, grad_u_, res_dyn_, dx_, du_, dpi_);
-    recover_step();
+    StepSummary step = recover_step();
     double alpha = 1.0;
     if (m > 0) {
-      const double alpha_affine = std::min(1.0, max_step_to_boundary());
+      const double alpha_affine = std::min(1.0, step.max_step);
       double mu_affine = 0.0;
       for (std::size_t kk = 0; kk < t_.size(); ++kk) {
         mu_affine += with_rows(kk, [&](auto rows) {
@@ -470,10 +464,10 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
       dlam_aff_.swap(dlam_);
       compute_gradients(true, sigma * mu);
       newton.solve(qp, grad_x_, grad_u_, res_dyn_, dx_, du_, dpi_);
-      recover_step();
-      alpha = std::min(1.0, kFractionToBoundary * max_step_to_boundary());
+      step = recover_step();
+      alpha = std::min(1.0, kFractionToBoundary * step.max_step);
     }
-    if (!step_is_finite() || !std::isfinite(alpha)) { status = SolveStatus::kNonFiniteResult; break; }
+    if (!step.finite || !std::isfinite(alpha)) { status = SolveStatus::kNonFiniteResult; break; }
     if (alpha < kMinStepLength) { status = SolveStatus::kMinStep; break; }
     take_step(alpha);
     ++iterations;
@@ -495,6 +489,7 @@ double IpmCore<NX, NU>::objective() const noexcept {
       const VecU& u = u_[kk];
       f += u.dot(s.S * x) + 0.5 * u.dot(s.R * u) + s.r.dot(u);
     }
+    if (state_bounded_[kk] == 0) continue;  // no slack, no penalty
     const auto sl = mask_[kk].template segment<NX>(2 * NU) * sl_[kk].array();
     const auto su = mask_[kk].template segment<NX>(2 * NU + NX) * su_[kk].array();
     f += (s.slack_linear.array() * (sl + su) +
@@ -508,12 +503,20 @@ void IpmCore<NX, NU>::write_solution(QpSolution<NX, NU>& solution, SolveStatus s
                                      int iterations, const Residuals& residuals) const noexcept {
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const IneqArray lam = mask_[kk] * lam_[kk];
     solution.x[kk] = x_[kk];
     solution.u[kk] = k < horizon_ ? u_[kk] : VecU::Zero();
     if (k < horizon_) solution.pi[kk] = pi_[kk];
-    solution.lam_lbu[kk] = lam.template segment<NU>(0).matrix();
-    solution.lam_ubu[kk] = lam.template segment<NU>(NU).matrix();
+    const auto lam_u = mask_[kk].template head<2 * NU>() * lam_[kk].template head<2 * NU>();
+    solution.lam_lbu[kk] = lam_u.template head<NU>().matrix();
+    solution.lam_ubu[kk] = lam_u.template tail<NU>().matrix();
+    if (state_bounded_[kk] == 0) {
+      solution.lam_lbx[kk].setZero();
+      solution.lam_ubx[kk].setZero();
+      solution.slack_lower[kk].setZero();
+      solution.slack_upper[kk].setZero();
+      continue;
+    }
+    const IneqArray lam = mask_[kk] * lam_[kk];
     solution.lam_lbx[kk] = lam.template segment<NX>(2 * NU).matrix();
     solution.lam_ubx[kk] = lam.template segment<NX>(2 * NU + NX).matrix();
     solution.slack_lower[kk] = (mask_[kk].template segment<NX>(2 * NU) * sl_[kk].array()).matrix();
@@ -554,11 +557,20 @@ SolveStatus IpmCore<NX, NU>::solve_shifted(const OcpQp<NX, NU>& qp, QpSolution<N
 }
 
 template <int NX, int NU>
-void IpmCore<NX, NU>::recentre_for_warm_start() noexcept {
+void IpmCore<NX, NU>::clamp_away_from_zero(double floor) noexcept {
   for (std::size_t kk = 0; kk < t_.size(); ++kk) {
-    t_[kk] = (mask_[kk] > 0.0).select(t_[kk].max(kWarmStartFloor), 1.0);
-    lam_[kk] = (mask_[kk] > 0.0).select(lam_[kk].max(kWarmStartFloor), 0.0);
+    with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      const auto present = mask_[kk].template head<M>() > 0.0;
+      t_[kk].template head<M>() = present.select(t_[kk].template head<M>().max(floor), 1.0);
+      lam_[kk].template head<M>() = present.select(lam_[kk].template head<M>().max(floor), 0.0);
+    });
   }
+}
+
+template <int NX, int NU>
+void IpmCore<NX, NU>::recentre_for_warm_start() noexcept {
+  clamp_away_from_zero(kWarmStartFloor);
 }
 
 template <int NX, int NU>
@@ -577,20 +589,17 @@ bool IpmCore<NX, NU>::tangential_step(const SolveBudget& budget, IpmNewtonSolver
   // solves the new QP (linear in x_0) as long as that active set still holds.
   compute_gradients(false, 0.0);
   newton.solve(*qp_, grad_x_, grad_u_, res_dyn_, dx_, du_, dpi_);
-  recover_step();
-  if (!step_is_finite()) return false;
+  if (!recover_step().finite) return false;
   for (std::size_t kk = 0; kk < t_.size(); ++kk) {
-    if (((t_[kk] + dt_[kk]) < -kActiveSetChange).any() ||
-        ((lam_[kk] + dlam_[kk]) < -kActiveSetChange).any()) {
-      return false;
-    }
+    const bool changed = with_rows(kk, [&](auto rows) {
+      constexpr int M = decltype(rows)::value;
+      return ((t_[kk].template head<M>() + dt_[kk].template head<M>()) < -kActiveSetChange).any() ||
+             ((lam_[kk].template head<M>() + dlam_[kk].template head<M>()) < -kActiveSetChange).any();
+    });
+    if (changed) return false;
   }
   take_step(1.0);
-  const double floor = kTangentialClampFraction * budget.tolerance;
-  for (std::size_t kk = 0; kk < t_.size(); ++kk) {
-    t_[kk] = (mask_[kk] > 0.0).select(t_[kk].max(floor), 1.0);
-    lam_[kk] = (mask_[kk] > 0.0).select(lam_[kk].max(floor), 0.0);
-  }
+  clamp_away_from_zero(kTangentialClampFraction * budget.tolerance);
   return true;
 }
 

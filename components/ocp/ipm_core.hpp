@@ -93,9 +93,15 @@ class IpmCore {
   Residuals compute_residuals() noexcept;
   void compute_hessian_diagonals() noexcept;
   void compute_gradients(bool corrector, double sigma_mu) noexcept;
-  void recover_step() noexcept;
-  double max_step_to_boundary() const noexcept;
-  bool step_is_finite() const noexcept;
+  // The slack and inequality parts of the step from (dx, du), with the longest step to the
+  // boundary (t + a dt >= 0, lam + a dlam >= 0) and whether every component is finite.
+  struct StepSummary {
+    double max_step;
+    bool finite;
+  };
+  StepSummary recover_step() noexcept;
+  // t, lam >= floor on the present inequalities (t = 1, lam = 0 on the absent ones).
+  void clamp_away_from_zero(double floor) noexcept;
   void take_step(double alpha) noexcept;
   void write_solution(QpSolution<NX, NU>& solution, SolveStatus status, int iterations,
                       const Residuals& residuals) const noexcept;
