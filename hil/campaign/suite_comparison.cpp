@@ -71,12 +71,12 @@ std::string figures(const BodyFigures& b, bool curve) {
 }  // namespace
 
 std::vector<std::string> representative_suite_scenarios() {
-  return {"paper-2", "headland-5", "s-bend", "soil-patch-curve", "cross-slope-10"};
+  return {"paper-2", "headland-5", "s-bend", "soil-patch-curve", "cross-slope-10", "paper-3-loaded"};
 }
 
 std::vector<std::string> all_suite_scenarios() {
   return {"paper-0.5", "paper-1", "paper-2", "paper-3", "headland-5", "headland-8", "headland-12",
-          "s-bend", "cross-slope-10", "soil-patch-curve"};
+          "s-bend", "cross-slope-10", "soil-patch-curve", "paper-3-loaded"};
 }
 
 double cooperation_gain(double cooperative_m, double decentralized_m) noexcept {

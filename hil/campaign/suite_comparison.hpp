@@ -19,8 +19,9 @@ struct SuiteOptions {
 };
 
 // The representative subset `hitch demo` runs by default (one of each kind of curve in the
-// suite: the paper path at 2 m/s, the tightest headland, the S-bend, the soil patch on a curve
-// and the cross slope), and every scenario of the suite.
+// suite: the paper path at 2 m/s, the tightest headland, the S-bend, the soil patch on a curve,
+// the cross slope and the loaded trailer at 3 m/s, where the drawbar pushes the tractor most), and
+// every scenario of the suite.
 std::vector<std::string> representative_suite_scenarios();
 std::vector<std::string> all_suite_scenarios();
 

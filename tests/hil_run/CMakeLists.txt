@@ -51,9 +51,9 @@ add_test(NAME hil_run.cli_signals_stop_the_run_and_keep_what_it_had
 set_tests_properties(hil_run.cli_signals_stop_the_run_and_keep_what_it_had PROPERTIES
   TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:")
 
-# The scenario suite (hil/campaigns/suite.yaml, 60 lockstep runs: kinematic and dynamic plant, every
-# controller set): all complete safely and campaign.md holds the suite's table. About 100 s with
-# two runs at once.
+# The scenario suite (hil/campaigns/suite.yaml, 66 lockstep runs: kinematic and dynamic plant, every
+# controller set): all complete safely, the cross slope and the loaded trailer act only on the
+# dynamic plant, and campaign.md holds the suite's table. About 100 s with two runs at once.
 add_test(NAME hil_run.scenario_suite_campaign
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/suite_campaign_check.py $<TARGET_FILE:hitch>
           ${CMAKE_SOURCE_DIR}/hil/campaigns/suite.yaml)
