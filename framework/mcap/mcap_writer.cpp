@@ -4,9 +4,13 @@
 #include <cerrno>
 #include <cstring>
 
-#include "framework/mcap/crc32.hpp"
+#include "framework/checksum/crc32.hpp"
 
 namespace hitch::mcap {
+
+using checksum::crc32;
+using checksum::crc32_update;
+
 namespace {
 
 constexpr char kMagic[] = "\x89MCAP0\r\n";

@@ -9,7 +9,7 @@ hitch_add_library(hitch_runtime
   SOURCES
     builtin_components.cpp chain_deployment.cpp clock.cpp component.cpp deployment.cpp event.cpp event_log.cpp execution_order.cpp port.cpp
     realtime.cpp record_log.cpp registry.cpp replay.cpp runtime.cpp runtime_build.cpp worker.cpp
-  DEPS hitch_config yaml-cpp Threads::Threads
+  DEPS hitch_config hitch_checksum yaml-cpp Threads::Threads
   AGGREGATE)
 
 hitch_add_test(hitch_runtime_test

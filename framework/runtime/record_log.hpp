@@ -4,7 +4,11 @@
 //   "HITCHREC" u32 schema_version u32 port_count
 //   per port:   u16 component u16 port u8 is_output u8 connected u32 sample_bytes u16 n name[n] u16 m type[m]
 //   u32 metadata_bytes metadata[metadata_bytes]   (what the recording process says rebuilds the graph)
-//   per record: u8 kind u32 id u64 tick i64 stamp_ns u64 step u32 size bytes[size]
+//   u32 header_crc                                 (CRC-32 of everything after the magic up to here)
+//   per record: u8 kind u32 id u64 tick i64 stamp_ns u64 step u32 size bytes[size] u32 crc
+//               (crc: CRC-32 of the record's fields before it)
+// The checksums let a reader tell a corrupt log from a run that behaved differently: a flipped
+// bit in an input would otherwise replay as a mismatch, or as nothing where the value is unused.
 // id is the port's index in the port table, or the component's index for step, discarded and
 // event.
 // The cyclic thread pushes records into a lock-free queue; a writer thread appends them.
@@ -21,7 +25,7 @@
 
 namespace hitch::rt {
 
-inline constexpr std::uint32_t kRecordSchemaVersion = 2;
+inline constexpr std::uint32_t kRecordSchemaVersion = 3;
 inline constexpr std::uint32_t kMaxRecordMetadataBytes = 16u << 20;
 // The largest port sample that can be recorded: the DDS SupervisorStatus sample (about 2.1 KB)
 // is the largest a deployment records.
@@ -80,6 +84,7 @@ class RecordWriter {
   void drain();
   std::vector<RecordPortInfo> ports_;
   std::ofstream out_;
+  std::uint32_t header_crc_ = 0;
   bool ok_ = false;
   bool lossless_;
   SpscQueue<RecordSlot> queue_;
@@ -105,7 +110,8 @@ struct RecordedLog {
 };
 
 // Reads a whole log; on failure returns nullopt and says why in error (bad magic, a schema
-// version this build cannot read, a truncated record, an id outside the port table).
+// version this build cannot read, a truncated record, a checksum that does not match, an id
+// outside the port table).
 std::optional<RecordedLog> read_record_log(const std::string& path, std::string& error);
 
 }  // namespace hitch::rt

@@ -1,7 +1,9 @@
 """hitch hil run --record and hitch replay: a HIL run with a deadline overrun of the tractor's
 solver and a GPS dropout, recorded, replays bit for bit (exit 0, every replayed component
-listed with its steps); a record whose output was changed is reported with the tick and port
-(exit 1); a truncated or foreign file is refused (exit 2).
+listed with its steps); a record whose output differs from what the graph computes (one output
+changed and its checksum rewritten, as a recording by another build would be) is reported with
+the tick and port (exit 1); a record with a flipped bit, a truncated or a foreign file is
+refused (exit 2).
 
 usage: replay_cli_check.py HITCH SOURCE_DIR WORK_DIR
 """
@@ -10,6 +12,7 @@ import re
 import struct
 import subprocess
 import sys
+import zlib
 
 hitch, source, work = sys.argv[1:4]
 os.makedirs(work, exist_ok=True)
@@ -53,7 +56,7 @@ for i in range(ports):
     pos += 2 + m
     table[i] = (name, is_out)
 (meta,) = struct.unpack_from("<I", data, pos)
-pos += 4 + meta
+pos += 4 + meta + 4  # the metadata, then the header's checksum
 command_id = next(i for i, (name, is_out) in table.items() if name == "supervisor.command" and is_out)
 changed = False
 while pos < len(data):
@@ -61,15 +64,21 @@ while pos < len(data):
     body = pos + 33
     if kind == 2 and rid == command_id and tick > 100:
         data[body] ^= 0x40
+        flipped = bytes(data)
+        struct.pack_into("<I", data, body + size, zlib.crc32(bytes(data[pos : body + size])))
         changed = True
         break
-    pos = body + size
+    pos = body + size + 4  # the payload, then the record's checksum
 assert changed, "no supervisor.command output record found"
 tampered = os.path.join(work, "tampered.hlog")
 open(tampered, "wb").write(bytes(data))
 code, out = run("replay", tampered)
 assert code == 1, out
 assert re.search(r"differs: tick \d+ \(step \d+\): supervisor\.command differs from the record", out), out
+corrupt = os.path.join(work, "corrupt.hlog")
+open(corrupt, "wb").write(flipped)
+code, out = run("replay", corrupt)
+assert code == 2 and "corrupt record" in out, out
 
 truncated = os.path.join(work, "truncated.hlog")
 open(truncated, "wb").write(bytes(data[: len(data) // 2]))
@@ -79,4 +88,4 @@ foreign = os.path.join(work, "foreign.hlog")
 open(foreign, "wb").write(b"not a record\n")
 code, out = run("replay", foreign)
 assert code == 2 and "bad magic" in out, out
-print("replay: identical run exit 0, changed command exit 1, truncated and foreign exit 2")
+print("replay: identical run exit 0, changed command exit 1, flipped bit, truncated and foreign exit 2")

@@ -8,9 +8,11 @@
 #include <sstream>
 #include <map>
 
-#include "framework/mcap/crc32.hpp"
+#include "framework/checksum/crc32.hpp"
 
 namespace hitch::mcap {
+using checksum::crc32;
+
 namespace {
 
 // A reader of just enough of the format to check what the writer wrote, independent of it.
@@ -61,14 +63,6 @@ class McapWriterTest : public ::testing::Test {
                        ("hitch_mcap_test_" + std::to_string(::getpid()) + ".mcap")).string();
   void TearDown() override { std::filesystem::remove(path_); }
 };
-
-TEST(Crc32Test, MatchesTheStandardCheckValue) {
-  EXPECT_EQ(crc32("123456789"), 0xCBF43926U);
-  EXPECT_EQ(crc32(""), 0U);
-  // Incremental equals one pass.
-  const std::uint32_t first = crc32_update(0, "12345", 5);
-  EXPECT_EQ(crc32_update(first, "6789", 4), 0xCBF43926U);
-}
 
 TEST_F(McapWriterTest, WritesMagicRecordsSummaryAndValidCrcs) {
   Writer w;

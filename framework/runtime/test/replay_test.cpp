@@ -119,7 +119,7 @@ TEST(ReplayTest, LogOfAnotherSchemaVersionIsRefused) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   std::string error;
   EXPECT_FALSE(read_record_log(path, error));
-  EXPECT_EQ(error, path + ": record schema version 99, this build reads 2");
+  EXPECT_EQ(error, path + ": record schema version 99, this build reads 3");
 }
 
 TEST(ReplayTest, TheMetadataTheRecordingProcessGaveComesBack) {
@@ -179,6 +179,23 @@ TEST(ReplayTest, TruncatedLogIsRefused) {
   std::string error;
   EXPECT_FALSE(read_record_log(path, error));
   EXPECT_NE(error.find("truncated record"), std::string::npos) << error;
+}
+
+TEST(ReplayTest, AFlippedBitAnywhereIsACorruptLog) {
+  const std::string path = record_run(5, "replay_corrupt.hlog");
+  const std::string clean = bytes_of(path);
+  std::string error;
+  ASSERT_TRUE(read_record_log(path, error)) << error;
+  // One bit in the port table, in the middle and near the end (a record's payload or its
+  // fields): each is refused as corrupt, none replays.
+  for (const std::size_t at : {std::size_t{20}, clean.size() / 2, clean.size() - 6}) {
+    std::string bytes = clean;
+    bytes[at] = static_cast<char>(bytes[at] ^ 0x10);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    error.clear();
+    EXPECT_FALSE(read_record_log(path, error)) << "flipped byte " << at;
+    EXPECT_NE(error.find("corrupt"), std::string::npos) << "flipped byte " << at << ": " << error;
+  }
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
-#include "framework/mcap/crc32.hpp"
+#include "framework/checksum/crc32.hpp"
 
 #include <array>
 
-namespace hitch::mcap {
+namespace hitch::checksum {
 namespace {
 
 constexpr std::array<std::uint32_t, 256> make_table() noexcept {
@@ -26,4 +26,4 @@ std::uint32_t crc32_update(std::uint32_t crc, const void* data, std::size_t size
   return ~c;
 }
 
-}  // namespace hitch::mcap
+}  // namespace hitch::checksum
