@@ -7,6 +7,10 @@ file(READ ${hil_realtime} HIL_REALTIME_TEXT)
 configure_file(hil_deployments.hpp.in ${CMAKE_BINARY_DIR}/generated/app/hil_run/hil_deployments.hpp @ONLY)
 
 hitch_add_library(hitch_app_hil_run
-  SOURCES hil_vehicle.cpp hil_replay.cpp
+  SOURCES hil_vehicle.cpp hil_replay.cpp controller_coupling.cpp
   DEPS hitch_vehicle_components hitch_hil_run hitch_hil_pxi hitch_runtime hitch_supervisor
   AGGREGATE)
+
+hitch_add_test(app_hil_run_test
+  SOURCES test/controller_coupling_test.cpp
+  DEPS hitch_app_hil_run hitch_hil_plant hitch_model)

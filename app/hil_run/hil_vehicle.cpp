@@ -15,7 +15,7 @@
 #include "components/nmpc/horizon_schedule.hpp"
 #include "components/vehicle_io/io_settings.hpp"
 #include "components/vehicle_ports/vehicle_ports.hpp"
-#include "hil/plant/controller_coupling.hpp"
+#include "app/hil_run/controller_coupling.hpp"
 #include "framework/can/recovering_can_transport.hpp"
 #include "framework/runtime/runtime.hpp"
 #include "supervisor/supervisor_config_loader.hpp"
@@ -433,7 +433,7 @@ bool vehicle_setup_for(const hil::Scenario& scenario, const reference::Path& pat
                                                    ? nmpc::CooperativeTractorModel::kCoupled
                                                    : nmpc::CooperativeTractorModel::kKinematic;
   // The coupled tractor predicts with the vehicle's own trailer (a loaded one with its mass).
-  setup.stack.nmpc.drawbar = hil::drawbar_coupling_of(hil::rich_plant_config_from(scenario.plant, scenario.seed));
+  setup.stack.nmpc.drawbar = drawbar_coupling_of(hil::rich_plant_config_from(scenario.plant, scenario.seed));
   setup.stack.planned_speed_mps = scenario.speed_mps;
   setup.stack.nmpc.intervals = nmpc::scheduled_intervals(scenario.speed_mps, setup.stack.nmpc.interval_s);
   setup.stack.lowlevel_sample_s = 0.01;

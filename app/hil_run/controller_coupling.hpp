@@ -8,8 +8,8 @@
 #include "components/model/drawbar_coupling.hpp"
 #include "hil/plant/rich_plant_config.hpp"
 
-namespace hitch::hil {
+namespace hitch::app {
 
-model::DrawbarCoupling drawbar_coupling_of(const RichPlantConfig& config) noexcept;
+model::DrawbarCoupling drawbar_coupling_of(const hil::RichPlantConfig& config) noexcept;
 
-}  // namespace hitch::hil
+}  // namespace hitch::app

@@ -1,6 +1,6 @@
 // The drawbar coupling the cooperative tractor predicts with, against the dynamic plant it is
 // taken from: the same vehicle, and the same lateral drawbar force in sign and size.
-#include "hil/plant/controller_coupling.hpp"
+#include "app/hil_run/controller_coupling.hpp"
 
 #include <gtest/gtest.h>
 
@@ -38,7 +38,7 @@ Forces after_turning(const RichPlantConfig& c, double speed_mps, double tractor_
   plant.advance(PlantInputs{tractor_rad, trailer_rad, 100.0 * speed_mps / c.drive.speed_at_full_valve_mps, false},
                 duration_s);
   const RichPlantState& s = plant.state();
-  const model::CoupledTractorModel coupled(model::VehicleGeometry{}, drawbar_coupling_of(c));
+  const model::CoupledTractorModel coupled(model::VehicleGeometry{}, app::drawbar_coupling_of(c));
   model::CoupledTractorModel::State x = model::CoupledTractorModel::State::Zero();
   x(2) = s.theta_rad;
   x(5) = plant.trailer_heading_rad();
@@ -50,7 +50,7 @@ Forces after_turning(const RichPlantConfig& c, double speed_mps, double tractor_
 }
 
 TEST(ControllerCouplingTest, TheModelsDefaultsAreTheDefaultPlantsVehicle) {
-  const model::DrawbarCoupling plant = drawbar_coupling_of(RichPlantConfig{});
+  const model::DrawbarCoupling plant = app::drawbar_coupling_of(RichPlantConfig{});
   const model::DrawbarCoupling defaults{};
   EXPECT_DOUBLE_EQ(plant.rj1_behind_rear_axle_m, defaults.rj1_behind_rear_axle_m);
   EXPECT_DOUBLE_EQ(plant.rj1_to_trailer_axle_m, defaults.rj1_to_trailer_axle_m);
@@ -64,8 +64,8 @@ TEST(ControllerCouplingTest, TheModelsDefaultsAreTheDefaultPlantsVehicle) {
 TEST(ControllerCouplingTest, ALoadedTrailerIsPredictedWithItsMassAndItsLoadOnTheTyres) {
   RichPlantConfig loaded;
   loaded.dynamics.trailer_mass_kg = 1600.0;
-  const model::DrawbarCoupling light = drawbar_coupling_of(RichPlantConfig{});
-  const model::DrawbarCoupling heavy = drawbar_coupling_of(loaded);
+  const model::DrawbarCoupling light = app::drawbar_coupling_of(RichPlantConfig{});
+  const model::DrawbarCoupling heavy = app::drawbar_coupling_of(loaded);
   EXPECT_DOUBLE_EQ(heavy.trailer_mass_kg, 1600.0);
   EXPECT_NEAR(heavy.trailer_rolling_resistance_n, 4.0 * light.trailer_rolling_resistance_n, 1e-9);
   // The drawbar's vertical load moves from the front axle to the rear one.
@@ -98,7 +98,7 @@ TEST(ControllerCouplingTest, OnACrossSlopeThePlantAddsThePinsShareOfTheTrailersW
   RichPlantConfig c = steady_dynamic();
   c.dynamics.slope_deg = 10.0;
   const Forces f = after_turning(c, 1.0, 0.0, 0.0, 30.0);
-  const model::DrawbarCoupling d = drawbar_coupling_of(c);
+  const model::DrawbarCoupling d = app::drawbar_coupling_of(c);
   const double pin_share_n = d.trailer_mass_kg * d.trailer_cg_ahead_of_axle_m / d.rj1_to_trailer_axle_m * kGravity *
                              std::sin(10.0 * kDegToRad);
   EXPECT_NEAR(f.plant_n - f.model_n, pin_share_n, 0.15 * pin_share_n);

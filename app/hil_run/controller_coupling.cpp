@@ -1,14 +1,14 @@
-#include "hil/plant/controller_coupling.hpp"
+#include "app/hil_run/controller_coupling.hpp"
 
 #include "hil/plant/drawbar_dynamics.hpp"
 
-namespace hitch::hil {
+namespace hitch::app {
 
-model::DrawbarCoupling drawbar_coupling_of(const RichPlantConfig& config) noexcept {
+model::DrawbarCoupling drawbar_coupling_of(const hil::RichPlantConfig& config) noexcept {
   const auto& g = config.geometry;
   const auto& d = config.dynamics;
   // Level-ground loads: the model has no slope, and on the suite's slopes cos(10 deg) is 0.985.
-  const AxleLoads loads = static_axle_loads(g, d);
+  const hil::AxleLoads loads = hil::static_axle_loads(g, d);
   model::DrawbarCoupling c;
   c.rj1_behind_rear_axle_m = g.rj1_behind_rear_axle_m;
   c.rj1_to_trailer_axle_m = g.drawbar_m + g.rj2_to_trailer_axle_m;
@@ -20,4 +20,4 @@ model::DrawbarCoupling drawbar_coupling_of(const RichPlantConfig& config) noexce
   return c;
 }
 
-}  // namespace hitch::hil
+}  // namespace hitch::app
