@@ -18,6 +18,9 @@ struct PlantState {
   double mu = 1.0;
   double kappa = 1.0;
   double eta = 1.0;
+  // The dynamic plant's lateral drawbar force on the tractor at RJ1, to its left [N]; zero on the
+  // kinematic plant, which has no forces.
+  double drawbar_lateral_n = 0.0;
 
   double hitch_angle_rad() const noexcept { return pose(2) - pose(5); }
 };

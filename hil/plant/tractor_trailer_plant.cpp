@@ -206,6 +206,7 @@ PlantState TractorTrailerPlant::paper_view() const noexcept {
   view.mu = state_.slips.mu;
   view.kappa = state_.slips.kappa;
   view.eta = state_.slips.eta;
+  if (config_.model == PlantModel::kDynamic) view.drawbar_lateral_n = dynamic_forces().drawbar_lateral_n;
   return view;
 }
 

@@ -74,6 +74,7 @@ TraceRow trace_row(double t_s, const char* mode, const VehicleObservation* v, co
   row.true_mu = truth.mu;
   row.true_kappa = truth.kappa;
   row.true_eta = truth.eta;
+  row.true_drawbar_lateral_n = truth.drawbar_lateral_n;
   row.cmd_delta_t_rad = acting.tractor_steer_ref_rad;
   row.cmd_delta_i_rad = acting.trailer_steer_ref_rad;
   if (v != nullptr) {

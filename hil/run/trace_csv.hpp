@@ -29,6 +29,8 @@ struct TraceRow {
   double est_drms_t_m = 0.0, est_drms_i_m = 0.0;
   // The estimator's standard deviations of the slips (its 2-sigma interval is est +- 2 std).
   double est_mu_std = 0.0, est_kappa_std = 0.0, est_eta_std = 0.0;
+  // The dynamic plant's lateral drawbar force on the tractor (hil::PlantState), 0 on the kinematic.
+  double true_drawbar_lateral_n = 0.0;
 };
 
 class TraceCsv {

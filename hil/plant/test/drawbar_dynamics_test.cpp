@@ -104,10 +104,13 @@ TEST(DrawbarDynamicsTest, TrailerSteeringTurnsTheTractorOnlyInTheDynamicPlant) {
     plant.advance(at_speed(c, 1.5, 0.0, 20.0 * kDegToRad), 5.0);
     if (model == PlantModel::kKinematic) {
       EXPECT_EQ(plant.state().theta_rad, 0.0);
+      EXPECT_EQ(plant.paper_view().drawbar_lateral_n, 0.0);
     } else {
       // The drawbar's pull at an angle to the tractor yaws it: a few milliradians, measurable.
       EXPECT_GT(std::abs(plant.state().theta_rad), 5e-4);
       EXPECT_GT(std::abs(plant.dynamic_forces().drawbar_lateral_n), 5.0);
+      // The trace's true_drawbar_lateral_n.
+      EXPECT_EQ(plant.paper_view().drawbar_lateral_n, plant.dynamic_forces().drawbar_lateral_n);
     }
   }
 }
