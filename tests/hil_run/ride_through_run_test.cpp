@@ -43,12 +43,12 @@ struct EdgeCase {
   const char* stop_reason = nullptr;  // past it: the reason the stop must give (null: any)
 };
 
-nlohmann::json run_case(const EdgeCase& c) {
-  const std::string text = std::string("name: ") + c.name + "\n" + kLine + "faults:\n  - " + c.fault + "\n";
-  const auto loaded = load_scenario_text(text, std::string(c.name) + ".yaml");
-  EXPECT_TRUE(loaded.ok()) << (loaded.errors.empty() ? "" : loaded.errors.front().to_string());
+// Runs a loaded scenario in scratch_root() / dir_name and returns its summary.json; null, with
+// the failure recorded, when the scenario did not load or the run did not complete.
+nlohmann::json run_loaded(const ScenarioLoad& loaded, const std::string& dir_name) {
+  EXPECT_TRUE(loaded.ok()) << (loaded.errors.empty() ? dir_name : loaded.errors.front().to_string());
   if (!loaded.ok()) return {};
-  const auto dir = scratch_root() / c.name;
+  const auto dir = scratch_root() / dir_name;
   RunOptions options;
   options.out_dir = dir.string();
   const auto outcome = run_scenario(*loaded.scenario, options);
@@ -56,6 +56,11 @@ nlohmann::json run_case(const EdgeCase& c) {
   if (!outcome.completed) return {};
   std::ifstream in(dir / "summary.json");
   return nlohmann::json::parse(in);
+}
+
+nlohmann::json run_case(const EdgeCase& c) {
+  const std::string text = std::string("name: ") + c.name + "\n" + kLine + "faults:\n  - " + c.fault + "\n";
+  return run_loaded(load_scenario_text(text, std::string(c.name) + ".yaml"), c.name);
 }
 
 // trace.csv's header and rows, split at commas (rows with another number of cells are left out).
@@ -209,15 +214,9 @@ TEST(DeadReckoningCoverageTest, ThreeDrmsCoversTheTruePositionThroughDropouts) {
       "  - {kind: gps_dropout, at_s: 22, duration_s: 3, antenna: tractor}\n"
       "  - {kind: gps_dropout, at_s: 30, duration_s: 3, antenna: both}\n";
   const std::vector<std::pair<double, double>> windows = {{6, 9}, {14, 17}, {22, 25}, {30, 33}};
-  const auto loaded = load_scenario_text(kArc, "dropout-coverage.yaml");
-  ASSERT_TRUE(loaded.ok()) << loaded.errors.front().to_string();
-  const auto dir = scratch_root() / "dropout-coverage";
-  RunOptions options;
-  options.out_dir = dir.string();
-  const auto outcome = run_scenario(*loaded.scenario, options);
-  ASSERT_TRUE(outcome.completed) << outcome.error;
+  ASSERT_FALSE(run_loaded(load_scenario_text(kArc, "dropout-coverage.yaml"), "dropout-coverage").is_null());
 
-  const Trace trace = read_trace(dir / "trace.csv");
+  const Trace trace = read_trace(scratch_root() / "dropout-coverage" / "trace.csv");
   const std::size_t t = trace.column("t_s"), mode = trace.column("mode"), drms_t = trace.column("est_drms_t_m"),
                     drms_i = trace.column("est_drms_i_m");
   const std::size_t tx = trace.column("true_x_t_m"), ty = trace.column("true_y_t_m"), ex = trace.column("est_x_t_m"),
@@ -263,22 +262,15 @@ TEST(StuckHitchSensorRunTest, ALongStuckReadingIsTakenFromTheEstimateAndTheRunFi
       "  slip_patches:\n    - {from_m: 40, to_m: 60, mu: 0.8, kappa: 0.75, eta: 0.8}\n"
       "supervisor:\n  corridor_m: 1.0\n"
       "faults:\n  - {kind: sensor_stuck, at_s: 29.547, duration_s: 14.964, sensor: hitch_angle}\n";
-  const auto loaded = load_scenario_text(kRun14, "stuck-hitch-15s.yaml");
-  ASSERT_TRUE(loaded.ok()) << loaded.errors.front().to_string();
-  const auto dir = scratch_root() / "stuck-hitch-15s";
-  RunOptions options;
-  options.out_dir = dir.string();
-  const auto outcome = run_scenario(*loaded.scenario, options);
-  ASSERT_TRUE(outcome.completed) << outcome.error;
-  std::ifstream in(dir / "summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
+  const nlohmann::json s = run_loaded(load_scenario_text(kRun14, "stuck-hitch-15s.yaml"), "stuck-hitch-15s");
+  ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["safety"]["unsafe"].get<bool>()) << s["safety"].dump();
   const auto& f = s["faults"][0];
   ASSERT_FALSE(f["detected_at_s"].is_null()) << f.dump();
   EXPECT_EQ(f["response"], "DECENTRALIZED") << f.dump();
   EXPECT_TRUE(s["availability"]["finished_path"].get<bool>()) << s["availability"].dump() << s["modes"].dump();
 
-  const Trace trace = read_trace(dir / "trace.csv");
+  const Trace trace = read_trace(scratch_root() / "stuck-hitch-15s" / "trace.csv");
   const std::size_t t = trace.column("t_s"), eta = trace.column("est_eta"), yaw = trace.column("est_theta_rad"),
                     true_yaw = trace.column("true_theta_rad");
   ASSERT_LT(true_yaw, trace.header.size()) << "trace.csv has no est_eta / yaw columns";
@@ -309,15 +301,8 @@ TEST(StuckHitchSensorRunTest, AReadingFrozenWhileTheTrailerIsSteeredOnAStraightI
   const char* source = std::getenv("HITCH_SOURCE_DIR");
   const std::filesystem::path file =
       std::filesystem::path(source ? source : ".") / "tests/hil_run/data/stuck-hitch-steered-straight.yaml";
-  const auto loaded = load_scenario_file(file.string());
-  ASSERT_TRUE(loaded.ok()) << (loaded.errors.empty() ? file.string() : loaded.errors.front().to_string());
-  const auto dir = scratch_root() / "stuck-hitch-steered-straight";
-  RunOptions options;
-  options.out_dir = dir.string();
-  const auto outcome = run_scenario(*loaded.scenario, options);
-  ASSERT_TRUE(outcome.completed) << outcome.error;
-  std::ifstream in(dir / "summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
+  const nlohmann::json s = run_loaded(load_scenario_file(file.string()), "stuck-hitch-steered-straight");
+  ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["safety"]["unsafe"].get<bool>()) << s["safety"].dump();
   const auto& f = s["faults"][0];
   ASSERT_TRUE(f["detection_required"].get<bool>()) << f.dump();
