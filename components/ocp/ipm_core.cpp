@@ -177,6 +177,7 @@ Eigen::Array<double, M, 1> IpmCore<NX, NU>::constraint_rows(int k, const VecX& d
 
 template <int NX, int NU>
 void IpmCore<NX, NU>::cold_start(const OcpQp<NX, NU>& qp) noexcept {
+  residuals_at_iterate_ = false;
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     x_[kk].setZero();
@@ -197,6 +198,7 @@ void IpmCore<NX, NU>::cold_start(const OcpQp<NX, NU>& qp) noexcept {
 
 template <int NX, int NU>
 bool IpmCore<NX, NU>::shifted_start(const OcpQp<NX, NU>& qp) noexcept {
+  residuals_at_iterate_ = false;
   double sum = 0.0;
   for (int k = 0; k < horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
@@ -232,68 +234,96 @@ bool IpmCore<NX, NU>::shifted_start(const OcpQp<NX, NU>& qp) noexcept {
 }
 
 template <int NX, int NU>
-typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::compute_residuals() noexcept {
+void IpmCore<NX, NU>::stage_residuals(int k, Residuals& res) noexcept {
   const OcpQp<NX, NU>& qp = *qp_;
-  Residuals res;
-  double complementarity_sum = 0.0;
-  for (int k = 0; k <= horizon_; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    const auto& s = qp.stages[kk];
-    const IneqArray& lam = lam_[kk];
-    const IneqArray& mask = mask_[kk];
-    const bool bounded = state_bounded_[kk] != 0;
-    VecX& rx = res_x_[kk];
-    rx = s.q;
-    rx.noalias() += s.Q * x_[kk];
-    if (bounded) rx.array() -= lam.template segment<NX>(2 * NU) - lam.template segment<NX>(2 * NU + NX);
-    if (k < horizon_) {
-      rx.noalias() += s.S.transpose() * u_[kk];
-      rx.noalias() += s.A.transpose() * pi_[kk];
-      VecU& ru = res_u_[kk];
-      ru = s.r;
-      ru.noalias() += s.R * u_[kk];
-      ru.noalias() += s.S * x_[kk];
-      ru.noalias() += s.B.transpose() * pi_[kk];
-      ru.array() -= lam.template segment<NU>(0) - lam.template segment<NU>(NU);
-      res.stationarity = std::max(res.stationarity, max_abs(ru));
-      VecX& rd = res_dyn_[kk];
-      rd = s.b - x_[kk + 1];
-      rd.noalias() += s.A * x_[kk];
-      rd.noalias() += s.B * u_[kk];
-      res.dynamics = std::max(res.dynamics, max_abs(rd));
-    } else {
-      res_u_[kk].setZero();
-    }
-    if (k > 0) rx -= pi_[kk - 1];
-    if (k > 0 || !qp.initial_state_fixed) res.stationarity = std::max(res.stationarity, max_abs(rx));
-
-    if (bounded) {
-      const auto mask_l = mask.template segment<NX>(2 * NU);
-      const auto mask_u = mask.template segment<NX>(2 * NU + NX);
-      res_sl_[kk] = (mask_l * (s.slack_quadratic.array() * sl_[kk].array() + s.slack_linear.array() -
-                               lam.template segment<NX>(2 * NU) -
-                               lam.template segment<NX>(2 * NU + 2 * NX))).matrix();
-      res_su_[kk] = (mask_u * (s.slack_quadratic.array() * su_[kk].array() + s.slack_linear.array() -
-                               lam.template segment<NX>(2 * NU + NX) -
-                               lam.template segment<NX>(2 * NU + 3 * NX))).matrix();
-      res.stationarity = std::max(res.stationarity, std::max(max_abs(res_sl_[kk]), max_abs(res_su_[kk])));
-    }
-
-    with_rows(kk, [&](auto rows) {
-      constexpr int M = decltype(rows)::value;
-      const auto m = mask.template head<M>();
-      auto ri = res_ineq_[kk].template head<M>();
-      ri = m * (constraint_rows<M>(k, x_[kk], u_[kk], sl_[kk], su_[kk]) - offset_[kk].template head<M>() -
-                t_[kk].template head<M>());
-      res.inequality = std::max(res.inequality, max_abs(ri));
-      const Eigen::Array<double, M, 1> products = m * t_[kk].template head<M>() * lam.template head<M>();
-      complementarity_sum += products.sum();
-      res.max_complementarity = std::max(res.max_complementarity, products.maxCoeff());
-    });
+  const auto kk = static_cast<std::size_t>(k);
+  const auto& s = qp.stages[kk];
+  const IneqArray& lam = lam_[kk];
+  const IneqArray& mask = mask_[kk];
+  const bool bounded = state_bounded_[kk] != 0;
+  VecX& rx = res_x_[kk];
+  rx = s.q;
+  rx.noalias() += s.Q * x_[kk];
+  if (bounded) rx.array() -= lam.template segment<NX>(2 * NU) - lam.template segment<NX>(2 * NU + NX);
+  if (k < horizon_) {
+    rx.noalias() += s.S.transpose() * u_[kk];
+    rx.noalias() += s.A.transpose() * pi_[kk];
+    VecU& ru = res_u_[kk];
+    ru = s.r;
+    ru.noalias() += s.R * u_[kk];
+    ru.noalias() += s.S * x_[kk];
+    ru.noalias() += s.B.transpose() * pi_[kk];
+    ru.array() -= lam.template segment<NU>(0) - lam.template segment<NU>(NU);
+    res.stationarity = std::max(res.stationarity, max_abs(ru));
+    VecX& rd = res_dyn_[kk];
+    rd = s.b - x_[kk + 1];
+    rd.noalias() += s.A * x_[kk];
+    rd.noalias() += s.B * u_[kk];
+    res.dynamics = std::max(res.dynamics, max_abs(rd));
+  } else {
+    res_u_[kk].setZero();
   }
+  if (k > 0) rx -= pi_[kk - 1];
+  if (k > 0 || !qp.initial_state_fixed) res.stationarity = std::max(res.stationarity, max_abs(rx));
+
+  if (bounded) {
+    const auto mask_l = mask.template segment<NX>(2 * NU);
+    const auto mask_u = mask.template segment<NX>(2 * NU + NX);
+    res_sl_[kk] = (mask_l * (s.slack_quadratic.array() * sl_[kk].array() + s.slack_linear.array() -
+                             lam.template segment<NX>(2 * NU) -
+                             lam.template segment<NX>(2 * NU + 2 * NX))).matrix();
+    res_su_[kk] = (mask_u * (s.slack_quadratic.array() * su_[kk].array() + s.slack_linear.array() -
+                             lam.template segment<NX>(2 * NU + NX) -
+                             lam.template segment<NX>(2 * NU + 3 * NX))).matrix();
+    res.stationarity = std::max(res.stationarity, std::max(max_abs(res_sl_[kk]), max_abs(res_su_[kk])));
+  }
+
+  with_rows(kk, [&](auto rows) {
+    constexpr int M = decltype(rows)::value;
+    const auto m = mask.template head<M>();
+    auto ri = res_ineq_[kk].template head<M>();
+    ri = m * (constraint_rows<M>(k, x_[kk], u_[kk], sl_[kk], su_[kk]) - offset_[kk].template head<M>() -
+              t_[kk].template head<M>());
+    res.inequality = std::max(res.inequality, max_abs(ri));
+    const Eigen::Array<double, M, 1> products = m * t_[kk].template head<M>() * lam.template head<M>();
+    res.complementarity_sum += products.sum();
+    res.max_complementarity = std::max(res.max_complementarity, products.maxCoeff());
+  });
+}
+
+template <int NX, int NU>
+typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::with_first_stage(const Residuals& first,
+                                                                      const Residuals& rest) const noexcept {
+  Residuals res = rest;
+  res.stationarity = std::max(first.stationarity, rest.stationarity);
+  res.dynamics = std::max(first.dynamics, rest.dynamics);
+  res.inequality = std::max(first.inequality, rest.inequality);
   res.complementarity =
-      present_inequalities_ > 0 ? complementarity_sum / present_inequalities_ : 0.0;
+      present_inequalities_ > 0 ? res.complementarity_sum / present_inequalities_ : 0.0;
   return res;
+}
+
+template <int NX, int NU>
+typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::compute_residuals() noexcept {
+  // Stage 0 apart: a new x_0 (the feedback) changes only its residuals. The complementarity
+  // sums run over the stages in order, stage 0 first, as one sum.
+  Residuals first;
+  stage_residuals(0, first);
+  Residuals rest;
+  rest.complementarity_sum = first.complementarity_sum;
+  rest.max_complementarity = first.max_complementarity;
+  for (int k = 1; k <= horizon_; ++k) stage_residuals(k, rest);
+  later_stage_residuals_ = rest;
+  residuals_at_iterate_ = true;
+  return with_first_stage(first, rest);
+}
+
+template <int NX, int NU>
+typename IpmCore<NX, NU>::Residuals IpmCore<NX, NU>::residuals_after_initial_state_change() noexcept {
+  // Stage 0's t and lam are unchanged: its complementarity is in later_stage_residuals_.
+  Residuals first;
+  stage_residuals(0, first);
+  return with_first_stage(first, later_stage_residuals_);
 }
 
 template <int NX, int NU>
@@ -369,6 +399,8 @@ typename IpmCore<NX, NU>::StepSummary IpmCore<NX, NU>::recover_step() noexcept {
   // one is).
   double alpha = kUnbounded;
   double sum = 0.0;
+  double slope = 0.0;
+  double curvature = 0.0;
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const IneqArray& w = weight_[kk];
@@ -390,31 +422,70 @@ typename IpmCore<NX, NU>::StepSummary IpmCore<NX, NU>::recover_step() noexcept {
       dt = m * (g + res_ineq_[kk].template head<M>());
       dlam = m * (-rho_[kk].template head<M>() - w.template head<M>() * g);
       sum += dt.sum() + dlam.sum();
+      const auto t = t_[kk].template head<M>();
+      const auto lam = lam_[kk].template head<M>();
+      slope += (t * dlam + lam * dt).sum();
+      curvature += (dt * dlam).sum();
       alpha = std::min(alpha, (dt < 0.0).select(-t_[kk].template head<M>() / dt, kUnbounded).minCoeff());
       alpha = std::min(alpha, (dlam < 0.0).select(-lam_[kk].template head<M>() / dlam, kUnbounded).minCoeff());
     });
   }
-  return {alpha, std::isfinite(sum)};
+  return {alpha, std::isfinite(sum), slope, curvature};
 }
 
 template <int NX, int NU>
-void IpmCore<NX, NU>::take_step(double alpha) noexcept {
+void IpmCore<NX, NU>::take_step(double alpha, Residuals* estimate) noexcept {
+  // The residuals of the KKT system's linear rows (stationarity, dynamics, inequalities) are
+  // linear in the iterate and the Newton step zeroes them: after a step of length alpha they
+  // are (1 - alpha) times the ones before, up to the rounding and the regularization of the
+  // Newton solve. With `estimate`, they are scaled so and the complementarity (t .* lam, not
+  // linear) is recomputed, instead of a full compute_residuals(); iterate() computes the true
+  // residuals before it accepts a stop.
+  const double keep = 1.0 - alpha;
+  double complementarity_sum = 0.0;
+  double max_complementarity = 0.0;
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     x_[kk] += alpha * dx_[kk];
     u_[kk] += alpha * du_[kk];
-    if (state_bounded_[kk] != 0) {
+    const bool bounded = state_bounded_[kk] != 0;
+    if (bounded) {
       sl_[kk] += alpha * dsl_[kk];
       su_[kk] += alpha * dsu_[kk];
     }
+    if (k < horizon_) pi_[kk] += alpha * dpi_[kk];
+    if (estimate != nullptr) {
+      res_x_[kk] *= keep;
+      res_u_[kk] *= keep;
+      if (k < horizon_) res_dyn_[kk] *= keep;
+      if (bounded) {
+        res_sl_[kk] *= keep;
+        res_su_[kk] *= keep;
+      }
+    }
     with_rows(kk, [&](auto rows) {
       constexpr int M = decltype(rows)::value;
-      t_[kk].template head<M>() += alpha * dt_[kk].template head<M>();
-      lam_[kk].template head<M>() += alpha * dlam_[kk].template head<M>();
+      auto t = t_[kk].template head<M>();
+      auto lam = lam_[kk].template head<M>();
+      t += alpha * dt_[kk].template head<M>();
+      lam += alpha * dlam_[kk].template head<M>();
+      if (estimate == nullptr) return;
+      res_ineq_[kk].template head<M>() *= keep;
+      const Eigen::Array<double, M, 1> products = mask_[kk].template head<M>() * t * lam;
+      complementarity_sum += products.sum();
+      max_complementarity = std::max(max_complementarity, products.maxCoeff());
     });
-    if (k < horizon_) pi_[kk] += alpha * dpi_[kk];
   }
   factorization_at_iterate_ = false;
+  residuals_at_iterate_ = false;
+  if (estimate == nullptr) return;
+  estimate->stationarity *= keep;
+  estimate->dynamics *= keep;
+  estimate->inequality *= keep;
+  estimate->complementarity_sum = complementarity_sum;
+  estimate->max_complementarity = max_complementarity;
+  estimate->complementarity =
+      present_inequalities_ > 0 ? complementarity_sum / present_inequalities_ : 0.0;
 }
 
 template <int NX, int NU>
@@ -423,20 +494,28 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
   const OcpQp<NX, NU>& qp = *qp_;
   const double m = present_inequalities_;
   SolveStatus status = SolveStatus::kSuccess;
-  Residuals res;
+  // After a step the residuals are take_step's estimate: every stop (and the reported
+  // kkt_residual) is decided on the true ones.
+  Residuals res = compute_residuals();
+  const auto stop = [&](SolveStatus why) {
+    if (!residuals_at_iterate_) res = compute_residuals();
+    status = why;
+  };
   for (;;) {
-    res = compute_residuals();
+    if (!residuals_at_iterate_ && (!(res.max() > budget.tolerance) || iterations >= budget.max_iterations)) {
+      res = compute_residuals();
+    }
     if (!std::isfinite(res.max())) { status = SolveStatus::kNonFiniteResult; break; }
     if (res.max() <= budget.tolerance) { status = SolveStatus::kSuccess; break; }
     if (iterations >= budget.max_iterations) { status = SolveStatus::kMaxIterations; break; }
     if (iterations > 0 && budget.clock != nullptr && budget.clock->now_ns() >= budget.deadline_ns) {
-      status = SolveStatus::kTimeout;
+      stop(SolveStatus::kTimeout);
       break;
     }
     if (!factorization_at_iterate_) {
       compute_hessian_diagonals();
       if (!newton.factorize(qp, hess_x_diag_, hess_u_diag_)) {
-        status = SolveStatus::kNonFiniteResult;
+        stop(SolveStatus::kNonFiniteResult);
         break;
       }
     }
@@ -447,16 +526,9 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
     double alpha = 1.0;
     if (m > 0) {
       const double alpha_affine = std::min(1.0, step.max_step);
-      double mu_affine = 0.0;
-      for (std::size_t kk = 0; kk < t_.size(); ++kk) {
-        mu_affine += with_rows(kk, [&](auto rows) {
-          constexpr int M = decltype(rows)::value;
-          return (mask_[kk].template head<M>() *
-                  (t_[kk].template head<M>() + alpha_affine * dt_[kk].template head<M>()) *
-                  (lam_[kk].template head<M>() + alpha_affine * dlam_[kk].template head<M>())).sum();
-        });
-      }
-      mu_affine /= m;
+      // sum (t + a dt) .* (lam + a dlam), expanded in a.
+      const double mu_affine = (res.complementarity_sum + alpha_affine * step.complementarity_slope +
+                                alpha_affine * alpha_affine * step.complementarity_curvature) / m;
       const double mu = res.complementarity;
       const double ratio = mu > 0.0 ? std::clamp(mu_affine / mu, 0.0, 1.0) : 0.0;
       const double sigma = ratio * ratio * ratio;
@@ -467,9 +539,9 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
       step = recover_step();
       alpha = std::min(1.0, kFractionToBoundary * step.max_step);
     }
-    if (!step.finite || !std::isfinite(alpha)) { status = SolveStatus::kNonFiniteResult; break; }
-    if (alpha < kMinStepLength) { status = SolveStatus::kMinStep; break; }
-    take_step(alpha);
+    if (!step.finite || !std::isfinite(alpha)) { stop(SolveStatus::kNonFiniteResult); break; }
+    if (alpha < kMinStepLength) { stop(SolveStatus::kMinStep); break; }
+    take_step(alpha, &res);
     ++iterations;
   }
   write_solution(solution, status, iterations, res);
@@ -558,6 +630,7 @@ SolveStatus IpmCore<NX, NU>::solve_shifted(const OcpQp<NX, NU>& qp, QpSolution<N
 
 template <int NX, int NU>
 void IpmCore<NX, NU>::clamp_away_from_zero(double floor) noexcept {
+  residuals_at_iterate_ = false;
   for (std::size_t kk = 0; kk < t_.size(); ++kk) {
     with_rows(kk, [&](auto rows) {
       constexpr int M = decltype(rows)::value;
@@ -598,7 +671,7 @@ bool IpmCore<NX, NU>::tangential_step(const SolveBudget& budget, IpmNewtonSolver
     });
     if (changed) return false;
   }
-  take_step(1.0);
+  take_step(1.0, nullptr);
   clamp_away_from_zero(kTangentialClampFraction * budget.tolerance);
   return true;
 }
@@ -625,6 +698,7 @@ void IpmCore<NX, NU>::restore_iterate() noexcept {
   t_ = saved_t_;
   lam_ = saved_lam_;
   x_[0] = initial_state;
+  residuals_at_iterate_ = false;
 }
 
 template <int NX, int NU>
@@ -644,8 +718,10 @@ SolveStatus IpmCore<NX, NU>::resolve_with_initial_state(const VecX& initial_stat
   int iterations = 0;
   if (factorization_at_iterate_) {
     save_iterate();
+    // At the kept iterate only stage 0's residuals depend on x_0.
+    Residuals res = residuals_at_iterate_ ? residuals_after_initial_state_change() : compute_residuals();
     for (;;) {
-      const Residuals res = compute_residuals();
+      if (iterations > 0) res = compute_residuals();
       if (std::isfinite(res.max()) && res.max() <= budget.tolerance) {
         write_solution(solution, SolveStatus::kSuccess, iterations, res);
         return SolveStatus::kSuccess;

@@ -77,6 +77,7 @@ class IpmCore {
     // Converged means every pair complementary: with the mean alone, a nearly degenerate
     // bound can stop the method with the primal solution still 1e-5 away.
     double max_complementarity = 0.0;
+    double complementarity_sum = 0.0;  // sum of t .* lam over the present inequalities
     double max() const noexcept;
   };
 
@@ -90,19 +91,29 @@ class IpmCore {
   bool tangential_step(const SolveBudget& budget, IpmNewtonSolver<NX, NU>& newton) noexcept;
   void save_iterate() noexcept;
   void restore_iterate() noexcept;
+  // The residual vectors and their norms at the iterate; the stage-0 form recomputes stage 0
+  // only, valid when x_0 alone changed since the last compute_residuals().
   Residuals compute_residuals() noexcept;
+  Residuals residuals_after_initial_state_change() noexcept;
+  void stage_residuals(int k, Residuals& res) noexcept;  // stage k's, accumulated into res
+  Residuals with_first_stage(const Residuals& first, const Residuals& rest) const noexcept;
   void compute_hessian_diagonals() noexcept;
   void compute_gradients(bool corrector, double sigma_mu) noexcept;
   // The slack and inequality parts of the step from (dx, du), with the longest step to the
   // boundary (t + a dt >= 0, lam + a dlam >= 0) and whether every component is finite.
+  // Also sum(t .* dlam + lam .* dt) and sum(dt .* dlam), for the predictor's mu_affine.
   struct StepSummary {
     double max_step;
     bool finite;
+    double complementarity_slope;
+    double complementarity_curvature;
   };
   StepSummary recover_step() noexcept;
   // t, lam >= floor on the present inequalities (t = 1, lam = 0 on the absent ones).
   void clamp_away_from_zero(double floor) noexcept;
-  void take_step(double alpha) noexcept;
+  // With `estimate` (the residuals before the step), also updates it and the residual
+  // vectors to their values after the step (see the definition); without, leaves them.
+  void take_step(double alpha, Residuals* estimate) noexcept;
   void write_solution(QpSolution<NX, NU>& solution, SolveStatus status, int iterations,
                       const Residuals& residuals) const noexcept;
   double objective() const noexcept;
@@ -127,6 +138,10 @@ class IpmCore {
   const OcpQp<NX, NU>* qp_ = nullptr;
   bool have_iterate_ = false;
   bool factorization_at_iterate_ = false;
+  // The residual vectors are those of the iterate (else take_step's estimate, or stale), and
+  // later_stage_residuals_ holds the norms over stages 1..N (with every stage's complementarity).
+  bool residuals_at_iterate_ = false;
+  Residuals later_stage_residuals_;
   int present_inequalities_ = 0;
 
   // Iterate.
