@@ -6,7 +6,8 @@ namespace hitch::model {
 // What the tractor's controller knows of the two bodies' masses and tyres. The defaults are
 // those of the HIL's dynamic plant (hil/plant/plant_dynamics_config.hpp): 900 kg tractor, 400 kg
 // trailer with its centre of gravity 0.10 m ahead of its axle, normalised cornering stiffness
-// 5 / 6 per rad on the tractor's front / rear axle, rolling resistance 0.06.
+// 5 / 6 per rad on the tractor's front / rear axle, rolling resistance 0.06. A vehicle with
+// another trailer or load passes its own (the HIL: app/hil_run/controller_coupling.hpp).
 struct DrawbarCoupling {
   double rj1_behind_rear_axle_m = 1.1;        // c
   double rj1_to_trailer_axle_m = 1.3;
