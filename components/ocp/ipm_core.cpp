@@ -434,58 +434,24 @@ typename IpmCore<NX, NU>::StepSummary IpmCore<NX, NU>::recover_step() noexcept {
 }
 
 template <int NX, int NU>
-void IpmCore<NX, NU>::take_step(double alpha, Residuals* estimate) noexcept {
-  // The residuals of the KKT system's linear rows (stationarity, dynamics, inequalities) are
-  // linear in the iterate and the Newton step zeroes them: after a step of length alpha they
-  // are (1 - alpha) times the ones before, up to the rounding and the regularization of the
-  // Newton solve. With `estimate`, they are scaled so and the complementarity (t .* lam, not
-  // linear) is recomputed, instead of a full compute_residuals(); iterate() computes the true
-  // residuals before it accepts a stop.
-  const double keep = 1.0 - alpha;
-  double complementarity_sum = 0.0;
-  double max_complementarity = 0.0;
+void IpmCore<NX, NU>::take_step(double alpha) noexcept {
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     x_[kk] += alpha * dx_[kk];
     u_[kk] += alpha * du_[kk];
-    const bool bounded = state_bounded_[kk] != 0;
-    if (bounded) {
+    if (state_bounded_[kk] != 0) {
       sl_[kk] += alpha * dsl_[kk];
       su_[kk] += alpha * dsu_[kk];
     }
-    if (k < horizon_) pi_[kk] += alpha * dpi_[kk];
-    if (estimate != nullptr) {
-      res_x_[kk] *= keep;
-      res_u_[kk] *= keep;
-      if (k < horizon_) res_dyn_[kk] *= keep;
-      if (bounded) {
-        res_sl_[kk] *= keep;
-        res_su_[kk] *= keep;
-      }
-    }
     with_rows(kk, [&](auto rows) {
       constexpr int M = decltype(rows)::value;
-      auto t = t_[kk].template head<M>();
-      auto lam = lam_[kk].template head<M>();
-      t += alpha * dt_[kk].template head<M>();
-      lam += alpha * dlam_[kk].template head<M>();
-      if (estimate == nullptr) return;
-      res_ineq_[kk].template head<M>() *= keep;
-      const Eigen::Array<double, M, 1> products = mask_[kk].template head<M>() * t * lam;
-      complementarity_sum += products.sum();
-      max_complementarity = std::max(max_complementarity, products.maxCoeff());
+      t_[kk].template head<M>() += alpha * dt_[kk].template head<M>();
+      lam_[kk].template head<M>() += alpha * dlam_[kk].template head<M>();
     });
+    if (k < horizon_) pi_[kk] += alpha * dpi_[kk];
   }
   factorization_at_iterate_ = false;
   residuals_at_iterate_ = false;
-  if (estimate == nullptr) return;
-  estimate->stationarity *= keep;
-  estimate->dynamics *= keep;
-  estimate->inequality *= keep;
-  estimate->complementarity_sum = complementarity_sum;
-  estimate->max_complementarity = max_complementarity;
-  estimate->complementarity =
-      present_inequalities_ > 0 ? complementarity_sum / present_inequalities_ : 0.0;
 }
 
 template <int NX, int NU>
@@ -494,28 +460,24 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
   const OcpQp<NX, NU>& qp = *qp_;
   const double m = present_inequalities_;
   SolveStatus status = SolveStatus::kSuccess;
-  // After a step the residuals are take_step's estimate: every stop (and the reported
-  // kkt_residual) is decided on the true ones.
-  Residuals res = compute_residuals();
-  const auto stop = [&](SolveStatus why) {
-    if (!residuals_at_iterate_) res = compute_residuals();
-    status = why;
-  };
+  // The residuals are recomputed at every iterate: the linear rows' would follow from the
+  // step length ((1 - alpha) times the last), but without the correction each Newton step
+  // makes to the previous one's rounding and regularization the method stops with them
+  // near the tolerance instead of near rounding, and an SQP on top converges slower.
+  Residuals res;
   for (;;) {
-    if (!residuals_at_iterate_ && (!(res.max() > budget.tolerance) || iterations >= budget.max_iterations)) {
-      res = compute_residuals();
-    }
+    res = compute_residuals();
     if (!std::isfinite(res.max())) { status = SolveStatus::kNonFiniteResult; break; }
     if (res.max() <= budget.tolerance) { status = SolveStatus::kSuccess; break; }
     if (iterations >= budget.max_iterations) { status = SolveStatus::kMaxIterations; break; }
     if (iterations > 0 && budget.clock != nullptr && budget.clock->now_ns() >= budget.deadline_ns) {
-      stop(SolveStatus::kTimeout);
+      status = SolveStatus::kTimeout;
       break;
     }
     if (!factorization_at_iterate_) {
       compute_hessian_diagonals();
       if (!newton.factorize(qp, hess_x_diag_, hess_u_diag_)) {
-        stop(SolveStatus::kNonFiniteResult);
+        status = SolveStatus::kNonFiniteResult;
         break;
       }
     }
@@ -539,9 +501,9 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
       step = recover_step();
       alpha = std::min(1.0, kFractionToBoundary * step.max_step);
     }
-    if (!step.finite || !std::isfinite(alpha)) { stop(SolveStatus::kNonFiniteResult); break; }
-    if (alpha < kMinStepLength) { stop(SolveStatus::kMinStep); break; }
-    take_step(alpha, &res);
+    if (!step.finite || !std::isfinite(alpha)) { status = SolveStatus::kNonFiniteResult; break; }
+    if (alpha < kMinStepLength) { status = SolveStatus::kMinStep; break; }
+    take_step(alpha);
     ++iterations;
   }
   write_solution(solution, status, iterations, res);
@@ -671,7 +633,7 @@ bool IpmCore<NX, NU>::tangential_step(const SolveBudget& budget, IpmNewtonSolver
     });
     if (changed) return false;
   }
-  take_step(1.0, nullptr);
+  take_step(1.0);
   clamp_away_from_zero(kTangentialClampFraction * budget.tolerance);
   return true;
 }

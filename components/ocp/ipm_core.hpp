@@ -111,9 +111,7 @@ class IpmCore {
   StepSummary recover_step() noexcept;
   // t, lam >= floor on the present inequalities (t = 1, lam = 0 on the absent ones).
   void clamp_away_from_zero(double floor) noexcept;
-  // With `estimate` (the residuals before the step), also updates it and the residual
-  // vectors to their values after the step (see the definition); without, leaves them.
-  void take_step(double alpha, Residuals* estimate) noexcept;
+  void take_step(double alpha) noexcept;
   void write_solution(QpSolution<NX, NU>& solution, SolveStatus status, int iterations,
                       const Residuals& residuals) const noexcept;
   double objective() const noexcept;
@@ -138,7 +136,7 @@ class IpmCore {
   const OcpQp<NX, NU>* qp_ = nullptr;
   bool have_iterate_ = false;
   bool factorization_at_iterate_ = false;
-  // The residual vectors are those of the iterate (else take_step's estimate, or stale), and
+  // The residual vectors are those of the iterate (else stale), and
   // later_stage_residuals_ holds the norms over stages 1..N (with every stage's complementarity).
   bool residuals_at_iterate_ = false;
   Residuals later_stage_residuals_;
