@@ -287,12 +287,14 @@ class Rk4Integrator<Model, true> : public Rk4Base<Model> {
   struct StageSums {
     double sum_cos, sum_sin, dcos_drate, dsin_drate;
   };
+  // The mid and end yaws by the angle sum from (yaw, half the step's turn): two sine-cosine
+  // pairs instead of three.
   static StageSums stage_sums(double yaw, double yaw_rate, double h) noexcept {
-    const double mid = yaw + 0.5 * h * yaw_rate;
-    const double end = yaw + h * yaw_rate;
+    const double half_turn = 0.5 * h * yaw_rate;
     const double c1 = std::cos(yaw), s1 = std::sin(yaw);
-    const double c2 = std::cos(mid), s2 = std::sin(mid);
-    const double c4 = std::cos(end), s4 = std::sin(end);
+    const double ch = std::cos(half_turn), sh = std::sin(half_turn);
+    const double c2 = c1 * ch - s1 * sh, s2 = s1 * ch + c1 * sh;
+    const double c4 = c2 * ch - s2 * sh, s4 = s2 * ch + c2 * sh;
     return {c1 + 4.0 * c2 + c4, s1 + 4.0 * s2 + s4, -h * (2.0 * s2 + s4), h * (2.0 * c2 + c4)};
   }
 
