@@ -18,8 +18,14 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
   using VecX = Eigen::Matrix<double, NX, 1>;
   using VecU = Eigen::Matrix<double, NU, 1>;
   using MatXX = Eigen::Matrix<double, NX, NX>;
-  using MatUX = Eigen::Matrix<double, NU, NX>;
   using MatUU = Eigen::Matrix<double, NU, NU>;
+  // The recursion's own state-sized columns are padded to a multiple of 4 rows (zeros), so
+  // that each is a whole number of AVX registers: a 6-row column is otherwise three 2-wide
+  // operations, a 3-row one a 2-wide and a scalar one.
+  static constexpr int kPaddedStates = (NX + 3) / 4 * 4;
+  using PadX = Eigen::Matrix<double, kPaddedStates, 1>;
+  using PadXX = Eigen::Matrix<double, kPaddedStates, NX>;
+  using PadXU = Eigen::Matrix<double, kPaddedStates, NU>;
 
   explicit RiccatiRecursion(int horizon);
 
@@ -31,10 +37,12 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
 
  private:
   int horizon_;
-  std::vector<MatXX> cost_to_go_hessian_;   // P_k, k = 0..N
-  std::vector<MatUX> feedback_gain_;        // K_k = -Rbar_k^{-1} Sbar_k
+  std::vector<PadXX> cost_to_go_hessian_;   // P_k, k = 0..N
+  // K_k' (K_k = -Rbar_k^{-1} Sbar_k): held transposed, so that K'v and the products that
+  // form it run down columns.
+  std::vector<PadXU> feedback_gain_t_;
   std::vector<SmallCholesky<NU>> input_hessian_llt_;  // Rbar_k = R_k + B_k' P_{k+1} B_k
-  std::vector<VecX> cost_to_go_gradient_;   // p_k
+  std::vector<PadX> cost_to_go_gradient_;   // p_k
   std::vector<VecU> feedforward_;           // -Rbar_k^{-1} rbar_k
   SmallCholesky<NX> initial_hessian_llt_;   // P_0, only for a free initial state
   std::vector<TransitionStructure<NX>> transition_structure_;  // of A_k, analysed by factorize()

@@ -52,6 +52,25 @@ class SmallCholesky {
     }
   }
 
+  // B <- B L^{-T}, i.e. the transpose of L^{-1} B' (B's columns combined, so that a
+  // column-major B with many rows is handled a column at a time).
+  template <int R>
+  void solve_lower_transposed_right_in_place(Eigen::Matrix<double, R, N>& b) const noexcept {
+    for (int i = 0; i < N; ++i) {
+      for (int k = 0; k < i; ++k) b.col(i) -= lower_(i, k) * b.col(k);
+      b.col(i) *= inverse_diagonal_(i);
+    }
+  }
+
+  // B <- B L^{-1}, i.e. the transpose of L^{-T} B'.
+  template <int R>
+  void solve_upper_transposed_right_in_place(Eigen::Matrix<double, R, N>& b) const noexcept {
+    for (int i = N - 1; i >= 0; --i) {
+      for (int k = i + 1; k < N; ++k) b.col(i) -= lower_(k, i) * b.col(k);
+      b.col(i) *= inverse_diagonal_(i);
+    }
+  }
+
   // B <- M^{-1} B.
   template <int C>
   void solve_in_place(Eigen::Matrix<double, N, C>& b) const noexcept {

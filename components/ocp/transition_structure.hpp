@@ -43,25 +43,35 @@ class TransitionStructure {
   bool structured() const noexcept { return structured_; }
   int column_count() const noexcept { return count_; }
 
-  // out = A'PA for a symmetric P. In the structured form p_a[c] = P A_j for the c-th listed
-  // column j (the columns of PA that are not P's), for the caller's B'PA.
-  void congruence(const MatXX& a, const MatXX& p, MatXX& out, std::array<VecX, NX>& p_a) const noexcept {
+  // out = Q + A'PA for a symmetric P held in the first NX rows of an R x NX matrix (R >= NX:
+  // the rows past NX pad the columns to whole SIMD registers; they are zero in P and left as
+  // they are in out). In the structured form p_a[c] = P A_j for the c-th listed column j (the
+  // columns of PA that are not P's), for the caller's A'PB. The entries of the listed rows and
+  // columns are not symmetric to the last bit (A_i'P A_m and A_m'P A_i round differently): the
+  // caller mirrors one triangle.
+  template <int R>
+  void congruence(const MatXX& a, const Eigen::Matrix<double, R, NX>& p, const MatXX& q,
+                  Eigen::Matrix<double, R, NX>& out, std::array<Eigen::Matrix<double, R, 1>, NX>& p_a) const noexcept {
+    static_assert(R >= NX);
     if (!structured_) {
-      MatXX at_p;
-      at_p.noalias() = a.transpose().lazyProduct(p);
-      out.noalias() = at_p.lazyProduct(a);
+      Eigen::Matrix<double, R, NX> pa;
+      pa.noalias() = p.lazyProduct(a);
+      out.template topRows<NX>() = q;
+      out.template topRows<NX>().noalias() += a.transpose().lazyProduct(pa.template topRows<NX>());
       return;
     }
-    out = p;
+    out.template topRows<NX>() = p.template topRows<NX>() + q;
     for (int c = 0; c < count_; ++c) {
       const int j = column(c);
-      p_a[static_cast<std::size_t>(c)].noalias() = p.lazyProduct(a.col(j));
-      out.col(j) = p_a[static_cast<std::size_t>(c)];
-      out.row(j) = p_a[static_cast<std::size_t>(c)].transpose();
+      Eigen::Matrix<double, R, 1>& pa = p_a[static_cast<std::size_t>(c)];
+      pa.noalias() = p.lazyProduct(a.col(j));
+      out.col(j).template head<NX>() = q.col(j) + pa.template head<NX>();
+      out.row(j).template head<NX>() = q.row(j) + pa.template head<NX>().transpose();
     }
     for (int c = 0; c < count_; ++c) {
       for (int d = 0; d < count_; ++d) {
-        out(column(c), column(d)) = a.col(column(c)).dot(p_a[static_cast<std::size_t>(d)]);
+        out(column(c), column(d)) =
+            q(column(c), column(d)) + a.col(column(c)).dot(p_a[static_cast<std::size_t>(d)].template head<NX>());
       }
     }
   }

@@ -37,6 +37,34 @@ void expect_solves_like_eigen(unsigned seed) {
   EXPECT_LT((half - expected).cwiseAbs().maxCoeff(), 1e-10 * (1.0 + expected.cwiseAbs().maxCoeff()));
 }
 
+// The right-hand forms on a matrix with R rows (the recursion's transposed gains): B L^{-T}
+// is the transpose of L^{-1} B', and B L^{-T} L^{-1} = B M^{-1}.
+template <int N, int R>
+void expect_right_solves_like_eigen(unsigned seed) {
+  const Eigen::Matrix<double, N, N> m = random_spd<N>(seed);
+  const Eigen::Matrix<double, R, N> b = Eigen::Matrix<double, R, N>::Random();
+  SmallCholesky<N> cholesky;
+  ASSERT_TRUE(cholesky.compute(m));
+  Eigen::Matrix<double, N, R> left = b.transpose();
+  cholesky.solve_lower_in_place(left);
+  Eigen::Matrix<double, R, N> right = b;
+  cholesky.solve_lower_transposed_right_in_place(right);
+  EXPECT_LT((right - left.transpose()).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + left.cwiseAbs().maxCoeff()));
+  cholesky.solve_upper_transposed_right_in_place(right);
+  const Eigen::Matrix<double, R, N> expected = m.llt().solve(b.transpose()).transpose();
+  EXPECT_LT((right - expected).cwiseAbs().maxCoeff(), 1e-10 * (1.0 + expected.cwiseAbs().maxCoeff()));
+}
+
+TEST(SmallCholeskyTest, RightHandSolvesMatchTheTransposedLeftHandOnes) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    expect_right_solves_like_eigen<1, 4>(seed);
+    expect_right_solves_like_eigen<1, 8>(seed);
+    expect_right_solves_like_eigen<2, 8>(seed);
+    expect_right_solves_like_eigen<2, 12>(seed);
+    expect_right_solves_like_eigen<3, 6>(seed);
+  }
+}
+
 TEST(SmallCholeskyTest, SolvesLikeEigensLltForEverySizeTheRecursionUses) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     expect_solves_like_eigen<1, 1>(seed);
