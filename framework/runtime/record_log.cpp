@@ -43,6 +43,10 @@ bool get_string(std::ifstream& in, std::uint32_t& crc, std::string& text) {
   text.resize(size);
   return get_bytes(in, crc, text.data(), size);
 }
+// Writes the checksum of what precedes it (itself outside any checksum).
+void put_checksum(std::ofstream& out, std::uint32_t crc) {
+  out.write(reinterpret_cast<const char*>(&crc), sizeof(crc));
+}
 // The stored checksum that follows what `crc` covers.
 bool get_checksum(std::ifstream& in, std::uint32_t& stored) {
   return static_cast<bool>(in.read(reinterpret_cast<char*>(&stored), sizeof(stored)));
@@ -70,8 +74,7 @@ RecordWriter::RecordWriter(const std::string& path, std::vector<RecordPortInfo> 
     }
     put(out_, crc, static_cast<std::uint32_t>(metadata.size()));
     put_bytes(out_, crc, metadata.data(), metadata.size());
-    std::uint32_t unused = 0;
-    put(out_, unused, crc);
+    put_checksum(out_, crc);
   }
   thread_ = std::thread([this] { drain(); });
 }
@@ -106,8 +109,7 @@ void RecordWriter::drain() {
       put(out_, crc, slot.step);
       put(out_, crc, slot.size);
       put_bytes(out_, crc, slot.bytes.data(), slot.size);
-      std::uint32_t unused = 0;
-      put(out_, unused, crc);
+      put_checksum(out_, crc);
     }
     if (!any) {
       if (stop_.load(std::memory_order_acquire) && queue_.empty()) break;
