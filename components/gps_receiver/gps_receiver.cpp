@@ -9,7 +9,7 @@ namespace hitch::gps_receiver {
 namespace {
 
 // Lockstep: how often a tick polls a line for the lines the emulator wrote before giving up
-// (the rest is read next tick and counted as a shortfall by the driver's counters).
+// (the rest is read in a later tick, and the tick counts as a lockstep shortfall).
 constexpr int kMaxLockstepPolls = 1000;
 
 }  // namespace
@@ -24,6 +24,9 @@ rt::ReturnCode GpsReceiver::on_configure(const YAML::Node& parameters, std::uint
   sink_.frame = &frame_;
   sink_.epochs = gps::FixEpochFilter{};
   lockstep_lines_ = devices_.lockstep_lines[index];
+  connects_seen_ = 0;
+  lines_flushed_ = 0;
+  lockstep_shortfalls_ = 0;
   return rt::ReturnCode::ok;
 }
 
@@ -53,16 +56,33 @@ std::uint64_t GpsReceiver::lines_read() const noexcept {
   return c.accepted + c.rejected_total();
 }
 
+void GpsReceiver::note_open(std::uint64_t lines_written) noexcept {
+  const std::uint64_t connects = driver_.counters().connects;
+  if (connects == connects_seen_) return;
+  connects_seen_ = connects;
+  // In lockstep the emulator writes only between steps, so every line written so far and not
+  // read is in the buffer that this open flushed.
+  const std::uint64_t read = lines_read();
+  lines_flushed_ = lines_written > read ? lines_written - read : 0;
+}
+
+bool GpsReceiver::lockstep_lines_missing(std::uint64_t lines_written) const noexcept {
+  return lines_read() + lines_flushed_ < lines_written;
+}
+
 rt::ReturnCode GpsReceiver::step(const rt::StepContext& context) noexcept {
   const std::chrono::nanoseconds now(context.now_ns);
   driver_.poll(now, &sink_);
   if (lockstep_lines_ != nullptr) {
     const std::uint64_t written = lockstep_lines_->lines_written();
+    note_open(written);
     // A line that is down (reconnect backoff) delivers nothing this tick: do not spin on it.
-    for (int i = 1; i < kMaxLockstepPolls && lines_read() < written && driver_.connected(); ++i) {
+    for (int i = 1; i < kMaxLockstepPolls && lockstep_lines_missing(written) && driver_.connected(); ++i) {
       std::this_thread::yield();
       driver_.poll(now, &sink_);
+      note_open(written);
     }
+    if (lockstep_lines_missing(written) && driver_.connected()) ++lockstep_shortfalls_;
   }
   sink_.sample.lines = lines_read();
   fix.write(sink_.sample);

@@ -36,6 +36,9 @@ class GpsReceiver final : public rt::Component {
   rt::OutputPort<vehicle_ports::GpsFixSample> fix{*this, "fix"};
 
   const gps::SerialGpsDriver& driver() const noexcept { return driver_; }
+  // Lockstep: ticks that ended their bounded wait with lines written and not read on a line
+  // that is up (a run whose timing then depends on the kernel's delivery).
+  std::uint64_t lockstep_shortfalls() const noexcept { return lockstep_shortfalls_; }
 
  protected:
   rt::ReturnCode on_configure(const YAML::Node& parameters, std::uint64_t seed) override;
@@ -49,12 +52,19 @@ class GpsReceiver final : public rt::Component {
     gps::FixEpochFilter epochs;
   };
   std::uint64_t lines_read() const noexcept;
+  void note_open(std::uint64_t lines_written) noexcept;
+  bool lockstep_lines_missing(std::uint64_t lines_written) const noexcept;
 
   const GpsReceiverDevices& devices_;
   gps::SerialGpsDriver driver_;
   gps::LocalEnuFrame frame_{gps::Geodetic{}};
   Sink sink_;
   const LineCounter* lockstep_lines_ = nullptr;
+  // Opening the line flushes what is queued on it (a stale fix is worth nothing): the lines the
+  // emulator wrote before the driver's latest open can never be read and are not waited for.
+  std::uint64_t connects_seen_ = 0;
+  std::uint64_t lines_flushed_ = 0;
+  std::uint64_t lockstep_shortfalls_ = 0;
 };
 
 }  // namespace hitch::gps_receiver
