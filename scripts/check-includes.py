@@ -6,6 +6,12 @@ RULES below; a forbidden include is reported as `file:line: includes "x": reason
 script exits 1. Includes without a folder (`"operator_command.h"`, generated from
 schemas/*.idl) and angle-bracket includes are not parts of hitch and are not checked.
 
+The same rules hold for linking: every hitch library a target of a CMakeLists.txt links
+(`DEPS` of hitch_add_library, hitch_add_test and hitch_add_fuzz_target, and
+target_link_libraries) must live in a folder that the target's own code may include; a
+forbidden link is reported as `CMakeLists.txt:line: target links dep (folder): reason`.
+Dependencies that are not hitch's libraries (Eigen3::Eigen, yaml-cpp, ...) are not checked.
+
 Usage: scripts/check-includes.py [REPO_ROOT]
 """
 import os
@@ -136,18 +142,87 @@ def check(root):
     return errors, stale
 
 
+CMAKE_CALL = re.compile(r"\b(hitch_add_library|hitch_add_test|hitch_add_fuzz_target|add_library|"
+                        r"add_executable|target_link_libraries)\s*\(")
+CMAKE_KEYWORDS = {"SOURCES", "DEPS", "AGGREGATE", "HEADER_ONLY", "LABELS", "TIMEOUT", "CORPUS",
+                  "PUBLIC", "PRIVATE", "INTERFACE", "STATIC", "SHARED", "OBJECT"}
+
+
+def cmake_calls(root):
+    """(CMakeLists path, line, command, arguments) of the target-defining and linking calls."""
+    for folder, children, files in os.walk(root):
+        children[:] = sorted(c for c in children
+                             if not c.startswith((".", "build")) and c != "node_modules")
+        if "CMakeLists.txt" not in files:
+            continue
+        file = pathlib.Path(folder) / "CMakeLists.txt"
+        text = "\n".join(line.split("#", 1)[0] for line in file.read_text(errors="replace").splitlines())
+        for match in CMAKE_CALL.finditer(text):
+            end = text.find(")", match.end())
+            if end < 0:
+                continue
+            line = text.count("\n", 0, match.start()) + 1
+            yield file, line, match.group(1), text[match.end():end].split()
+
+
+def check_links(root):
+    """Links between hitch's targets that the include rules forbid."""
+    folder_of = {}   # library -> folder it is declared in, relative, with a trailing slash
+    path_of = {}     # target -> a path of its code the rules apply to
+    links = []       # (CMakeLists, line, target, dependency)
+    for file, line, command, args in cmake_calls(root):
+        if not args:
+            continue
+        folder = file.parent.relative_to(root).as_posix()
+        folder = "" if folder == "." else folder + "/"
+        name, rest = args[0], args[1:]
+        if command == "target_link_libraries":
+            deps = [a for a in rest if a not in CMAKE_KEYWORDS]
+        else:
+            section, sources, deps = None, [], []
+            for a in rest:
+                if a in CMAKE_KEYWORDS:
+                    section = a
+                elif section == "DEPS":
+                    deps.append(a)
+                elif section == "SOURCES" or command in ("add_library", "add_executable"):
+                    sources.append(a)
+            # A target's code is where its first source is (tests/'s support library is
+            # tests/support/); a header-only library's is its folder.
+            path = folder + (sources[0] if sources else "library.hpp")
+            if command in ("hitch_add_library", "add_library"):
+                folder_of[name] = path.rsplit("/", 1)[0] + "/" if "/" in path else ""
+            path_of.setdefault(name, path)
+        links += [(file, line, name, dep) for dep in deps]
+    errors = []
+    for file, line, target, dep in links:
+        if dep not in folder_of or target not in path_of:
+            continue
+        allowed = allowed_prefixes(path_of[target])
+        dep_folder = folder_of[dep]
+        if allowed is None or part_of(dep_folder, PARTS) is None:
+            continue
+        if any(dep_folder.startswith(p) for p in allowed):
+            continue
+        rel = file.relative_to(root).as_posix()
+        errors.append(f"{rel}:{line}: {target} links {dep} ({dep_folder}): "
+                      f"{part_of(path_of[target], PARTS)} may include only {', '.join(allowed)}")
+    return errors
+
+
 def main():
     root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else pathlib.Path(__file__).parent.parent)
     errors, stale = check(root.resolve())
+    errors += check_links(root.resolve())
     for entry in stale:
         print(f"check-includes: warning: allow-list entry {entry} matches no include: remove it",
               file=sys.stderr)
     for error in errors:
         print(error, file=sys.stderr)
     if errors:
-        print(f"check-includes: {len(errors)} forbidden include(s)", file=sys.stderr)
+        print(f"check-includes: {len(errors)} forbidden include(s) or link(s)", file=sys.stderr)
         return 1
-    print("check-includes: every include follows the rules of docs/architecture.md")
+    print("check-includes: every include and every link follows the rules of docs/architecture.md")
     return 0
 
 

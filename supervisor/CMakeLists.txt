@@ -19,5 +19,5 @@ hitch_add_test(supervisor_test
     test/config_loader_test.cpp
     test/ride_through_test.cpp test/allocation_test.cpp test/actuator_node_test.cpp test/actuator_response_test.cpp test/gps_gated_test.cpp test/fault_subject_test.cpp
     test/restart_test.cpp
-  DEPS hitch_supervisor hitch_nmhe hitch_test_support Eigen3::Eigen)
+  DEPS hitch_supervisor hitch_test_support Eigen3::Eigen)
 add_subdirectory(standby)
