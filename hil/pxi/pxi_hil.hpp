@@ -4,7 +4,7 @@
 // bus (with can.log), driven from the rich plant. Two transports:
 //  - lockstep: an InProcessCanBus whose time is the simulated time; every frame sent in a tick
 //    is delivered in that tick; the GPS lines are pseudo-terminals read back by the vehicle
-//    side's GpsLink::poll_lockstep() up to the line count written (deterministic bytes);
+//    side's receivers up to the line count written (gps_lines_written; deterministic bytes);
 //  - real time: a CanBroker on a Unix socket with one UserspaceCanClient per node (the same
 //    broker a separate hitch process connects to), the same pseudo-terminals, the wall clock.
 // The per-tick call sequence is in docs/pxi.md. No allocation per tick after create().
