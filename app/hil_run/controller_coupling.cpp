@@ -17,6 +17,7 @@ model::DrawbarCoupling drawbar_coupling_of(const hil::RichPlantConfig& config) n
   c.front_cornering_stiffness_n_per_rad = d.front_cornering_stiffness_per_rad * loads.front_n;
   c.rear_cornering_stiffness_n_per_rad = d.rear_cornering_stiffness_per_rad * loads.rear_n;
   c.trailer_rolling_resistance_n = d.trailer_rolling_resistance * loads.trailer_n;
+  c.trailer_yaw_inertia_kg_m2 = d.trailer_yaw_inertia_kg_m2;
   return c;
 }
 

@@ -1,14 +1,14 @@
 #pragma once
 // The cooperative tractor's model view with the drawbar's reaction on the tractor
 // (components/model/sdd.md, "Coupled tractor model"). Same states, input and parameters as
-// TractorInputModel plus one parameter: x = (x_t, y_t, theta, x_i, y_i, psi), u = delta_t,
-// p = (v, beta, mu, kappa, eta, delta_i held from the trailer's shared plan, F_0). The trailer
+// TractorInputModel plus two parameters: x = (x_t, y_t, theta, x_i, y_i, psi), u = delta_t,
+// p = (v, beta, mu, kappa, eta, delta_i held from the trailer's shared plan, F_0, F_a). The trailer
 // half is paper eq. (1); the tractor half adds the change of what the trailer does to it through
 // the drawbar:
 //
 //   F_d = -m_c mu v psi'_kin - R sin(psi - theta)            lateral drawbar force on the tractor at
 //                                                           RJ1, to its left [N]
-//   dF = F_d - F_0                                           its change from the force now, F_0
+//   dF = F_d + F_a - F_0                                     its change from the force now, F_0
 //   theta' = mu v (tan(kappa delta_t) / L_t - k_yaw dF)      the change's moment about the rear axle
 //                                                           turns the tractor against its tyres
 //   (x_t', y_t') += mu v k_slip dF (-sin theta, cos theta)   and its rear axle slips sideways
@@ -27,6 +27,12 @@
 // pin's part m_c = m_i a_i / (RJ1 to the trailer axle), a_i its centre of gravity ahead of the
 // axle; its rolling resistance R pulls back along its heading. psi'_kin is the trailer's yaw rate
 // of eq. (1) with the held delta_i, so the trailer's plan reaches the tractor's prediction.
+//
+// F_a: what eq. (1)'s held hitch angle leaves out, the trailer's yaw dynamics along the horizon,
+// computed over the whole horizon from both plans (components/nmpc/coupled_tractor_problem.hpp,
+// node_forces) and held per node: the pin's share of the trailer's yaw acceleration,
+// J_c psi'' with J_c = (I_i + m_i a_i^2) / (RJ1 to the trailer axle) (moments about the trailer
+// axle), and of the centripetal force at the trailer's lagged yaw rate instead of eq. (1)'s.
 #include <Eigen/Core>
 
 #include <cmath>
@@ -42,12 +48,16 @@ struct DrawbarGains {
   double rolling_resistance_n = 0.0;
   double yaw_per_n = 0.0;          // k_yaw [1/(m N)]
   double slip_per_n = 0.0;         // k_slip [1/N]
+  double yaw_acceleration_kg_m = 0.0;  // J_c: the pin's force per trailer yaw acceleration [N s^2]
 };
 
 inline DrawbarGains drawbar_gains(const DrawbarCoupling& c, double tractor_wheelbase_m) noexcept {
   DrawbarGains g;
   g.pin_mass_kg = c.trailer_mass_kg * c.trailer_cg_ahead_of_axle_m / c.rj1_to_trailer_axle_m;
   g.rolling_resistance_n = c.trailer_rolling_resistance_n;
+  g.yaw_acceleration_kg_m =
+      (c.trailer_yaw_inertia_kg_m2 + c.trailer_mass_kg * c.trailer_cg_ahead_of_axle_m * c.trailer_cg_ahead_of_axle_m) /
+      c.rj1_to_trailer_axle_m;
   const double lever = c.rj1_behind_rear_axle_m / tractor_wheelbase_m;
   g.slip_per_n = (1.0 + lever) / c.rear_cornering_stiffness_n_per_rad;
   g.yaw_per_n = (lever / c.front_cornering_stiffness_n_per_rad + g.slip_per_n) / tractor_wheelbase_m;
@@ -56,8 +66,10 @@ inline DrawbarGains drawbar_gains(const DrawbarCoupling& c, double tractor_wheel
 
 // The index of F_0 in the coupled model's parameters.
 inline constexpr int kBaselineDrawbarForce = kHeldInput + 1;
+// The index of the node's yaw-acceleration force F_a (header comment).
+inline constexpr int kYawAccelerationForce = kHeldInput + 2;
 
-class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 2> {
+class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 3> {
  public:
   CoupledTractorModel() = default;
   CoupledTractorModel(const VehicleGeometry& geometry, const DrawbarCoupling& coupling)
@@ -69,11 +81,12 @@ class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 2> {
     TractorTerms tractor;
     TrailerTerms trailer;
     double baseline_n = 0.0;  // F_0
+    double yaw_acceleration_n = 0.0;  // F_a
   };
   Frozen freeze(const Input& u, const Parameters& p) const noexcept {
     const CommonParameters common = p.head<kCommonParameters>();
     return {tractor_terms(geometry_, u(0), common), trailer_terms(geometry_, u(0), p(kHeldInput), common),
-            p(kBaselineDrawbarForce)};
+            p(kBaselineDrawbarForce), p(kYawAccelerationForce)};
   }
 
   // The lateral drawbar force on the tractor [N] (header comment), whole.
@@ -83,7 +96,9 @@ class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 2> {
            gains_.rolling_resistance_n * std::sin(x(5) - x(2));
   }
   // Its change from F_0, which the tractor's prediction adds.
-  double drawbar_change_n(const State& x, const Frozen& z) const noexcept { return drawbar_lateral_n(x, z) - z.baseline_n; }
+  double drawbar_change_n(const State& x, const Frozen& z) const noexcept {
+    return drawbar_lateral_n(x, z) + z.yaw_acceleration_n - z.baseline_n;
+  }
 
   // F_0: the force with the tractor's steering and the trailer's held steering of now, at the
   // hitch angle beta = theta - psi of the common parameters.
@@ -91,6 +106,19 @@ class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 2> {
     const TrailerTerms t = trailer_terms(geometry_, tractor_steer_rad, trailer_steer_rad, common);
     const double trailer_yaw_rate = t.speed * t.inv_length * t.g;
     return -gains_.pin_mass_kg * t.speed * trailer_yaw_rate + gains_.rolling_resistance_n * std::sin(common(kHitchAngle));
+  }
+
+  // The trailer's yaw rate of eq. (1) and the tractor's kinematic yaw rate [rad/s] at the hitch
+  // angle of common, with the two steering angles given: what the yaw-acceleration force's
+  // articulation prediction integrates (components/nmpc/coupled_tractor_problem.hpp).
+  struct YawRates {
+    double tractor_rad_per_s = 0.0;
+    double trailer_rad_per_s = 0.0;
+  };
+  YawRates yaw_rates(double tractor_steer_rad, double trailer_steer_rad, const CommonParameters& common) const noexcept {
+    const TractorTerms a = tractor_terms(geometry_, tractor_steer_rad, common);
+    const TrailerTerms t = trailer_terms(geometry_, tractor_steer_rad, trailer_steer_rad, common);
+    return {a.speed * a.steer_rate, t.speed * t.inv_length * t.g};
   }
 
   State flow(const State& x, const Frozen& z) const noexcept {
@@ -131,10 +159,11 @@ class CoupledTractorModel : public ModelTypes<6, 1, kCommonParameters + 2> {
     force_x(2) = drag_cos;
     force_x(5) = -drag_cos;
     const double force_u = -pin * trailer.f_tractor_steer(2);
-    Eigen::Matrix<double, 1, kCommonParameters + 2> force_p;
+    Eigen::Matrix<double, 1, kCommonParameters + 3> force_p;
     force_p.head<kCommonParameters>() = -pin * trailer.f_p.row(2);
     force_p(kHeldInput) = -pin * trailer.f_trailer_steer(2);
     force_p(kBaselineDrawbarForce) = -1.0;
+    force_p(kYawAccelerationForce) = 1.0;
     // The pin's term is -m_c (mu v) psi'_kin: its own factor mu v moves with v and mu too.
     const double trailer_yaw_rate = trailer.f(2);
     force_p(kSpeed) += -gains_.pin_mass_kg * z.tractor.mu * trailer_yaw_rate;

@@ -5,6 +5,7 @@
 // exposes the plan for the exchange between the distributed controllers.
 //   using CentralizedNmpc = NmpcController<CentralizedProblem>, etc. (aliases at the end)
 // After create(), nothing allocates, throws or locks.
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -64,6 +65,8 @@ class NmpcController {
   std::vector<NodeReference> references_;
   std::vector<NodeSignals> signals_;
   std::vector<double> held_input_rad_;
+  std::vector<double> node_force_n_;  // per node, for problems that predict one from the plans
+  double node_memory_ = std::numeric_limits<double>::quiet_NaN();  // such a problem's state across samples
   MeasuredSteering measured_{};
 };
 

@@ -34,7 +34,8 @@ NmpcController<Problem>::NmpcController(const NmpcConfig& config, const typename
       solver_(model_for<Problem>(config), settings),
       references_(static_cast<std::size_t>(config.intervals) + 1),
       signals_(static_cast<std::size_t>(config.intervals) + 1),
-      held_input_rad_(static_cast<std::size_t>(config.intervals) + 1, 0.0) {
+      held_input_rad_(static_cast<std::size_t>(config.intervals) + 1, 0.0),
+      node_force_n_(static_cast<std::size_t>(config.intervals) + 1, 0.0) {
   load_nodes();
 }
 
@@ -67,8 +68,16 @@ void NmpcController<Problem>::hold_partner_input(double steering_rad) noexcept {
 template <class Problem>
 void NmpcController<Problem>::load_nodes() noexcept {
   const auto n = static_cast<std::size_t>(horizon());
+  if constexpr (requires { Problem::node_forces(config_, signals_, held_input_rad_, solver_.inputs(), measured_, node_force_n_, node_memory_); }) {
+    // A problem whose nodes see a force predicted along the whole horizon from both plans (the
+    // coupled tractor's trailer yaw acceleration): one node alone cannot difference its neighbours.
+    Problem::node_forces(config_, signals_, held_input_rad_, solver_.inputs(), measured_, node_force_n_, node_memory_);
+  }
   for (std::size_t k = 0; k <= n; ++k) {
-    if constexpr (requires { Problem::parameters(config_, signals_[k], held_input_rad_[k], held_input_rad_[0], measured_); }) {
+    if constexpr (requires { Problem::parameters(config_, signals_[k], held_input_rad_[k], held_input_rad_[0], measured_, node_force_n_[k]); }) {
+      solver_.set_parameters(static_cast<int>(k), Problem::parameters(config_, signals_[k], held_input_rad_[k],
+                                                                      held_input_rad_[0], measured_, node_force_n_[k]));
+    } else if constexpr (requires { Problem::parameters(config_, signals_[k], held_input_rad_[k], held_input_rad_[0], measured_); }) {
       // A problem whose nodes also depend on the horizon's start (the coupled tractor's F_0).
       solver_.set_parameters(static_cast<int>(k), Problem::parameters(config_, signals_[k], held_input_rad_[k],
                                                                       held_input_rad_[0], measured_));

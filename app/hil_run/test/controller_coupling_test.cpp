@@ -45,7 +45,7 @@ Forces after_turning(const RichPlantConfig& c, double speed_mps, double tractor_
   model::CoupledTractorModel::Input u;
   u << s.delta_t_rad;
   model::CoupledTractorModel::Parameters p;
-  p << s.wheel_speed_mps, s.beta_rad, 1.0, 1.0, 1.0, s.delta_i_rad, 0.0;
+  p << s.wheel_speed_mps, s.beta_rad, 1.0, 1.0, 1.0, s.delta_i_rad, 0.0, 0.0;
   return {plant.dynamic_forces().drawbar_lateral_n, coupled.drawbar_lateral_n(x, coupled.freeze(u, p))};
 }
 

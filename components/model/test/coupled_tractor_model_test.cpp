@@ -20,9 +20,10 @@ Model::State state() {
 }
 
 // F_0 = 0 unless given: the model then predicts the whole force.
-Model::Parameters parameters(double held_trailer_steer_rad, double baseline_n = 0.0) {
+Model::Parameters parameters(double held_trailer_steer_rad, double baseline_n = 0.0, double yaw_acceleration_n = 0.0) {
   Model::Parameters p;
-  p << 2.0, 0.12, 0.9, 0.85, 0.7, held_trailer_steer_rad, baseline_n;  // v, beta, mu, kappa, eta, delta_i, F_0
+  // v, beta, mu, kappa, eta, delta_i, F_0, F_a
+  p << 2.0, 0.12, 0.9, 0.85, 0.7, held_trailer_steer_rad, baseline_n, yaw_acceleration_n;
   return p;
 }
 
@@ -33,7 +34,7 @@ TEST(CoupledTractorModelTest, JacobiansMatchCentralDifferences) {
   const Model model(VehicleGeometry{}, DrawbarCoupling{});
   const Model::State x = state();
   const Model::Input u = Model::Input::Constant(0.3);
-  const Model::Parameters p = parameters(-0.2, 25.0);
+  const Model::Parameters p = parameters(-0.2, 25.0, -40.0);
   Model::State f;
   Model::StateJacobian f_x;
   Model::InputJacobian f_u;

@@ -66,7 +66,7 @@ TEST(CoupledTractorNmpcTest, WithTheIndependentTrailerReachesTheLineWithoutAlloc
 struct Rollouts {
   std::vector<FullState> coupled, kinematic;
 };
-Rollouts roll_out(const NmpcConfig& config, double now_rad, double turning_rad) {
+Rollouts roll_out(const NmpcConfig& config, double now_rad, double turning_rad, double hitch_angle_rad = 0.0) {
   std::string coupled_error;
   auto coupled = CoupledTractorNmpc::create(config, coupled_error);
   std::string kinematic_error;
@@ -74,8 +74,13 @@ Rollouts roll_out(const NmpcConfig& config, double now_rad, double turning_rad) 
   EXPECT_TRUE(coupled && kinematic) << coupled_error << kinematic_error;
   FullState x = FullState::Zero();
   x(3) = -2.4;  // both bodies on the x axis heading east
-  set_line_references(*coupled, x);
-  set_line_references(*kinematic, x);
+  x(5) = -hitch_angle_rad;
+  NodeSignals signals = testing::nominal_signals();
+  signals.hitch_angle_rad = hitch_angle_rad;
+  for (int k = 0; k <= config.intervals; ++k) {
+    coupled->set_node(k, testing::line_reference(x, k, config.interval_s), signals);
+    kinematic->set_node(k, testing::line_reference(x, k, config.interval_s), signals);
+  }
   std::vector<Eigen::Matrix<double, 1, 1>> plan(static_cast<std::size_t>(config.intervals) + 1);
   for (std::size_t k = 0; k < plan.size(); ++k) plan[k](0) = k < 3 ? now_rad : turning_rad;
   coupled->set_partner_plan(plan);
@@ -96,15 +101,35 @@ TEST(CoupledTractorNmpcTest, ATrailerPlanTurningLeftTurnsThePredictedTractorLeft
 }
 
 TEST(CoupledTractorNmpcTest, APlanThatKeepsThePushOfNowPredictsNoReaction) {
-  // Without rolling resistance the push is the trailer's centripetal share alone: with the
-  // trailer steering 0.3 rad now and throughout it does not change, and the estimated kappa
-  // already holds it (the whole force would turn the predicted tractor as above).
+  // The trailer steering 0.3 rad now and throughout, the hitch angle where eq. (1)'s trailer does
+  // not turn (eta delta_i + beta = 0): its yaw rate, yaw acceleration and drag direction stay as
+  // now, and the estimated kappa already holds the push of now (the whole force would turn the
+  // predicted tractor as above).
+  const NmpcConfig config;
+  const double steady_hitch_rad = -testing::nominal_signals().trailer_side_slip * 0.3;
+  const Rollouts r = roll_out(config, 0.3, 0.3, steady_hitch_rad);
+  for (std::size_t k = 0; k < r.coupled.size(); ++k) {
+    EXPECT_LT((r.coupled[k] - r.kinematic[k]).norm(), 1e-12) << "node " << k;
+  }
+}
+
+TEST(CoupledTractorNmpcTest, TheArticulationsTransientAlongTheTrailersPlanTurnsThePredictedTractor) {
+  // The same plan from a straight hitch: the trailer swings out (eq. (1) with the hitch angle
+  // propagated) and its yaw acceleration and lagged centripetal share reach the tractor, which
+  // the held hitch angle alone misses. Without drag the quasi-static change is zero (the plan
+  // holds the steering of now), so the whole difference is the yaw dynamics' force F_a.
   NmpcConfig config;
   config.drawbar.trailer_rolling_resistance_n = 0.0;
   const Rollouts r = roll_out(config, 0.3, 0.3);
   ASSERT_GT(std::abs(r.kinematic.back()(5) - r.kinematic.front()(5)), 0.05);  // the trailer turns
-  for (std::size_t k = 0; k < r.coupled.size(); ++k) {
-    EXPECT_LT((r.coupled[k] - r.kinematic[k]).norm(), 1e-12) << "node " << k;
+  EXPECT_LT((r.coupled[1] - r.kinematic[1]).norm(), 1e-12);  // F_a is a change from now
+  EXPECT_GT(std::abs(r.coupled.back()(2) - r.kinematic.back()(2)), 1e-4);
+  // A trailer without yaw inertia or mass has none of it.
+  config.drawbar.trailer_mass_kg = 0.0;
+  config.drawbar.trailer_yaw_inertia_kg_m2 = 0.0;
+  const Rollouts massless = roll_out(config, 0.3, 0.3);
+  for (std::size_t k = 0; k < massless.coupled.size(); ++k) {
+    EXPECT_LT((massless.coupled[k] - massless.kinematic[k]).norm(), 1e-12) << "node " << k;
   }
 }
 
