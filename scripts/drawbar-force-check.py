@@ -2,15 +2,18 @@
 """How well a drawbar-force model follows the dynamic plant's lateral drawbar force on the tractor.
 
 Reads a run's trace.csv (`hitch hil run ... --out DIR`, dynamic plant) and compares the trace's
-`true_drawbar_lateral_n` with four predictions of it, on the samples in a controller mode after
+`true_drawbar_lateral_n` with five predictions of it, on the samples in a controller mode after
 settle (t > --from-s, speed > 0.5 m/s):
 
   model, quasi-static   the coupled tractor model's force (components/model/coupled_tractor_model.hpp)
-                        from what the controller knows: eq. (1)'s trailer yaw rate at the measured
-                        hitch angle and steering angles with the estimated slips,
+                        from what the controller knows: eq. (1)'s trailer yaw rate at the estimated
+                        hitch angle (theta - psi) and the measured steering angles with the estimated slips,
                         F = -m_c mu v psi'_kin + R sin(beta)
   model + yaw accel.    the same with the pin's share of the trailer's yaw acceleration, taken as
                         the time derivative of that eq. (1) yaw rate, F - J_c d(psi'_kin)/dt
+  model, lagged yaw     the coupled tractor's F_a (components/nmpc/coupled_tractor_problem.hpp): the
+                        trailer's yaw rate a first-order lag of eq. (1)'s, tau = --lag-m / (mu v),
+                        F = -m_c mu v psi'_lag - J_c (psi'_kin - psi'_lag) / tau + R sin(beta)
   true yaw, quasi-st.   the quasi-static force at the plant's true trailer yaw rate and heading
   true yaw + yaw accel. the same with the true trailer yaw acceleration, F - J_c psi''
 
@@ -20,7 +23,7 @@ the RMS error against the truth and the correlation with it, on curves and strai
 trace's segment_tractor). Derivatives are central differences over the trace's samples.
 
 Usage: scripts/drawbar-force-check.py TRACE.csv [--trailer-mass-kg 400] [--cg-ahead-m 0.10]
-       [--yaw-inertia-kg-m2 160] [--from-s 5]
+       [--yaw-inertia-kg-m2 160] [--from-s 5] [--lag-m 1.2]
 """
 import argparse
 import csv
@@ -67,6 +70,7 @@ def main():
     parser.add_argument("--cg-ahead-m", type=float, default=0.10)
     parser.add_argument("--yaw-inertia-kg-m2", type=float, default=160.0)
     parser.add_argument("--from-s", type=float, default=5.0)
+    parser.add_argument("--lag-m", type=float, default=1.2)
     args = parser.parse_args()
     with open(args.trace, newline="") as f:
         rows = [r for r in csv.DictReader(f) if r["mode"] in ("COOPERATIVE", "DECENTRALIZED", "CENTRALIZED")]
@@ -79,7 +83,10 @@ def main():
 
     t = col("t_s")
     truth = col("true_drawbar_lateral_n")
-    v, beta, delta_t, delta_i = col("v_mps"), col("beta_rad"), col("delta_t_rad"), col("delta_i_rad")
+    v, delta_t, delta_i = col("v_mps"), col("delta_t_rad"), col("delta_i_rad")
+    # The hitch angle the controller predicts with: the estimated headings' difference
+    # (components/control_stack/control_stack.cpp), theta - psi of the trailer's body.
+    beta = [a - b for a, b in zip(unwrap(col("est_theta_rad")), unwrap(col("est_psi_rad")))]
     mu, kappa, eta = col("est_mu"), col("est_kappa"), col("est_eta")
     theta, psi = unwrap(col("true_theta_rad")), unwrap(col("true_psi_rad"))
     x_i, y_i = col("true_x_i_m"), col("true_y_i_m")
@@ -99,6 +106,14 @@ def main():
     kin_accel = derivative(kin_rate, t)
     model_qs = [-pin_mass * mu[i] * v[i] * kin_rate[i] + drag * math.sin(beta[i]) for i in range(n)]
     model_dyn = [model_qs[i] - pin_inertia * kin_accel[i] for i in range(n)]
+    model_lag = []
+    lagged = kin_rate[0]
+    for i in range(n):
+        step = t[i] - t[i - 1] if i else 0.0
+        tau = max(args.lag_m / max(mu[i] * v[i], 0.3), 1e-3)
+        lagged += (1.0 - math.exp(-step / tau)) * (kin_rate[i] - lagged)
+        model_lag.append(-pin_mass * mu[i] * v[i] * lagged - pin_inertia * (kin_rate[i] - lagged) / tau +
+                         drag * math.sin(beta[i]))
     speed = [math.hypot(p, q) for p, q in zip(derivative(x_i, t), derivative(y_i, t))]
     rate = derivative(psi, t)
     accel = derivative(rate, t)
@@ -113,7 +128,8 @@ def main():
           f"truth RMS curves {rms(curves):.0f} N ({len(curves)} samples), straights {rms(straights):.0f} N ({len(straights)})")
     print(f"  {'prediction':24s} {'curves: RMS error N':>20s} {'corr':>6s} {'straights: RMS error N':>23s} {'corr':>6s}")
     for name, prediction in (("none (0 N)", [0.0] * n), ("model, quasi-static", model_qs),
-                             ("model + yaw accel.", model_dyn), ("true yaw, quasi-st.", true_qs),
+                             ("model + yaw accel.", model_dyn), ("model, lagged yaw", model_lag),
+                             ("true yaw, quasi-st.", true_qs),
                              ("true yaw + yaw accel.", true_dyn)):
         ec, cc = compare(prediction, truth, curves)
         es, cs = compare(prediction, truth, straights)
