@@ -53,6 +53,13 @@ def read_dump(path):
                 if callee:
                     resets[callee] += int(line.split()[1])
                 continue
+            # Callgrind names a function once, at its first mention, with "fn=(id) name" or
+            # "cfn=(id) name"; later mentions give the id alone.
+            if line.startswith("fn="):
+                m = re.match(r"fn=\((\d+)\) (.*)$", line)
+                if m:
+                    names[m.group(1)] = m.group(2)
+                continue
             if line.startswith("cfn="):
                 m = re.match(r"cfn=\((\d+)\)(?: (.*))?$", line)
                 if m.group(2):
