@@ -111,8 +111,11 @@ class TractorInputModel : public ModelTypes<6, 1, kCommonParameters + 1> {
     return {tractor_terms(geometry_, u(0), common), trailer_terms(geometry_, u(0), p(kHeldInput), common)};
   }
   State flow(const State& x, const Frozen& frozen) const noexcept {
+    // Fixed-size halves rather than a comma initializer: its run-time sized blocks trip
+    // g++ 12's -Warray-bounds on AVX builds.
     State f;
-    f << tractor_flow(frozen.tractor, x.head<3>()), trailer_flow(frozen.trailer, x.tail<3>());
+    f.head<3>() = tractor_flow(frozen.tractor, x.head<3>());
+    f.tail<3>() = trailer_flow(frozen.trailer, x.tail<3>());
     return f;
   }
   State flow(const State& x, const Input& u, const Parameters& p) const noexcept { return flow(x, freeze(u, p)); }

@@ -42,8 +42,11 @@ class TractorTrailerModel {
   }
 
   State flow(const State& x, const Frozen& frozen) const noexcept {
+    // Fixed-size halves rather than a comma initializer: its run-time sized blocks trip
+    // g++ 12's -Warray-bounds on AVX builds.
     State f;
-    f << tractor_flow(frozen.tractor, x.head<3>()), trailer_flow(frozen.trailer, x.tail<3>());
+    f.head<3>() = tractor_flow(frozen.tractor, x.head<3>());
+    f.tail<3>() = trailer_flow(frozen.trailer, x.tail<3>());
     return f;
   }
   State flow(const State& x, const Input& u, const Parameters& p) const noexcept { return flow(x, freeze(u, p)); }
