@@ -263,7 +263,7 @@ bool IpmCore<NX, NU>::shifted_start(const OcpQp<NX, NU>& qp) noexcept {
 }
 
 template <int NX, int NU>
-inline void IpmCore<NX, NU>::stage_residuals(int k, Residuals& res) noexcept {
+void IpmCore<NX, NU>::stage_residuals(int k, Residuals& res) noexcept {
   const OcpQp<NX, NU>& qp = *qp_;
   const auto kk = static_cast<std::size_t>(k);
   const auto& s = qp.stages[kk];
@@ -439,16 +439,7 @@ template <int NX, int NU>
 typename IpmCore<NX, NU>::StepSummary IpmCore<NX, NU>::recover_step() noexcept {
   // One pass: the slack and inequality parts of the step, the longest step that keeps t and
   // lam non-negative, and the step's finiteness (a sum of every component, NaN or inf when
-  // one is). The sums and minima over the input rows, present on every stage, run in vector
-  // accumulators reduced once after the pass; the state rows of a bounded stage are reduced
-  // per stage.
-  using InputRows = Eigen::Array<double, 2 * NU, 1>;
-  InputRows alpha_rows = InputRows::Constant(kUnbounded);
-  InputRows sum_rows = InputRows::Zero();
-  InputRows slope_rows = InputRows::Zero();
-  InputRows curvature_rows = InputRows::Zero();
-  VecX sum_x = VecX::Zero();
-  VecU sum_u = VecU::Zero();
+  // one is).
   double alpha = kUnbounded;
   double sum = 0.0;
   double slope = 0.0;
@@ -456,47 +447,33 @@ typename IpmCore<NX, NU>::StepSummary IpmCore<NX, NU>::recover_step() noexcept {
   for (int k = 0; k <= horizon_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const IneqArray& w = weight_[kk];
-    sum_x += dx_[kk];
-    sum_u += du_[kk];
-    if (k < horizon_) sum_x += dpi_[kk];
+    sum += dx_[kk].sum() + du_[kk].sum();
+    if (k < horizon_) sum += dpi_[kk].sum();
     if (state_bounded_[kk] != 0) {
       dsl_[kk] = (-(grad_sl_[kk].array() + w.template segment<NX>(2 * NU) * dx_[kk].array()) *
                   inv_diag_sl_[kk].array()).matrix();
       dsu_[kk] = (-(grad_su_[kk].array() - w.template segment<NX>(2 * NU + NX) * dx_[kk].array()) *
                   inv_diag_su_[kk].array()).matrix();
-      sum_x += dsl_[kk] + dsu_[kk];
+      sum += dsl_[kk].sum() + dsu_[kk].sum();
     }
     with_rows(kk, [&](auto rows) {
       constexpr int M = decltype(rows)::value;
-      using Rows = Eigen::Array<double, M, 1>;
       const auto m = mask_[kk].template head<M>();
-      const Rows g = constraint_rows<M>(k, dx_[kk], du_[kk], dsl_[kk], dsu_[kk]);
-      const Rows dt = m * (g + res_ineq_[kk].template head<M>());
-      const Rows dlam = m * (-rho_[kk].template head<M>() - w.template head<M>() * g);
-      dt_[kk].template head<M>() = dt;
-      dlam_[kk].template head<M>() = dlam;
-      const Rows t = t_[kk].template head<M>();
-      const Rows lam = lam_[kk].template head<M>();
-      const Rows to_boundary = (dt < 0.0).select(-t / dt, kUnbounded).min((dlam < 0.0).select(-lam / dlam, kUnbounded));
-      const Rows sums = dt + dlam;
-      const Rows slopes = t * dlam + lam * dt;
-      const Rows curvatures = dt * dlam;
-      alpha_rows = alpha_rows.min(to_boundary.template head<2 * NU>());
-      sum_rows += sums.template head<2 * NU>();
-      slope_rows += slopes.template head<2 * NU>();
-      curvature_rows += curvatures.template head<2 * NU>();
-      if constexpr (M > 2 * NU) {
-        constexpr int kStateRows = M - 2 * NU;
-        alpha = std::min(alpha, to_boundary.template tail<kStateRows>().minCoeff());
-        sum += sums.template tail<kStateRows>().sum();
-        slope += slopes.template tail<kStateRows>().sum();
-        curvature += curvatures.template tail<kStateRows>().sum();
-      }
+      const Eigen::Array<double, M, 1> g = constraint_rows<M>(k, dx_[kk], du_[kk], dsl_[kk], dsu_[kk]);
+      auto dt = dt_[kk].template head<M>();
+      auto dlam = dlam_[kk].template head<M>();
+      dt = m * (g + res_ineq_[kk].template head<M>());
+      dlam = m * (-rho_[kk].template head<M>() - w.template head<M>() * g);
+      sum += dt.sum() + dlam.sum();
+      const auto t = t_[kk].template head<M>();
+      const auto lam = lam_[kk].template head<M>();
+      slope += (t * dlam + lam * dt).sum();
+      curvature += (dt * dlam).sum();
+      alpha = std::min(alpha, (dt < 0.0).select(-t_[kk].template head<M>() / dt, kUnbounded).minCoeff());
+      alpha = std::min(alpha, (dlam < 0.0).select(-lam_[kk].template head<M>() / dlam, kUnbounded).minCoeff());
     });
   }
-  alpha = std::min(alpha, alpha_rows.minCoeff());
-  sum += sum_rows.sum() + sum_x.sum() + sum_u.sum();
-  return {alpha, std::isfinite(sum), slope + slope_rows.sum(), curvature + curvature_rows.sum()};
+  return {alpha, std::isfinite(sum), slope, curvature};
 }
 
 template <int NX, int NU>

@@ -96,9 +96,7 @@ class IpmCore {
   // only, valid when x_0 alone changed since the last compute_residuals().
   Residuals compute_residuals() noexcept;
   Residuals residuals_after_initial_state_change() noexcept;
-  // Stage k's, accumulated into res. Inlined into the loops over the stages: as a call per
-  // stage, its prologue and the reloads of every array's address cost a third of its work.
-  [[gnu::always_inline]] inline void stage_residuals(int k, Residuals& res) noexcept;
+  void stage_residuals(int k, Residuals& res) noexcept;  // stage k's, accumulated into res
   Residuals with_first_stage(const Residuals& first, const Residuals& rest) const noexcept;
   void compute_hessian_diagonals() noexcept;
   void compute_gradients(bool corrector, double sigma_mu) noexcept;
