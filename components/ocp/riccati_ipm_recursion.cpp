@@ -18,7 +18,6 @@ template <int NX, int NU>
 RiccatiRecursion<NX, NU>::RiccatiRecursion(int horizon)
     : horizon_(horizon),
       cost_to_go_hessian_(static_cast<std::size_t>(horizon) + 1, PadXX::Zero()),
-      transition_t_(kTransposedTransition ? static_cast<std::size_t>(horizon) + 1 : 0, PadXX::Zero()),
       feedback_gain_t_(static_cast<std::size_t>(horizon) + 1, PadXU::Zero()),
       input_hessian_llt_(static_cast<std::size_t>(horizon) + 1),
       cost_to_go_gradient_(static_cast<std::size_t>(horizon) + 1, PadX::Zero()),
@@ -57,16 +56,7 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
     // triangle is mirrored, so that rounding leaves no asymmetry behind).
     PadXX& hessian = cost_to_go_hessian_[kk];
     std::array<PadX, NX> p_a;
-    if constexpr (kTransposedTransition) {
-      transition_t_[kk].template topRows<NX>() = stage.A.transpose();
-      // Q + A'(P A) by columns of A' (its zero padding rows add zeros to P_k's).
-      PadXX p_times_a;
-      p_times_a.noalias() = next.lazyProduct(stage.A);
-      hessian.template topRows<NX>() = stage.Q;
-      hessian.noalias() += transition_t_[kk].lazyProduct(p_times_a.template topRows<NX>());
-    } else {
-      structure.congruence(stage.A, next, stage.Q, hessian, p_a);
-    }
+    structure.congruence(stage.A, next, stage.Q, hessian, p_a);
     PadXU cross_t;
     if (structure.structured()) {
       // A'P B = P B except the listed rows j, (P A_j)'B.
@@ -75,8 +65,6 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
         cross_t.row(structure.column(c)).noalias() =
             p_a[static_cast<std::size_t>(c)].template head<NX>().transpose().lazyProduct(stage.B);
       }
-    } else if constexpr (kTransposedTransition) {
-      cross_t.noalias() = transition_t_[kk].lazyProduct(p_b.template topRows<NX>());
     } else {
       cross_t.template topRows<NX>().noalias() = stage.A.transpose().lazyProduct(p_b.template topRows<NX>());
       if constexpr (kPaddedStates > NX) cross_t.template bottomRows<kPaddedStates - NX>().setZero();
@@ -119,13 +107,8 @@ void RiccatiRecursion<NX, NU>::solve(const OcpQp<NX, NU>& qp, std::span<const Ve
     input_hessian_llt_[kk].solve_in_place(feedforward);
     if (k == 0 && !x0_free) break;
     PadX& gradient = cost_to_go_gradient_[kk];
-    if constexpr (kTransposedTransition) {
-      gradient.noalias() = transition_t_[kk].lazyProduct(propagated.template head<NX>());
-      gradient.template head<NX>() += grad_x[kk];
-    } else {
-      gradient.template head<NX>() = grad_x[kk];
-      gradient.template head<NX>().noalias() += stage.A.transpose().lazyProduct(propagated.template head<NX>());
-    }
+    gradient.template head<NX>() = grad_x[kk];
+    gradient.template head<NX>().noalias() += stage.A.transpose().lazyProduct(propagated.template head<NX>());
     gradient.noalias() += feedback_gain_t_[kk].lazyProduct(input_gradient);
   }
 

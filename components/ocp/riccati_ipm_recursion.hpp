@@ -27,13 +27,6 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
   using PadXX = Eigen::Matrix<double, kPaddedStates, NX>;
   using PadXU = Eigen::Matrix<double, kPaddedStates, NU>;
 
-  // A_k' copied into padded columns, for the models below TransitionStructure's structured
-  // size (3 x 3): there Eigen's products with A' read in place are scalar dot products (the
-  // columns are 3 long), by columns of the copy one AVX operation per column. From 6 states
-  // up its products with A' in place vectorize as well, and the copy would only add work
-  // (measured: more instructions per factorization than the solves save).
-  static constexpr bool kTransposedTransition = NX < TransitionStructure<NX>::kMinStructuredStates;
-
   explicit RiccatiRecursion(int horizon);
 
   bool factorize(const OcpQp<NX, NU>& qp, std::span<const VecX> hess_x_diag,
@@ -45,7 +38,6 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
  private:
   int horizon_;
   std::vector<PadXX> cost_to_go_hessian_;   // P_k, k = 0..N
-  std::vector<PadXX> transition_t_;         // A_k', k = 0..N-1, if kTransposedTransition
   // K_k' (K_k = -Rbar_k^{-1} Sbar_k): held transposed, so that K'v and the products that
   // form it run down columns.
   std::vector<PadXU> feedback_gain_t_;

@@ -49,10 +49,8 @@ class TransitionStructure {
   // columns of PA that are not P's), for the caller's A'PB. The entries of the listed rows and
   // columns are not symmetric to the last bit (A_i'P A_m and A_m'P A_i round differently): the
   // caller mirrors one triangle.
-  // Always inlined: out of line (GCC's choice for it) the call costs some 30 instructions a
-  // stage, the result and p_a going through memory (measured on the reference QP's 6 x 6).
   template <int R>
-  [[gnu::always_inline]] inline void congruence(const MatXX& a, const Eigen::Matrix<double, R, NX>& p, const MatXX& q,
+  void congruence(const MatXX& a, const Eigen::Matrix<double, R, NX>& p, const MatXX& q,
                   Eigen::Matrix<double, R, NX>& out, std::array<Eigen::Matrix<double, R, 1>, NX>& p_a) const noexcept {
     static_assert(R >= NX);
     if (!structured_) {
