@@ -47,7 +47,7 @@ template <int NX, int NU>
 IpmCore<NX, NU>::IpmCore(int horizon) : horizon_(horizon) {
   const auto stages = static_cast<std::size_t>(horizon) + 1;
   const auto links = static_cast<std::size_t>(horizon);
-  for (auto* v : {&x_, &sl_, &su_, &res_sl_, &res_su_, &inv_diag_sl_, &inv_diag_su_,
+  for (auto* v : {&x_, &sl_, &su_, &res_x_, &res_sl_, &res_su_, &inv_diag_sl_, &inv_diag_su_,
                   &grad_sl_, &grad_su_, &hess_x_diag_, &grad_x_, &dx_, &dsl_, &dsu_}) {
     v->assign(stages, VecX::Zero());
   }
@@ -56,10 +56,7 @@ IpmCore<NX, NU>::IpmCore(int horizon) : horizon_(horizon) {
   saved_u_.assign(stages, VecU::Zero());
   saved_t_.assign(stages, IneqArray::Zero());
   saved_lam_.assign(stages, IneqArray::Zero());
-  linear_rows_.assign(stages, LinearRows::Zero());
-  linear_offset_.assign(stages, LinearResidual::Zero());
-  res_linear_.assign(stages, LinearResidual::Zero());
-  for (auto* v : {&u_, &hess_u_diag_, &grad_u_, &du_}) v->assign(stages, VecU::Zero());
+  for (auto* v : {&u_, &res_u_, &hess_u_diag_, &grad_u_, &du_}) v->assign(stages, VecU::Zero());
   for (auto* v : {&t_, &lam_, &mask_, &offset_, &res_ineq_, &weight_, &rho_, &dt_, &dlam_,
                   &dt_aff_, &dlam_aff_}) {
     v->assign(stages, IneqArray::Zero());
@@ -139,32 +136,6 @@ void IpmCore<NX, NU>::set_masks(const OcpQp<NX, NU>& qp) noexcept {
       t_[kk].template tail<4 * NX>().setOnes();
       lam_[kk].template tail<4 * NX>().setZero();
     }
-  }
-}
-
-template <int NX, int NU>
-void IpmCore<NX, NU>::load_linear_rows(const OcpQp<NX, NU>& qp) noexcept {
-  // The pad rows and the dynamics rows' pi columns stay zero from the constructor.
-  constexpr int kU = NX;            // first u column and row
-  constexpr int kPi = NX + NU;      // first pi column
-  constexpr int kDynamics = NX + NU;  // first dynamics row
-  for (int k = 0; k <= horizon_; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    const auto& s = qp.stages[kk];
-    LinearRows& m = linear_rows_[kk];
-    LinearResidual& c = linear_offset_[kk];
-    m.template block<NX, NX>(0, 0) = s.Q;
-    c.template head<NX>() = s.q;
-    if (k == horizon_) break;  // stage N: no input, no dynamics (its other blocks are never read)
-    m.template block<NX, NU>(0, kU) = s.S.transpose();
-    m.template block<NX, NX>(0, kPi) = s.A.transpose();
-    m.template block<NU, NX>(kU, 0) = s.S;
-    m.template block<NU, NU>(kU, kU) = s.R;
-    m.template block<NU, NX>(kU, kPi) = s.B.transpose();
-    m.template block<NX, NX>(kDynamics, 0) = s.A;
-    m.template block<NX, NU>(kDynamics, kU) = s.B;
-    c.template segment<NU>(kU) = s.r;
-    c.template segment<NX>(kDynamics) = s.b;
   }
 }
 
@@ -270,43 +241,30 @@ void IpmCore<NX, NU>::stage_residuals(int k, Residuals& res) noexcept {
   const IneqArray& lam = lam_[kk];
   const IneqArray& mask = mask_[kk];
   const bool bounded = state_bounded_[kk] != 0;
-  const LinearRows& kkt = linear_rows_[kk];
-  const VecX& x = x_[kk];
-  // Accumulated in a local (registers) and stored once: stores through the residual's
-  // reference would have to be repeated after every column (they may alias the iterate).
-  LinearResidual acc = linear_offset_[kk];
+  VecX& rx = res_x_[kk];
+  rx = s.q;
+  rx.noalias() += s.Q * x_[kk];
+  if (bounded) rx.array() -= lam.template segment<NX>(2 * NU) - lam.template segment<NX>(2 * NU + NX);
   if (k < horizon_) {
-    // (rx; ru; rd) = (q; r; b) + [Q S' A'; S R B'; A B 0] (x; u; pi) - (pi_{k-1} + lam terms; lam terms; x_{k+1})
-    for (int j = 0; j < NX; ++j) acc.noalias() += kkt.col(j) * x(j);
-    for (int j = 0; j < NU; ++j) acc.noalias() += kkt.col(NX + j) * u_[kk](j);
-    for (int j = 0; j < NX; ++j) {
-      acc.template head<kPaddedStationarityRows>().noalias() +=
-          kkt.col(NX + NU + j).template head<kPaddedStationarityRows>() * pi_[kk](j);
-    }
-  } else {  // (rx; 0) = (q; 0) + [Q; 0] x - ...: the input rows stay zero
-    for (int j = 0; j < NX; ++j) {
-      acc.template head<kPaddedStationarityRows>().noalias() +=
-          kkt.col(j).template head<kPaddedStationarityRows>() * x(j);
-    }
-  }
-  LinearResidual& r = res_linear_[kk];
-  r = acc;
-  if (k < horizon_) {
-    r.template segment<NU>(NX).array() -= lam.template segment<NU>(0) - lam.template segment<NU>(NU);
-    r.template segment<NX>(NX + NU) -= x_[kk + 1];
-  }
-  if (bounded) r.template head<NX>().array() -= lam.template segment<NX>(2 * NU) - lam.template segment<NX>(2 * NU + NX);
-  if (k > 0) r.template head<NX>() -= pi_[kk - 1];
-  const LinearResidual magnitude = r.cwiseAbs();
-  if (k < horizon_) {
-    res.dynamics = std::max(res.dynamics, magnitude.template segment<NX>(NX + NU).maxCoeff());
-    res_dyn_[kk] = r.template segment<NX>(NX + NU);
-  }
-  if (k > 0 || !qp.initial_state_fixed) {
-    res.stationarity = std::max(res.stationarity, magnitude.template head<kStationarityRows>().maxCoeff());
+    rx.noalias() += s.S.transpose() * u_[kk];
+    rx.noalias() += s.A.transpose() * pi_[kk];
+    VecU& ru = res_u_[kk];
+    ru = s.r;
+    ru.noalias() += s.R * u_[kk];
+    ru.noalias() += s.S * x_[kk];
+    ru.noalias() += s.B.transpose() * pi_[kk];
+    ru.array() -= lam.template segment<NU>(0) - lam.template segment<NU>(NU);
+    res.stationarity = std::max(res.stationarity, max_abs(ru));
+    VecX& rd = res_dyn_[kk];
+    rd = s.b - x_[kk + 1];
+    rd.noalias() += s.A * x_[kk];
+    rd.noalias() += s.B * u_[kk];
+    res.dynamics = std::max(res.dynamics, max_abs(rd));
   } else {
-    res.stationarity = std::max(res.stationarity, magnitude.template segment<NU>(NX).maxCoeff());
+    res_u_[kk].setZero();
   }
+  if (k > 0) rx -= pi_[kk - 1];
+  if (k > 0 || !qp.initial_state_fixed) res.stationarity = std::max(res.stationarity, max_abs(rx));
 
   if (bounded) {
     const auto mask_l = mask.template segment<NX>(2 * NU);
@@ -415,20 +373,19 @@ void IpmCore<NX, NU>::compute_gradients(bool corrector, double sigma_mu) noexcep
     });
     const IneqArray& rho = rho_[kk];
     const IneqArray& w = weight_[kk];
-    const LinearResidual& r = res_linear_[kk];
-    grad_u_[kk] = r.template segment<NU>(NX);
+    grad_u_[kk] = res_u_[kk];
     if (k < horizon_) {
       grad_u_[kk].array() += rho.template segment<NU>(0) - rho.template segment<NU>(NU);
     }
     if (state_bounded_[kk] == 0) {
-      grad_x_[kk] = r.template head<NX>();
+      grad_x_[kk] = res_x_[kk];
       continue;
     }
     grad_sl_[kk] = res_sl_[kk] + (rho.template segment<NX>(2 * NU) +
                                   rho.template segment<NX>(2 * NU + 2 * NX)).matrix();
     grad_su_[kk] = res_su_[kk] + (rho.template segment<NX>(2 * NU + NX) +
                                   rho.template segment<NX>(2 * NU + 3 * NX)).matrix();
-    grad_x_[kk] = r.template head<NX>();
+    grad_x_[kk] = res_x_[kk];
     grad_x_[kk].array() += rho.template segment<NX>(2 * NU) - rho.template segment<NX>(2 * NU + NX) -
                            w.template segment<NX>(2 * NU) * grad_sl_[kk].array() * inv_diag_sl_[kk].array() +
                            w.template segment<NX>(2 * NU + NX) * grad_su_[kk].array() * inv_diag_su_[kk].array();
@@ -613,7 +570,6 @@ SolveStatus IpmCore<NX, NU>::solve(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& 
   if (input_status != SolveStatus::kSuccess) return input_status;
   qp_ = &qp;
   set_masks(qp);
-  load_linear_rows(qp);
   cold_start(qp);
   have_iterate_ = true;
   factorization_at_iterate_ = false;
@@ -628,7 +584,6 @@ SolveStatus IpmCore<NX, NU>::solve_shifted(const OcpQp<NX, NU>& qp, QpSolution<N
   const bool warm = have_iterate_;
   qp_ = &qp;
   set_masks(qp);
-  load_linear_rows(qp);
   if (!warm || !shifted_start(qp)) cold_start(qp);
   have_iterate_ = true;
   factorization_at_iterate_ = false;

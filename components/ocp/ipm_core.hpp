@@ -83,7 +83,6 @@ class IpmCore {
 
   SolveStatus check_input(const OcpQp<NX, NU>& qp, const QpSolution<NX, NU>& solution) const noexcept;
   void set_masks(const OcpQp<NX, NU>& qp) noexcept;
-  void load_linear_rows(const OcpQp<NX, NU>& qp) noexcept;
   void cold_start(const OcpQp<NX, NU>& qp) noexcept;
   bool shifted_start(const OcpQp<NX, NU>& qp) noexcept;  // false (nothing usable) on a non-finite kept iterate
   void recentre_for_warm_start() noexcept;
@@ -151,23 +150,9 @@ class IpmCore {
   // and whether any state bound is present (else the slack and state rows are skipped).
   std::vector<IneqArray> mask_, offset_;
   std::vector<unsigned char> state_bounded_;
-  // The KKT system's rows that are linear in (x_k, u_k, pi_k), stacked per stage: the
-  // stationarity in x (Q, S', A'), in u (S, R, B') and the dynamics (A, B, 0), with their
-  // constant part (q, r, b). One matrix-vector product, a broadcast multiply-add per
-  // column over whole SIMD registers (the rows padded with zeros to a multiple of 4), gives
-  // all three residuals; the separate products of the 3 x 3 and 6 x 6 blocks and their
-  // transposes are mostly scalar code. Stage N holds (Q, q) only.
-  static constexpr int kStationarityRows = NX + NU;
-  static constexpr int kLinearRows = 2 * NX + NU;
-  static constexpr int kPaddedLinearRows = (kLinearRows + 3) / 4 * 4;
-  static constexpr int kPaddedStationarityRows = (kStationarityRows + 3) / 4 * 4;
-  using LinearRows = Eigen::Matrix<double, kPaddedLinearRows, kLinearRows>;
-  using LinearResidual = Eigen::Matrix<double, kPaddedLinearRows, 1>;
-  std::vector<LinearRows> linear_rows_;
-  std::vector<LinearResidual> linear_offset_;
-  // Residuals at the iterate; res_linear_ rows as linear_rows_ (x, u stationarity, dynamics).
-  std::vector<LinearResidual> res_linear_;
-  std::vector<VecX> res_sl_, res_su_, res_dyn_;
+  // Residuals at the iterate.
+  std::vector<VecX> res_x_, res_sl_, res_su_, res_dyn_;
+  std::vector<VecU> res_u_;
   std::vector<IneqArray> res_ineq_;
   // Newton system and step.
   std::vector<IneqArray> weight_, rho_;
