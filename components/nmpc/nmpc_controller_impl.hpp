@@ -91,6 +91,9 @@ void NmpcController<Problem>::load_nodes() noexcept {
 
 template <class Problem>
 ocp::SolveStatus NmpcController<Problem>::reset(const State& x0) noexcept {
+  // A reset starts from the estimate alone: a problem's memory of earlier samples (the coupled
+  // tractor's lagged trailer yaw rate) is seeded again.
+  node_memory_ = std::numeric_limits<double>::quiet_NaN();
   load_nodes();
   const auto measured = Problem::stage_reference(references_[0], measured_);
   return solver_.initialize(x0, measured.template tail<NU>());
