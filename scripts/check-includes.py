@@ -106,13 +106,20 @@ def allowed_prefixes(path):
     return rule + (TEST_EXTRAS[part] if is_test(path) else [])
 
 
-def sources(root):
-    """The C++ files of the tree, leaving out build folders and hidden folders."""
+def tree(root):
+    """(folder, file names) of the tree, leaving out build, hidden and npm folders."""
     for folder, children, files in os.walk(root):
-        children[:] = sorted(c for c in children if not c.startswith((".", "build")))
-        for name in sorted(files):
+        children[:] = sorted(c for c in children
+                             if not c.startswith((".", "build")) and c != "node_modules")
+        yield pathlib.Path(folder), sorted(files)
+
+
+def sources(root):
+    """The C++ files of the tree."""
+    for folder, files in tree(root):
+        for name in files:
             if name.endswith(SOURCES):
-                yield pathlib.Path(folder) / name
+                yield folder / name
 
 
 def check(root):
@@ -150,12 +157,10 @@ CMAKE_KEYWORDS = {"SOURCES", "DEPS", "AGGREGATE", "HEADER_ONLY", "LABELS", "TIME
 
 def cmake_calls(root):
     """(CMakeLists path, line, command, arguments) of the target-defining and linking calls."""
-    for folder, children, files in os.walk(root):
-        children[:] = sorted(c for c in children
-                             if not c.startswith((".", "build")) and c != "node_modules")
+    for folder, files in tree(root):
         if "CMakeLists.txt" not in files:
             continue
-        file = pathlib.Path(folder) / "CMakeLists.txt"
+        file = folder / "CMakeLists.txt"
         text = "\n".join(line.split("#", 1)[0] for line in file.read_text(errors="replace").splitlines())
         for match in CMAKE_CALL.finditer(text):
             end = text.find(")", match.end())
