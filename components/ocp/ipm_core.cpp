@@ -6,7 +6,17 @@
 
 namespace hitch::ocp {
 namespace {
-constexpr double kFractionToBoundary = 0.995;  // the step stops short of t = 0, lam = 0
+// The step stops short of t = 0, lam = 0 by this fraction of the way. It caps how much one
+// iteration can shrink the pair that blocks the step: at 0.995 by 200 times, which left the
+// NMPCs' shifted starts two iterations more than their Newton steps needed to bring the active
+// pairs to the tolerance (5 against 3 per preparation on the paper scenario). That close an
+// approach needs the centring floor below: without it the random QPs with soft state bounds
+// drove pairs to 1e-20 and their Newton matrix stopped factorizing.
+constexpr double kFractionToBoundary = 0.9999;
+// The corrector's centring target is at least this fraction of the tolerance: once the pairs
+// are below it, driving them further only grows lam / t, the Newton matrix's conditioning, and
+// the stationarity residual then stalls above a tight tolerance.
+constexpr double kMinCentringFraction = 1e-2;
 constexpr double kInitialSlackFloor = 1.0;     // cold start: t = max(c(z), floor)
 constexpr double kInitialComplementarity = 1.0;  // cold start: lam = this / t
 constexpr double kMinStepLength = 1e-12;
@@ -14,8 +24,13 @@ constexpr double kMinStepLength = 1e-12;
 // inequality, from where a changed x_0 leaves no room to move (the step collapses). Lifting
 // both to this floor recentres it, a few iterations from the tolerance.
 constexpr double kWarmStartFloor = 1e-3;
-// Shifted start of the next preparation: the floor of t and lam (see solve_shifted).
-constexpr double kShiftedStartFloor = 1e-2;
+// Shifted start of the next preparation (see solve_shifted): t >= this floor and
+// t lam >= its square. A floor on the product rather than on lam keeps the inactive bounds'
+// pairs (t large) as small as the active ones': a floor of 2e-2 on lam made an inactive pair
+// at t = 5 the largest complementarity, 0.1, one iteration more to reduce. Lower floors start
+// the pairs that stay active nearer their end but leave those that change too little room
+// (the lane change's saturating steering: 1e-3 cost 1.2 iterations per sample more).
+constexpr double kShiftedStartFloor = 2e-2;
 // Feedback re-solve: full steps with the kept factorization. t or lam that cross zero by less
 // than kActiveSetChange are a bound keeping its status (clamped to a fraction of the
 // tolerance); a larger crossing means the active set changed.
@@ -226,8 +241,10 @@ bool IpmCore<NX, NU>::shifted_start(const OcpQp<NX, NU>& qp) noexcept {
       const Eigen::Array<double, M, 1> c =
           constraint_rows<M>(k, x_[kk], u_[kk], sl_[kk], su_[kk]) - offset_[kk].template head<M>();
       const auto present = mask_[kk].template head<M>() > 0.0;
-      t_[kk].template head<M>() = present.select(c.max(kShiftedStartFloor), 1.0);
-      lam_[kk].template head<M>() = present.select(lam_[kk].template head<M>().max(kShiftedStartFloor), 0.0);
+      const Eigen::Array<double, M, 1> t = c.max(kShiftedStartFloor);
+      t_[kk].template head<M>() = present.select(t, 1.0);
+      lam_[kk].template head<M>() =
+          present.select(lam_[kk].template head<M>().max(kShiftedStartFloor * kShiftedStartFloor / t), 0.0);
     });
   }
   return true;
@@ -496,7 +513,7 @@ SolveStatus IpmCore<NX, NU>::iterate(const SolveBudget& budget, IpmNewtonSolver<
       const double sigma = ratio * ratio * ratio;
       dt_aff_.swap(dt_);
       dlam_aff_.swap(dlam_);
-      compute_gradients(true, sigma * mu);
+      compute_gradients(true, std::max(sigma * mu, kMinCentringFraction * budget.tolerance));
       newton.solve(qp, grad_x_, grad_u_, res_dyn_, dx_, du_, dpi_);
       step = recover_step();
       alpha = std::min(1.0, kFractionToBoundary * step.max_step);

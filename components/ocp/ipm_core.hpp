@@ -46,9 +46,9 @@ class IpmCore {
   // Preparation of the next real-time iteration: `qp` linearizes around the last solution
   // shifted by one stage (OcpSolver::prepare after a feedback), so the kept iterate, shifted
   // alike, is a close guess: primal part zero (the linearization point), pi and lam taken
-  // from the next stage (the last stage repeats), t = c(0); t and lam are lifted to at least
-  // kShiftedStartFloor, since a converged iterate's zeros leave no room to move. Without a
-  // kept iterate, a cold start. Same rejections as solve().
+  // from the next stage (the last stage repeats), t = c(0); t is lifted to at least
+  // kShiftedStartFloor and t lam to its square, since a converged iterate's zeros leave no room
+  // to move. Without a kept iterate, a cold start. Same rejections as solve().
   SolveStatus solve_shifted(const OcpQp<NX, NU>& qp, QpSolution<NX, NU>& solution, const SolveBudget& budget,
                             IpmNewtonSolver<NX, NU>& newton) noexcept;
 
