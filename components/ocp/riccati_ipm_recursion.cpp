@@ -74,8 +74,10 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
     PadXU& gain_t = feedback_gain_t_[kk];
     gain_t = -cross_t;
     llt.solve_upper_transposed_right_in_place(gain_t);
-    hessian.diagonal() += hess_x_diag[kk];
     hessian.noalias() -= cross_t.lazyProduct(cross_t.template topRows<NX>().transpose());
+    // After the whole-column update: the diagonal's single-element stores followed by that
+    // update's whole-register loads of the same columns stalled it (failed store forwarding).
+    hessian.diagonal() += hess_x_diag[kk];
     auto hessian_block = hessian.template topRows<NX>();
     hessian_block.template triangularView<Eigen::StrictlyUpper>() = hessian_block.transpose();
   }
@@ -106,10 +108,13 @@ void RiccatiRecursion<NX, NU>::solve(const OcpQp<NX, NU>& qp, std::span<const Ve
     feedforward = -input_gradient;
     input_hessian_llt_[kk].solve_in_place(feedforward);
     if (k == 0 && !x0_free) break;
-    PadX& gradient = cost_to_go_gradient_[kk];
-    gradient.template head<NX>() = grad_x[kk];
+    // Formed whole and stored once: the stage before loads p_k as whole padded registers, and
+    // a load that spans several narrower stores still in flight waits for them (the 3-state
+    // p_k written as its head and then updated in full stalled there).
+    PadX gradient = feedback_gain_t_[kk].lazyProduct(input_gradient);
+    gradient.template head<NX>() += grad_x[kk];
     gradient.template head<NX>().noalias() += stage.A.transpose().lazyProduct(propagated.template head<NX>());
-    gradient.noalias() += feedback_gain_t_[kk].lazyProduct(input_gradient);
+    cost_to_go_gradient_[kk] = gradient;
   }
 
   if (x0_free) {
