@@ -19,10 +19,13 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
   using VecU = Eigen::Matrix<double, NU, 1>;
   using MatXX = Eigen::Matrix<double, NX, NX>;
   using MatUU = Eigen::Matrix<double, NU, NU>;
-  // The recursion's own state-sized columns are padded to a multiple of 4 rows (zeros), so
-  // that each is a whole number of AVX registers: a 6-row column is otherwise three 2-wide
-  // operations, a 3-row one a 2-wide and a scalar one.
-  static constexpr int kPaddedStates = (NX + 3) / 4 * 4;
+  // From 6 states up the recursion's own state-sized columns are padded to a multiple of 4
+  // rows (zeros), so that each is a whole number of AVX registers: a 6-row column is otherwise
+  // three 2-wide operations. The 3-state models' columns are not: the products that fill them
+  // (A'PB, Q + A'PA) are element by element there, and every whole-register load that
+  // followed such stores waited for them (failed store forwarding), 6 % of the trailer's
+  // sample more than the 2-wide and scalar operations of unpadded columns.
+  static constexpr int kPaddedStates = NX < 6 ? NX : (NX + 3) / 4 * 4;
   using PadX = Eigen::Matrix<double, kPaddedStates, 1>;
   using PadXX = Eigen::Matrix<double, kPaddedStates, NX>;
   using PadXU = Eigen::Matrix<double, kPaddedStates, NU>;
