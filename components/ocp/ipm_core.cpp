@@ -7,11 +7,11 @@
 namespace hitch::ocp {
 namespace {
 // The step stops short of t = 0, lam = 0 by this fraction of the way. It caps how much one
-// iteration can shrink the pair that blocks the step: at 0.995 by 200 times, which left the
-// NMPCs' shifted starts two iterations more than their Newton steps needed to bring the active
-// pairs to the tolerance (5 against 3 per preparation on the paper scenario). That close an
+// iteration can shrink the pair that blocks the step: at 0.995 only by 200 times, so that the
+// NMPCs' shifted starts, whose active pairs need about 1e4 times, take two iterations more than
+// their Newton steps need (5 against 3 per preparation on the paper scenario). That close an
 // approach needs the centring floor below: without it the random QPs with soft state bounds
-// drove pairs to 1e-20 and their Newton matrix stopped factorizing.
+// drive pairs to 1e-20, and their Newton matrix no longer factorizes.
 constexpr double kFractionToBoundary = 0.9999;
 // The corrector's centring target is at least this fraction of the tolerance: once the pairs
 // are below it, driving them further only grows lam / t, the Newton matrix's conditioning, and
@@ -26,10 +26,11 @@ constexpr double kMinStepLength = 1e-12;
 constexpr double kWarmStartFloor = 1e-3;
 // Shifted start of the next preparation (see solve_shifted): t >= this floor and
 // t lam >= its square. A floor on the product rather than on lam keeps the inactive bounds'
-// pairs (t large) as small as the active ones': a floor of 2e-2 on lam made an inactive pair
-// at t = 5 the largest complementarity, 0.1, one iteration more to reduce. Lower floors start
-// the pairs that stay active nearer their end but leave those that change too little room
-// (the lane change's saturating steering: 1e-3 cost 1.2 iterations per sample more).
+// pairs (t large) as small as the active ones': with lam floored at 2e-2 an inactive pair at
+// t = 5 would start as the largest complementarity, 0.1, one iteration more to reduce. Lower
+// floors start the pairs that stay active nearer their end but leave those that change too
+// little room (the lane change's saturating steering: 1e-3 costs 1.2 iterations per sample
+// more).
 constexpr double kShiftedStartFloor = 2e-2;
 // Feedback re-solve: full steps with the kept factorization. t or lam that cross zero by less
 // than kActiveSetChange are a bound keeping its status (clamped to a fraction of the

@@ -75,8 +75,9 @@ bool RiccatiRecursion<NX, NU>::factorize(const OcpQp<NX, NU>& qp, std::span<cons
     gain_t = -cross_t;
     llt.solve_upper_transposed_right_in_place(gain_t);
     hessian.noalias() -= cross_t.lazyProduct(cross_t.template topRows<NX>().transpose());
-    // After the whole-column update: the diagonal's single-element stores followed by that
-    // update's whole-register loads of the same columns stalled it (failed store forwarding).
+    // After the whole-column update: the diagonal's single-element stores, followed by that
+    // update's whole-register loads of the same columns, would make the loads wait (failed
+    // store forwarding).
     hessian.diagonal() += hess_x_diag[kk];
     auto hessian_block = hessian.template topRows<NX>();
     hessian_block.template triangularView<Eigen::StrictlyUpper>() = hessian_block.transpose();
@@ -108,9 +109,8 @@ void RiccatiRecursion<NX, NU>::solve(const OcpQp<NX, NU>& qp, std::span<const Ve
     feedforward = -input_gradient;
     input_hessian_llt_[kk].solve_in_place(feedforward);
     if (k == 0 && !x0_free) break;
-    // Formed whole and stored once: the stage before loads p_k as whole padded registers, and
-    // a load that spans several narrower stores still in flight waits for them (the 3-state
-    // p_k written as its head and then updated in full stalled there).
+    // Formed in a local and stored once: the stage before loads p_k as whole registers, and a
+    // load that spans several narrower stores still in flight waits for them.
     PadX gradient = feedback_gain_t_[kk].lazyProduct(input_gradient);
     gradient.template head<NX>() += grad_x[kk];
     gradient.template head<NX>().noalias() += stage.A.transpose().lazyProduct(propagated.template head<NX>());

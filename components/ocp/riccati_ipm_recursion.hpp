@@ -22,9 +22,9 @@ class RiccatiRecursion final : public IpmNewtonSolver<NX, NU> {
   // From 6 states up the recursion's own state-sized columns are padded to a multiple of 4
   // rows (zeros), so that each is a whole number of AVX registers: a 6-row column is otherwise
   // three 2-wide operations. The 3-state models' columns are not: the products that fill them
-  // (A'PB, Q + A'PA) are element by element there, and every whole-register load that
-  // followed such stores waited for them (failed store forwarding), 6 % of the trailer's
-  // sample more than the 2-wide and scalar operations of unpadded columns.
+  // (A'PB, Q + A'PA) are element by element there, and padded, every whole-register load after
+  // such stores waits for them (failed store forwarding), which costs the trailer's sample 6 %
+  // more than the 2-wide and scalar operations of unpadded columns.
   static constexpr int kPaddedStates = NX < 6 ? NX : (NX + 3) / 4 * 4;
   using PadX = Eigen::Matrix<double, kPaddedStates, 1>;
   using PadXX = Eigen::Matrix<double, kPaddedStates, NX>;
